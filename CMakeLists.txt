@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(korevo VERSION 0.1.0 LANGUAGES CXX)
+
+# korevo: evolving vision-based line-following controllers for the KoreBot.
+# The firmware core (firmware/core) builds for the host and for the XScale; the
+# desktop side (desktop/, evolve/, tools/) only for the host.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(KOREVO_FUZZ "Build only the core and its libFuzzer targets (clang)" OFF)
+set(KOREVO_MAX_WIDTH 160 CACHE STRING "Widest camera image the interpreter's storage is sized for")
+set(KOREVO_MAX_HEIGHT 120 CACHE STRING "Tallest camera image the interpreter's storage is sized for")
+set(KOREVO_XSCALE_BUILD_DIR "" CACHE PATH
+    "An XScale build of this tree; when set, host tests compare host results with it under qemu-arm")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
+enable_testing()
+
+add_subdirectory(firmware)
+
+if(KOREVO_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
+add_subdirectory(hal)
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(desktop)
+  add_subdirectory(evolve)
+  add_subdirectory(tools)
+  add_subdirectory(bench)
+endif()
+add_subdirectory(tests)

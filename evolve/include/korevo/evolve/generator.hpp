@@ -1,0 +1,37 @@
+#pragma once
+// Typed random programs: Koza's full and grow methods over the primitive set,
+// and ramped half-and-half (Open BEAGLE's initialisation), within the
+// interpreter's limits.
+#include <cstdint>
+
+#include "korevo/core/fixed.hpp"
+#include "korevo/core/program.hpp"
+#include "korevo/evolve/random.hpp"
+
+namespace korevo::evolve {
+
+struct GeneratorConfig {
+  int min_depth = 2;              // ramped half-and-half: depth drawn in [min_depth, max_depth]
+  int max_depth = 5;
+  double unit_constant_share = 0.5;  // ephemeral scalars: share drawn in [-1, 1]; the rest are gray levels 0..255
+};
+
+// Appends a random subtree of type `type` to p (prefix order), at most `depth`
+// levels deep; `full` grows every branch to that depth. Returns false, leaving
+// p.count and p.mask_count as they were, if the node or mask capacity runs out.
+bool grow_subtree(Rng& rng, const GeneratorConfig& cfg, Type type, int depth, bool full, Program& p);
+
+// A whole random program (ROOT and two scalar subtrees) of the given depth,
+// by full or grow, that passes check_program. Retries draws that exceed the
+// limits; returns false only if none fits in 64 tries.
+bool random_program(Rng& rng, const GeneratorConfig& cfg, int depth, bool full, Program& out);
+
+// Ramped half-and-half: depth uniform in [min_depth, max_depth], full or grow
+// with even odds.
+bool ramped_program(Rng& rng, const GeneratorConfig& cfg, Program& out);
+
+// A random ephemeral scalar, and a random CONV mask.
+Fixed random_constant(Rng& rng, const GeneratorConfig& cfg);
+void random_mask(Rng& rng, Mask& out);
+
+}  // namespace korevo::evolve

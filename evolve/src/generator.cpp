@@ -1,0 +1,110 @@
+#include "korevo/evolve/generator.hpp"
+
+namespace korevo::evolve {
+namespace {
+
+// Operators (not signatures) that can return `t`: each primitive has the same
+// chance, whatever its number of signatures, as in the paper's primitive set.
+struct Choices {
+  Op ops[kOpCount];
+  int count = 0;
+};
+
+constexpr bool returns(Op op, Type t) {
+  for (const Signature& s : kSignatures)
+    if (s.op == op && s.ret == t) return true;
+  return false;
+}
+
+constexpr Choices make_choices(Type t, bool terminals, bool functions) {
+  Choices c;
+  for (int k = 0; k < kOpCount; ++k) {
+    const Op op = static_cast<Op>(k);
+    if (op == Op::ROOT || !returns(op, t)) continue;
+    const bool terminal = op == Op::IMAGE || op == Op::Constant || op == Op::MaskConstant;
+    if ((terminal && terminals) || (!terminal && functions)) c.ops[c.count++] = op;
+  }
+  return c;
+}
+
+const Choices kFunctions[3] = {make_choices(Type::Scalar, false, true), make_choices(Type::Matrix, false, true),
+                               make_choices(Type::Mask, false, true)};
+const Choices kAny[3] = {make_choices(Type::Scalar, true, true), make_choices(Type::Matrix, true, true),
+                         make_choices(Type::Mask, true, true)};
+const Choices kTerminals[3] = {make_choices(Type::Scalar, true, false), make_choices(Type::Matrix, true, false),
+                               make_choices(Type::Mask, true, false)};
+
+int pick_signature(Rng& rng, Op op, Type t) {
+  int candidates[8], n = 0;
+  for (int s = 0; s < kSignatureCount; ++s)
+    if (kSignatures[s].op == op && kSignatures[s].ret == t) candidates[n++] = s;
+  return candidates[rng.below(static_cast<std::uint32_t>(n))];
+}
+
+bool grow(Rng& rng, const GeneratorConfig& cfg, Type type, int depth, bool full, Program& p) {
+  const int ti = static_cast<int>(type);
+  const Choices& from = depth <= 1 ? kTerminals[ti] : (full && kFunctions[ti].count > 0 ? kFunctions[ti] : kAny[ti]);
+  const Op op = from.ops[rng.below(static_cast<std::uint32_t>(from.count))];
+  if (p.count >= kMaxNodes) return false;
+  const int i = p.count++;
+  const int sig = pick_signature(rng, op, type);
+  p.nodes[i] = Node{static_cast<std::uint8_t>(sig), 0, 1, 0};
+  if (op == Op::Constant) {
+    p.nodes[i].value = random_constant(rng, cfg);
+  } else if (op == Op::MaskConstant) {
+    if (p.mask_count >= kMaxMasks) return false;
+    random_mask(rng, p.masks[p.mask_count]);
+    p.nodes[i].value = p.mask_count++;
+  }
+  const Signature& s = kSignatures[sig];
+  for (int k = 0; k < s.arity; ++k)
+    if (!grow(rng, cfg, s.args[k], depth - 1, full, p)) return false;
+  p.nodes[i].size = static_cast<std::uint16_t>(p.count - i);
+  return true;
+}
+
+}  // namespace
+
+Fixed random_constant(Rng& rng, const GeneratorConfig& cfg) {
+  if (rng.chance(cfg.unit_constant_share)) return static_cast<Fixed>(rng.between(-kOne, kOne));
+  return fixed_from_int(static_cast<std::int32_t>(rng.between(0, 255)));
+}
+
+void random_mask(Rng& rng, Mask& out) {
+  out = Mask{};
+  out.side = static_cast<std::uint8_t>(3 + 2 * rng.below(3));
+  for (int k = 0; k < out.side * out.side; ++k)
+    out.coef[k] = static_cast<std::int8_t>(rng.between(kMaskCoefMin, kMaskCoefMax));
+}
+
+bool grow_subtree(Rng& rng, const GeneratorConfig& cfg, Type type, int depth, bool full, Program& p) {
+  const std::uint16_t count = p.count;
+  const std::uint8_t masks = p.mask_count;
+  if (depth >= 1 && grow(rng, cfg, type, depth, full, p)) return true;
+  p.count = count;
+  p.mask_count = masks;
+  return false;
+}
+
+bool random_program(Rng& rng, const GeneratorConfig& cfg, int depth, bool full, Program& out) {
+  if (depth < 2) depth = 2;
+  if (depth > kMaxDepth) depth = kMaxDepth;
+  for (int attempt = 0; attempt < 64; ++attempt) {
+    out.count = 1;
+    out.mask_count = 0;
+    out.nodes[0] = Node{static_cast<std::uint8_t>(first_signature(Op::ROOT)), 0, 1, 0};
+    if (!grow_subtree(rng, cfg, Type::Scalar, depth - 1, full, out)) continue;
+    if (!grow_subtree(rng, cfg, Type::Scalar, depth - 1, full, out)) continue;
+    out.nodes[0].size = out.count;
+    if (check_program(out).ok) return true;
+  }
+  return false;
+}
+
+bool ramped_program(Rng& rng, const GeneratorConfig& cfg, Program& out) {
+  const int depth = static_cast<int>(rng.between(cfg.min_depth, cfg.max_depth));
+  const bool full = rng.chance(0.5);
+  return random_program(rng, cfg, depth, full, out);
+}
+
+}  // namespace korevo::evolve

@@ -1,0 +1,38 @@
+# The firmware core: interpreter, image pipeline, kinematics. C++ standard
+# library only; builds for the host and the XScale.
+add_library(korevo_core STATIC
+  core/src/interpreter.cpp
+  core/src/kernels.cpp
+  core/src/program.cpp
+  core/src/program_text.cpp
+)
+target_include_directories(korevo_core PUBLIC core/include)
+target_compile_definitions(korevo_core PUBLIC
+  KOREVO_MAX_WIDTH=${KOREVO_MAX_WIDTH} KOREVO_MAX_HEIGHT=${KOREVO_MAX_HEIGHT})
+# The median networks are built at compile time.
+target_compile_options(korevo_core PRIVATE -fconstexpr-ops-limit=400000000)
+
+if(KOREVO_FUZZ)
+  return()
+endif()
+
+# The configuration reader (robot description, cost profile), shared by the
+# robot program and the desktop: toml++ from Debian, header-only.
+find_path(KOREVO_TOMLPP_INCLUDE toml++/toml.h PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
+if(CMAKE_CROSSCOMPILING)
+  # Never put the host's /usr/include on the cross compiler's path: expose only
+  # the toml++ folder, through a private include directory.
+  set(_tomlpp_dir ${CMAKE_BINARY_DIR}/third-party-include)
+  file(MAKE_DIRECTORY ${_tomlpp_dir})
+  file(CREATE_LINK ${KOREVO_TOMLPP_INCLUDE}/toml++ ${_tomlpp_dir}/toml++ SYMBOLIC)
+  set(KOREVO_TOMLPP_INCLUDE ${_tomlpp_dir})
+endif()
+add_library(korevo_config STATIC config/src/config.cpp)
+target_include_directories(korevo_config PUBLIC config/include)
+target_include_directories(korevo_config SYSTEM PRIVATE ${KOREVO_TOMLPP_INCLUDE})
+target_link_libraries(korevo_config PUBLIC korevo_core)
+
+# The robot program.
+add_executable(korevo-robot robot/main.cpp robot/eval_command.cpp robot/pgm.cpp)
+target_compile_definitions(korevo-robot PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
+target_link_libraries(korevo-robot PRIVATE korevo_core korevo_config)

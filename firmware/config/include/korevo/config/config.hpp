@@ -1,0 +1,86 @@
+#pragma once
+// The robot's description and cost profiles: TOML files read by the robot
+// program and the desktop alike (toml++, header-only). Every key is known and
+// typed: an unknown, missing or ill-typed key is an error that names the file,
+// the key and the line. Formats: docs/configuration.md, docs/cost-profile.md.
+#include <string>
+
+#include "korevo/core/cost_profile.hpp"
+#include "korevo/core/kinematics.hpp"
+
+namespace korevo::config {
+
+struct ConfigError {
+  std::string message;  // "configs/korebot.toml:12:1: drive.wheelbase_m: expected a number"
+};
+
+struct CameraDescription {
+  std::string device = "/dev/video0";
+  int width = 160, height = 120;
+  int fps = 30;
+  double height_m = 0.10;        // lens above the floor
+  double tilt_deg = 30.0;        // below the horizontal
+  double hfov_deg = 50.0;        // horizontal field of view
+  double latency_ms = 33.0;      // capture to delivery
+  int exposure = -1, gain = -1, white_balance = -1;  // fixed controls; -1 leaves the driver's value
+};
+
+struct MotorDescription {
+  std::string i2c_device = "/dev/i2c-0";
+  int left_address = 0x0B, right_address = 0x0C;
+  bool invert_left = false, invert_right = true;
+  double units_per_mps = 144000.0;  // KoreMotor speed units per m/s (calibrate, see docs)
+  double lag_s = 0.05;              // speed loop's first-order time constant
+  double acceleration_mps2 = 1.0;   // profile's acceleration limit
+  double command_latency_ms = 2.0;  // set point written to motor response
+  int pid_kp = 768, pid_kd = 0, pid_ki = 18;
+  int sample_time = 1550;
+  int current_limit = 500;
+  int profile_max_speed = 30, profile_acceleration = 10;
+};
+
+struct RobotDescription {
+  std::string name = "korebot";
+  double wheelbase_m = 0.105;
+  double length_m = 0.110, width_m = 0.125;
+  double max_wheel_speed_mps = 0.30;
+  double max_forward_speed_mps = 0.30;
+  double max_angular_speed_radps = 5.7;
+  std::string profile = "profiles/pxa255-estimated.toml";  // relative to the description's folder
+  CameraDescription camera;
+  MotorDescription motors;
+
+  DriveLimits drive_limits() const;  // Q16.16 form for the evaluation path
+};
+
+bool load_robot(const std::string& path, RobotDescription& out, ConfigError& err);
+// The profile a description names, resolved against the description's folder.
+std::string profile_path(const std::string& robot_path, const RobotDescription& robot);
+
+struct ProfileInfo {
+  std::string kind;         // "estimated" or "measured"
+  std::string description;
+};
+bool load_profile(const std::string& path, CostProfile& out, ProfileInfo& info, ConfigError& err);
+// TOML text of a profile, in the format load_profile reads. per-pixel costs are
+// written in cycles (the file) and held in 1/256 cycles (CostTerm).
+std::string format_profile(const CostProfile& p, const ProfileInfo& info);
+
+// Fixed-point value of a configuration number, rounded to nearest.
+Fixed to_fixed(double v);
+
+}  // namespace korevo::config
+
+namespace korevo::config {
+
+// The robot description at `robot_path` and the cost profile it names (or
+// `profile_override` when not empty), as every command loads them.
+struct RobotSetup {
+  RobotDescription robot;
+  CostProfile profile;
+  ProfileInfo profile_info;
+  std::string profile_path;
+};
+bool load_setup(const std::string& robot_path, const std::string& profile_override, RobotSetup& out, ConfigError& err);
+
+}  // namespace korevo::config

@@ -1,0 +1,307 @@
+#include "korevo/config/config.hpp"
+
+#include "korevo/core/limits.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <sstream>
+
+#define TOML_EXCEPTIONS 0
+#define TOML_HEADER_ONLY 1
+#include <toml++/toml.h>
+
+namespace korevo::config {
+namespace {
+
+// Reads one table strictly: each key read is remembered, and finish() reports
+// any key nobody asked for.
+class Table {
+ public:
+  Table(const std::string& file, const toml::table& t, std::string prefix, ConfigError& err)
+      : file_(file), t_(t), prefix_(std::move(prefix)), err_(err) {}
+
+  bool ok() const { return ok_; }
+
+  template <typename T>
+  void get(const char* key, T& out, bool required = false) {
+    seen_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) {
+      if (required) fail(t_.source(), std::string(key) + ": missing");
+      return;
+    }
+    if constexpr (std::is_same_v<T, double>) {
+      if (auto v = n->value<double>()) {
+        if (!std::isfinite(*v)) fail(n->source(), name(key) + ": not a finite number");
+        out = *v;
+        return;
+      }
+      fail(n->source(), name(key) + ": expected a number");
+    } else if constexpr (std::is_same_v<T, bool>) {
+      if (auto v = n->value_exact<bool>()) { out = *v; return; }
+      fail(n->source(), name(key) + ": expected true or false");
+    } else if constexpr (std::is_same_v<T, int>) {
+      if (auto v = n->value_exact<std::int64_t>()) {
+        if (*v < INT32_MIN || *v > INT32_MAX) fail(n->source(), name(key) + ": integer out of range");
+        out = static_cast<int>(*v);
+        return;
+      }
+      fail(n->source(), name(key) + ": expected an integer");
+    } else {
+      if (auto v = n->value_exact<std::string>()) { out = *v; return; }
+      fail(n->source(), name(key) + ": expected a string");
+    }
+  }
+
+  const toml::table* sub(const char* key, bool required) {
+    seen_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) {
+      if (required) fail(t_.source(), name(key) + ": missing table");
+      return nullptr;
+    }
+    if (!n->is_table()) {
+      fail(n->source(), name(key) + ": expected a table");
+      return nullptr;
+    }
+    return n->as_table();
+  }
+
+  void finish() {
+    for (auto&& [k, v] : t_)
+      if (!seen_.count(std::string(k.str()))) fail(v.source(), name(std::string(k.str()).c_str()) + ": unknown key");
+  }
+
+  void fail(const toml::source_region& at, const std::string& what) {
+    if (!ok_) return;
+    ok_ = false;
+    err_.message = file_ + ":" + std::to_string(at.begin.line) + ":" + std::to_string(at.begin.column) + ": " + what;
+  }
+  std::string name(const char* key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+
+ private:
+  const std::string& file_;
+  const toml::table& t_;
+  std::string prefix_;
+  ConfigError& err_;
+  std::set<std::string> seen_;
+  bool ok_ = true;
+};
+
+bool parse_file(const std::string& path, toml::table& out, ConfigError& err) {
+  toml::parse_result r = toml::parse_file(path);
+  if (!r) {
+    const auto& e = r.error();
+    err.message = path + ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column) +
+                  ": " + std::string(e.description());
+    return false;
+  }
+  out = std::move(r).table();
+  return true;
+}
+
+bool check_format(Table& t, const char* expected, ConfigError& err, const std::string& path) {
+  std::string format;
+  t.get("format", format, true);
+  if (!t.ok()) return false;
+  if (format != expected) {
+    err.message = path + ": format is '" + format + "', expected '" + expected + "'";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Fixed to_fixed(double v) {
+  const double r = std::nearbyint(v * kOne);
+  if (r >= static_cast<double>(kFixedMax)) return kFixedMax;
+  if (r <= static_cast<double>(kFixedMin)) return kFixedMin;
+  return static_cast<Fixed>(r);
+}
+
+DriveLimits RobotDescription::drive_limits() const {
+  return {to_fixed(wheelbase_m), to_fixed(max_forward_speed_mps), to_fixed(max_angular_speed_radps),
+          to_fixed(max_wheel_speed_mps)};
+}
+
+bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) {
+  toml::table root;
+  if (!parse_file(path, root, err)) return false;
+  Table t(path, root, "", err);
+  if (!check_format(t, "korevo-robot 1", err, path)) return false;
+  t.get("name", r.name);
+  t.get("profile", r.profile);
+  if (const toml::table* d = t.sub("drive", true)) {
+    Table s(path, *d, "drive", err);
+    s.get("wheelbase_m", r.wheelbase_m, true);
+    s.get("length_m", r.length_m);
+    s.get("width_m", r.width_m);
+    s.get("max_wheel_speed_mps", r.max_wheel_speed_mps, true);
+    s.get("max_forward_speed_mps", r.max_forward_speed_mps, true);
+    s.get("max_angular_speed_radps", r.max_angular_speed_radps, true);
+    s.finish();
+    if (!s.ok()) return false;
+    if (r.wheelbase_m <= 0 || r.wheelbase_m > 10) return err.message = path + ": drive.wheelbase_m must be in (0, 10]", false;
+    if (r.max_wheel_speed_mps <= 0 || r.max_forward_speed_mps <= 0 || r.max_angular_speed_radps <= 0)
+      return err.message = path + ": drive: speed limits must be positive", false;
+  }
+  if (!t.ok()) return false;
+  if (const toml::table* c = t.sub("camera", false)) {
+    Table s(path, *c, "camera", err);
+    CameraDescription& cam = r.camera;
+    s.get("device", cam.device);
+    s.get("width", cam.width);
+    s.get("height", cam.height);
+    s.get("fps", cam.fps);
+    s.get("height_m", cam.height_m);
+    s.get("tilt_deg", cam.tilt_deg);
+    s.get("hfov_deg", cam.hfov_deg);
+    s.get("latency_ms", cam.latency_ms);
+    s.get("exposure", cam.exposure);
+    s.get("gain", cam.gain);
+    s.get("white_balance", cam.white_balance);
+    s.finish();
+    if (!s.ok()) return false;
+    if (cam.width < 2 || cam.height < 2 || cam.width % 2 || cam.height % 2 || cam.width > kMaxWidth ||
+        cam.height > kMaxHeight)
+      return err.message = path + ": camera: width and height must be even and at most " + std::to_string(kMaxWidth) +
+                           "x" + std::to_string(kMaxHeight), false;
+    if (cam.fps < 1 || cam.fps > 120) return err.message = path + ": camera.fps must be in [1, 120]", false;
+  }
+  if (!t.ok()) return false;
+  if (const toml::table* m = t.sub("motors", false)) {
+    Table s(path, *m, "motors", err);
+    MotorDescription& mot = r.motors;
+    s.get("i2c_device", mot.i2c_device);
+    s.get("left_address", mot.left_address);
+    s.get("right_address", mot.right_address);
+    s.get("invert_left", mot.invert_left);
+    s.get("invert_right", mot.invert_right);
+    s.get("units_per_mps", mot.units_per_mps);
+    s.get("lag_s", mot.lag_s);
+    s.get("acceleration_mps2", mot.acceleration_mps2);
+    s.get("command_latency_ms", mot.command_latency_ms);
+    s.get("pid_kp", mot.pid_kp);
+    s.get("pid_kd", mot.pid_kd);
+    s.get("pid_ki", mot.pid_ki);
+    s.get("sample_time", mot.sample_time);
+    s.get("current_limit", mot.current_limit);
+    s.get("profile_max_speed", mot.profile_max_speed);
+    s.get("profile_acceleration", mot.profile_acceleration);
+    s.finish();
+    if (!s.ok()) return false;
+    for (int a : {mot.left_address, mot.right_address})
+      if (a < 0x03 || a > 0x77 || a == 0x20)
+        return err.message = path + ": motors: I2C address " + std::to_string(a) +
+                             " is not a 7-bit device address (0x20 is the PXA255's core-voltage DAC)", false;
+  }
+  t.finish();
+  return t.ok();
+}
+
+std::string profile_path(const std::string& robot_path, const RobotDescription& robot) {
+  if (!robot.profile.empty() && robot.profile[0] == '/') return robot.profile;
+  // Relative names are resolved against the folder above configs/ (the
+  // project's root) when the description lives in a configs/ folder, else
+  // against the description's own folder.
+  std::string dir = robot_path.substr(0, robot_path.find_last_of('/') + 1);
+  const std::string configs = "configs/";
+  if (dir.size() >= configs.size() && dir.compare(dir.size() - configs.size(), configs.size(), configs) == 0)
+    dir.resize(dir.size() - configs.size());
+  return dir + robot.profile;
+}
+
+bool load_profile(const std::string& path, CostProfile& p, ProfileInfo& info, ConfigError& err) {
+  toml::table root;
+  if (!parse_file(path, root, err)) return false;
+  Table t(path, root, "", err);
+  if (!check_format(t, "korevo-cost-profile 1", err, path)) return false;
+  t.get("kind", info.kind, true);
+  t.get("description", info.description);
+  t.get("cpu_hz", p.cpu_hz, true);
+  if (!t.ok()) return false;
+  if (info.kind != "estimated" && info.kind != "measured")
+    return err.message = path + ": kind must be \"estimated\" or \"measured\"", false;
+  if (p.cpu_hz <= 0) return err.message = path + ": cpu_hz must be positive", false;
+
+  auto term = [&](Table& tab, const char* key, CostTerm& out) {
+    const toml::table* e = tab.sub(key, true);
+    if (!e) return;
+    Table s(path, *e, tab.name(key), err);
+    double base = 0, per_pixel = 0;
+    s.get("base", base, true);
+    s.get("per_pixel", per_pixel, true);
+    s.finish();
+    if (!s.ok()) return;
+    if (base < 0 || per_pixel < 0 || base > 1e9 || per_pixel > 1e6) {
+      err.message = path + ": " + tab.name(key) + ": costs must be in [0, 1e9] cycles (per pixel [0, 1e6])";
+      tab.fail(e->source(), err.message);
+      return;
+    }
+    out.base = static_cast<std::int32_t>(std::nearbyint(base));
+    out.per_pixel_q8 = static_cast<std::int32_t>(std::nearbyint(per_pixel * 256));
+  };
+
+  if (const toml::table* l = t.sub("loop", true)) {
+    Table s(path, *l, "loop", err);
+    term(s, "frame_readout", p.frame_readout);
+    s.get("overhead_cycles", p.loop_overhead_cycles, true);
+    s.get("motor_command_us", p.motor_command_us, true);
+    s.finish();
+    if (!s.ok()) return false;
+  }
+  if (!t.ok()) return false;
+  if (const toml::table* o = t.sub("ops", true)) {
+    Table s(path, *o, "ops", err);
+    for (int e = 0; e < kCostEntryCount; ++e) {
+      char name[24];
+      cost_entry_name(e, name);
+      term(s, name, p.op[e]);
+      if (!s.ok()) return false;
+    }
+    s.finish();
+    if (!s.ok()) return false;
+  }
+  t.finish();
+  return t.ok();
+}
+
+std::string format_profile(const CostProfile& p, const ProfileInfo& info) {
+  std::ostringstream o;
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  auto term = [&](const CostTerm& t) {
+    return "{ base = " + std::to_string(t.base) + ", per_pixel = " + num(t.per_pixel_q8 / 256.0) + " }";
+  };
+  o << "# korevo cost profile: XScale cycles per primitive (docs/cost-profile.md)\n";
+  o << "format = \"korevo-cost-profile 1\"\n";
+  o << "kind = \"" << info.kind << "\"\n";
+  o << "description = " << toml::value<std::string>(info.description) << "\n";
+  o << "cpu_hz = " << p.cpu_hz << "\n\n[loop]\n";
+  o << "frame_readout = " << term(p.frame_readout) << "\n";
+  o << "overhead_cycles = " << p.loop_overhead_cycles << "\n";
+  o << "motor_command_us = " << p.motor_command_us << "\n\n[ops]\n";
+  for (int e = 0; e < kCostEntryCount; ++e) {
+    char name[24];
+    cost_entry_name(e, name);
+    o << "\"" << name << "\" = " << term(p.op[e]) << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace korevo::config
+
+namespace korevo::config {
+
+bool load_setup(const std::string& robot_path, const std::string& profile_override, RobotSetup& out, ConfigError& err) {
+  if (!load_robot(robot_path, out.robot, err)) return false;
+  out.profile_path = profile_override.empty() ? profile_path(robot_path, out.robot) : profile_override;
+  return load_profile(out.profile_path, out.profile, out.profile_info, err);
+}
+
+}  // namespace korevo::config

@@ -1,0 +1,61 @@
+#pragma once
+// Robot time of a program: each executed primitive costs XScale cycles as a
+// function of its operation, the elements it touches and its mask side. The
+// profile is plain data; firmware/config reads and writes it as TOML
+// (format in docs/cost-profile.md).
+#include <cstdint>
+
+#include "korevo/core/primitives.hpp"
+
+namespace korevo {
+
+// cycles = base + per_pixel_q8 * pixels / 256. "pixels" is the output's element
+// count for a matrix result and the input's for a reduction (CoGH, CoGV, MMEAN).
+struct CostTerm {
+  std::int32_t base = 0;
+  std::int32_t per_pixel_q8 = 0;
+  constexpr std::int64_t cycles(std::int64_t pixels) const {
+    return base + (per_pixel_q8 * pixels) / 256;
+  }
+};
+
+// One cost entry per signature, and for the windowed filters one per mask side.
+// Entry names (the profile's keys) are the operator and its argument letters,
+// with the side for filters: "ADD.MS", "MEDIAN.5", "CoGH", "IMAGE".
+constexpr bool is_windowed(Op op) {
+  return op == Op::MAX || op == Op::MIN || op == Op::MEAN || op == Op::MEDIAN || op == Op::STDV ||
+         op == Op::CONV;
+}
+
+struct CostEntries {
+  std::uint8_t first[kSignatureCount]{};  // first entry of each signature
+  int count = 0;
+};
+constexpr CostEntries make_cost_entries() {
+  CostEntries e;
+  for (int s = 0; s < kSignatureCount; ++s) {
+    e.first[s] = static_cast<std::uint8_t>(e.count);
+    e.count += is_windowed(kSignatures[s].op) ? 3 : 1;
+  }
+  return e;
+}
+inline constexpr CostEntries kCostEntries = make_cost_entries();
+inline constexpr int kCostEntryCount = kCostEntries.count;
+
+// Entry of signature `sig`; `side` (3, 5, 7) selects the filters' variant.
+constexpr int cost_entry(int sig, int side = 3) {
+  return kCostEntries.first[sig] + (is_windowed(kSignatures[sig].op) ? (side - 3) / 2 : 0);
+}
+
+// Writes the entry's name ("MEDIAN.5") into out (at least 24 bytes).
+void cost_entry_name(int entry, char* out);
+
+struct CostProfile {
+  CostTerm op[kCostEntryCount];
+  CostTerm frame_readout;                 // copying the camera's Y plane into IMAGE
+  std::int32_t loop_overhead_cycles = 0;  // the controller loop around one evaluation
+  std::int32_t motor_command_us = 0;      // I2C time of both motors' set-point writes
+  std::int32_t cpu_hz = 400'000'000;
+};
+
+}  // namespace korevo

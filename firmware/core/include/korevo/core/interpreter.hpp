@@ -1,0 +1,72 @@
+#pragma once
+// The GP interpreter: evaluates a checked Program on the camera's gray image.
+// All memory is owned by the Interpreter and sized once from limits.hpp; run()
+// allocates nothing, throws nothing, uses no floating point, and recurses at
+// most kMaxDepth deep. An Interpreter is big (see storage_bytes()): create one
+// per thread, once, on the heap or in static storage.
+#include <cstddef>
+#include <cstdint>
+
+#include "korevo/core/cost_profile.hpp"
+#include "korevo/core/fixed.hpp"
+#include "korevo/core/kernels.hpp"
+#include "korevo/core/program.hpp"
+
+namespace korevo {
+
+struct EvalResult {
+  Fixed omega = 0;          // ROOT's first argument, rad/s (Q16.16), unclamped
+  Fixed v = 0;              // ROOT's second argument, m/s (Q16.16), unclamped
+  std::int64_t cycles = 0;  // XScale cycles of the executed primitives
+  bool ok = true;           // false: no image yet, or limits broken (outputs are 0)
+};
+
+class Interpreter {
+ public:
+  explicit Interpreter(const CostProfile& profile) : profile_(profile) {}
+
+  // The image pipeline's last step: the gray image IMAGE returns. `gray` has
+  // `stride` bytes a row (the Y plane of a YUV420 frame, say).
+  // Returns false, and keeps the old image, if the size exceeds the limits.
+  bool set_image(const std::uint8_t* gray, int width, int height, int stride);
+  int image_width() const { return image_w_; }
+  int image_height() const { return image_h_; }
+
+  // Cycles of set_image under the profile (the frame read-out).
+  std::int64_t image_cycles() const {
+    return profile_.frame_readout.cycles(std::int64_t{image_w_} * image_h_);
+  }
+
+  // Evaluates p, which must have passed check_program.
+  EvalResult run(const Program& p);
+
+  const CostProfile& profile() const { return profile_; }
+  static constexpr std::size_t storage_bytes();
+
+ private:
+  struct Value {
+    Fixed scalar = 0;
+    const Elem* data = nullptr;
+    std::int16_t w = 0, h = 0;
+    std::int8_t slot = -1;  // matrix slot owned by this value, -1 for none
+  };
+
+  Value eval(const Program& p, int i);
+  Value eval_matrix_op(const Program& p, int i, const Signature& sig);
+  Elem* acquire(std::int8_t& slot);
+  void release(const Value& v);
+
+  CostProfile profile_;
+  const Program* program_ = nullptr;
+  std::int64_t cycles_ = 0;
+  std::uint32_t free_slots_ = 0;
+  bool exhausted_ = false;
+  int image_w_ = 0, image_h_ = 0;
+  Elem image_[kMaxPixels];
+  Elem slots_[kMatrixSlots][kMaxPixels];
+  kernels::FilterScratch scratch_;
+};
+
+constexpr std::size_t Interpreter::storage_bytes() { return sizeof(Interpreter); }
+
+}  // namespace korevo

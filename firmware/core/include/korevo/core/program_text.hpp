@@ -1,0 +1,48 @@
+#pragma once
+// Program files: versioned text, one S-expression with the paper's names.
+//
+//   ;; korevo-program 1
+//   ; generation: 12          (any number of ';' comment lines: provenance)
+//   (ROOT (CoGH (THRESH IMAGE 60)) 0.2)
+//
+// Scalars are decimal numbers, converted to Q16.16 exactly (integer parsing,
+// the same on every machine); CONV masks are [..] lists of 9, 25 or 49
+// coefficients in sixteenths. docs/program-format.md has the grammar.
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "korevo/core/fixed.hpp"
+#include "korevo/core/program.hpp"
+
+namespace korevo {
+
+inline constexpr int kProgramFormatVersion = 1;
+inline constexpr std::size_t kMaxProgramFileBytes = 1 << 20;
+
+struct LoadError {
+  int line = 0;    // 1-based; 0 when the error concerns the whole input
+  int column = 0;  // 1-based
+  std::string message;
+  std::string to_string(std::string_view source_name) const;
+};
+
+// A whole program file: header line, comments, one expression.
+bool parse_program(std::string_view text, Program& out, LoadError& err);
+// One expression without the header (a line of a program list).
+bool parse_expression(std::string_view text, Program& out, LoadError& err);
+// Reads and parses a file, refusing files over kMaxProgramFileBytes.
+bool load_program_file(const std::string& path, Program& out, LoadError& err);
+
+// The expression alone, on one line.
+std::string format_expression(const Program& p);
+// A whole file: header, then each line of `comments` as a '; ' comment, then
+// the expression. parse_program(format_program(p)) gives p back.
+std::string format_program(const Program& p, std::string_view comments = {});
+
+// Q16.16 from a decimal literal ("-0.25", "60"), exact and platform-independent.
+bool parse_fixed(std::string_view text, Fixed& out);
+// The shortest decimal that parse_fixed reads back as v.
+std::string format_fixed(Fixed v);
+
+}  // namespace korevo

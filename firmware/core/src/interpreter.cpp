@@ -1,0 +1,219 @@
+#include "korevo/core/interpreter.hpp"
+
+#include <algorithm>
+#include <bit>
+
+namespace korevo {
+namespace {
+
+constexpr std::uint32_t kAllSlots =
+    kMatrixSlots == 32 ? 0xFFFFFFFFu : ((std::uint32_t{1} << kMatrixSlots) - 1);
+
+// [0, 1] unit of an EXTRACT argument: |s| clamped, in Q16.16.
+constexpr std::int64_t unit(Fixed s) { return std::min<std::int64_t>(fixed_abs(s), kOne); }
+
+kernels::Arith arith_of(Op op) {
+  switch (op) {
+    case Op::ADD: return kernels::Arith::Add;
+    case Op::SUB: return kernels::Arith::Sub;
+    case Op::MUL: return kernels::Arith::Mul;
+    default: return kernels::Arith::Div;
+  }
+}
+
+kernels::Filter filter_of(Op op) {
+  switch (op) {
+    case Op::MAX: return kernels::Filter::Max;
+    case Op::MIN: return kernels::Filter::Min;
+    case Op::MEAN: return kernels::Filter::Mean;
+    case Op::MEDIAN: return kernels::Filter::Median;
+    default: return kernels::Filter::Stdv;
+  }
+}
+
+}  // namespace
+
+bool Interpreter::set_image(const std::uint8_t* gray, int width, int height, int stride) {
+  if (width < 1 || height < 1 || width > kMaxWidth || height > kMaxHeight || stride < width) return false;
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* row = gray + static_cast<std::ptrdiff_t>(y) * stride;
+    Elem* out = image_ + y * width;
+    for (int x = 0; x < width; ++x) out[x] = row[x];
+  }
+  image_w_ = width;
+  image_h_ = height;
+  return true;
+}
+
+Elem* Interpreter::acquire(std::int8_t& slot) {
+  if (free_slots_ == 0) {  // unreachable for checked programs; fail safe
+    slot = -1;
+    exhausted_ = true;
+    return slots_[0];
+  }
+  const int s = std::countr_zero(free_slots_);
+  free_slots_ &= ~(std::uint32_t{1} << s);
+  slot = static_cast<std::int8_t>(s);
+  return slots_[s];
+}
+
+void Interpreter::release(const Value& v) {
+  if (v.slot >= 0) free_slots_ |= std::uint32_t{1} << v.slot;
+}
+
+EvalResult Interpreter::run(const Program& p) {
+  cycles_ = 0;
+  free_slots_ = kAllSlots;
+  exhausted_ = false;
+  EvalResult r;
+  if (image_w_ == 0 || p.count < 3) {
+    r.ok = false;
+    return r;
+  }
+  const int c1 = 1, c2 = 1 + p.nodes[1].size;
+  r.omega = eval(p, c1).scalar;
+  r.v = eval(p, c2).scalar;
+  cycles_ += profile_.op[cost_entry(p.nodes[0].sig)].cycles(0);
+  r.cycles = cycles_;
+  r.ok = !exhausted_;
+  if (!r.ok) r.omega = r.v = 0;
+  return r;
+}
+
+Interpreter::Value Interpreter::eval(const Program& p, int i) {
+  const Node& n = p.nodes[i];
+  const Signature& sig = kSignatures[n.sig];
+  Value out;
+  switch (sig.op) {
+    case Op::Constant:
+    case Op::MaskConstant:
+      cycles_ += profile_.op[cost_entry(n.sig)].cycles(0);
+      out.scalar = n.value;
+      return out;
+    case Op::IMAGE:
+      cycles_ += profile_.op[cost_entry(n.sig)].cycles(0);
+      out.data = image_;
+      out.w = static_cast<std::int16_t>(image_w_);
+      out.h = static_cast<std::int16_t>(image_h_);
+      return out;
+    case Op::IfThenElse: {
+      const int c0 = i + 1, c1 = c0 + p.nodes[c0].size;
+      const int c2 = c1 + p.nodes[c1].size, c3 = c2 + p.nodes[c2].size;
+      const Fixed a = eval(p, c0).scalar;
+      const Fixed b = eval(p, c1).scalar;
+      cycles_ += profile_.op[cost_entry(n.sig)].cycles(0);
+      return eval(p, a < b ? c2 : c3);  // only the branch taken runs
+    }
+    case Op::CoGH:
+    case Op::CoGV:
+    case Op::MMEAN: {
+      const Value m = eval(p, i + 1);
+      const std::int64_t pixels = std::int64_t{m.w} * m.h;
+      out.scalar = sig.op == Op::CoGH   ? kernels::center_of_gravity_h(m.data, m.w, m.h)
+                   : sig.op == Op::CoGV ? kernels::center_of_gravity_v(m.data, m.w, m.h)
+                                        : kernels::matrix_mean(m.data, m.w * m.h);
+      cycles_ += profile_.op[cost_entry(n.sig)].cycles(pixels);
+      release(m);
+      return out;
+    }
+    default:
+      break;
+  }
+  if (sig.ret == Type::Scalar) {  // ADD, SUB, MUL, DIV on two scalars
+    const int c0 = i + 1;
+    const Fixed a = eval(p, c0).scalar;
+    const Fixed b = eval(p, c0 + p.nodes[c0].size).scalar;
+    cycles_ += profile_.op[cost_entry(n.sig)].cycles(0);
+    switch (sig.op) {
+      case Op::ADD: out.scalar = fixed_add(a, b); break;
+      case Op::SUB: out.scalar = fixed_sub(a, b); break;
+      case Op::MUL: out.scalar = fixed_mul(a, b); break;
+      default: out.scalar = fixed_div(a, b); break;
+    }
+    return out;
+  }
+  return eval_matrix_op(p, i, sig);
+}
+
+Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Signature& sig) {
+  Value arg[kMaxArity];
+  for (int k = 0, c = i + 1; k < sig.arity; ++k, c += p.nodes[c].size) arg[k] = eval(p, c);
+
+  Value out;
+  Elem* dst = acquire(out.slot);
+  out.data = dst;
+  int side = 3;
+  switch (sig.op) {
+    case Op::ADD:
+    case Op::SUB:
+    case Op::MUL:
+    case Op::DIV: {
+      const kernels::Arith op = arith_of(sig.op);
+      if (sig.args[0] == Type::Matrix && sig.args[1] == Type::Matrix) {
+        // Different sizes: align the centres and keep the overlap.
+        const Value& a = arg[0];
+        const Value& b = arg[1];
+        out.w = std::min(a.w, b.w);
+        out.h = std::min(a.h, b.h);
+        const int ax = (a.w - out.w) / 2, ay = (a.h - out.h) / 2;
+        const int bx = (b.w - out.w) / 2, by = (b.h - out.h) / 2;
+        if (a.w == b.w && a.h == b.h) {
+          kernels::arith_mm(op, a.data, b.data, a.w * a.h, dst);
+        } else {
+          for (int y = 0; y < out.h; ++y)
+            kernels::arith_mm(op, a.data + (y + ay) * a.w + ax, b.data + (y + by) * b.w + bx, out.w,
+                              dst + y * out.w);
+        }
+      } else {
+        const bool scalar_first = sig.args[0] == Type::Scalar;
+        const Value& m = scalar_first ? arg[1] : arg[0];
+        const Fixed s = scalar_first ? arg[0].scalar : arg[1].scalar;
+        out.w = m.w;
+        out.h = m.h;
+        kernels::arith_ms(op, m.data, s, scalar_first, m.w * m.h, dst);
+      }
+      break;
+    }
+    case Op::MAX:
+    case Op::MIN:
+    case Op::MEAN:
+    case Op::MEDIAN:
+    case Op::STDV:
+      side = kernels::mask_side_from_scalar(arg[1].scalar);
+      out.w = arg[0].w;
+      out.h = arg[0].h;
+      kernels::filter(filter_of(sig.op), arg[0].data, out.w, out.h, side, dst, scratch_);
+      break;
+    case Op::CONV: {
+      const Mask& mask = p.masks[arg[1].scalar];
+      side = mask.side;
+      out.w = arg[0].w;
+      out.h = arg[0].h;
+      kernels::convolve(arg[0].data, out.w, out.h, mask.coef, side, dst, scratch_);
+      break;
+    }
+    case Op::THRESH:
+      out.w = arg[0].w;
+      out.h = arg[0].h;
+      kernels::threshold(arg[0].data, out.w * out.h, arg[1].scalar, dst);
+      break;
+    case Op::EXTRACT: {
+      const Value& m = arg[0];
+      const int cw = std::max<int>(1, static_cast<int>((unit(arg[3].scalar) * m.w + kOne / 2) >> kFracBits));
+      const int ch = std::max<int>(1, static_cast<int>((unit(arg[4].scalar) * m.h + kOne / 2) >> kFracBits));
+      const int x0 = static_cast<int>((unit(arg[1].scalar) * (m.w - cw) + kOne / 2) >> kFracBits);
+      const int y0 = static_cast<int>((unit(arg[2].scalar) * (m.h - ch) + kOne / 2) >> kFracBits);
+      out.w = static_cast<std::int16_t>(cw);
+      out.h = static_cast<std::int16_t>(ch);
+      kernels::copy_window(m.data, m.w, x0, y0, cw, ch, dst);
+      break;
+    }
+    default:
+      break;
+  }
+  cycles_ += profile_.op[cost_entry(p.nodes[i].sig, side)].cycles(std::int64_t{out.w} * out.h);
+  for (int k = 0; k < sig.arity; ++k) release(arg[k]);
+  return out;
+}
+
+}  // namespace korevo

@@ -1,0 +1,43 @@
+// korevo-robot: the program that runs on the KoreBot.
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "commands.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "korevo-robot: drive a KoreBot with an evolved korevo program\n"
+    "\n"
+    "usage:\n"
+    "  korevo-robot eval PROGRAM --image FILE [--config FILE] [--profile FILE]\n"
+    "      Evaluate PROGRAM once on a gray image (binary PGM, or a raw .yuv\n"
+    "      YUV420 frame of the camera's size) and print omega, V, the wheel\n"
+    "      speeds and the cycles under the cost profile. Prints exactly what\n"
+    "      `korevo eval` prints on the desktop.\n"
+    "  korevo-robot eval --list PROGRAMS --image FILE [--image FILE ...] [--config FILE]\n"
+    "      Evaluate every program of a program list (one expression a line) on\n"
+    "      every image; one line each: program image omega_raw v_raw cycles.\n"
+    "  korevo-robot --help | --version\n"
+    "\n"
+    "options:\n"
+    "  --config FILE   robot description (default: configs/korebot.toml)\n"
+    "  --profile FILE  cost profile (default: the one the description names)\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  if (std::strcmp(argv[1], "--version") == 0) {
+    std::printf("korevo-robot %s\n", KOREVO_VERSION);
+    return 0;
+  }
+  const std::string command = argv[1];
+  if (command == "eval") return korevo::robot::eval_command(argc - 2, argv + 2);
+  std::fprintf(stderr, "korevo-robot: unknown command '%s' (try --help)\n", command.c_str());
+  return 2;
+}

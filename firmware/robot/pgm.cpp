@@ -1,0 +1,74 @@
+#include "pgm.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+
+#include "korevo/core/yuv420.hpp"
+
+namespace korevo::robot {
+namespace {
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// Next header integer of a PGM, skipping whitespace and '#' comments.
+bool pgm_int(const std::vector<std::uint8_t>& b, std::size_t& i, int& out) {
+  for (;;) {
+    while (i < b.size() && (b[i] == ' ' || b[i] == '\t' || b[i] == '\n' || b[i] == '\r')) ++i;
+    if (i < b.size() && b[i] == '#') {
+      while (i < b.size() && b[i] != '\n') ++i;
+      continue;
+    }
+    break;
+  }
+  long v = 0;
+  const std::size_t start = i;
+  while (i < b.size() && b[i] >= '0' && b[i] <= '9' && i - start < 7) v = v * 10 + (b[i++] - '0');
+  if (i == start) return false;
+  out = static_cast<int>(v);
+  return true;
+}
+
+}  // namespace
+
+bool read_gray_image(const std::string& path, int yuv_width, int yuv_height, GrayImage& out, std::string& err) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return err = path + ": cannot open", false;
+  const std::size_t limit = 16u << 20;
+  std::vector<std::uint8_t> b;
+  b.reserve(1 << 16);
+  char chunk[65536];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    b.insert(b.end(), chunk, chunk + in.gcount());
+    if (b.size() > limit) return err = path + ": larger than 16 MiB", false;
+  }
+  if (ends_with(path, ".yuv")) {
+    const std::size_t need = yuv420_bytes(yuv_width, yuv_height, yuv_width);
+    if (b.size() != need)
+      return err = path + ": a " + std::to_string(yuv_width) + "x" + std::to_string(yuv_height) + " YUV420 frame has " +
+                   std::to_string(need) + " bytes, this file " + std::to_string(b.size()), false;
+    out.width = yuv_width;
+    out.height = yuv_height;
+    out.pixels.assign(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(yuv_width) * yuv_height);
+    return true;
+  }
+  if (b.size() < 2 || b[0] != 'P' || b[1] != '5')
+    return err = path + ": not a binary PGM (P5) or .yuv frame", false;
+  std::size_t i = 2;
+  int w = 0, h = 0, maxval = 0;
+  if (!pgm_int(b, i, w) || !pgm_int(b, i, h) || !pgm_int(b, i, maxval))
+    return err = path + ": malformed PGM header", false;
+  if (w < 1 || h < 1 || w > 4096 || h > 4096) return err = path + ": PGM size out of range", false;
+  if (maxval != 255) return err = path + ": only 8-bit PGM (maxval 255) is supported", false;
+  ++i;  // the single whitespace after maxval
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  if (b.size() < i + n) return err = path + ": PGM truncated", false;
+  out.width = w;
+  out.height = h;
+  out.pixels.assign(b.begin() + static_cast<std::ptrdiff_t>(i), b.begin() + static_cast<std::ptrdiff_t>(i + n));
+  return true;
+}
+
+}  // namespace korevo::robot

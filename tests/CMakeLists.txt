@@ -1,0 +1,68 @@
+# Unit tests (GoogleTest through ctest). The core's tests build for both
+# targets; in the XScale build ctest runs them under qemu-arm -cpu pxa255.
+if(CMAKE_CROSSCOMPILING)
+  # Debian ships GoogleTest's sources; build them with the cross compiler.
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+  add_subdirectory(/usr/src/googletest ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  set(KOREVO_GTEST_MAIN gtest_main)
+else()
+  find_package(GTest REQUIRED)
+  set(KOREVO_GTEST_MAIN GTest::gtest_main)
+endif()
+include(GoogleTest)
+
+function(korevo_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE korevo_core ${KOREVO_GTEST_MAIN})
+  # Discovery at build time would run ARM binaries; list tests when ctest runs.
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# Core tests: both targets.
+korevo_test(test_fixed core/test_fixed.cpp)
+korevo_test(test_program_text core/test_program_text.cpp)
+korevo_test(test_interpreter core/test_interpreter.cpp core/test_support.cpp core/test_images.cpp)
+korevo_test(test_kernels_reference core/test_kernels_reference.cpp core/test_support.cpp core/test_images.cpp)
+korevo_test(test_no_allocation core/test_no_allocation.cpp core/test_support.cpp core/test_images.cpp)
+
+if(CMAKE_CROSSCOMPILING)
+  # The interpreter's ARM objects must not call libgcc's soft-float routines.
+  add_test(NAME core_has_no_soft_float
+           COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIB=$<TARGET_FILE:korevo_core>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/core/check_no_soft_float.cmake)
+  return()
+endif()
+
+# Host only: OpenCV oracles, the generator, the configuration and the commands.
+korevo_test(test_kernels_opencv core/test_kernels_opencv.cpp core/test_support.cpp core/test_images.cpp)
+target_link_libraries(test_kernels_opencv PRIVATE OpenCV::core OpenCV::imgproc)
+korevo_test(test_generator evolve/test_generator.cpp)
+target_link_libraries(test_generator PRIVATE korevo_evolve)
+korevo_test(test_config config/test_config.cpp)
+target_link_libraries(test_config PRIVATE korevo_config)
+target_compile_definitions(test_config PRIVATE KOREVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(korevo-test-frames tools/test_frames.cpp core/test_images.cpp)
+target_link_libraries(korevo-test-frames PRIVATE korevo_core)
+
+# korevo eval and korevo-robot eval print the same text.
+add_test(NAME eval_host_matches_robot_program
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/eval_agreement.sh
+                 $<TARGET_FILE:korevo> $<TARGET_FILE:korevo-robot> "" $<TARGET_FILE:korevo-test-frames>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/eval-host)
+
+# The twin: the same programs give the same outputs on the host and on the ARM
+# build under qemu-arm (1000 random programs on several frames).
+if(KOREVO_XSCALE_BUILD_DIR)
+  find_program(KOREVO_QEMU_ARM qemu-arm REQUIRED)
+  add_test(NAME eval_arm_matches_host
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/eval_agreement.sh
+                   $<TARGET_FILE:korevo> ${KOREVO_XSCALE_BUILD_DIR}/firmware/korevo-robot "${KOREVO_QEMU_ARM} -cpu pxa255"
+                   $<TARGET_FILE:korevo-test-frames> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/eval-arm)
+  add_test(NAME twin_fidelity_1000_programs
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/twin_fidelity.sh
+                   $<TARGET_FILE:korevo> ${KOREVO_XSCALE_BUILD_DIR}/firmware/korevo-robot "${KOREVO_QEMU_ARM} -cpu pxa255"
+                   $<TARGET_FILE:korevo-test-frames> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fidelity)
+  set_tests_properties(twin_fidelity_1000_programs PROPERTIES TIMEOUT 1500)
+endif()

@@ -1,0 +1,103 @@
+// The robot description and cost profiles: the shipped files load; unknown,
+// missing and ill-typed keys are refused with the file, line and key named.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "korevo/config/config.hpp"
+
+namespace korevo::config {
+namespace {
+
+const std::string kRoot = KOREVO_SOURCE_DIR;
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(Config, TheShippedRobotAndProfileLoad) {
+  RobotSetup s;
+  ConfigError err;
+  ASSERT_TRUE(load_setup(kRoot + "/configs/korebot.toml", "", s, err)) << err.message;
+  EXPECT_DOUBLE_EQ(s.robot.wheelbase_m, 0.105);
+  EXPECT_EQ(s.robot.camera.width, 160);
+  EXPECT_EQ(s.robot.motors.left_address, 0x0B);
+  EXPECT_EQ(s.profile_info.kind, "estimated");
+  EXPECT_EQ(s.profile.cpu_hz, 400'000'000);
+  EXPECT_EQ(s.profile_path, kRoot + "/profiles/pxa255-estimated.toml");
+  const DriveLimits lim = s.robot.drive_limits();
+  EXPECT_EQ(lim.wheelbase, to_fixed(0.105));
+}
+
+TEST(Config, ProfilesRoundTripThroughTheirText) {
+  RobotSetup s;
+  ConfigError err;
+  ASSERT_TRUE(load_setup(kRoot + "/configs/korebot.toml", "", s, err)) << err.message;
+  const std::string path = write_temp("profile-copy.toml", format_profile(s.profile, s.profile_info));
+  CostProfile again;
+  ProfileInfo info;
+  ASSERT_TRUE(load_profile(path, again, info, err)) << err.message;
+  for (int e = 0; e < kCostEntryCount; ++e) {
+    EXPECT_EQ(again.op[e].base, s.profile.op[e].base);
+    EXPECT_NEAR(again.op[e].per_pixel_q8, s.profile.op[e].per_pixel_q8, 1);
+  }
+  EXPECT_EQ(info.description, s.profile_info.description);
+}
+
+std::string robot_text(const std::string& drive_extra, const std::string& tail = "") {
+  return "format = \"korevo-robot 1\"\n[drive]\nwheelbase_m = 0.1\nmax_wheel_speed_mps = 0.3\n"
+         "max_forward_speed_mps = 0.3\nmax_angular_speed_radps = 5\n" +
+         drive_extra + tail;
+}
+
+void expect_refused(const std::string& text, const std::string& part) {
+  const std::string path = write_temp("robot.toml", text);
+  RobotDescription r;
+  ConfigError err;
+  EXPECT_FALSE(load_robot(path, r, err)) << text;
+  EXPECT_NE(err.message.find(part), std::string::npos) << err.message;
+  EXPECT_NE(err.message.find(path), std::string::npos) << err.message;
+}
+
+TEST(Config, RefusesBadRobotDescriptions) {
+  expect_refused(robot_text("wheelbase = 3\n"), "drive.wheelbase: unknown key");
+  expect_refused(robot_text("", "[camera]\nfps = \"fast\"\n"), "camera.fps: expected an integer");
+  expect_refused(robot_text("", "[motors]\nleft_address = 0x20\n"), "core-voltage DAC");
+  expect_refused(robot_text("", "[camera]\nwidth = 641\n"), "camera: width and height");
+  expect_refused(robot_text("", "[cameras]\n"), "cameras: unknown key");
+  expect_refused("format = \"korevo-robot 1\"\n", "drive: missing table");
+  expect_refused("format = \"something else\"\n", "expected 'korevo-robot 1'");
+  expect_refused("format = \"korevo-robot 1\"\n[drive\n", ":2:");
+  expect_refused(robot_text("max_wheel_speed_mps = 0.4\n"), "");  // duplicate key: a TOML error
+  RobotDescription r;
+  ConfigError err;
+  ASSERT_TRUE(load_robot(write_temp("ok.toml", robot_text("")), r, err)) << err.message;
+}
+
+TEST(Config, RefusesIncompleteProfiles) {
+  RobotSetup s;
+  ConfigError err;
+  ASSERT_TRUE(load_setup(kRoot + "/configs/korebot.toml", "", s, err)) << err.message;
+  std::string text = format_profile(s.profile, s.profile_info);
+  const std::size_t at = text.find("\"MEDIAN.5\"");
+  ASSERT_NE(at, std::string::npos);
+  std::string missing = text;
+  missing.erase(at, missing.find('\n', at) - at + 1);
+  CostProfile p;
+  ProfileInfo info;
+  EXPECT_FALSE(load_profile(write_temp("p1.toml", missing), p, info, err));
+  EXPECT_NE(err.message.find("ops.MEDIAN.5: missing"), std::string::npos) << err.message;
+  EXPECT_FALSE(load_profile(write_temp("p2.toml", text + "\"FOO\" = { base = 1, per_pixel = 1 }\n"), p, info, err));
+  EXPECT_NE(err.message.find("ops.FOO: unknown key"), std::string::npos) << err.message;
+  std::string negative = text;
+  negative.insert(negative.find("base = ", at) + 7, "-");
+  EXPECT_FALSE(load_profile(write_temp("p3.toml", negative), p, info, err));
+  EXPECT_NE(err.message.find("ops.MEDIAN.5: costs must be"), std::string::npos) << err.message;
+}
+
+}  // namespace
+}  // namespace korevo::config

@@ -1,0 +1,17 @@
+# Fails if the library references libgcc's soft-float routines (__aeabi_f*,
+# __aeabi_d*: float and double arithmetic and conversions).
+execute_process(COMMAND ${NM} -u ${LIB} OUTPUT_VARIABLE undefined RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${NM} failed on ${LIB}")
+endif()
+string(REGEX MATCHALL "__aeabi_[fd][a-z0-9_]*" soft "${undefined}")
+string(REGEX MATCHALL "__aeabi_[a-z0-9_]+" all "${undefined}")
+list(LENGTH all n_all)
+if(n_all EQUAL 0)
+  message(FATAL_ERROR "no __aeabi_ references at all in ${LIB}: is this an ARM EABI library?")
+endif()
+if(soft)
+  list(REMOVE_DUPLICATES soft)
+  message(FATAL_ERROR "the interpreter calls soft-float routines: ${soft}")
+endif()
+message(STATUS "no soft-float references among ${n_all} __aeabi_ references")

@@ -1,0 +1,155 @@
+// The image kernels against plain brute-force definitions (replicated
+// borders, exact integer rounding) over the whole int16 range and odd sizes.
+// Needs nothing beyond the standard library, so it runs on the XScale build too.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "korevo/core/kernels.hpp"
+#include "korevo/core/median_network.hpp"
+#include "test_support.hpp"
+
+namespace korevo {
+namespace {
+
+using test::Matrix;
+using test::TestRng;
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) {  // b > 0
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+std::vector<std::int32_t> window(const Matrix& m, int x, int y, int k) {
+  std::vector<std::int32_t> v;
+  for (int dy = -k / 2; dy <= k / 2; ++dy)
+    for (int dx = -k / 2; dx <= k / 2; ++dx)
+      v.push_back(m.at(std::clamp(x + dx, 0, m.w - 1), std::clamp(y + dy, 0, m.h - 1)));
+  return v;
+}
+
+Elem reference(kernels::Filter f, const Matrix& m, int x, int y, int k) {
+  std::vector<std::int32_t> v = window(m, x, y, k);
+  const std::int64_t n = static_cast<std::int64_t>(v.size());
+  switch (f) {
+    case kernels::Filter::Max: return static_cast<Elem>(*std::max_element(v.begin(), v.end()));
+    case kernels::Filter::Min: return static_cast<Elem>(*std::min_element(v.begin(), v.end()));
+    case kernels::Filter::Median:
+      std::nth_element(v.begin(), v.begin() + n / 2, v.end());
+      return static_cast<Elem>(v[n / 2]);
+    case kernels::Filter::Mean: {
+      std::int64_t s = 0;
+      for (auto e : v) s += e;
+      return static_cast<Elem>(floor_div(2 * s + n, 2 * n));  // floor(s / n + 1/2)
+    }
+    case kernels::Filter::Stdv: {
+      std::int64_t s1 = 0, s2 = 0;
+      for (auto e : v) {
+        s1 += e;
+        s2 += std::int64_t{e} * e;
+      }
+      const std::int64_t q = 4 * (n * s2 - s1 * s1);
+      // floor(sqrt(var) + 1/2): start from the floating estimate, settle exactly.
+      std::int64_t r = std::llround(std::sqrt(static_cast<double>(q) / 4.0) / static_cast<double>(n));
+      while (r > 0 && q < (2 * r - 1) * (2 * r - 1) * n * n) --r;
+      while (q >= (2 * r + 1) * (2 * r + 1) * n * n) ++r;
+      return static_cast<Elem>(std::min<std::int64_t>(r, 32767));
+    }
+  }
+  return 0;
+}
+
+struct Case {
+  int w, h, lo, hi;
+};
+
+const Case kCases[] = {{1, 1, 0, 255},    {2, 3, 0, 255},       {7, 1, -50, 50},       {1, 9, 0, 255},
+                       {13, 9, 0, 255},   {13, 9, -32768, 32767}, {40, 30, -32768, 32767}, {160, 120, 0, 255}};
+
+TEST(KernelsReference, FiltersMatchTheirDefinitions) {
+  auto scratch = std::make_unique<kernels::FilterScratch>();
+  TestRng rng(11);
+  const kernels::Filter filters[] = {kernels::Filter::Max, kernels::Filter::Min, kernels::Filter::Mean,
+                                     kernels::Filter::Median, kernels::Filter::Stdv};
+  for (const Case& c : kCases) {
+    const Matrix m = test::random_matrix(rng, c.w, c.h, c.lo, c.hi);
+    std::vector<Elem> out(m.v.size());
+    for (kernels::Filter f : filters)
+      for (int k : {3, 5, 7}) {
+        kernels::filter(f, m.v.data(), m.w, m.h, k, out.data(), *scratch);
+        int bad = 0;
+        for (int y = 0; y < m.h; ++y)
+          for (int x = 0; x < m.w; ++x)
+            if (out[y * m.w + x] != reference(f, m, x, y, k) && bad++ < 3)
+              ADD_FAILURE() << "filter " << static_cast<int>(f) << " k=" << k << " " << m.w << "x" << m.h << " at (" << x
+                            << "," << y << "): " << out[y * m.w + x] << " vs " << reference(f, m, x, y, k);
+      }
+  }
+}
+
+TEST(KernelsReference, ConvolutionMatchesItsDefinition) {
+  auto scratch = std::make_unique<kernels::FilterScratch>();
+  TestRng rng(12);
+  for (const Case& c : kCases)
+    for (int k : {3, 5, 7}) {
+      const Matrix m = test::random_matrix(rng, c.w, c.h, c.lo, c.hi);
+      std::int8_t coef[49];
+      for (int i = 0; i < k * k; ++i) coef[i] = static_cast<std::int8_t>(rng.range(-16, 16));
+      std::vector<Elem> out(m.v.size());
+      kernels::convolve(m.v.data(), m.w, m.h, coef, k, out.data(), *scratch);
+      for (int y = 0; y < m.h; ++y)
+        for (int x = 0; x < m.w; ++x) {
+          const std::vector<std::int32_t> v = window(m, x, y, k);
+          std::int64_t s = 0;
+          for (int i = 0; i < k * k; ++i) s += std::int64_t{coef[i]} * v[i];
+          const Elem want = sat_elem64(floor_div(s + 8, 16));
+          ASSERT_EQ(out[y * m.w + x], want) << "k=" << k << " at " << x << "," << y;
+        }
+    }
+}
+
+TEST(KernelsReference, MedianNetworksSelectTheMedianOfEveryInput) {
+  // Exhaustive over 0/1 inputs for 9 (the 0-1 principle), random for 25 and 49.
+  constexpr auto net9 = median_net::build<9>();
+  for (int bits = 0; bits < 512; ++bits) {
+    Elem v[net9.values];
+    int ones = 0;
+    for (int i = 0; i < 9; ++i) ones += (v[i] = static_cast<Elem>((bits >> i) & 1));
+    for (int s = 0; s < net9.count; ++s) {
+      const auto& st = net9.steps[s];
+      v[st.dst] = st.is_max ? std::max(v[st.a], v[st.b]) : std::min(v[st.a], v[st.b]);
+    }
+    ASSERT_EQ(v[net9.out], ones >= 5 ? 1 : 0) << bits;
+  }
+  EXPECT_LE(net9.count, 40);  // close to the optimal 19 compare-exchanges
+}
+
+TEST(KernelsReference, ArithmeticOnTheWholeRange) {
+  TestRng rng(13);
+  const Matrix a = test::random_matrix(rng, 64, 64, -32768, 32767);
+  Matrix b = test::random_matrix(rng, 64, 64, -32768, 32767);
+  for (int i = 0; i < 64; ++i) b.v[i * 7] = 0;
+  std::vector<Elem> out(a.v.size());
+  const int n = static_cast<int>(a.v.size());
+  kernels::arith_mm(kernels::Arith::Add, a.v.data(), b.v.data(), n, out.data());
+  for (int i = 0; i < n; ++i) ASSERT_EQ(out[i], sat_elem(a.v[i] + b.v[i]));
+  kernels::arith_mm(kernels::Arith::Sub, a.v.data(), b.v.data(), n, out.data());
+  for (int i = 0; i < n; ++i) ASSERT_EQ(out[i], sat_elem(a.v[i] - b.v[i]));
+  kernels::arith_mm(kernels::Arith::Mul, a.v.data(), b.v.data(), n, out.data());
+  for (int i = 0; i < n; ++i) ASSERT_EQ(out[i], sat_elem64(std::int64_t{a.v[i]} * b.v[i]));
+  kernels::arith_mm(kernels::Arith::Div, a.v.data(), b.v.data(), n, out.data());
+  for (int i = 0; i < n; ++i) {
+    if (b.v[i] == 0) {
+      ASSERT_EQ(out[i], 1);
+      continue;
+    }
+    const double q = static_cast<double>(a.v[i]) / b.v[i];
+    const double r = q >= 0 ? std::floor(q + 0.5) : -std::floor(-q + 0.5);  // ties away from zero
+    ASSERT_EQ(out[i], sat_elem64(static_cast<std::int64_t>(r))) << a.v[i] << "/" << b.v[i];
+  }
+}
+
+}  // namespace
+}  // namespace korevo

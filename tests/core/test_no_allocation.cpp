@@ -1,0 +1,56 @@
+// Evaluation allocates nothing: every operator new is counted by a replaced
+// global allocator while programs of every signature run on several frames.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <vector>
+
+#include "korevo/core/interpreter.hpp"
+#include "test_support.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace korevo {
+namespace {
+
+TEST(NoAllocation, EvaluationMakesNoHeapAllocation) {
+  auto interp = std::make_unique<Interpreter>(test::counting_profile());
+  std::vector<std::unique_ptr<Program>> programs;
+  for (const std::string& e : test::every_signature_programs()) programs.push_back(test::program(e));
+  test::TestRng rng(3);
+  std::vector<std::vector<std::uint8_t>> frames;
+  for (int f = 0; f < 3; ++f) frames.push_back(test::line_image(rng, 160, 120));
+
+  const long before = g_allocations.load();
+  std::int64_t total_cycles = 0;
+  for (int round = 0; round < 3; ++round)
+    for (const auto& frame : frames) {
+      ASSERT_TRUE(interp->set_image(frame.data(), 160, 120, 160));
+      for (const auto& p : programs) total_cycles += interp->run(*p).cycles;
+    }
+  const long during = g_allocations.load() - before;
+  EXPECT_EQ(during, 0);
+  EXPECT_GT(total_cycles, 0);
+  // The counter works: an allocation outside evaluation is seen.
+  auto probe = std::make_unique<int>(1);
+  EXPECT_GT(g_allocations.load() - before, during);
+}
+
+}  // namespace
+}  // namespace korevo

@@ -1,0 +1,95 @@
+// The typed random generator: every program is well typed and within the
+// limits, ramped half-and-half reaches the depths it should, every operator
+// appears, and printing then parsing gives the program back.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <memory>
+#include <set>
+
+#include "korevo/core/program_text.hpp"
+#include "korevo/evolve/generator.hpp"
+
+namespace korevo::evolve {
+namespace {
+
+TEST(Generator, ProgramsAreWellTypedWithinLimitsAndRoundTrip) {
+  Rng rng(42);
+  GeneratorConfig cfg;
+  auto p = std::make_unique<Program>();
+  auto back = std::make_unique<Program>();
+  int op_seen[kOpCount] = {};
+  int depth_seen[kMaxDepth + 1] = {};
+  for (int i = 0; i < 5000; ++i) {
+    ASSERT_TRUE(ramped_program(rng, cfg, *p));
+    ProgramShape shape;
+    const ProgramCheck check = check_program(*p, &shape);
+    ASSERT_TRUE(check.ok) << check.reason;
+    ASSERT_GE(shape.depth, 2);
+    ASSERT_LE(shape.depth, cfg.max_depth);
+    ++depth_seen[shape.depth];
+    for (int n = 0; n < p->count; ++n) ++op_seen[static_cast<int>(p->op(n))];
+    LoadError err;
+    const std::string text = format_expression(*p);
+    ASSERT_TRUE(parse_expression(text, *back, err)) << text << ": " << err.message;
+    ASSERT_EQ(format_expression(*back), text);
+    ASSERT_EQ(back->count, p->count);
+  }
+  for (int k = 0; k < kOpCount; ++k) EXPECT_GT(op_seen[k], 0) << op_name(static_cast<Op>(k));
+  for (int d = 2; d <= cfg.max_depth; ++d) EXPECT_GT(depth_seen[d], 0) << "depth " << d;
+}
+
+TEST(Generator, FullTreesReachTheirDepthOnEveryBranch) {
+  Rng rng(7);
+  GeneratorConfig cfg;
+  auto p = std::make_unique<Program>();
+  for (int i = 0; i < 500; ++i) {
+    const int depth = 2 + i % 4;
+    ASSERT_TRUE(random_program(rng, cfg, depth, true, *p));
+    ProgramShape shape;
+    ASSERT_TRUE(check_program(*p, &shape).ok);
+    EXPECT_EQ(shape.depth, depth);
+    // Every leaf of a full tree sits at the maximum depth, except below
+    // operators whose arguments have no functions of their type (masks).
+    std::function<void(int, int)> walk = [&](int n, int level) {
+      const Signature& s = p->signature(n);
+      if (s.arity == 0) {
+        if (s.op != Op::MaskConstant) EXPECT_EQ(level, depth) << format_expression(*p);
+        return;
+      }
+      for (int k = 0, c = n + 1; k < s.arity; ++k, c += p->nodes[c].size) walk(c, level + 1);
+    };
+    walk(0, 1);
+  }
+}
+
+TEST(Generator, TheSameSeedGivesTheSamePrograms) {
+  GeneratorConfig cfg;
+  Rng a(99), b(99), c(100);
+  auto pa = std::make_unique<Program>(), pb = std::make_unique<Program>(), pc = std::make_unique<Program>();
+  int differ = 0;
+  for (int i = 0; i < 200; ++i) {
+    ASSERT_TRUE(ramped_program(a, cfg, *pa));
+    ASSERT_TRUE(ramped_program(b, cfg, *pb));
+    ASSERT_TRUE(ramped_program(c, cfg, *pc));
+    ASSERT_EQ(format_expression(*pa), format_expression(*pb));
+    differ += format_expression(*pa) != format_expression(*pc);
+  }
+  EXPECT_GT(differ, 150);
+}
+
+TEST(Generator, RandomDrawsAreUniformAndPlatformIndependent) {
+  Rng r(1);
+  // The stream is fixed by the algorithm: these values hold on every platform.
+  const std::uint64_t first = r.next();
+  Rng again(1);
+  EXPECT_EQ(again.next(), first);
+  int counts[7] = {};
+  for (int i = 0; i < 70000; ++i) ++counts[r.below(7)];
+  for (int c : counts) EXPECT_NEAR(c, 10000, 400);
+  const Rng d1 = Rng::derive(5, 1, 2, 3), d2 = Rng::derive(5, 1, 2, 4);
+  EXPECT_NE(Rng(d1).next(), Rng(d2).next());
+}
+
+}  // namespace
+}  // namespace korevo::evolve

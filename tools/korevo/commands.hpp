@@ -1,0 +1,21 @@
+#pragma once
+// Each `korevo` subcommand registers itself on the application and runs from
+// its callback; a failing command throws CommandError with its message.
+#include <CLI/CLI.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace korevo::cli {
+
+struct CommandError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void add_eval_command(CLI::App& app);
+void add_generate_command(CLI::App& app);
+
+// Where configs/korebot.toml is when --config is not given: the source tree's
+// copy (the build knows it), so commands work from any folder.
+std::string default_robot_config();
+
+}  // namespace korevo::cli

@@ -1,0 +1,51 @@
+// korevo generate: random well-typed programs (ramped half-and-half), as a
+// program list, for tests, benchmarks and fidelity checks.
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include "commands.hpp"
+#include "korevo/core/program_text.hpp"
+#include "korevo/evolve/generator.hpp"
+
+namespace korevo::cli {
+
+void add_generate_command(CLI::App& app) {
+  struct Options {
+    int count = 100;
+    std::uint64_t seed = 1;
+    int min_depth = 2, max_depth = 5;
+    std::string out;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("generate", "Write random well-typed programs (ramped half-and-half) as a "
+                                                 "program list, one expression a line");
+  cmd->add_option("--count", o->count, "how many programs")->check(CLI::Range(1, 1000000))->capture_default_str();
+  cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
+  cmd->add_option("--min-depth", o->min_depth, "smallest tree depth")->check(CLI::Range(2, 17))->capture_default_str();
+  cmd->add_option("--max-depth", o->max_depth, "largest tree depth")->check(CLI::Range(2, 17))->capture_default_str();
+  cmd->add_option("--out", o->out, "output file (default: standard output)");
+  cmd->callback([o] {
+    if (o->min_depth > o->max_depth) throw CommandError("generate: --min-depth exceeds --max-depth");
+    evolve::GeneratorConfig cfg;
+    cfg.min_depth = o->min_depth;
+    cfg.max_depth = o->max_depth;
+    evolve::Rng rng(o->seed);
+    auto p = std::make_unique<Program>();
+    std::ofstream file;
+    if (!o->out.empty()) {
+      file.open(o->out);
+      if (!file) throw CommandError(o->out + ": cannot write");
+    }
+    std::ostream& out = o->out.empty() ? std::cout : file;
+    out << "; korevo program list: " << o->count << " ramped half-and-half programs, seed " << o->seed << ", depths "
+        << o->min_depth << ".." << o->max_depth << "\n";
+    for (int i = 0; i < o->count; ++i) {
+      if (!evolve::ramped_program(rng, cfg, *p)) throw CommandError("generate: no program fits the limits");
+      out << format_expression(*p) << "\n";
+    }
+    if (!out) throw CommandError("generate: write failed");
+  });
+}
+
+}  // namespace korevo::cli

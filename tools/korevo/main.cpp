@@ -1,0 +1,26 @@
+// korevo: the desktop side of korevo (evaluation, and later simulation and
+// evolution) in one command with subcommands.
+#include <cstdio>
+
+#include "commands.hpp"
+
+namespace korevo::cli {
+std::string default_robot_config() { return KOREVO_SOURCE_DIR "/configs/korebot.toml"; }
+}  // namespace korevo::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"korevo: evolve vision-based line-following controllers for the KoreBot"};
+  app.set_version_flag("--version", std::string("korevo ") + KOREVO_VERSION);
+  app.require_subcommand(1);
+  korevo::cli::add_eval_command(app);
+  korevo::cli::add_generate_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const korevo::cli::CommandError& e) {
+    std::fprintf(stderr, "korevo: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
