@@ -9,8 +9,6 @@ add_library(korevo_core STATIC
 target_include_directories(korevo_core PUBLIC core/include)
 target_compile_definitions(korevo_core PUBLIC
   KOREVO_MAX_WIDTH=${KOREVO_MAX_WIDTH} KOREVO_MAX_HEIGHT=${KOREVO_MAX_HEIGHT})
-# The median networks are built at compile time.
-target_compile_options(korevo_core PRIVATE -fconstexpr-ops-limit=400000000)
 
 if(KOREVO_FUZZ)
   return()

@@ -1,5 +1,18 @@
 # The desktop command `korevo`, and tools that build or check the project.
+
+# Runs a program under qemu-arm for instruction counting (tools/profile).
+add_executable(korevo-cost-harness profile/cost_harness.cpp)
+target_link_libraries(korevo-cost-harness PRIVATE korevo_core)
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
+
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(korevo korevo/main.cpp korevo/eval.cpp korevo/generate.cpp)
 target_compile_definitions(korevo PRIVATE KOREVO_VERSION="${PROJECT_VERSION}" KOREVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(korevo PRIVATE korevo_core korevo_config korevo_desktop korevo_evolve CLI11::CLI11)
+
+add_library(korevo_xscale_model STATIC profile/xscale_model.cpp)
+target_include_directories(korevo_xscale_model PUBLIC profile)
+add_executable(korevo-estimate-profile profile/estimate_profile.cpp)
+target_link_libraries(korevo-estimate-profile PRIVATE korevo_xscale_model korevo_config CLI11::CLI11)

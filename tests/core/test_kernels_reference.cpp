@@ -37,8 +37,8 @@ Elem reference(kernels::Filter f, const Matrix& m, int x, int y, int k) {
     case kernels::Filter::Max: return static_cast<Elem>(*std::max_element(v.begin(), v.end()));
     case kernels::Filter::Min: return static_cast<Elem>(*std::min_element(v.begin(), v.end()));
     case kernels::Filter::Median:
-      std::nth_element(v.begin(), v.begin() + n / 2, v.end());
-      return static_cast<Elem>(v[n / 2]);
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+      return static_cast<Elem>(v[v.size() / 2]);
     case kernels::Filter::Mean: {
       std::int64_t s = 0;
       for (auto e : v) s += e;

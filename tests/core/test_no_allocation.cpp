@@ -15,6 +15,10 @@ namespace {
 std::atomic<long> g_allocations{0};
 }
 
+// gcc sees the replaced operators inlined into each other and warns about a
+// malloc/delete pair that is in fact consistent.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;

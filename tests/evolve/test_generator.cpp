@@ -54,7 +54,9 @@ TEST(Generator, FullTreesReachTheirDepthOnEveryBranch) {
     std::function<void(int, int)> walk = [&](int n, int level) {
       const Signature& s = p->signature(n);
       if (s.arity == 0) {
-        if (s.op != Op::MaskConstant) EXPECT_EQ(level, depth) << format_expression(*p);
+        if (s.op != Op::MaskConstant) {
+          EXPECT_EQ(level, depth) << format_expression(*p);
+        }
         return;
       }
       for (int k = 0, c = n + 1; k < s.arity; ++k, c += p->nodes[c].size) walk(c, level + 1);

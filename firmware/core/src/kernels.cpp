@@ -120,9 +120,14 @@ struct Median {
     else
       v[s.dst] = std::min(v[s.a], v[s.b]);
   }
-  template <std::size_t... I>
-  static inline void steps(Elem* v, std::index_sequence<I...>) {
-    (step<static_cast<int>(I)>(v), ...);
+  // All steps, in chunks of 128 (compilers limit the length of one fold).
+  template <int Start>
+  static inline void steps_from(Elem* v) {
+    constexpr int n = net.count - Start < 128 ? net.count - Start : 128;
+    [v]<std::size_t... I>(std::index_sequence<I...>) {
+      (step<Start + static_cast<int>(I)>(v), ...);
+    }(std::make_index_sequence<n>{});
+    if constexpr (Start + n < net.count) steps_from<Start + n>(v);
   }
 
   static void run(const Elem* padded, int w, int h, Elem* out) {
@@ -133,7 +138,7 @@ struct Median {
         Elem v[net.values];
         for (int dy = 0; dy < K; ++dy)
           for (int dx = 0; dx < K; ++dx) v[dy * K + dx] = padded[(y + dy) * pw + x + dx];
-        steps(v, std::make_index_sequence<net.count>{});
+        steps_from<0>(v);
         o[x] = v[net.out];
       }
     }

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The project's test command (README, CI): installs what is missing, then
+# builds and tests every preset: the XScale cross build (tests under
+# qemu-arm -cpu pxa255), the host build (with the host-versus-ARM comparisons),
+# the sanitizer build, and the loader's fuzz target for a bounded time.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=$(nproc 2>/dev/null || echo 2)
+
+bash scripts/install-deps.sh
+
+run_preset() {
+  local preset=$1
+  echo "=== $preset: configure and build"
+  cmake --preset "$preset" > "build-$preset.log" 2>&1 || { cat "build-$preset.log"; exit 1; }
+  rm -f "build-$preset.log"
+  cmake --build --preset "$preset" -j "$jobs"
+  echo "=== $preset: test"
+  ctest --preset "$preset" -j "$jobs"
+}
+
+# The XScale build comes first: the host tests compare their results with it.
+run_preset xscale
+run_preset host
+run_preset host-asan
+run_preset fuzz
+echo "=== all presets built and tested"

@@ -1,0 +1,12 @@
+# libFuzzer targets (preset `fuzz`, clang 14). ctest runs each for a bounded
+# time from the seed corpus of example programs.
+add_executable(fuzz_program_loader fuzz_program_loader.cpp)
+target_link_libraries(fuzz_program_loader PRIVATE korevo_core)
+target_link_options(fuzz_program_loader PRIVATE -fsanitize=fuzzer,address,undefined)
+
+set(KOREVO_FUZZ_SECONDS 60 CACHE STRING "How long ctest runs each fuzz target")
+set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
+add_test(NAME fuzz_program_loader
+         COMMAND bash -c "mkdir -p '${corpus}' && cp '${PROJECT_SOURCE_DIR}'/examples/*.kvp '${PROJECT_SOURCE_DIR}'/tests/commands/programs/*.kvp '${corpus}/' && \
+$<TARGET_FILE:fuzz_program_loader> -max_total_time=${KOREVO_FUZZ_SECONDS} -max_len=4096 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 '${corpus}'")
+set_tests_properties(fuzz_program_loader PROPERTIES TIMEOUT 600)

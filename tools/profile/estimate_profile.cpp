@@ -1,0 +1,321 @@
+// korevo-estimate-profile: the shipped PXA255 cost profile, estimated from the
+// instructions the ARM build executes under qemu-arm -cpu pxa255.
+//
+// For every cost entry it runs korevo-cost-harness under qemu with
+// `-d in_asm,exec,nochain`, streams the log through a counter (the log is never
+// stored), weighs each executed instruction with the XScale model
+// (xscale_model.hpp), and takes the difference between a program with the
+// entry and its baseline without it, and between 3 and 1 repetitions (which
+// removes start-up). Matrix entries are measured at three image sizes and
+// fitted as base + per_pixel * pixels by least squares.
+// Convention: leaves (constants, IMAGE, masks) cost nothing; each primitive's
+// base includes the dispatch of its arguments, which is exact for whole trees.
+#include <CLI/CLI.hpp>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "korevo/config/config.hpp"
+#include "korevo/core/cost_profile.hpp"
+#include "xscale_model.hpp"
+
+namespace korevo::profile {
+namespace {
+
+struct Counts {
+  std::array<std::int64_t, kInsnClassCount> insns{};
+  std::int64_t cycles_x10 = 0;
+  std::int64_t total() const {
+    std::int64_t t = 0;
+    for (auto n : insns) t += n;
+    return t;
+  }
+  Counts operator-(const Counts& o) const {
+    Counts r;
+    for (int i = 0; i < kInsnClassCount; ++i) r.insns[i] = insns[i] - o.insns[i];
+    r.cycles_x10 = cycles_x10 - o.cycles_x10;
+    return r;
+  }
+};
+
+// Counts executed instructions from qemu's in_asm + exec log, line by line.
+class LogCounter {
+ public:
+  void line(std::string_view l) {
+    if (l.substr(0, 4) == "IN: " || l == "IN:") {
+      expecting_first_ = true;
+      current_ = nullptr;
+    } else if (l.size() > 2 && l[0] == '0' && l[1] == 'x') {
+      instruction(l);
+    } else if (l.substr(0, 6) == "Trace ") {
+      current_ = nullptr;
+      executed(l);
+    } else {
+      current_ = nullptr;
+    }
+  }
+  const Counts& counts() const { return counts_; }
+
+ private:
+  // "0x00010420:  e3a0b000  mov      fp, #0"
+  void instruction(std::string_view l) {
+    const auto colon = l.find(':');
+    if (colon == std::string_view::npos) return;
+    const std::uint32_t pc = static_cast<std::uint32_t>(std::stoul(std::string(l.substr(2, colon - 2)), nullptr, 16));
+    if (expecting_first_) {
+      current_ = &blocks_[pc];
+      current_->clear();  // a retranslation replaces the block
+      expecting_first_ = false;
+    }
+    if (!current_) return;
+    std::string_view rest = l.substr(colon + 1);
+    auto skip = [](std::string_view& s) {
+      while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    };
+    skip(rest);
+    rest.remove_prefix(std::min(rest.find(' '), rest.size()));  // the encoding
+    skip(rest);
+    const auto sp = rest.find(' ');
+    std::string_view mnemonic = rest.substr(0, sp);
+    std::string_view ops = sp == std::string_view::npos ? std::string_view{} : rest.substr(sp);
+    skip(ops);
+    current_->push_back(classify(mnemonic, ops));
+  }
+  // "Trace 0: 0x7f.. [000004a0/000106b0/00000000/00000200] sym": the pc is the 2nd field.
+  void executed(std::string_view l) {
+    const auto open = l.find('[');
+    if (open == std::string_view::npos) return;
+    const auto slash = l.find('/', open);
+    const auto slash2 = l.find('/', slash + 1);
+    if (slash == std::string_view::npos || slash2 == std::string_view::npos) return;
+    const std::uint32_t pc =
+        static_cast<std::uint32_t>(std::stoul(std::string(l.substr(slash + 1, slash2 - slash - 1)), nullptr, 16));
+    const auto it = blocks_.find(pc);
+    if (it == blocks_.end()) return;
+    for (const Classified& c : it->second) {
+      ++counts_.insns[static_cast<int>(c.cls)];
+      counts_.cycles_x10 += cycles_x10(c);
+    }
+  }
+
+  std::map<std::uint32_t, std::vector<Classified>> blocks_;
+  std::vector<Classified>* current_ = nullptr;
+  bool expecting_first_ = false;
+  Counts counts_;
+};
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct Runner {
+  std::string qemu, harness;
+  int runs = 0;
+
+  Counts run(const std::string& what, int w, int h, int reps) {
+    const std::string cmd = qemu + " -cpu pxa255 -d in_asm,exec,nochain -D /dev/stdout " + shell_quote(harness) + " " +
+                            shell_quote(what) + " " + std::to_string(w) + " " + std::to_string(h) + " " +
+                            std::to_string(reps) + " 2>/dev/null";
+    FILE* log = popen(cmd.c_str(), "r");
+    if (!log) throw std::runtime_error("cannot start: " + cmd);
+    LogCounter counter;
+    char* buf = nullptr;
+    std::size_t cap = 0;
+    ssize_t len;
+    while ((len = getline(&buf, &cap, log)) > 0) {
+      std::string_view l(buf, static_cast<std::size_t>(len));
+      while (!l.empty() && (l.back() == '\n' || l.back() == '\r')) l.remove_suffix(1);
+      counter.line(l);
+    }
+    std::free(buf);
+    if (pclose(log) != 0) throw std::runtime_error("qemu or the harness failed: " + cmd);
+    ++runs;
+    return counter.counts();
+  }
+  // One evaluation's counts: (3 runs - 1 run) / 2.
+  Counts per_run(const std::string& what, int w, int h) {
+    Counts d = run(what, w, h, 3) - run(what, w, h, 1);
+    for (auto& n : d.insns) n /= 2;
+    d.cycles_x10 /= 2;
+    return d;
+  }
+};
+
+// A cost entry's measurement: a program that executes the entry once, its
+// baseline without it, and whether the cost depends on the image size.
+struct Plan {
+  int entry;
+  std::string with, without;
+  bool per_pixel;
+};
+
+std::string filter_arg(int side) { return side == 3 ? "0" : side == 5 ? "0.4" : "0.9"; }
+std::string mask_literal(int side) {
+  std::string m = "[";
+  for (int i = 0; i < side * side; ++i) m += (i ? " " : "") + std::to_string((i * 7) % 33 - 16);
+  return m + "]";
+}
+
+std::vector<Plan> plans() {
+  std::vector<Plan> out;
+  const std::string base_scalar = "(ROOT 0 0)";
+  const std::string base_matrix = "(ROOT (MMEAN IMAGE) 0)";
+  for (int sig = 0; sig < kSignatureCount; ++sig) {
+    const Signature& s = kSignatures[sig];
+    const std::string name = op_name(s.op);
+    auto add = [&](int entry, const std::string& with, const std::string& without, bool pp) {
+      out.push_back({entry, with, without, pp});
+    };
+    switch (s.op) {
+      case Op::ROOT: add(cost_entry(sig), base_scalar, "", false); break;
+      case Op::IMAGE: case Op::Constant: case Op::MaskConstant: break;  // leaves are free (see above)
+      case Op::CoGH: case Op::CoGV: case Op::MMEAN:
+        add(cost_entry(sig), "(ROOT (" + name + " IMAGE) 0)", base_scalar, true);
+        break;
+      case Op::EXTRACT:
+        add(cost_entry(sig), "(ROOT (MMEAN (EXTRACT IMAGE 0 0 1 1)) 0)", base_matrix, true);
+        break;
+      case Op::THRESH:
+        add(cost_entry(sig), "(ROOT (MMEAN (THRESH IMAGE 100)) 0)", base_matrix, true);
+        break;
+      case Op::CONV:
+        for (int side : {3, 5, 7})
+          add(cost_entry(sig, side), "(ROOT (MMEAN (CONV IMAGE " + mask_literal(side) + ")) 0)", base_matrix, true);
+        break;
+      case Op::MAX: case Op::MIN: case Op::MEAN: case Op::MEDIAN: case Op::STDV:
+        for (int side : {3, 5, 7})
+          add(cost_entry(sig, side), "(ROOT (MMEAN (" + name + " IMAGE " + filter_arg(side) + ")) 0)", base_matrix, true);
+        break;
+      case Op::IfThenElse:
+        if (s.ret == Type::Scalar)
+          add(cost_entry(sig), "(ROOT (IfThenElse 0 1 0.5 0.25) 0)", base_scalar, false);
+        else
+          add(cost_entry(sig), "(ROOT (MMEAN (IfThenElse 0 1 IMAGE IMAGE)) 0)", base_matrix, false);
+        break;
+      default: {  // ADD, SUB, MUL, DIV
+        const bool a = s.args[0] == Type::Matrix, b = s.args[1] == Type::Matrix;
+        if (!a && !b) {
+          add(cost_entry(sig), "(ROOT (" + name + " 0.75 0.3) 0)", base_scalar, false);
+        } else {
+          const std::string x = a ? "IMAGE" : "0.75", y = b ? "IMAGE" : "0.3";
+          add(cost_entry(sig), "(ROOT (MMEAN (" + name + " " + x + " " + y + ")) 0)", base_matrix, true);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+struct Fit {
+  double base = 0, per_pixel = 0;            // cycles
+  double insn_base = 0, insn_per_pixel = 0;  // instructions
+  double residual = 0;                       // largest |fit - measured| / measured
+};
+
+// Least-squares line through (pixels, value).
+void line_fit(const std::vector<double>& x, const std::vector<double>& y, double& a, double& b) {
+  const double n = static_cast<double>(x.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sx += x[i];
+    sy += y[i];
+    sxx += x[i] * x[i];
+    sxy += x[i] * y[i];
+  }
+  b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  a = (sy - b * sx) / n;
+}
+
+const int kSizes[3][2] = {{16, 12}, {32, 24}, {48, 36}};
+
+Fit measure(Runner& r, const std::string& with, const std::string& without, bool per_pixel) {
+  Fit f;
+  if (!per_pixel) {
+    Counts c = r.per_run(with, 16, 12);
+    if (!without.empty()) c = c - r.per_run(without, 16, 12);
+    f.base = c.cycles_x10 / 10.0;
+    f.insn_base = static_cast<double>(c.total());
+    return f;
+  }
+  std::vector<double> px, cyc, ins;
+  for (const auto& s : kSizes) {
+    const Counts c = r.per_run(with, s[0], s[1]) - (without.empty() ? Counts{} : r.per_run(without, s[0], s[1]));
+    px.push_back(s[0] * s[1]);
+    cyc.push_back(c.cycles_x10 / 10.0);
+    ins.push_back(static_cast<double>(c.total()));
+  }
+  line_fit(px, cyc, f.base, f.per_pixel);
+  line_fit(px, ins, f.insn_base, f.insn_per_pixel);
+  for (std::size_t i = 0; i < px.size(); ++i)
+    f.residual = std::max(f.residual, std::abs(f.base + f.per_pixel * px[i] - cyc[i]) / std::max(1.0, cyc[i]));
+  if (f.base < 0) f.base = 0;
+  return f;
+}
+
+}  // namespace
+}  // namespace korevo::profile
+
+int main(int argc, char** argv) {
+  using namespace korevo;
+  using namespace korevo::profile;
+  CLI::App app{"Estimate the PXA255 cost profile from instructions executed under qemu-arm -cpu pxa255"};
+  std::string harness, qemu = "qemu-arm", out, report;
+  app.add_option("--harness", harness, "korevo-cost-harness of the XScale build")->required();
+  app.add_option("--qemu", qemu, "user-mode emulator")->capture_default_str();
+  app.add_option("--out", out, "profile to write (TOML)")->required();
+  app.add_option("--report", report, "Markdown table of instructions and cycles per entry");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    Runner r{qemu, harness};
+    CostProfile p{};
+    std::ostringstream table;
+    table << "| entry | base cycles | cycles / pixel | instructions / pixel | fit residual |\n|---|---|---|---|---|\n";
+    for (const Plan& plan : plans()) {
+      const Fit f = measure(r, plan.with, plan.without, plan.per_pixel);
+      p.op[plan.entry].base = static_cast<std::int32_t>(std::lround(f.base));
+      p.op[plan.entry].per_pixel_q8 = static_cast<std::int32_t>(std::lround(f.per_pixel * 256));
+      char name[24];
+      cost_entry_name(plan.entry, name);
+      char row[200];
+      std::snprintf(row, sizeof row, "| %s | %.0f | %.2f | %.2f | %.1f%% |\n", name, f.base, f.per_pixel,
+                    f.insn_per_pixel, 100 * f.residual);
+      table << row;
+      std::fprintf(stderr, "%s", row);
+    }
+    // The frame read-out: set_image, per pixel.
+    std::vector<double> px, cyc;
+    for (const auto& s : kSizes) {
+      Counts c = r.run("--readout", s[0], s[1], 3) - r.run("--readout", s[0], s[1], 1);
+      px.push_back(s[0] * s[1]);
+      cyc.push_back(c.cycles_x10 / 20.0);
+    }
+    double a, b;
+    line_fit(px, cyc, a, b);
+    p.frame_readout = {static_cast<std::int32_t>(std::lround(std::max(0.0, a))), static_cast<std::int32_t>(std::lround(b * 256))};
+    // Not measurable here: the controller loop's own work (an assumption until
+    // the loop is measured on the robot) and the I2C set points of both motors:
+    // one 6-byte write each at 100 kHz, 9 bits a byte plus start and stop.
+    p.loop_overhead_cycles = 20000;
+    p.motor_command_us = 2 * (6 * 9 + 2) * 10;
+    p.cpu_hz = 400'000'000;
+    config::ProfileInfo info{"estimated",
+                             "Estimated from instructions executed under qemu-arm -cpu pxa255 with the static XScale "
+                             "model of tools/profile/xscale_model.hpp; no cache misses; loop overhead and motor I2C "
+                             "time assumed. Regenerate: scripts/estimate-profile.sh"};
+    std::ofstream(out) << config::format_profile(p, info);
+    if (!report.empty()) std::ofstream(report) << table.str();
+    std::fprintf(stderr, "wrote %s after %d qemu runs\n", out.c_str(), r.runs);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "korevo-estimate-profile: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
