@@ -12,8 +12,7 @@ bash scripts/install-deps.sh
 run_preset() {
   local preset=$1
   echo "=== $preset: configure and build"
-  cmake --preset "$preset" > "build-$preset.log" 2>&1 || { cat "build-$preset.log"; exit 1; }
-  rm -f "build-$preset.log"
+  cmake --preset "$preset"
   cmake --build --preset "$preset" -j "$jobs"
   echo "=== $preset: test"
   ctest --preset "$preset" -j "$jobs"

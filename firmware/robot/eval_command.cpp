@@ -93,7 +93,7 @@ int eval_command(int argc, char** argv) {
   int index = 0, line_no = 0;
   while (std::getline(list, line)) {
     ++line_no;
-    if (line.empty() || line[0] == ';') continue;
+    if (is_list_filler(line)) continue;
     LoadError err;
     if (!parse_expression(line, *program, err)) {
       err.line = line_no;

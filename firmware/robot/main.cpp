@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "korevo/core/interpreter.hpp"
 
 namespace {
 
@@ -33,7 +34,8 @@ int main(int argc, char** argv) {
     return argc < 2 ? 2 : 0;
   }
   if (std::strcmp(argv[1], "--version") == 0) {
-    std::printf("korevo-robot %s\n", KOREVO_VERSION);
+    std::printf("korevo-robot %s\ninterpreter storage: %zu bytes (images up to %dx%d)\n", KOREVO_VERSION,
+                korevo::Interpreter::storage_bytes(), korevo::kMaxWidth, korevo::kMaxHeight);
     return 0;
   }
   const std::string command = argv[1];

@@ -93,6 +93,11 @@ TEST(Config, RefusesIncompleteProfiles) {
   EXPECT_NE(err.message.find("ops.MEDIAN.5: missing"), std::string::npos) << err.message;
   EXPECT_FALSE(load_profile(write_temp("p2.toml", text + "\"FOO\" = { base = 1, per_pixel = 1 }\n"), p, info, err));
   EXPECT_NE(err.message.find("ops.FOO: unknown key"), std::string::npos) << err.message;
+  std::string ill_typed = text;
+  const std::size_t base_at = ill_typed.find("base = ", at) + 7;
+  ill_typed.replace(base_at, ill_typed.find(',', base_at) - base_at, "\"many\"");
+  EXPECT_FALSE(load_profile(write_temp("p4.toml", ill_typed), p, info, err));
+  EXPECT_NE(err.message.find("ops.MEDIAN.5.base: expected a number"), std::string::npos) << err.message;
   std::string negative = text;
   negative.insert(negative.find("base = ", at) + 7, "-");
   EXPECT_FALSE(load_profile(write_temp("p3.toml", negative), p, info, err));

@@ -110,20 +110,46 @@ TEST(KernelsReference, ConvolutionMatchesItsDefinition) {
     }
 }
 
+template <int N>
+void run_network(const median_net::Network<N>& net, Elem* v) {
+  for (int s = 0; s < net.count; ++s) {
+    const median_net::Step& st = net.steps[s];
+    const Elem lo = std::min(v[st.a], v[st.b]), hi = std::max(v[st.a], v[st.b]);
+    if (st.kind != median_net::Kind::MaxOnly) v[st.a] = lo;
+    if (st.kind != median_net::Kind::MinOnly) v[st.b] = hi;
+  }
+}
+
 TEST(KernelsReference, MedianNetworksSelectTheMedianOfEveryInput) {
-  // Exhaustive over 0/1 inputs for 9 (the 0-1 principle), random for 25 and 49.
+  // The 0-1 principle: exhaustive for 3x3, random 0/1 inputs for 5x5; random values for 7x7.
   constexpr auto net9 = median_net::build<9>();
-  for (int bits = 0; bits < 512; ++bits) {
-    Elem v[net9.values];
+  for (int bits = 0; bits < (1 << 9); ++bits) {
+    Elem v[9];
     int ones = 0;
     for (int i = 0; i < 9; ++i) ones += (v[i] = static_cast<Elem>((bits >> i) & 1));
-    for (int s = 0; s < net9.count; ++s) {
-      const auto& st = net9.steps[s];
-      v[st.dst] = st.is_max ? std::max(v[st.a], v[st.b]) : std::min(v[st.a], v[st.b]);
-    }
+    run_network(net9, v);
     ASSERT_EQ(v[net9.out], ones >= 5 ? 1 : 0) << bits;
   }
-  EXPECT_LE(net9.count, 40);  // close to the optimal 19 compare-exchanges
+  constexpr auto net25 = median_net::build<25>();
+  TestRng bits_rng(76);
+  for (int t = 0; t < 100000; ++t) {
+    const std::uint64_t bits = bits_rng.next();
+    Elem v[25];
+    int ones = 0;
+    for (int i = 0; i < 25; ++i) ones += (v[i] = static_cast<Elem>((bits >> i) & 1));
+    run_network(net25, v);
+    ASSERT_EQ(v[net25.out], ones >= 13 ? 1 : 0) << bits;
+  }
+  constexpr auto net49 = median_net::build<49>();
+  TestRng rng(77);
+  for (int t = 0; t < 20000; ++t) {
+    Elem v[49], sorted[49];
+    for (int i = 0; i < 49; ++i) sorted[i] = v[i] = static_cast<Elem>(rng.range(-5, 5));
+    run_network(net49, v);
+    std::nth_element(sorted, sorted + 24, sorted + 49);
+    ASSERT_EQ(v[net49.out], sorted[24]);
+  }
+  EXPECT_LE(net9.min_max_ops(), 40);  // optimal: 19 compare-exchanges
 }
 
 TEST(KernelsReference, ArithmeticOnTheWholeRange) {

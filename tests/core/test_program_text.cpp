@@ -123,6 +123,9 @@ TEST(ProgramText, RefusesBadHeaders) {
   EXPECT_NE(v2.err.message.find("version 2"), std::string::npos) << v2.err.message;
   EXPECT_FALSE(parse_file_text(";; korevo-program\n(ROOT 1 2)\n").ok);
   EXPECT_FALSE(parse_file_text("").ok);
+  EXPECT_FALSE(parse_file_text(";; korevo-program1\n(ROOT 1 2)\n").ok);
+  EXPECT_FALSE(parse_file_text(";; korevo-program 1 (ROOT 1 2)\n").ok);
+  EXPECT_TRUE(parse_file_text("\n;; korevo-program 1\r\n(ROOT 1 2)").ok);
 }
 
 TEST(ProgramText, RefusesBadExpressionsNamingPlaceAndReason) {
@@ -145,6 +148,7 @@ TEST(ProgramText, RefusesBadExpressionsNamingPlaceAndReason) {
   expect_refused("(ROOT (CoGH IMAGE) #)", "unexpected character '#'");
   expect_refused("(ROOT (CoGH IMAGE) ", "unclosed '('");
   expect_refused("(ROOT 1 ADD)", "ADD takes arguments");
+  expect_refused("(ROOT (CoGH (IMAGE)) 1)", "IMAGE takes no arguments");
   expect_refused("", "no program expression");
   expect_refused("()", "expected a primitive's name");
   expect_refused(")", "')' where an argument was expected");

@@ -55,7 +55,7 @@ void run_eval(const EvalOptions& o) {
   int index = 0, line_no = 0;
   while (std::getline(list, line)) {
     ++line_no;
-    if (line.empty() || line[0] == ';') continue;
+    if (is_list_filler(line)) continue;
     LoadError err;
     if (!parse_expression(line, *program, err)) {
       err.line = line_no;

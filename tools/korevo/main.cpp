@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "korevo/core/interpreter.hpp"
 
 namespace korevo::cli {
 std::string default_robot_config() { return KOREVO_SOURCE_DIR "/configs/korebot.toml"; }
@@ -10,7 +11,8 @@ std::string default_robot_config() { return KOREVO_SOURCE_DIR "/configs/korebot.
 
 int main(int argc, char** argv) {
   CLI::App app{"korevo: evolve vision-based line-following controllers for the KoreBot"};
-  app.set_version_flag("--version", std::string("korevo ") + KOREVO_VERSION);
+  app.set_version_flag("--version", std::string("korevo ") + KOREVO_VERSION + "\ninterpreter storage: " +
+                                        std::to_string(korevo::Interpreter::storage_bytes()) + " bytes");
   app.require_subcommand(1);
   korevo::cli::add_eval_command(app);
   korevo::cli::add_generate_command(app);

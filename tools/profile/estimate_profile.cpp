@@ -240,7 +240,7 @@ Fit measure(Runner& r, const std::string& with, const std::string& without, bool
   if (!per_pixel) {
     Counts c = r.per_run(with, 16, 12);
     if (!without.empty()) c = c - r.per_run(without, 16, 12);
-    f.base = c.cycles_x10 / 10.0;
+    f.base = static_cast<double>(c.cycles_x10) / 10.0;
     f.insn_base = static_cast<double>(c.total());
     return f;
   }
@@ -248,14 +248,16 @@ Fit measure(Runner& r, const std::string& with, const std::string& without, bool
   for (const auto& s : kSizes) {
     const Counts c = r.per_run(with, s[0], s[1]) - (without.empty() ? Counts{} : r.per_run(without, s[0], s[1]));
     px.push_back(s[0] * s[1]);
-    cyc.push_back(c.cycles_x10 / 10.0);
+    cyc.push_back(static_cast<double>(c.cycles_x10) / 10.0);
     ins.push_back(static_cast<double>(c.total()));
   }
   line_fit(px, cyc, f.base, f.per_pixel);
   line_fit(px, ins, f.insn_base, f.insn_per_pixel);
   for (std::size_t i = 0; i < px.size(); ++i)
     f.residual = std::max(f.residual, std::abs(f.base + f.per_pixel * px[i] - cyc[i]) / std::max(1.0, cyc[i]));
-  if (f.base < 0) f.base = 0;
+  // Measurement noise can tilt a near-flat line below zero: costs are never negative.
+  f.base = std::max(0.0, f.base);
+  f.per_pixel = std::max(0.0, f.per_pixel);
   return f;
 }
 
@@ -295,7 +297,7 @@ int main(int argc, char** argv) {
     for (const auto& s : kSizes) {
       Counts c = r.run("--readout", s[0], s[1], 3) - r.run("--readout", s[0], s[1], 1);
       px.push_back(s[0] * s[1]);
-      cyc.push_back(c.cycles_x10 / 20.0);
+      cyc.push_back(static_cast<double>(c.cycles_x10) / 20.0);
     }
     double a, b;
     line_fit(px, cyc, a, b);

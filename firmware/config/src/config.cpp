@@ -28,7 +28,7 @@ class Table {
     seen_.insert(key);
     const toml::node* n = t_.get(key);
     if (!n) {
-      if (required) fail(t_.source(), std::string(key) + ": missing");
+      if (required) fail(t_.source(), name(key) + ": missing");
       return;
     }
     if constexpr (std::is_same_v<T, double>) {
@@ -73,6 +73,11 @@ class Table {
       if (!seen_.count(std::string(k.str()))) fail(v.source(), name(std::string(k.str()).c_str()) + ": unknown key");
   }
 
+  // A nested table failed: this one fails too, keeping the nested message.
+  void absorb(const Table& nested) {
+    if (!nested.ok()) ok_ = false;
+  }
+
   void fail(const toml::source_region& at, const std::string& what) {
     if (!ok_) return;
     ok_ = false;
@@ -115,7 +120,7 @@ bool check_format(Table& t, const char* expected, ConfigError& err, const std::s
 }  // namespace
 
 Fixed to_fixed(double v) {
-  const double r = std::nearbyint(v * kOne);
+  const double r = std::round(v * kOne);  // ties away from zero, as everywhere else
   if (r >= static_cast<double>(kFixedMax)) return kFixedMax;
   if (r <= static_cast<double>(kFixedMin)) return kFixedMin;
   return static_cast<Fixed>(r);
@@ -164,6 +169,10 @@ bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) 
     s.get("white_balance", cam.white_balance);
     s.finish();
     if (!s.ok()) return false;
+  }
+  if (!t.ok()) return false;
+  {
+    const CameraDescription& cam = r.camera;
     if (cam.width < 2 || cam.height < 2 || cam.width % 2 || cam.height % 2 || cam.width > kMaxWidth ||
         cam.height > kMaxHeight)
       return err.message = path + ": camera: width and height must be even and at most " + std::to_string(kMaxWidth) +
@@ -207,9 +216,8 @@ std::string profile_path(const std::string& robot_path, const RobotDescription& 
   // project's root) when the description lives in a configs/ folder, else
   // against the description's own folder.
   std::string dir = robot_path.substr(0, robot_path.find_last_of('/') + 1);
-  const std::string configs = "configs/";
-  if (dir.size() >= configs.size() && dir.compare(dir.size() - configs.size(), configs.size(), configs) == 0)
-    dir.resize(dir.size() - configs.size());
+  if (dir == "configs/" || (dir.size() > 8 && dir.compare(dir.size() - 9, 9, "/configs/") == 0))
+    dir.resize(dir.size() - 8);
   return dir + robot.profile;
 }
 
@@ -234,14 +242,12 @@ bool load_profile(const std::string& path, CostProfile& p, ProfileInfo& info, Co
     s.get("base", base, true);
     s.get("per_pixel", per_pixel, true);
     s.finish();
+    tab.absorb(s);
     if (!s.ok()) return;
-    if (base < 0 || per_pixel < 0 || base > 1e9 || per_pixel > 1e6) {
-      err.message = path + ": " + tab.name(key) + ": costs must be in [0, 1e9] cycles (per pixel [0, 1e6])";
-      tab.fail(e->source(), err.message);
-      return;
-    }
-    out.base = static_cast<std::int32_t>(std::nearbyint(base));
-    out.per_pixel_q8 = static_cast<std::int32_t>(std::nearbyint(per_pixel * 256));
+    if (base < 0 || per_pixel < 0 || base > 1e9 || per_pixel > 1e6)
+      tab.fail(e->source(), tab.name(key) + ": costs must be in [0, 1e9] cycles (per pixel [0, 1e6])");
+    out.base = static_cast<std::int32_t>(std::lround(base));
+    out.per_pixel_q8 = static_cast<std::int32_t>(std::lround(per_pixel * 256));
   };
 
   if (const toml::table* l = t.sub("loop", true)) {

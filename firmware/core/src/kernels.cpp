@@ -5,6 +5,7 @@
 #include "korevo/core/kernels.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstdint>
 #include <type_traits>
 #include <utility>
@@ -12,11 +13,21 @@
 #include "korevo/core/median_network.hpp"
 #include "korevo/core/primitives.hpp"
 
+// On x86-64 the hot kernels are compiled twice from this same source, for
+// AVX2 and for the baseline, and the loader picks one at start-up (an ifunc).
+// Everywhere else (the XScale) they are compiled once.
+#if defined(__x86_64__) && defined(__linux__) && !defined(KOREVO_NO_CLONES)
+#define KOREVO_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define KOREVO_VECTOR_CLONES
+#endif
+#define KOREVO_INLINE [[gnu::always_inline]] inline
+
 namespace korevo::kernels {
 namespace {
 
 // Copies src into dst with a border of `pad` replicated pixels on every side.
-void pad_replicate(const Elem* src, int w, int h, int pad, Elem* dst) {
+KOREVO_INLINE void pad_replicate(const Elem* src, int w, int h, int pad, Elem* dst) {
   const int pw = w + 2 * pad;
   for (int y = -pad; y < h + pad; ++y) {
     const Elem* row = src + std::clamp(y, 0, h - 1) * w;
@@ -28,7 +39,7 @@ void pad_replicate(const Elem* src, int w, int h, int pad, Elem* dst) {
 }
 
 template <int K, bool IsMax>
-void max_min(const Elem* padded, int w, int h, Elem* out, Elem* tmp) {
+KOREVO_INLINE void max_min(const Elem* padded, int w, int h, Elem* out, Elem* tmp) {
   const int pw = w + K - 1, ph = h + K - 1;
   for (int r = 0; r < ph; ++r) {  // horizontal pass: ph rows of w
     const Elem* p = padded + r * pw;
@@ -53,7 +64,7 @@ void max_min(const Elem* padded, int w, int h, Elem* out, Elem* tmp) {
 // floor(sum / n + 1/2), computed as an unsigned division by a constant, which
 // compilers turn into a multiply (the XScale has no divide instruction).
 template <int K>
-void mean(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs) {
+KOREVO_INLINE void mean(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs) {
   constexpr std::uint32_t n = K * K;
   constexpr std::uint32_t bias = 2 * n * 32768u + n;  // makes the numerator non-negative
   const int pw = w + K - 1;
@@ -73,39 +84,78 @@ void mean(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs) {
   }
 }
 
-// Standard deviation of the window, rounded to the nearest integer: the r with
-// (2r-1)^2 n^2 <= 4 (n S2 - S1^2) < (2r+1)^2 n^2. Searched from the previous
-// pixel's r, since neighbouring windows differ little.
-template <int K>
-void stdv(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1, std::int64_t* vs2) {
-  constexpr std::int64_t n = K * K;
+// Standard deviation of the window, rounded to the nearest integer:
+//   r = floor(sqrt(var) + 1/2),  var = (n S2 - S1^2) / n^2.
+// With Q = floor(4 (n S2 - S1^2) / n^2), r is the largest integer with
+// (2r - 1)^2 <= Q, that is r = (isqrt(Q) + 1) / 2. Small Q (every image's
+// windows up to a deviation of 63) comes from a table; larger Q is searched
+// from the previous pixel's root, since neighbouring windows differ little.
+// When every |element| < 32768 / n, 4 n S2 fits in 32 bits and the whole
+// computation stays in 32 bits (no 64-bit division, a library call on the
+// XScale); other inputs take 64 bits. Both give the same result.
+inline constexpr std::uint32_t kSqrtTableSize = 16384;
+struct SqrtTable {
+  std::uint8_t root[kSqrtTableSize];
+};
+constexpr SqrtTable make_sqrt_table() {
+  SqrtTable t{};
+  std::uint32_t r = 0;
+  for (std::uint32_t q = 0; q < kSqrtTableSize; ++q) {
+    while ((r + 1) * (r + 1) <= q) ++r;
+    t.root[q] = static_cast<std::uint8_t>(r);
+  }
+  return t;
+}
+constexpr SqrtTable kSqrtTable = make_sqrt_table();
+
+template <int K, typename U>  // U: std::uint32_t (narrow inputs) or std::uint64_t
+KOREVO_INLINE void stdv_rows(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1, U* vs2) {
+  using S = std::make_signed_t<U>;
+  constexpr U n = K * K;
   const int pw = w + K - 1;
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < pw; ++x) {
       std::int32_t s1 = 0;
-      std::int64_t s2 = 0;
+      U s2 = 0;
       for (int d = 0; d < K; ++d) {
         const std::int32_t v = padded[(y + d) * pw + x];
         s1 += v;
-        s2 += v * v;
+        s2 += static_cast<U>(v * v);
       }
       vs1[x] = s1;
       vs2[x] = s2;
     }
     Elem* o = out + y * w;
-    std::int64_t r = 0;
+    U root = 0;  // isqrt(Q) of the previous pixel
     for (int x = 0; x < w; ++x) {
-      std::int64_t s1 = 0, s2 = 0;
+      S s1 = 0;
+      U s2 = 0;
       for (int d = 0; d < K; ++d) {
         s1 += vs1[x + d];
         s2 += vs2[x + d];
       }
-      const std::int64_t q = 4 * (n * s2 - s1 * s1);  // >= 0 by Cauchy-Schwarz
-      while (q >= (2 * r + 1) * (2 * r + 1) * n * n) ++r;
-      while (r > 0 && q < (2 * r - 1) * (2 * r - 1) * n * n) --r;
-      o[x] = static_cast<Elem>(std::min<std::int64_t>(r, kElemMax));
+      const U q = 4 * (n * s2 - static_cast<U>(s1 * s1)) / (n * n);  // n S2 >= S1^2
+      if (q < kSqrtTableSize) {
+        root = kSqrtTable.root[q];
+      } else {
+        while ((root + 1) * (root + 1) <= q) ++root;
+        while (root * root > q) --root;
+      }
+      o[x] = static_cast<Elem>(std::min<U>((root + 1) / 2, kElemMax));
     }
   }
+}
+
+template <int K>
+KOREVO_INLINE void stdv(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1, std::uint64_t* vs2_wide,
+                        std::uint32_t* vs2_narrow) {
+  const int n = (w + K - 1) * (h + K - 1);
+  int largest = 0;
+  for (int i = 0; i < n; ++i) largest = std::max(largest, std::abs(static_cast<int>(padded[i])));
+  if (largest < 32768 / (K * K))
+    stdv_rows<K>(padded, w, h, out, vs1, vs2_narrow);
+  else
+    stdv_rows<K>(padded, w, h, out, vs1, vs2_wide);
 }
 
 template <int K>
@@ -113,29 +163,37 @@ struct Median {
   static constexpr auto net = median_net::build<K * K>();
 
   template <int I>
-  static inline void step(Elem* v) {
+  [[gnu::always_inline]] static inline void step(Elem* v) {
     constexpr median_net::Step s = net.steps[I];
-    if constexpr (s.is_max)
-      v[s.dst] = std::max(v[s.a], v[s.b]);
-    else
-      v[s.dst] = std::min(v[s.a], v[s.b]);
+    if constexpr (s.kind == median_net::Kind::MinOnly) {
+      v[s.a] = std::min(v[s.a], v[s.b]);
+    } else if constexpr (s.kind == median_net::Kind::MaxOnly) {
+      v[s.b] = std::max(v[s.a], v[s.b]);
+    } else {
+      const Elem lo = std::min(v[s.a], v[s.b]);
+      v[s.b] = std::max(v[s.a], v[s.b]);
+      v[s.a] = lo;
+    }
   }
   // All steps, in chunks of 128 (compilers limit the length of one fold).
+  // Everything is forced inline: a call would leave the AVX2 clone.
+  template <int Start, std::size_t... I>
+  [[gnu::always_inline]] static inline void chunk(Elem* v, std::index_sequence<I...>) {
+    (step<Start + static_cast<int>(I)>(v), ...);
+  }
   template <int Start>
-  static inline void steps_from(Elem* v) {
+  [[gnu::always_inline]] static inline void steps_from(Elem* v) {
     constexpr int n = net.count - Start < 128 ? net.count - Start : 128;
-    [v]<std::size_t... I>(std::index_sequence<I...>) {
-      (step<Start + static_cast<int>(I)>(v), ...);
-    }(std::make_index_sequence<n>{});
+    chunk<Start>(v, std::make_index_sequence<n>{});
     if constexpr (Start + n < net.count) steps_from<Start + n>(v);
   }
 
-  static void run(const Elem* padded, int w, int h, Elem* out) {
+  [[gnu::always_inline]] static inline void run(const Elem* padded, int w, int h, Elem* out) {
     const int pw = w + K - 1;
     for (int y = 0; y < h; ++y) {
       Elem* o = out + y * w;
       for (int x = 0; x < w; ++x) {
-        Elem v[net.values];
+        Elem v[K * K];
         for (int dy = 0; dy < K; ++dy)
           for (int dx = 0; dx < K; ++dx) v[dy * K + dx] = padded[(y + dy) * pw + x + dx];
         steps_from<0>(v);
@@ -145,47 +203,87 @@ struct Median {
   }
 };
 
+// CONV: out = floor(sum / 16 + 1/2), saturated. 3x3 and 5x5 accumulate each
+// pixel in a register; 7x7 (49 terms, too many to unroll) accumulates whole
+// rows term by term, which vectorises for any size.
 template <int K>
-void convolve_k(const Elem* padded, int w, int h, const std::int8_t* coef, Elem* out) {
+KOREVO_INLINE void convolve_k(const Elem* padded, int w, int h, const std::int8_t* coef, Elem* out,
+                              std::int32_t* acc) {
   std::int32_t c[K * K];
   for (int i = 0; i < K * K; ++i) c[i] = coef[i];
   const int pw = w + K - 1;
   for (int y = 0; y < h; ++y) {
     Elem* o = out + y * w;
-    for (int x = 0; x < w; ++x) {
-      std::int32_t s = 0;
+    if constexpr (K <= 5) {
+      for (int x = 0; x < w; ++x) {
+        std::int32_t s = 0;
+        for (int dy = 0; dy < K; ++dy)
+          for (int dx = 0; dx < K; ++dx) s += c[dy * K + dx] * padded[(y + dy) * pw + x + dx];
+        o[x] = sat_elem((s + 8) >> kMaskCoefShift);
+      }
+    } else {
+      for (int x = 0; x < w; ++x) acc[x] = 8;
       for (int dy = 0; dy < K; ++dy)
-        for (int dx = 0; dx < K; ++dx) s += c[dy * K + dx] * padded[(y + dy) * pw + x + dx];
-      o[x] = sat_elem((s + 8) >> kMaskCoefShift);
+        for (int dx = 0; dx < K; ++dx) {
+          const std::int32_t k = c[dy * K + dx];
+          const Elem* row = padded + (y + dy) * pw + dx;
+          for (int x = 0; x < w; ++x) acc[x] += k * row[x];
+        }
+      for (int x = 0; x < w; ++x) o[x] = sat_elem(acc[x] >> kMaskCoefShift);
     }
   }
 }
 
 template <int K>
-void filter_k(Filter f, const Elem* src, int w, int h, Elem* out, FilterScratch& s) {
+KOREVO_INLINE void filter_k(Filter f, const Elem* src, int w, int h, Elem* out, FilterScratch& s) {
   pad_replicate(src, w, h, K / 2, s.padded);
   switch (f) {
     case Filter::Max: max_min<K, true>(s.padded, w, h, out, s.tmp16); break;
     case Filter::Min: max_min<K, false>(s.padded, w, h, out, s.tmp16); break;
     case Filter::Mean: mean<K>(s.padded, w, h, out, s.sum32); break;
     case Filter::Median: Median<K>::run(s.padded, w, h, out); break;
-    case Filter::Stdv: stdv<K>(s.padded, w, h, out, s.sum32, s.sum64); break;
+    case Filter::Stdv: stdv<K>(s.padded, w, h, out, s.sum32, s.sum64, s.sum32b); break;
   }
 }
 
 // Nearest integer of p / 65536, ties away from zero.
-inline std::int64_t round_q16(std::int64_t p) {
+KOREVO_INLINE std::int64_t round_q16(std::int64_t p) {
   return p >= 0 ? (p + 32768) >> 16 : -((32768 - p) >> 16);
 }
 
-inline Elem div_elem(std::int32_t a, std::int32_t b) {
+// Saturating 16-bit add and subtract computed in 16 bits (wrap, then detect
+// the overflow from the signs), which vectorises to twice as many lanes as the
+// widening form. Equal to sat_elem(a + b) and sat_elem(a - b); a core without
+// a vector unit (the XScale) is faster with those, so the choice is the
+// target's (same results, tested on both).
+#if defined(__SSE2__) || defined(__ARM_NEON) || defined(__AVX2__)
+inline constexpr bool kVectorUnit = true;
+#else
+inline constexpr bool kVectorUnit = false;
+#endif
+KOREVO_INLINE Elem sat_add16(Elem a, Elem b) {
+  const std::uint16_t ua = static_cast<std::uint16_t>(a), ub = static_cast<std::uint16_t>(b);
+  const std::uint16_t r = static_cast<std::uint16_t>(ua + ub);
+  const std::uint16_t overflow = static_cast<std::uint16_t>(~(ua ^ ub) & (ua ^ r));
+  const std::uint16_t saturated = static_cast<std::uint16_t>((ua >> 15) + 0x7FFF);
+  return static_cast<Elem>(static_cast<std::int16_t>(overflow) < 0 ? saturated : r);
+}
+KOREVO_INLINE Elem sat_sub16(Elem a, Elem b) {
+  const std::uint16_t ua = static_cast<std::uint16_t>(a), ub = static_cast<std::uint16_t>(b);
+  const std::uint16_t r = static_cast<std::uint16_t>(ua - ub);
+  const std::uint16_t overflow = static_cast<std::uint16_t>((ua ^ ub) & (ua ^ r));
+  const std::uint16_t saturated = static_cast<std::uint16_t>((ua >> 15) + 0x7FFF);
+  return static_cast<Elem>(static_cast<std::int16_t>(overflow) < 0 ? saturated : r);
+}
+
+KOREVO_INLINE Elem div_elem(std::int32_t a, std::int32_t b) {
   if (b == 0) return 1;
   return sat_elem(static_cast<std::int32_t>(div_round(a, b)));
 }
 
 }  // namespace
 
-void filter(Filter f, const Elem* src, int w, int h, int side, Elem* out, FilterScratch& s) {
+KOREVO_VECTOR_CLONES void filter(Filter f, const Elem* src, int w, int h, int side, Elem* out, FilterScratch& s) {
   switch (side) {
     case 3: filter_k<3>(f, src, w, h, out, s); break;
     case 5: filter_k<5>(f, src, w, h, out, s); break;
@@ -193,29 +291,44 @@ void filter(Filter f, const Elem* src, int w, int h, int side, Elem* out, Filter
   }
 }
 
-void convolve(const Elem* src, int w, int h, const std::int8_t* coef, int side, Elem* out,
+KOREVO_VECTOR_CLONES void convolve(const Elem* src, int w, int h, const std::int8_t* coef, int side, Elem* out,
               FilterScratch& s) {
   pad_replicate(src, w, h, side / 2, s.padded);
   switch (side) {
-    case 3: convolve_k<3>(s.padded, w, h, coef, out); break;
-    case 5: convolve_k<5>(s.padded, w, h, coef, out); break;
-    default: convolve_k<7>(s.padded, w, h, coef, out); break;
+    case 3: convolve_k<3>(s.padded, w, h, coef, out, s.sum32); break;
+    case 5: convolve_k<5>(s.padded, w, h, coef, out, s.sum32); break;
+    default: convolve_k<7>(s.padded, w, h, coef, out, s.sum32); break;
   }
 }
 
-void threshold(const Elem* src, int n, Fixed t, Elem* out) {
+KOREVO_VECTOR_CLONES void threshold(const Elem* src, int n, Fixed t, Elem* out) {
   // For an integer m, m > t exactly when m > floor(t).
   const std::int32_t ft = t >> kFracBits;
-  for (int i = 0; i < n; ++i) out[i] = src[i] > ft ? Elem{255} : Elem{0};
+  if (ft >= kElemMax) {
+    std::fill(out, out + n, Elem{0});
+    return;
+  }
+  if (ft < kElemMin) {
+    std::fill(out, out + n, Elem{255});
+    return;
+  }
+  const Elem limit = static_cast<Elem>(ft);  // comparing in 16 bits vectorises well
+  for (int i = 0; i < n; ++i) out[i] = src[i] > limit ? Elem{255} : Elem{0};
 }
 
-void arith_mm(Arith op, const Elem* a, const Elem* b, int n, Elem* out) {
+KOREVO_VECTOR_CLONES void arith_mm(Arith op, const Elem* a, const Elem* b, int n, Elem* out) {
   switch (op) {
     case Arith::Add:
-      for (int i = 0; i < n; ++i) out[i] = sat_elem(a[i] + b[i]);
+      if constexpr (kVectorUnit)
+        for (int i = 0; i < n; ++i) out[i] = sat_add16(a[i], b[i]);
+      else
+        for (int i = 0; i < n; ++i) out[i] = sat_elem(a[i] + b[i]);
       break;
     case Arith::Sub:
-      for (int i = 0; i < n; ++i) out[i] = sat_elem(a[i] - b[i]);
+      if constexpr (kVectorUnit)
+        for (int i = 0; i < n; ++i) out[i] = sat_sub16(a[i], b[i]);
+      else
+        for (int i = 0; i < n; ++i) out[i] = sat_elem(a[i] - b[i]);
       break;
     case Arith::Mul:
       for (int i = 0; i < n; ++i) out[i] = sat_elem(a[i] * b[i]);
@@ -226,7 +339,7 @@ void arith_mm(Arith op, const Elem* a, const Elem* b, int n, Elem* out) {
   }
 }
 
-void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar_first, int n, Elem* out) {
+KOREVO_VECTOR_CLONES void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar_first, int n, Elem* out) {
   switch (op) {
     case Arith::Add:
     case Arith::Sub: {
@@ -272,7 +385,7 @@ Fixed normalised_cog(std::int64_t weighted, std::int64_t total, int extent) {
 }
 }  // namespace
 
-Fixed center_of_gravity_h(const Elem* src, int w, int h) {
+KOREVO_VECTOR_CLONES Fixed center_of_gravity_h(const Elem* src, int w, int h) {
   std::int64_t total = 0, weighted = 0;
   for (int y = 0; y < h; ++y) {
     const Elem* row = src + y * w;
@@ -288,7 +401,7 @@ Fixed center_of_gravity_h(const Elem* src, int w, int h) {
   return normalised_cog(weighted, total, w);
 }
 
-Fixed center_of_gravity_v(const Elem* src, int w, int h) {
+KOREVO_VECTOR_CLONES Fixed center_of_gravity_v(const Elem* src, int w, int h) {
   std::int64_t total = 0, weighted = 0;
   for (int y = 0; y < h; ++y) {
     const Elem* row = src + y * w;
@@ -300,9 +413,15 @@ Fixed center_of_gravity_v(const Elem* src, int w, int h) {
   return normalised_cog(weighted, total, h);
 }
 
-Fixed matrix_mean(const Elem* src, int n) {
+KOREVO_VECTOR_CLONES Fixed matrix_mean(const Elem* src, int n) {
+  // 32-bit partial sums (4096 elements cannot overflow them) vectorise.
   std::int64_t s = 0;
-  for (int i = 0; i < n; ++i) s += src[i];
+  for (int i = 0; i < n; i += 4096) {
+    const int end = std::min(n, i + 4096);
+    std::int32_t part = 0;
+    for (int j = i; j < end; ++j) part += src[j];
+    s += part;
+  }
   return sat_fixed(div_round(s * kOne, n));
 }
 

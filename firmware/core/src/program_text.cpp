@@ -39,7 +39,9 @@ class Parser {
     int version = 0;
     while (pos_ < s_.size() && s_[pos_] >= '0' && s_[pos_] <= '9' && pos_ - start < 6)
       version = version * 10 + (s_[pos_++] - '0');
-    if (pos_ == start) return fail("the header names no format version");
+    if (pos_ == start || s_[start - 1] != ' ') return fail("the header must read ';; korevo-program 1'");
+    if (pos_ < s_.size() && s_[pos_] != '\n' && s_[pos_] != '\r')
+      return fail("unexpected text after the header's version");
     if (version != kProgramFormatVersion) {
       pos_ = start;
       return fail("unsupported program format version " + std::to_string(version) + " (this build reads " +
@@ -192,6 +194,7 @@ class Parser {
     const std::size_t name_at = pos_;
     const std::string_view name = word();
     if (name.empty()) return fail("expected a primitive's name after '('");
+    if (name == "IMAGE") return fail_at(name_at, "IMAGE takes no arguments: write IMAGE, not (IMAGE)");
     const int opi = lookup(name);
     if (opi < 0) return fail_at(name_at, unknown_name(name));
     const Op op = static_cast<Op>(opi);
@@ -346,11 +349,7 @@ std::string format_fixed(Fixed v) {
       std::snprintf(buf, sizeof buf, "%s%llu.%0*llu", v < 0 ? "-" : "", static_cast<unsigned long long>(ip), d,
                     static_cast<unsigned long long>(fp));
     Fixed back;
-    if (parse_fixed(buf, back) && back == v) {
-      std::string s = buf;
-      if (s == "-0") s = "0";
-      return s;
-    }
+    if (parse_fixed(buf, back) && back == v) return buf;
   }
   return "0";  // unreachable: six decimals always round-trip a Q16.16 value
 }
@@ -387,6 +386,14 @@ bool load_program_file(const std::string& path, Program& out, LoadError& err) {
     return false;
   }
   return parse_program(text, out, err);
+}
+
+bool is_list_filler(std::string_view line) {
+  for (char c : line) {
+    if (c == ';') return true;
+    if (!is_space(c)) return false;
+  }
+  return true;
 }
 
 std::string format_expression(const Program& p) {

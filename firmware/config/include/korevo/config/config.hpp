@@ -46,7 +46,7 @@ struct RobotDescription {
   double max_wheel_speed_mps = 0.30;
   double max_forward_speed_mps = 0.30;
   double max_angular_speed_radps = 5.7;
-  std::string profile = "profiles/pxa255-estimated.toml";  // relative to the description's folder
+  std::string profile = "profiles/pxa255-estimated.toml";  // see profile_path()
   CameraDescription camera;
   MotorDescription motors;
 
@@ -54,7 +54,9 @@ struct RobotDescription {
 };
 
 bool load_robot(const std::string& path, RobotDescription& out, ConfigError& err);
-// The profile a description names, resolved against the description's folder.
+// The profile a description names. A relative name is resolved against the
+// project's root when the description sits in a configs/ folder (so
+// configs/korebot.toml names profiles/...), else against its own folder.
 std::string profile_path(const std::string& robot_path, const RobotDescription& robot);
 
 struct ProfileInfo {

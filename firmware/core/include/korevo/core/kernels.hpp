@@ -10,14 +10,18 @@
 
 namespace korevo::kernels {
 
-inline constexpr int kPaddedPixels = (kMaxWidth + 2 * kMaxFilterPad) * (kMaxHeight + 2 * kMaxFilterPad);
+inline constexpr int kPaddedRow = kMaxWidth + 2 * kMaxFilterPad;
+inline constexpr int kPaddedPixels = kPaddedRow * (kMaxHeight + 2 * kMaxFilterPad);
 
-// Scratch memory for the filters, sized once for the largest image and mask.
+// Scratch memory for the filters, sized once for the largest image and mask:
+// the padded copy and a separable pass's output span the image, the running
+// sums one padded row.
 struct FilterScratch {
   Elem padded[kPaddedPixels];
   Elem tmp16[kPaddedPixels];
-  std::int32_t sum32[kPaddedPixels];
-  std::int64_t sum64[kPaddedPixels];
+  std::int32_t sum32[kPaddedRow];
+  std::uint32_t sum32b[kPaddedRow];
+  std::uint64_t sum64[kPaddedRow];
 };
 
 enum class Filter : std::uint8_t { Max, Min, Mean, Median, Stdv };

@@ -3,29 +3,36 @@
 //
 // Start from Batcher's odd-even merge sort on P = 2^m >= n wires, the n inputs
 // padded with -inf and +inf so that the median of the inputs lands on a known
-// output wire. Compare-exchanges involving a pad are resolved at build time
-// (they only rename wires), and a backward pass keeps only the min/max
-// operations the median depends on. Batcher's network sorts every input, so the
-// pruned network is correct by construction; the tests check it against
-// std::nth_element anyway. The result is straight-line code of min/max
-// operations that the compiler keeps in registers and vectorises across pixels.
+// output wire. Compare-exchanges that involve a pad are resolved at build time
+// (they only relabel wires), and a backward liveness pass keeps only what the
+// median depends on: a full compare-exchange, or just its min or its max half.
+// The steps work in place on the n input slots, so the network is straight-line
+// code over n values that the compiler keeps in registers and vectorises across
+// pixels. Batcher's network sorts every input, so the pruned one is correct by
+// construction; the tests check it exhaustively (0-1 principle) anyway.
 #include <cstdint>
 
 namespace korevo::median_net {
 
+enum class Kind : std::uint8_t { Exchange, MinOnly, MaxOnly };
+
 struct Step {
-  std::uint16_t dst, a, b;  // value slots: dst = min(a, b) or max(a, b)
-  bool is_max;
+  std::uint8_t a, b;  // slots: a receives min(a, b), b receives max(a, b)
+  Kind kind;
 };
 
 template <int N>
 struct Network {
   static constexpr int kInputs = N;
-  static constexpr int kCapacity = 1400;
+  static constexpr int kCapacity = 600;
   Step steps[kCapacity]{};
   int count = 0;
-  int values = 0;  // value slots: inputs 0..N-1, then one per step
-  int out = 0;     // slot of the median
+  int out = 0;  // slot of the median after all steps
+  constexpr int min_max_ops() const {
+    int n = 0;
+    for (int i = 0; i < count; ++i) n += steps[i].kind == Kind::Exchange ? 2 : 1;
+    return n;
+  }
 };
 
 constexpr int next_pow2(int n) {
@@ -36,25 +43,25 @@ constexpr int next_pow2(int n) {
 
 template <int N>
 constexpr Network<N> build() {
+  static_assert(N >= 1 && N <= 64 && N % 2 == 1, "odd window sizes up to 7x7");
   constexpr int P = next_pow2(N);
   constexpr int kLowPads = (P - N) / 2;
   constexpr int kNegInf = -1, kPosInf = -2;
-  // Raw (unpruned) steps in SSA form.
-  struct Raw { int dst, a, b; bool is_max; };
-  Raw raw[2 * 1400]{};
+  struct Raw { int a, b; };
+  Raw raw[1400]{};
   int raw_count = 0;
-  int wire[P]{};
-  for (int i = 0; i < P; ++i) wire[i] = i < kLowPads ? kNegInf : (i < kLowPads + N ? i - kLowPads : kPosInf);
-  int next_value = N;
+  int slot_of[P]{};  // logical wire -> input slot, or a pad
+  for (int i = 0; i < P; ++i) slot_of[i] = i < kLowPads ? kNegInf : (i < kLowPads + N ? i - kLowPads : kPosInf);
 
-  auto exchange = [&](int i, int j) {  // min to i, max to j
-    const int a = wire[i], b = wire[j];
-    if (a == kNegInf || b == kPosInf) return;
-    if (a == kPosInf || b == kNegInf) { wire[i] = b; wire[j] = a; return; }
-    raw[raw_count++] = {next_value, a, b, false};
-    wire[i] = next_value++;
-    raw[raw_count++] = {next_value, a, b, true};
-    wire[j] = next_value++;
+  auto exchange = [&](int i, int j) {  // min to wire i, max to wire j
+    const int a = slot_of[i], b = slot_of[j];
+    if (a == kNegInf || b == kPosInf) return;  // already in order
+    if (a == kPosInf || b == kNegInf) {        // reversed: relabel
+      slot_of[i] = b;
+      slot_of[j] = a;
+      return;
+    }
+    raw[raw_count++] = {a, b};  // slot a takes the min, slot b the max
   };
   // Batcher's odd-even merge sort, iterative form (Knuth 5.3.4, exercise 12).
   for (int p = 1; p < P; p *= 2)
@@ -63,30 +70,22 @@ constexpr Network<N> build() {
         for (int i = 0; i < k && i + j + k < P; ++i)
           if ((i + j) / (2 * p) == (i + j + k) / (2 * p)) exchange(i + j, i + j + k);
 
-  const int median_value = wire[kLowPads + (N - 1) / 2];
-  // Backward pass: keep the steps the median depends on.
-  bool needed[2 * 1400 + 64]{};
-  needed[median_value] = true;
-  bool keep[2 * 1400]{};
-  for (int s = raw_count - 1; s >= 0; --s) {
-    if (!needed[raw[s].dst]) continue;
-    keep[s] = true;
-    needed[raw[s].a] = needed[raw[s].b] = true;
-  }
-  // Renumber the kept values densely.
-  int remap[2 * 1400 + 64]{};
-  for (int i = 0; i < N; ++i) remap[i] = i;
   Network<N> net;
-  int v = N;
-  for (int s = 0; s < raw_count; ++s) {
-    if (!keep[s]) continue;
-    remap[raw[s].dst] = v;
-    net.steps[net.count++] = {static_cast<std::uint16_t>(v), static_cast<std::uint16_t>(remap[raw[s].a]),
-                              static_cast<std::uint16_t>(remap[raw[s].b]), raw[s].is_max};
-    ++v;
+  net.out = slot_of[kLowPads + (N - 1) / 2];
+  // Backward liveness over the slots.
+  bool live[N]{};
+  live[net.out] = true;
+  Kind kind[1400]{};
+  bool keep[1400]{};
+  for (int s = raw_count - 1; s >= 0; --s) {
+    const int a = raw[s].a, b = raw[s].b;
+    if (!live[a] && !live[b]) continue;
+    keep[s] = true;
+    kind[s] = live[a] && live[b] ? Kind::Exchange : live[a] ? Kind::MinOnly : Kind::MaxOnly;
+    live[a] = live[b] = true;
   }
-  net.values = v;
-  net.out = remap[median_value];
+  for (int s = 0; s < raw_count; ++s)
+    if (keep[s]) net.steps[net.count++] = {static_cast<std::uint8_t>(raw[s].a), static_cast<std::uint8_t>(raw[s].b), kind[s]};
   return net;
 }
 

@@ -34,6 +34,9 @@ bool parse_expression(std::string_view text, Program& out, LoadError& err);
 // Reads and parses a file, refusing files over kMaxProgramFileBytes.
 bool load_program_file(const std::string& path, Program& out, LoadError& err);
 
+// A program list's line that holds no program: blank, or a ';' comment.
+bool is_list_filler(std::string_view line);
+
 // The expression alone, on one line.
 std::string format_expression(const Program& p);
 // A whole file: header, then each line of `comments` as a '; ' comment, then
