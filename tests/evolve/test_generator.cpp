@@ -19,6 +19,7 @@ TEST(Generator, ProgramsAreWellTypedWithinLimitsAndRoundTrip) {
   auto p = std::make_unique<Program>();
   auto back = std::make_unique<Program>();
   int op_seen[kOpCount] = {};
+  int sig_seen[kSignatureCount] = {};
   int depth_seen[kMaxDepth + 1] = {};
   for (int i = 0; i < 5000; ++i) {
     ASSERT_TRUE(ramped_program(rng, cfg, *p));
@@ -28,7 +29,10 @@ TEST(Generator, ProgramsAreWellTypedWithinLimitsAndRoundTrip) {
     ASSERT_GE(shape.depth, 2);
     ASSERT_LE(shape.depth, cfg.max_depth);
     ++depth_seen[shape.depth];
-    for (int n = 0; n < p->count; ++n) ++op_seen[static_cast<int>(p->op(n))];
+    for (int n = 0; n < p->count; ++n) {
+      ++op_seen[static_cast<int>(p->op(n))];
+      ++sig_seen[p->nodes[n].sig];
+    }
     LoadError err;
     const std::string text = format_expression(*p);
     ASSERT_TRUE(parse_expression(text, *back, err)) << text << ": " << err.message;
@@ -36,6 +40,7 @@ TEST(Generator, ProgramsAreWellTypedWithinLimitsAndRoundTrip) {
     ASSERT_EQ(back->count, p->count);
   }
   for (int k = 0; k < kOpCount; ++k) EXPECT_GT(op_seen[k], 0) << op_name(static_cast<Op>(k));
+  for (int s = 0; s < kSignatureCount; ++s) EXPECT_GT(sig_seen[s], 0) << "signature " << s;
   for (int d = 2; d <= cfg.max_depth; ++d) EXPECT_GT(depth_seen[d], 0) << "depth " << d;
 }
 
