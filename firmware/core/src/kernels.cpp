@@ -158,13 +158,13 @@ KOREVO_INLINE void stdv(const Elem* padded, int w, int h, Elem* out, std::int32_
     stdv_rows<K>(padded, w, h, out, vs1, vs2_wide);
 }
 
-template <int K>
-struct Median {
-  static constexpr auto net = median_net::build<K * K>();
-
+// Runs a compile-time network on v as straight-line min/max code. Everything
+// is forced inline: a call would leave the AVX2 clone.
+template <const auto& Net>
+struct NetworkCode {
   template <int I>
   [[gnu::always_inline]] static inline void step(Elem* v) {
-    constexpr median_net::Step s = net.steps[I];
+    constexpr median_net::Step s = Net.steps[I];
     if constexpr (s.kind == median_net::Kind::MinOnly) {
       v[s.a] = std::min(v[s.a], v[s.b]);
     } else if constexpr (s.kind == median_net::Kind::MaxOnly) {
@@ -175,29 +175,65 @@ struct Median {
       v[s.a] = lo;
     }
   }
-  // All steps, in chunks of 128 (compilers limit the length of one fold).
-  // Everything is forced inline: a call would leave the AVX2 clone.
   template <int Start, std::size_t... I>
   [[gnu::always_inline]] static inline void chunk(Elem* v, std::index_sequence<I...>) {
     (step<Start + static_cast<int>(I)>(v), ...);
   }
-  template <int Start>
-  [[gnu::always_inline]] static inline void steps_from(Elem* v) {
-    constexpr int n = net.count - Start < 128 ? net.count - Start : 128;
+  // In chunks of 128 steps: compilers limit the length of one fold.
+  template <int Start = 0>
+  [[gnu::always_inline]] static inline void run(Elem* v) {
+    constexpr int n = Net.count - Start < 128 ? Net.count - Start : 128;
     chunk<Start>(v, std::make_index_sequence<n>{});
-    if constexpr (Start + n < net.count) steps_from<Start + n>(v);
+    if constexpr (Start + n < Net.count) run<Start + n>(v);
   }
+};
 
-  [[gnu::always_inline]] static inline void run(const Elem* padded, int w, int h, Elem* out) {
+// MEDIAN, 3x3 and 5x5: each output row first sorts every column of its K rows
+// (shared by the K windows that contain the column, vectorised across
+// columns), then each pixel merges its K sorted columns with a pruned network
+// (median_network.hpp: 22 and 152 min/max operations instead of 38 and 204).
+// 7x7 runs the direct 592-operation network on the window: its merge network
+// (372 operations) keeps too many values alive and spills, and ran 3x slower.
+template <int K>
+struct Median {
+  static constexpr auto column_sort = median_net::build_sort<K>();
+  static constexpr auto merge = median_net::build_columns_median<K>();
+  static constexpr auto direct = median_net::build<K * K>();
+
+  [[gnu::always_inline]] static inline void run(const Elem* __restrict padded, int w, int h, Elem* __restrict out,
+                                                Elem* __restrict columns) {
     const int pw = w + K - 1;
+    if constexpr (K == 7) {
+      for (int y = 0; y < h; ++y) {
+        Elem* o = out + y * w;
+        for (int x = 0; x < w; ++x) {
+          Elem v[K * K];
+          for (int dy = 0; dy < K; ++dy)
+            for (int dx = 0; dx < K; ++dx) v[dy * K + dx] = padded[(y + dy) * pw + x + dx];
+          NetworkCode<direct>::run(v);
+          o[x] = v[direct.out];
+        }
+      }
+      return;
+    }
     for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < pw; ++x) {  // columns[r * pw + x]: r-th smallest of column x
+        Elem c[K];
+#pragma GCC unroll 8
+        for (int r = 0; r < K; ++r) c[r] = padded[(y + r) * pw + x];
+        NetworkCode<column_sort>::run(c);
+#pragma GCC unroll 8
+        for (int r = 0; r < K; ++r) columns[r * pw + x] = c[column_sort.rank_slot[r]];
+      }
       Elem* o = out + y * w;
       for (int x = 0; x < w; ++x) {
         Elem v[K * K];
-        for (int dy = 0; dy < K; ++dy)
-          for (int dx = 0; dx < K; ++dx) v[dy * K + dx] = padded[(y + dy) * pw + x + dx];
-        steps_from<0>(v);
-        o[x] = v[net.out];
+#pragma GCC unroll 8
+        for (int c = 0; c < K; ++c)
+#pragma GCC unroll 8
+          for (int r = 0; r < K; ++r) v[c * K + r] = columns[r * pw + x + c];
+        NetworkCode<merge>::run(v);
+        o[x] = v[merge.out];
       }
     }
   }
@@ -241,7 +277,7 @@ KOREVO_INLINE void filter_k(Filter f, const Elem* src, int w, int h, Elem* out, 
     case Filter::Max: max_min<K, true>(s.padded, w, h, out, s.tmp16); break;
     case Filter::Min: max_min<K, false>(s.padded, w, h, out, s.tmp16); break;
     case Filter::Mean: mean<K>(s.padded, w, h, out, s.sum32); break;
-    case Filter::Median: Median<K>::run(s.padded, w, h, out); break;
+    case Filter::Median: Median<K>::run(s.padded, w, h, out, s.tmp16); break;
     case Filter::Stdv: stdv<K>(s.padded, w, h, out, s.sum32, s.sum64, s.sum32b); break;
   }
 }

@@ -27,7 +27,8 @@ struct Network {
   static constexpr int kCapacity = 600;
   Step steps[kCapacity]{};
   int count = 0;
-  int out = 0;  // slot of the median after all steps
+  int out = 0;          // slot of the median after all steps
+  int rank_slot[N]{};   // slot of each rank after all steps (meaningful for sorts)
   constexpr int min_max_ops() const {
     int n = 0;
     for (int i = 0; i < count; ++i) n += steps[i].kind == Kind::Exchange ? 2 : 1;
@@ -41,18 +42,15 @@ constexpr int next_pow2(int n) {
   return p;
 }
 
-template <int N>
-constexpr Network<N> build() {
-  static_assert(N >= 1 && N <= 64 && N % 2 == 1, "odd window sizes up to 7x7");
-  constexpr int P = next_pow2(N);
-  constexpr int kLowPads = (P - N) / 2;
+// Batcher's odd-even merge sort from run length `first_run` on, over P wires
+// labelled by slot_of (input slots, or pads), pruned to the steps the wanted
+// output wires depend on. Runs of length first_run must already be sorted.
+template <int N, int P>
+constexpr Network<N> prune_batcher(int (&slot_of)[P], int first_run, const bool (&wanted_wire)[P]) {
   constexpr int kNegInf = -1, kPosInf = -2;
   struct Raw { int a, b; };
   Raw raw[1400]{};
   int raw_count = 0;
-  int slot_of[P]{};  // logical wire -> input slot, or a pad
-  for (int i = 0; i < P; ++i) slot_of[i] = i < kLowPads ? kNegInf : (i < kLowPads + N ? i - kLowPads : kPosInf);
-
   auto exchange = [&](int i, int j) {  // min to wire i, max to wire j
     const int a = slot_of[i], b = slot_of[j];
     if (a == kNegInf || b == kPosInf) return;  // already in order
@@ -63,18 +61,19 @@ constexpr Network<N> build() {
     }
     raw[raw_count++] = {a, b};  // slot a takes the min, slot b the max
   };
-  // Batcher's odd-even merge sort, iterative form (Knuth 5.3.4, exercise 12).
-  for (int p = 1; p < P; p *= 2)
+  // Iterative form (Knuth 5.3.4, exercise 12).
+  for (int p = first_run; p < P; p *= 2)
     for (int k = p; k >= 1; k /= 2)
       for (int j = k % p; j + k < P; j += 2 * k)
         for (int i = 0; i < k && i + j + k < P; ++i)
           if ((i + j) / (2 * p) == (i + j + k) / (2 * p)) exchange(i + j, i + j + k);
 
   Network<N> net;
-  net.out = slot_of[kLowPads + (N - 1) / 2];
-  // Backward liveness over the slots.
-  bool live[N]{};
-  live[net.out] = true;
+  bool live[N]{};  // backward liveness over the slots
+  for (int w = 0; w < P; ++w)
+    if (wanted_wire[w] && slot_of[w] >= 0) live[slot_of[w]] = true;
+  for (int w = 0, r = 0; w < P; ++w)
+    if (slot_of[w] >= 0) net.rank_slot[r++] = slot_of[w];
   Kind kind[1400]{};
   bool keep[1400]{};
   for (int s = raw_count - 1; s >= 0; --s) {
@@ -86,6 +85,49 @@ constexpr Network<N> build() {
   }
   for (int s = 0; s < raw_count; ++s)
     if (keep[s]) net.steps[net.count++] = {static_cast<std::uint8_t>(raw[s].a), static_cast<std::uint8_t>(raw[s].b), kind[s]};
+  return net;
+}
+
+// The median of N unsorted values.
+template <int N>
+constexpr Network<N> build() {
+  static_assert(N >= 1 && N <= 64 && N % 2 == 1, "odd window sizes up to 7x7");
+  constexpr int P = next_pow2(N);
+  constexpr int kLowPads = (P - N) / 2;
+  int slot_of[P]{};
+  for (int i = 0; i < P; ++i) slot_of[i] = i < kLowPads ? -1 : (i < kLowPads + N ? i - kLowPads : -2);
+  bool wanted[P]{};
+  wanted[kLowPads + (N - 1) / 2] = true;
+  Network<N> net = prune_batcher<N, P>(slot_of, 1, wanted);
+  net.out = net.rank_slot[(N - 1) / 2];
+  return net;
+}
+
+// A full sort of N values: rank_slot[r] holds the r-th smallest afterwards.
+template <int N>
+constexpr Network<N> build_sort() {
+  constexpr int P = next_pow2(N);
+  int slot_of[P]{};
+  for (int i = 0; i < P; ++i) slot_of[i] = i < N ? i : -2;
+  bool wanted[P]{};
+  for (int i = 0; i < P; ++i) wanted[i] = true;
+  return prune_batcher<N, P>(slot_of, 1, wanted);
+}
+
+// The median of K * K values given as K sorted columns: slot c * K + r holds
+// the r-th smallest of column c. Merging sorted columns needs fewer steps than
+// sorting, and the column sorts are shared by the K windows that contain a
+// column.
+template <int K>
+constexpr Network<K * K> build_columns_median() {
+  constexpr int N = K * K, R = next_pow2(K), P = R * next_pow2(K);
+  int slot_of[P]{};
+  for (int c = 0; c < P / R; ++c)
+    for (int r = 0; r < R; ++r) slot_of[c * R + r] = (c < K && r < K) ? c * K + r : -2;  // +inf pads keep runs sorted
+  bool wanted[P]{};
+  wanted[(N - 1) / 2] = true;  // no -inf pads: the median is wire (N - 1) / 2
+  Network<N> net = prune_batcher<N, P>(slot_of, R, wanted);
+  net.out = net.rank_slot[(N - 1) / 2];
   return net;
 }
 
