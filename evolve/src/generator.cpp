@@ -90,6 +90,11 @@ bool random_program(Rng& rng, const GeneratorConfig& cfg, int depth, bool full, 
   if (depth < 2) depth = 2;
   if (depth > kMaxDepth) depth = kMaxDepth;
   for (int attempt = 0; attempt < 64; ++attempt) {
+    // Deep full trees outgrow the node limit (five-argument EXTRACT): after
+    // half the tries, grow instead.
+    if (attempt == 32) full = false;
+    // Still too big: grow shallower (the depth is a maximum for grow).
+    if (attempt >= 48 && depth > 2) --depth;
     out.count = 1;
     out.mask_count = 0;
     out.nodes[0] = Node{static_cast<std::uint8_t>(first_signature(Op::ROOT)), 0, 1, 0};

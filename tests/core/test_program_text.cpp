@@ -202,12 +202,12 @@ TEST(ProgramText, EnforcesDepthAndSizeLimits) {
 }
 
 TEST(ProgramText, CountsMatrixTemporaries) {
-  // (ADD IMAGE (ADD IMAGE ...)) holds one more matrix per level: the deepest
-  // such chain within the depth limit needs 16 slots, within kMatrixSlots.
-  const int levels = kMaxDepth - 3;
+  // (ADD (MAX IMAGE 0) (ADD (MAX IMAGE 0) ...)) holds one more computed matrix
+  // per level: the deepest such chain within the depth limit needs 15 slots.
+  const int levels = kMaxDepth - 4;
   std::string e = "(ROOT (MMEAN ";
-  for (int i = 0; i < levels; ++i) e += "(ADD IMAGE ";
-  e += "IMAGE";
+  for (int i = 0; i < levels; ++i) e += "(ADD (MAX IMAGE 0) ";
+  e += "(MAX IMAGE 0)";
   for (int i = 0; i < levels; ++i) e += ")";
   e += ") 1)";
   const Parsed r = parse_expr(e);
@@ -217,11 +217,21 @@ TEST(ProgramText, CountsMatrixTemporaries) {
   EXPECT_EQ(shape.depth, kMaxDepth);
   EXPECT_EQ(shape.matrix_slots, levels + 2);
   EXPECT_LE(shape.matrix_slots, kMatrixSlots);
+  // IMAGE owns no slot: a chain of (ADD IMAGE ...) needs two at any depth.
+  std::string images = "(ROOT (MMEAN ";
+  for (int i = 0; i < kMaxDepth - 3; ++i) images += "(ADD IMAGE ";
+  images += "IMAGE";
+  for (int i = 0; i < kMaxDepth - 3; ++i) images += ")";
+  images += ") 1)";
+  const Parsed chain = parse_expr(images);
+  ASSERT_TRUE(chain.ok) << chain.err.message;
+  ASSERT_TRUE(check_program(*chain.p, &shape).ok);
+  EXPECT_EQ(shape.matrix_slots, 2);
   // IfThenElse passes the branch's matrix up without holding one of its own.
   const Parsed ite = parse_expr("(ROOT (MMEAN (IfThenElse 1 2 (ADD IMAGE IMAGE) IMAGE)) 1)");
   ASSERT_TRUE(ite.ok);
   ASSERT_TRUE(check_program(*ite.p, &shape).ok);
-  EXPECT_EQ(shape.matrix_slots, 3);
+  EXPECT_EQ(shape.matrix_slots, 1);
 }
 
 TEST(ProgramText, CheckRefusesCorruptedNodeArrays) {

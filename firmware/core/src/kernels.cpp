@@ -88,8 +88,9 @@ KOREVO_INLINE void mean(const Elem* padded, int w, int h, Elem* out, std::int32_
 //   r = floor(sqrt(var) + 1/2),  var = (n S2 - S1^2) / n^2.
 // With Q = floor(4 (n S2 - S1^2) / n^2), r is the largest integer with
 // (2r - 1)^2 <= Q, that is r = (isqrt(Q) + 1) / 2. Small Q (every image's
-// windows up to a deviation of 63) comes from a table; larger Q is searched
-// from the previous pixel's root, since neighbouring windows differ little.
+// windows up to a deviation of 63) comes from a table; larger Q takes 16 or 17
+// fixed bit-by-bit steps, so that the time never depends on the data by more
+// than that (the cost profile charges a fixed cost per pixel).
 // When every |element| < 32768 / n, 4 n S2 fits in 32 bits and the whole
 // computation stays in 32 bits (no 64-bit division, a library call on the
 // XScale); other inputs take 64 bits. Both give the same result.
@@ -126,7 +127,6 @@ KOREVO_INLINE void stdv_rows(const Elem* padded, int w, int h, Elem* out, std::i
       vs2[x] = s2;
     }
     Elem* o = out + y * w;
-    U root = 0;  // isqrt(Q) of the previous pixel
     for (int x = 0; x < w; ++x) {
       S s1 = 0;
       U s2 = 0;
@@ -135,11 +135,14 @@ KOREVO_INLINE void stdv_rows(const Elem* padded, int w, int h, Elem* out, std::i
         s2 += vs2[x + d];
       }
       const U q = 4 * (n * s2 - static_cast<U>(s1 * s1)) / (n * n);  // n S2 >= S1^2
+      U root = 0;  // isqrt(q)
       if (q < kSqrtTableSize) {
         root = kSqrtTable.root[q];
-      } else {
-        while ((root + 1) * (root + 1) <= q) ++root;
-        while (root * root > q) --root;
+      } else {  // bit by bit: a fixed number of steps, whatever the data
+        for (int bit = sizeof(U) == 4 ? 15 : 16; bit >= 0; --bit) {
+          const U candidate = root | (U{1} << bit);
+          if (candidate * candidate <= q) root = candidate;
+        }
       }
       o[x] = static_cast<Elem>(std::min<U>((root + 1) / 2, kElemMax));
     }

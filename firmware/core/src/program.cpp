@@ -43,7 +43,8 @@ struct Walk {
       child_slots[k] = s;
       if (d > max_depth) max_depth = d;
       if (held + s > peak) peak = held + s;
-      if (sig.args[k] == Type::Matrix) ++held;
+      // A computed matrix holds a slot; IMAGE is the interpreter's own buffer.
+      if (sig.args[k] == Type::Matrix && kSignatures[p.nodes[c].sig].op != Op::IMAGE) ++held;
       c += p.nodes[c].size;
     }
     if (c != i + n.size) return fail(i, "subtree size does not match its children");

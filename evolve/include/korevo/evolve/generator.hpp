@@ -23,7 +23,9 @@ bool grow_subtree(Rng& rng, const GeneratorConfig& cfg, Type type, int depth, bo
 
 // A whole random program (ROOT and two scalar subtrees) of the given depth,
 // by full or grow, that passes check_program. Retries draws that exceed the
-// limits; returns false only if none fits in 64 tries.
+// limits, switching from full to grow after 32 tries (deep full trees exceed
+// the node limit) and lowering the depth after 48; false only if none of 64
+// tries fits.
 bool random_program(Rng& rng, const GeneratorConfig& cfg, int depth, bool full, Program& out);
 
 // Ramped half-and-half: depth uniform in [min_depth, max_depth], full or grow

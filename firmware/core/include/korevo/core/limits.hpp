@@ -21,9 +21,9 @@ inline constexpr int kMaxPixels = kMaxWidth * kMaxHeight;
 inline constexpr int kMaxNodes = 512;     // nodes of one program, ROOT included
 inline constexpr int kMaxDepth = 17;      // a single node has depth 1 (Koza / Open BEAGLE)
 inline constexpr int kMaxMasks = 32;      // CONV mask constants of one program
-// Matrix temporaries alive at once. Within the depth limit no program needs
-// more than 16 (a chain of matrix ADDs, see tests); 20 leave a margin, and the
-// loader checks every program anyway.
+// Matrix temporaries alive at once. The loader counts what each program needs
+// and refuses more; the worst case we know within the depth limit, a chain of
+// matrix ADDs whose arguments are both computed, needs 15 (see tests).
 inline constexpr int kMatrixSlots = 20;
 inline constexpr int kMaxMaskSide = 7;    // masks are 3x3, 5x5 or 7x7
 inline constexpr int kMaxFilterPad = kMaxMaskSide / 2;
