@@ -5,6 +5,7 @@ add_library(korevo_core STATIC
   core/src/kernels.cpp
   core/src/program.cpp
   core/src/program_text.cpp
+  core/src/gray_file.cpp
 )
 target_include_directories(korevo_core PUBLIC core/include)
 target_compile_definitions(korevo_core PUBLIC
@@ -31,6 +32,6 @@ target_include_directories(korevo_config SYSTEM PRIVATE ${KOREVO_TOMLPP_INCLUDE}
 target_link_libraries(korevo_config PUBLIC korevo_core)
 
 # The robot program.
-add_executable(korevo-robot robot/main.cpp robot/eval_command.cpp robot/pgm.cpp)
+add_executable(korevo-robot robot/main.cpp robot/eval_command.cpp)
 target_compile_definitions(korevo-robot PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(korevo-robot PRIVATE korevo_core korevo_config)

@@ -55,8 +55,10 @@ add_test(NAME eval_host_matches_robot_program
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/eval-host)
 
 # The twin: the same programs give the same outputs on the host and on the ARM
-# build under qemu-arm (1000 random programs on several frames).
-if(KOREVO_XSCALE_BUILD_DIR)
+# build under qemu-arm (1000 random programs on several frames). Registered
+# when the XScale build exists at configure time (scripts/test-all.sh builds
+# it first).
+if(KOREVO_XSCALE_BUILD_DIR AND EXISTS ${KOREVO_XSCALE_BUILD_DIR}/firmware/korevo-robot)
   find_program(KOREVO_QEMU_ARM qemu-arm REQUIRED)
   add_test(NAME eval_arm_matches_host
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/eval_agreement.sh

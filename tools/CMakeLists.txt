@@ -9,7 +9,7 @@ endif()
 
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(korevo korevo/main.cpp korevo/eval.cpp korevo/generate.cpp)
-target_compile_definitions(korevo PRIVATE KOREVO_VERSION="${PROJECT_VERSION}" KOREVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(korevo PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(korevo PRIVATE korevo_core korevo_config korevo_desktop korevo_evolve CLI11::CLI11)
 
 add_library(korevo_xscale_model STATIC profile/xscale_model.cpp)

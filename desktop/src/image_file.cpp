@@ -1,30 +1,16 @@
 #include "korevo/desktop/image_file.hpp"
 
-#include <fstream>
-#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 
-#include "korevo/core/yuv420.hpp"
-
 namespace korevo::desktop {
+namespace {
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+}  // namespace
 
 bool load_gray_image(const std::string& path, int yuv_width, int yuv_height, GrayImage& out, std::string& err) {
-  if (path.size() > 4 && path.compare(path.size() - 4, 4, ".yuv") == 0) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return err = path + ": cannot open", false;
-    const std::size_t need = yuv420_bytes(yuv_width, yuv_height, yuv_width);
-    std::vector<std::uint8_t> b(need + 1);
-    in.read(reinterpret_cast<char*>(b.data()), static_cast<std::streamsize>(b.size()));
-    const auto got = static_cast<std::size_t>(in.gcount());
-    if (got != need)
-      return err = path + ": a " + std::to_string(yuv_width) + "x" + std::to_string(yuv_height) +
-                   " YUV420 frame has " + std::to_string(need) + " bytes, this file " +
-                   (got > need ? "more" : std::to_string(got)), false;
-    out.width = yuv_width;
-    out.height = yuv_height;
-    out.pixels.assign(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(yuv_width) * yuv_height);
-    return true;
-  }
+  if (ends_with(path, ".yuv") || ends_with(path, ".pgm")) return read_gray_file(path, yuv_width, yuv_height, out, err);
   const cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
   if (m.empty()) return err = path + ": cannot read as an image (PGM, PNG or .yuv expected)", false;
   out.width = m.cols;

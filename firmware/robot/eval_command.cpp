@@ -7,14 +7,22 @@
 #include "commands.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/core/eval_report.hpp"
+#include "korevo/core/gray_file.hpp"
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/program_text.hpp"
-#include "pgm.hpp"
 
 namespace korevo::robot {
 
+const char* const kEvalUsage =
+    "usage: korevo-robot eval PROGRAM --image FILE [--config FILE] [--profile FILE]\n"
+    "       korevo-robot eval --list PROGRAMS --image FILE [--image FILE ...] [--config FILE] [--profile FILE]\n"
+    "Evaluates a program (or every line of a program list) on gray images: binary\n"
+    "PGM, or raw .yuv YUV420 frames of the camera's size.\n"
+    "  --config FILE   robot description (default: configs/korebot.toml)\n"
+    "  --profile FILE  cost profile (default: the one the description names)\n";
+
 int eval_command(int argc, char** argv) {
-  std::string program_path, list_path, config_path = "configs/korebot.toml", profile_path;
+  std::string program_path, list_path, config_path = config::kDefaultRobotPath, profile_path;
   std::vector<std::string> images;
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
@@ -27,6 +35,10 @@ int eval_command(int argc, char** argv) {
       return true;
     };
     std::string v;
+    if (a == "--help" || a == "-h") {
+      std::fputs(kEvalUsage, stdout);
+      return 0;
+    }
     if (a == "--image") {
       if (!value(v)) return 2;
       images.push_back(v);
@@ -57,7 +69,7 @@ int eval_command(int argc, char** argv) {
   std::vector<GrayImage> frames(images.size());
   for (std::size_t k = 0; k < images.size(); ++k) {
     std::string err;
-    if (!read_gray_image(images[k], setup.robot.camera.width, setup.robot.camera.height, frames[k], err)) {
+    if (!read_gray_file(images[k], setup.robot.camera.width, setup.robot.camera.height, frames[k], err)) {
       std::fprintf(stderr, "korevo-robot eval: %s\n", err.c_str());
       return 1;
     }

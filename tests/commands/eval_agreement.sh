@@ -23,4 +23,13 @@ for program in "$src"/examples/*.kvp "$src"/tests/commands/programs/*.kvp; do
   done
 done
 [ "$n" -gt 0 ] || { echo "no program was compared"; exit 1; }
+# Without --config both read configs/korebot.toml from the working directory.
+desktop_default=$(cd "$src" && "$korevo" eval examples/steer-to-dark.kvp --image examples/line.pgm)
+# shellcheck disable=SC2086
+robot_default=$(cd "$src" && $emulator "$robot" eval examples/steer-to-dark.kvp --image examples/line.pgm)
+if [ "$desktop_default" != "$robot_default" ]; then
+  echo "MISMATCH with the default configuration"
+  diff <(echo "$desktop_default") <(echo "$robot_default") || true
+  exit 1
+fi
 echo "eval agreement: $n program/frame pairs print identical text"

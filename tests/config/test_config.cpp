@@ -37,13 +37,14 @@ TEST(Config, ProfilesRoundTripThroughTheirText) {
   RobotSetup s;
   ConfigError err;
   ASSERT_TRUE(load_setup(kRoot + "/configs/korebot.toml", "", s, err)) << err.message;
+  s.profile.op[3].per_pixel_q8 = 3160491;  // needs all 8 decimals: 12345.66796875
   const std::string path = write_temp("profile-copy.toml", format_profile(s.profile, s.profile_info));
   CostProfile again;
   ProfileInfo info;
   ASSERT_TRUE(load_profile(path, again, info, err)) << err.message;
   for (int e = 0; e < kCostEntryCount; ++e) {
     EXPECT_EQ(again.op[e].base, s.profile.op[e].base);
-    EXPECT_NEAR(again.op[e].per_pixel_q8, s.profile.op[e].per_pixel_q8, 1);
+    EXPECT_EQ(again.op[e].per_pixel_q8, s.profile.op[e].per_pixel_q8);
   }
   EXPECT_EQ(info.description, s.profile_info.description);
 }
@@ -72,7 +73,11 @@ TEST(Config, RefusesBadRobotDescriptions) {
   expect_refused("format = \"korevo-robot 1\"\n", "drive: missing table");
   expect_refused("format = \"something else\"\n", "expected 'korevo-robot 1'");
   expect_refused("format = \"korevo-robot 1\"\n[drive\n", ":2:");
-  expect_refused(robot_text("max_wheel_speed_mps = 0.4\n"), "");  // duplicate key: a TOML error
+  expect_refused(robot_text("max_wheel_speed_mps = 0.4\n"), ":7:");  // duplicate key: a TOML error at its line
+  expect_refused(robot_text("", "[camera]\ntilt_deg = 95.0\n"), "tilt_deg in [0, 90)");
+  expect_refused(robot_text("", "[motors]\nunits_per_mps = -1.0\n"), "units_per_mps");
+  expect_refused(robot_text("length_m = -0.1\n"), "length_m and width_m must be positive");
+  expect_refused("format = \"korevo-robot 1\"\n[drive]\nwheelbase_m = 0.1\n", "drive.max_wheel_speed_mps: missing");
   RobotDescription r;
   ConfigError err;
   ASSERT_TRUE(load_robot(write_temp("ok.toml", robot_text("")), r, err)) << err.message;

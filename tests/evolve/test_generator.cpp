@@ -87,10 +87,13 @@ TEST(Generator, TheSameSeedGivesTheSamePrograms) {
 
 TEST(Generator, RandomDrawsAreUniformAndPlatformIndependent) {
   Rng r(1);
-  // The stream is fixed by the algorithm: these values hold on every platform.
-  const std::uint64_t first = r.next();
-  Rng again(1);
-  EXPECT_EQ(again.next(), first);
+  // The stream is fixed by the algorithm (SplitMix64 seeding, xoshiro256**,
+  // Lemire's bounded draw): these values must hold on every platform.
+  EXPECT_EQ(r.next(), 0xb3f2af6d0fc710c5ull);
+  EXPECT_EQ(r.next(), 0x853b559647364ceaull);
+  Rng bounded(7);
+  EXPECT_EQ(bounded.below(1000), 700u);
+  EXPECT_EQ(bounded.below(1000), 278u);
   int counts[7] = {};
   for (int i = 0; i < 70000; ++i) ++counts[r.below(7)];
   for (int c : counts) EXPECT_NEAR(c, 10000, 400);

@@ -14,8 +14,4 @@ struct CommandError : std::runtime_error {
 void add_eval_command(CLI::App& app);
 void add_generate_command(CLI::App& app);
 
-// Where configs/korebot.toml is when --config is not given: the source tree's
-// copy (the build knows it), so commands work from any folder.
-std::string default_robot_config();
-
 }  // namespace korevo::cli

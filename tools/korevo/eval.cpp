@@ -22,7 +22,7 @@ struct EvalOptions {
 void run_eval(const EvalOptions& o) {
   config::RobotSetup setup;
   config::ConfigError cerr;
-  if (!config::load_setup(o.config.empty() ? default_robot_config() : o.config, o.profile, setup, cerr))
+  if (!config::load_setup(o.config, o.profile, setup, cerr))
     throw CommandError(cerr.message);
   std::vector<desktop::GrayImage> frames(o.images.size());
   for (std::size_t k = 0; k < o.images.size(); ++k) {
@@ -80,12 +80,18 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("program", o->program, "program file (;; korevo-program 1)");
   cmd->add_option("--list", o->list, "program list instead: one expression a line; prints one line per program and "
                                      "image: program image omega_raw v_raw cycles");
-  cmd->add_option("--image", o->images, "gray image: PGM, PNG, or a raw .yuv YUV420 frame of the camera's size")
-      ->required();
-  cmd->add_option("--config", o->config, "robot description")->default_str("configs/korebot.toml");
+  cmd->add_option("--image", o->images, "gray image: PGM, PNG, or a raw .yuv YUV420 frame of the camera's size "
+                                       "(repeat for several)")
+      ->required()
+      ->allow_extra_args(false);  // --image A B: B is the program, as korevo-robot reads it
+  o->config = config::kDefaultRobotPath;
+  cmd->add_option("--config", o->config, "robot description, relative to the working directory")
+      ->capture_default_str();
   cmd->add_option("--profile", o->profile, "cost profile (default: the one the robot description names)");
   cmd->callback([o] {
-    if (o->program.empty() == o->list.empty()) throw CommandError("eval: give a PROGRAM or --list FILE, not both");
+    if (o->program.empty() == o->list.empty())
+      throw CommandError(o->program.empty() ? "eval: give a PROGRAM or --list FILE"
+                                            : "eval: give a PROGRAM or --list FILE, not both");
     run_eval(*o);
   });
 }

@@ -5,10 +5,6 @@
 #include "commands.hpp"
 #include "korevo/core/interpreter.hpp"
 
-namespace korevo::cli {
-std::string default_robot_config() { return KOREVO_SOURCE_DIR "/configs/korebot.toml"; }
-}  // namespace korevo::cli
-
 int main(int argc, char** argv) {
   CLI::App app{"korevo: evolve vision-based line-following controllers for the KoreBot"};
   app.set_version_flag("--version", std::string("korevo ") + KOREVO_VERSION + "\ninterpreter storage: " +

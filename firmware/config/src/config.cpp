@@ -3,6 +3,7 @@
 #include "korevo/core/limits.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <cstdio>
 #include <set>
 #include <sstream>
@@ -95,6 +96,10 @@ class Table {
 };
 
 bool parse_file(const std::string& path, toml::table& out, ConfigError& err) {
+  if (!std::ifstream(path)) {
+    err.message = path + ": cannot open";
+    return false;
+  }
   toml::parse_result r = toml::parse_file(path);
   if (!r) {
     const auto& e = r.error();
@@ -149,8 +154,10 @@ bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) 
     s.finish();
     if (!s.ok()) return false;
     if (r.wheelbase_m <= 0 || r.wheelbase_m > 10) return err.message = path + ": drive.wheelbase_m must be in (0, 10]", false;
-    if (r.max_wheel_speed_mps <= 0 || r.max_forward_speed_mps <= 0 || r.max_angular_speed_radps <= 0)
-      return err.message = path + ": drive: speed limits must be positive", false;
+    if (r.length_m <= 0 || r.width_m <= 0) return err.message = path + ": drive: length_m and width_m must be positive", false;
+    if (r.max_wheel_speed_mps <= 0 || r.max_forward_speed_mps <= 0 || r.max_angular_speed_radps <= 0 ||
+        r.max_wheel_speed_mps > 100 || r.max_forward_speed_mps > 100 || r.max_angular_speed_radps > 1000)
+      return err.message = path + ": drive: speed limits must be positive (and at most 100 m/s, 1000 rad/s)", false;
   }
   if (!t.ok()) return false;
   if (const toml::table* c = t.sub("camera", false)) {
@@ -178,6 +185,10 @@ bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) 
       return err.message = path + ": camera: width and height must be even and at most " + std::to_string(kMaxWidth) +
                            "x" + std::to_string(kMaxHeight), false;
     if (cam.fps < 1 || cam.fps > 120) return err.message = path + ": camera.fps must be in [1, 120]", false;
+    if (cam.height_m <= 0 || cam.tilt_deg < 0 || cam.tilt_deg >= 90 || cam.hfov_deg <= 0 || cam.hfov_deg >= 180 ||
+        cam.latency_ms < 0)
+      return err.message = path + ": camera: height_m > 0, tilt_deg in [0, 90), hfov_deg in (0, 180) and "
+                                  "latency_ms >= 0 are required", false;
   }
   if (!t.ok()) return false;
   if (const toml::table* m = t.sub("motors", false)) {
@@ -201,6 +212,12 @@ bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) 
     s.get("profile_acceleration", mot.profile_acceleration);
     s.finish();
     if (!s.ok()) return false;
+    if (mot.units_per_mps <= 0 || mot.lag_s < 0 || mot.acceleration_mps2 <= 0 || mot.command_latency_ms < 0 ||
+        mot.pid_kp < 0 || mot.pid_kd < 0 || mot.pid_ki < 0 || mot.sample_time <= 0 || mot.current_limit <= 0 ||
+        mot.profile_max_speed <= 0 || mot.profile_acceleration <= 0)
+      return err.message = path + ": motors: units_per_mps, acceleration_mps2, sample_time, current_limit and the "
+                                  "profile must be positive; lag_s, command_latency_ms and the PID gains not negative",
+             false;
     for (int a : {mot.left_address, mot.right_address})
       if (a < 0x03 || a > 0x77 || a == 0x20)
         return err.message = path + ": motors: I2C address " + std::to_string(a) +
@@ -232,7 +249,7 @@ bool load_profile(const std::string& path, CostProfile& p, ProfileInfo& info, Co
   if (!t.ok()) return false;
   if (info.kind != "estimated" && info.kind != "measured")
     return err.message = path + ": kind must be \"estimated\" or \"measured\"", false;
-  if (p.cpu_hz <= 0) return err.message = path + ": cpu_hz must be positive", false;
+  if (p.cpu_hz < 1'000'000) return err.message = path + ": cpu_hz must be at least 1000000", false;
 
   auto term = [&](Table& tab, const char* key, CostTerm& out) {
     const toml::table* e = tab.sub(key, true);
@@ -257,6 +274,8 @@ bool load_profile(const std::string& path, CostProfile& p, ProfileInfo& info, Co
     s.get("motor_command_us", p.motor_command_us, true);
     s.finish();
     if (!s.ok()) return false;
+    if (p.loop_overhead_cycles < 0 || p.motor_command_us < 0)
+      return err.message = path + ": loop: overhead_cycles and motor_command_us must not be negative", false;
   }
   if (!t.ok()) return false;
   if (const toml::table* o = t.sub("ops", true)) {
@@ -276,13 +295,18 @@ bool load_profile(const std::string& path, CostProfile& p, ProfileInfo& info, Co
 
 std::string format_profile(const CostProfile& p, const ProfileInfo& info) {
   std::ostringstream o;
-  auto num = [](double v) {
+  // q8 / 256 has at most 8 decimals: print them all (trailing zeros cut), so
+  // that the value reads back exactly.
+  auto exact_q8 = [](std::int32_t q8) {
     char b[32];
-    std::snprintf(b, sizeof b, "%.6g", v);
-    return std::string(b);
+    std::snprintf(b, sizeof b, "%.8f", q8 / 256.0);
+    std::string t = b;
+    while (t.back() == '0') t.pop_back();
+    if (t.back() == '.') t.pop_back();
+    return t;
   };
   auto term = [&](const CostTerm& t) {
-    return "{ base = " + std::to_string(t.base) + ", per_pixel = " + num(t.per_pixel_q8 / 256.0) + " }";
+    return "{ base = " + std::to_string(t.base) + ", per_pixel = " + exact_q8(t.per_pixel_q8) + " }";
   };
   o << "# korevo cost profile: XScale cycles per primitive (docs/cost-profile.md)\n";
   o << "format = \"korevo-cost-profile 1\"\n";

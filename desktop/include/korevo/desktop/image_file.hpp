@@ -1,19 +1,19 @@
 #pragma once
-// Gray images from files for the desktop commands: PGM, PNG or any format
-// OpenCV reads (converted to gray), or a raw .yuv YUV420 frame (its Y plane).
-#include <cstdint>
+// Gray images from files for the desktop commands. Binary PGM and raw .yuv
+// YUV420 frames go through the robot's own reader (korevo/core/gray_file.hpp),
+// so that `korevo eval` and `korevo-robot eval` see the same pixels; any other
+// format OpenCV reads (PNG, say) is converted to gray by OpenCV.
 #include <string>
-#include <vector>
+
+#include "korevo/core/gray_file.hpp"
 
 namespace korevo::desktop {
 
-struct GrayImage {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> pixels;  // row-major, width * height
-};
+using korevo::GrayImage;
 
 // `yuv_width` x `yuv_height` is the frame size assumed for .yuv files.
 bool load_gray_image(const std::string& path, int yuv_width, int yuv_height, GrayImage& out, std::string& err);
+// Writes an 8-bit gray image; the format follows the name's extension.
 bool save_gray_png(const std::string& path, const GrayImage& img, std::string& err);
 
 }  // namespace korevo::desktop

@@ -10,6 +10,11 @@
 
 namespace korevo::config {
 
+// The robot description every command reads unless told otherwise: relative
+// to the working directory, on the robot (next to korevo-robot) as on the
+// desktop (the project's root).
+inline constexpr const char* kDefaultRobotPath = "configs/korebot.toml";
+
 struct ConfigError {
   std::string message;  // "configs/korebot.toml:12:1: drive.wheelbase_m: expected a number"
 };

@@ -1,4 +1,4 @@
-#include "pgm.hpp"
+#include "korevo/core/gray_file.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -6,7 +6,7 @@
 
 #include "korevo/core/yuv420.hpp"
 
-namespace korevo::robot {
+namespace korevo {
 namespace {
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -33,7 +33,7 @@ bool pgm_int(const std::vector<std::uint8_t>& b, std::size_t& i, int& out) {
 
 }  // namespace
 
-bool read_gray_image(const std::string& path, int yuv_width, int yuv_height, GrayImage& out, std::string& err) {
+bool read_gray_file(const std::string& path, int yuv_width, int yuv_height, GrayImage& out, std::string& err) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return err = path + ": cannot open", false;
   const std::size_t limit = 16u << 20;
@@ -71,4 +71,4 @@ bool read_gray_image(const std::string& path, int yuv_width, int yuv_height, Gra
   return true;
 }
 
-}  // namespace korevo::robot
+}  // namespace korevo
