@@ -31,6 +31,11 @@ target_include_directories(korevo_config PUBLIC config/include)
 target_include_directories(korevo_config SYSTEM PRIVATE ${KOREVO_TOMLPP_INCLUDE})
 target_link_libraries(korevo_config PUBLIC korevo_core)
 
+# The controller loop shared by the robot and the simulation: core + HAL.
+add_library(korevo_controller STATIC controller/src/controller.cpp)
+target_include_directories(korevo_controller PUBLIC controller/include)
+target_link_libraries(korevo_controller PUBLIC korevo_core korevo_hal)
+
 # The robot program.
 add_executable(korevo-robot robot/main.cpp robot/eval_command.cpp)
 target_compile_definitions(korevo-robot PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")

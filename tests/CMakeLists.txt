@@ -25,6 +25,9 @@ korevo_test(test_program_text core/test_program_text.cpp)
 korevo_test(test_interpreter core/test_interpreter.cpp core/test_support.cpp core/test_images.cpp)
 korevo_test(test_kernels_reference core/test_kernels_reference.cpp core/test_support.cpp core/test_images.cpp)
 korevo_test(test_no_allocation core/test_no_allocation.cpp core/test_support.cpp core/test_images.cpp)
+target_link_libraries(test_no_allocation PRIVATE korevo_controller)
+korevo_test(test_controller controller/test_controller.cpp core/test_support.cpp core/test_images.cpp)
+target_link_libraries(test_controller PRIVATE korevo_controller)
 
 if(CMAKE_CROSSCOMPILING)
   # The interpreter's ARM objects must not call libgcc's soft-float routines.

@@ -8,6 +8,8 @@
 #include <new>
 #include <vector>
 
+#include "../controller/test_board.hpp"
+#include "korevo/controller/controller.hpp"
 #include "korevo/core/interpreter.hpp"
 #include "test_support.hpp"
 
@@ -54,6 +56,23 @@ TEST(NoAllocation, EvaluationMakesNoHeapAllocation) {
   // The counter works: an allocation outside evaluation is seen.
   auto probe = std::make_unique<int>(1);
   EXPECT_GT(g_allocations.load() - before, during);
+}
+
+TEST(NoAllocation, ControllerStepsMakeNoHeapAllocation) {
+  test::ManualClock clock;
+  test::TestRng rng(4);
+  test::PeriodicCamera camera(clock, test::yuv_from_gray(test::line_image(rng, 160, 120), 160, 120), 160, 120, 33'333);
+  test::RecordingMotors motors;
+  auto interp = std::make_unique<Interpreter>(test::counting_profile());
+  controller::Controller ctl(hal::Board{camera, motors, clock}, *interp, {});
+  std::vector<std::unique_ptr<Program>> programs;
+  for (const std::string& e : test::every_signature_programs()) programs.push_back(test::program(e));
+  const long before = g_allocations.load();
+  int ok = 0;
+  for (int round = 0; round < 2; ++round)
+    for (const auto& p : programs) ok += ctl.step(*p).status == controller::StepStatus::Ok;
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(ok, 2 * static_cast<int>(programs.size()));
 }
 
 }  // namespace

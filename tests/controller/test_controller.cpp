@@ -1,0 +1,119 @@
+// The controller loop: the newest frame, the program, equation 3, the
+// motors; robot time advanced by the profile's costs; faults stop the motors.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "../core/test_support.hpp"
+#include "korevo/controller/controller.hpp"
+#include "test_board.hpp"
+
+namespace korevo {
+namespace {
+
+using controller::Controller;
+using controller::StepStatus;
+
+struct Rig {
+  explicit Rig(std::int64_t period_us = 33'333) {
+    test::TestRng rng(9);
+    camera = std::make_unique<test::PeriodicCamera>(clock, test::yuv_from_gray(test::line_image(rng, 160, 120), 160, 120),
+                                                    160, 120, period_us);
+    CostProfile p = test::counting_profile();
+    p.cpu_hz = 400'000'000;
+    p.frame_readout = {1000, 256};     // 1000 + 19200 cycles
+    p.loop_overhead_cycles = 4000;
+    p.motor_command_us = 1000;
+    interp = std::make_unique<Interpreter>(p);
+    cfg.limits = {kOne / 10, kOne * 3 / 10, 6 * kOne, kOne * 3 / 10};
+    ctl = std::make_unique<Controller>(hal::Board{*camera, motors, clock}, *interp, cfg);
+  }
+  test::ManualClock clock;
+  std::unique_ptr<test::PeriodicCamera> camera;
+  test::RecordingMotors motors;
+  std::unique_ptr<Interpreter> interp;
+  controller::ControllerConfig cfg;
+  std::unique_ptr<Controller> ctl;
+};
+
+TEST(Controller, CommandsTheMotorsByEquation3) {
+  Rig rig;
+  const auto p = test::program("(ROOT 1 0.2)");  // omega 1 rad/s, V 0.2 m/s
+  const auto r = rig.ctl->step(*p);
+  ASSERT_EQ(r.status, StepStatus::Ok);
+  const DriveCommand want = drive_command(kOne, 13107, rig.cfg.limits);
+  EXPECT_EQ(rig.motors.left, want.left);
+  EXPECT_EQ(rig.motors.right, want.right);
+  EXPECT_LT(rig.motors.left, rig.motors.right);  // a left turn
+  EXPECT_EQ(rig.motors.commands, 1);
+}
+
+TEST(Controller, RobotTimeAdvancesByTheProfilesCosts) {
+  Rig rig;
+  const auto p = test::program("(ROOT (CoGH (THRESH IMAGE 60)) 0.2)");
+  const auto r = rig.ctl->step(*p);
+  ASSERT_EQ(r.status, StepStatus::Ok);
+  EXPECT_EQ(r.sequence, 0u);
+  EXPECT_EQ(r.start_us, 0);
+  // Frame read-out, then program and loop overhead, then 1000 us of I2C; each
+  // part converted to microseconds at 400 MHz on its own (integer division).
+  EXPECT_GT(r.program_cycles, 19200);  // THRESH and CoGH over 19200 pixels
+  const std::int64_t us = (1000 + 19200) / 400 + (r.program_cycles + 4000) / 400 + 1000;
+  EXPECT_EQ(r.end_us, us);
+  EXPECT_EQ(rig.clock.now, r.end_us);
+}
+
+TEST(Controller, TakesTheNewestFrameAndNeverOneFromTheFuture) {
+  Rig rig;
+  const auto fast = test::program("(ROOT 0 0.1)");
+  // A fast program waits for each frame: consecutive sequences.
+  for (std::uint32_t k = 0; k < 3; ++k) {
+    const auto r = rig.ctl->step(*fast);
+    ASSERT_EQ(r.status, StepStatus::Ok);
+    EXPECT_EQ(r.sequence, k);
+    EXPECT_LE(r.capture_us, r.start_us);
+  }
+  // A program that costs 100 ms of robot time skips frames.
+  rig.clock.elapse(40'000'000, 400'000'000);  // 100 ms pass
+  const auto r = rig.ctl->step(*fast);
+  ASSERT_EQ(r.status, StepStatus::Ok);
+  EXPECT_GT(r.sequence, 3u);
+  EXPECT_LE(r.capture_us, r.start_us);
+  EXPECT_GT(r.capture_us + 33'333, r.start_us);  // the newest one captured by then
+}
+
+TEST(Controller, FaultsStopTheMotors) {
+  Rig rig;
+  const auto p = test::program("(ROOT 0 0.2)");
+  ASSERT_EQ(rig.ctl->step(*p).status, StepStatus::Ok);
+  EXPECT_NE(rig.motors.left, 0);
+  rig.camera->stalled = true;
+  const auto t = rig.ctl->step(*p);
+  EXPECT_EQ(t.status, StepStatus::CameraTimeout);
+  EXPECT_EQ(rig.motors.left, 0);
+  EXPECT_EQ(rig.motors.stops, 1);
+  EXPECT_EQ(t.end_us - t.start_us, 0);
+  rig.camera->stalled = false;
+  rig.camera->fault = true;
+  EXPECT_EQ(rig.ctl->step(*p).status, StepStatus::CameraFault);
+  EXPECT_EQ(rig.motors.stops, 2);
+  rig.camera->fault = false;
+  rig.motors.refuse = true;
+  EXPECT_EQ(rig.ctl->step(*p).status, StepStatus::MotorFault);
+  EXPECT_EQ(rig.motors.stops, 3);
+  EXPECT_EQ(rig.motors.left, 0);
+}
+
+TEST(Controller, RefusesFramesItCannotRead) {
+  test::ManualClock clock;
+  test::PeriodicCamera short_frames(clock, std::vector<std::uint8_t>(100, 0), 160, 120, 33'333);
+  test::RecordingMotors motors;
+  Interpreter interp(test::counting_profile());
+  Controller ctl(hal::Board{short_frames, motors, clock}, interp, {});
+  EXPECT_EQ(ctl.step(*test::program("(ROOT 0 0.2)")).status, StepStatus::BadFrame);
+  EXPECT_EQ(motors.stops, 1);
+  EXPECT_EQ(motors.commands, 0);
+}
+
+}  // namespace
+}  // namespace korevo
