@@ -315,6 +315,17 @@ KOREVO_INLINE Elem sat_sub16(Elem a, Elem b) {
   return static_cast<Elem>(static_cast<std::int16_t>(overflow) < 0 ? saturated : r);
 }
 
+// Saturating product from its low and high 16-bit halves (what vector units
+// multiply natively): in range exactly when the high half is the low half's
+// sign extension. Equal to sat_elem(a * b).
+KOREVO_INLINE Elem sat_mul16(Elem a, Elem b) {
+  const std::int32_t p = std::int32_t{a} * b;
+  const auto lo = static_cast<std::int16_t>(p);
+  const auto hi = static_cast<std::int16_t>(p >> 16);
+  const auto saturated = static_cast<std::int16_t>((hi >> 15) ^ 0x7FFF);
+  return hi == static_cast<std::int16_t>(lo >> 15) ? lo : saturated;
+}
+
 KOREVO_INLINE Elem div_elem(std::int32_t a, std::int32_t b) {
   if (b == 0) return 1;
   return sat_elem(static_cast<std::int32_t>(div_round(a, b)));
@@ -370,7 +381,10 @@ KOREVO_VECTOR_CLONES void arith_mm(Arith op, const Elem* a, const Elem* b, int n
         for (int i = 0; i < n; ++i) out[i] = sat_elem(a[i] - b[i]);
       break;
     case Arith::Mul:
-      for (int i = 0; i < n; ++i) out[i] = sat_elem(a[i] * b[i]);
+      if constexpr (kVectorUnit)
+        for (int i = 0; i < n; ++i) out[i] = sat_mul16(a[i], b[i]);
+      else
+        for (int i = 0; i < n; ++i) out[i] = sat_elem(a[i] * b[i]);
       break;
     case Arith::Div:
       for (int i = 0; i < n; ++i) out[i] = div_elem(a[i], b[i]);
