@@ -1,0 +1,58 @@
+#include "korevo/config/eval_session.hpp"
+
+#include <fstream>
+#include <memory>
+
+#include "korevo/core/eval_report.hpp"
+#include "korevo/core/interpreter.hpp"
+#include "korevo/core/program_text.hpp"
+
+namespace korevo::config {
+
+bool run_eval(const RobotSetup& setup, const EvalRequest& req, std::FILE* out, std::string& err) {
+  if (req.frames.empty() || req.frames.size() != req.frame_names.size()) return err = "no image to evaluate on", false;
+  auto interp = std::make_unique<Interpreter>(setup.profile);
+  auto program = std::make_unique<Program>();
+  auto set_frame = [&](std::size_t k) {
+    const GrayImage& g = req.frames[k];
+    if (interp->set_image(g.pixels.data(), g.width, g.height, g.width)) return true;
+    err = req.frame_names[k] + ": image " + std::to_string(g.width) + "x" + std::to_string(g.height) +
+          " exceeds the interpreter's " + std::to_string(kMaxWidth) + "x" + std::to_string(kMaxHeight);
+    return false;
+  };
+
+  if (!req.program_path.empty()) {
+    LoadError le;
+    if (!load_program_file(req.program_path, *program, le)) return err = le.to_string(req.program_path), false;
+    if (!set_frame(0)) return false;
+    const EvalResult r = interp->run(*program);
+    const DriveCommand c = drive_command(r.omega, r.v, setup.robot.drive_limits());
+    std::fputs(format_eval_report(r, c, interp->image_cycles(), setup.profile).c_str(), out);
+    if (!r.ok) return err = "evaluation failed", false;
+    return true;
+  }
+
+  std::ifstream list(req.list_path);
+  if (!list) return err = req.list_path + ": cannot open", false;
+  std::string line;
+  int index = 0, line_no = 0;
+  while (std::getline(list, line)) {
+    ++line_no;
+    if (is_list_filler(line)) continue;
+    LoadError le;
+    if (!parse_expression(line, *program, le)) {
+      le.line = line_no;
+      return err = le.to_string(req.list_path), false;
+    }
+    for (std::size_t k = 0; k < req.frames.size(); ++k) {
+      if (!set_frame(k)) return false;
+      std::fputs(format_eval_line(index, static_cast<int>(k), interp->run(*program)).c_str(), out);
+    }
+    ++index;
+  }
+  if (list.bad()) return err = req.list_path + ": read error", false;
+  if (line_no == 0 && !list.eof()) return err = req.list_path + ": not a readable file", false;
+  return true;
+}
+
+}  // namespace korevo::config
