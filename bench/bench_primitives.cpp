@@ -190,7 +190,7 @@ void BM_korevo_random_programs(benchmark::State& st) {
   auto interp = std::make_unique<Interpreter>(CostProfile{});
   interp->set_image(frame8().data, kW, kH, kW);
   std::vector<std::unique_ptr<Program>> programs;
-  evolve::Rng rng(1);
+  Rng rng(1);
   evolve::GeneratorConfig cfg;
   for (int i = 0; i < 200; ++i) {
     programs.push_back(std::make_unique<Program>());

@@ -18,6 +18,8 @@ packages=(
   libtomlplusplus-dev
   # command lines
   libcli11-dev
+  # desktop geometry (the simulated world)
+  libeigen3-dev
 )
 
 missing=()

@@ -30,7 +30,7 @@ void add_generate_command(CLI::App& app) {
     evolve::GeneratorConfig cfg;
     cfg.min_depth = o->min_depth;
     cfg.max_depth = o->max_depth;
-    evolve::Rng rng(o->seed);
+    Rng rng(o->seed);
     auto p = std::make_unique<Program>();
     std::ofstream file;
     if (!o->out.empty()) {

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   korevo::cli::add_eval_command(app);
   korevo::cli::add_generate_command(app);
+  korevo::cli::add_arena_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,7 +6,7 @@
 
 #include "korevo/core/fixed.hpp"
 #include "korevo/core/program.hpp"
-#include "korevo/evolve/random.hpp"
+#include "korevo/core/random.hpp"
 
 namespace korevo::evolve {
 

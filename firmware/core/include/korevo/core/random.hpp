@@ -1,10 +1,12 @@
 #pragma once
-// The evolver's random numbers: xoshiro256** seeded through SplitMix64, with
-// its own bounded and real draws, so that a seed gives the same stream with any
-// compiler and standard library (std::uniform_*_distribution may differ).
+// korevo's random numbers (worlds, evolution): xoshiro256** seeded through
+// SplitMix64, with its own bounded and real draws, so that a seed gives the
+// same stream with any compiler and standard library
+// (std::uniform_*_distribution may differ). Header-only; not used by the
+// interpreter.
 #include <cstdint>
 
-namespace korevo::evolve {
+namespace korevo {
 
 class Rng {
  public:
@@ -78,4 +80,4 @@ class Rng {
   std::uint64_t s_[4];
 };
 
-}  // namespace korevo::evolve
+}  // namespace korevo

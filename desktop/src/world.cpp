@@ -1,0 +1,101 @@
+#include "korevo/desktop/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "korevo/core/random.hpp"
+
+namespace korevo::desktop {
+namespace {
+
+double uniform(Rng& rng, double lo, double hi) { return lo + (hi - lo) * rng.unit(); }
+
+NurbsCurve random_line(Rng& rng, const WorldConfig& c) {
+  // Control points on a noisy arc around the centre: a start angle, a sweep,
+  // and for each point a radius, all uniform in their ranges.
+  const double start = uniform(rng, 0.0, 2 * M_PI);
+  const double sweep = uniform(rng, c.line_sweep_min_deg, c.line_sweep_max_deg) * M_PI / 180;
+  const double direction = rng.chance(0.5) ? 1.0 : -1.0;
+  std::vector<Vec2> control;
+  std::vector<double> weights;
+  for (int i = 0; i < c.line_control_points; ++i) {
+    const double a = start + direction * sweep * i / (c.line_control_points - 1);
+    const double r = uniform(rng, c.line_radius_min_m, c.line_radius_max_m);
+    control.emplace_back(r * std::cos(a), r * std::sin(a));
+    weights.push_back(uniform(rng, c.line_weight_min, c.line_weight_max));
+  }
+  return NurbsCurve::clamped_uniform(std::move(control), std::move(weights), 3);
+}
+
+}  // namespace
+
+World generate_world(std::uint64_t seed, const WorldConfig& c) {
+  Rng rng(seed);
+  World w{random_line(rng, c), {}, {}, {}, c, seed};
+  const double length = w.line.length();
+  for (int k = 0; k <= c.segments; ++k) w.segment_u.push_back(w.line.parameter_at(length * k / c.segments));
+  for (int k = 0; k < c.segments; ++k)
+    for (int j = 0; j < 8; ++j) {
+      const double u = w.segment_u[k] + (w.segment_u[k + 1] - w.segment_u[k]) * j / 8;
+      w.polyline.push_back(w.line.point(u));
+    }
+  w.polyline.push_back(w.line.point(w.line.u_max()));
+  const double half = c.floor_size_m / 2;
+  for (int i = 0; i < c.spot_count; ++i) {
+    Spot s;
+    s.centre = Vec2(uniform(rng, -half, half), uniform(rng, -half, half));
+    s.radius = uniform(rng, c.spot_radius_min_m, c.spot_radius_max_m);
+    s.gray = static_cast<int>(rng.between(c.spot_gray_min, c.spot_gray_max));
+    w.spots.push_back(s);
+  }
+  return w;
+}
+
+GrayImage render_floor(const World& w, double ppm) {
+  const WorldConfig& c = w.config;
+  const int n = std::max(1, static_cast<int>(std::lround(c.floor_size_m * ppm)));
+  const double half = c.floor_size_m / 2, px = c.floor_size_m / n;
+  GrayImage img{n, n, std::vector<std::uint8_t>(static_cast<std::size_t>(n) * n)};
+  std::vector<double> gray(static_cast<std::size_t>(n) * n, c.floor_gray);
+  auto centre_of = [&](int col, int row) { return Vec2(-half + (col + 0.5) * px, half - (row + 0.5) * px); };
+  for (const Spot& s : w.spots) {  // spots overlap: the darker wins
+    const int c0 = std::max(0, static_cast<int>((s.centre.x() - s.radius + half) / px));
+    const int c1 = std::min(n - 1, static_cast<int>((s.centre.x() + s.radius + half) / px));
+    const int r0 = std::max(0, static_cast<int>((half - s.centre.y() - s.radius) / px));
+    const int r1 = std::min(n - 1, static_cast<int>((half - s.centre.y() + s.radius) / px));
+    for (int row = r0; row <= r1; ++row)
+      for (int col = c0; col <= c1; ++col) {
+        const double d = (centre_of(col, row) - s.centre).norm();
+        const double cover = std::clamp(0.5 + (s.radius - d) / px, 0.0, 1.0);
+        double& g = gray[static_cast<std::size_t>(row) * n + col];
+        g = std::min(g, c.floor_gray + cover * (s.gray - c.floor_gray));
+      }
+  }
+  // The line: the distance from each nearby pixel centre to the polyline.
+  std::vector<double> dist(static_cast<std::size_t>(n) * n, 1e9);
+  const double reach = c.line_width_m / 2 + 2 * px;
+  for (std::size_t i = 0; i + 1 < w.polyline.size(); ++i) {
+    const Vec2 a = w.polyline[i], b = w.polyline[i + 1];
+    const int c0 = std::max(0, static_cast<int>((std::min(a.x(), b.x()) - reach + half) / px));
+    const int c1 = std::min(n - 1, static_cast<int>((std::max(a.x(), b.x()) + reach + half) / px));
+    const int r0 = std::max(0, static_cast<int>((half - std::max(a.y(), b.y()) - reach) / px));
+    const int r1 = std::min(n - 1, static_cast<int>((half - std::min(a.y(), b.y()) + reach) / px));
+    const Vec2 ab = b - a;
+    const double len2 = std::max(ab.squaredNorm(), 1e-18);
+    for (int row = r0; row <= r1; ++row)
+      for (int col = c0; col <= c1; ++col) {
+        const Vec2 p = centre_of(col, row);
+        const double t = std::clamp((p - a).dot(ab) / len2, 0.0, 1.0);
+        double& d = dist[static_cast<std::size_t>(row) * n + col];
+        d = std::min(d, (p - (a + t * ab)).norm());
+      }
+  }
+  for (std::size_t i = 0; i < gray.size(); ++i) {
+    const double cover = std::clamp(0.5 + (c.line_width_m / 2 - dist[i]) / px, 0.0, 1.0);
+    const double g = gray[i] + cover * (c.line_gray - gray[i]);
+    img.pixels[i] = static_cast<std::uint8_t>(std::clamp(std::lround(g), 0L, 255L));
+  }
+  return img;
+}
+
+}  // namespace korevo::desktop
