@@ -1,6 +1,6 @@
 # Benchmarks (Google Benchmark): not run by ctest for their numbers; a smoke
 # test only checks that they still run.
 find_package(benchmark REQUIRED)
-add_executable(korevo-bench bench_primitives.cpp)
-target_link_libraries(korevo-bench PRIVATE korevo_core korevo_evolve benchmark::benchmark OpenCV::core OpenCV::imgproc)
+add_executable(korevo-bench bench_primitives.cpp bench_camera.cpp)
+target_link_libraries(korevo-bench PRIVATE korevo_core korevo_evolve korevo_desktop benchmark::benchmark OpenCV::core OpenCV::imgproc)
 add_test(NAME bench_smoke COMMAND korevo-bench --benchmark_min_time=0.001 --benchmark_filter=MEDIAN|programs)

@@ -42,7 +42,7 @@ korevo_test(test_kernels_opencv core/test_kernels_opencv.cpp core/test_support.c
 target_link_libraries(test_kernels_opencv PRIVATE OpenCV::core OpenCV::imgproc)
 korevo_test(test_generator evolve/test_generator.cpp)
 target_link_libraries(test_generator PRIVATE korevo_evolve)
-korevo_test(test_world desktop/test_world.cpp)
+korevo_test(test_world desktop/test_world.cpp desktop/test_planar_camera.cpp)
 target_link_libraries(test_world PRIVATE korevo_desktop)
 korevo_test(test_image_file desktop/test_image_file.cpp)
 target_link_libraries(test_image_file PRIVATE korevo_desktop)

@@ -8,7 +8,7 @@ if(CMAKE_CROSSCOMPILING)
 endif()
 
 find_package(CLI11 CONFIG REQUIRED)
-add_executable(korevo korevo/main.cpp korevo/eval.cpp korevo/generate.cpp korevo/arena.cpp)
+add_executable(korevo korevo/main.cpp korevo/eval.cpp korevo/generate.cpp korevo/arena.cpp korevo/render.cpp)
 target_compile_definitions(korevo PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(korevo PRIVATE korevo_core korevo_config korevo_desktop korevo_evolve CLI11::CLI11)
 

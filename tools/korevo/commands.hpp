@@ -14,5 +14,6 @@ struct CommandError : std::runtime_error {
 void add_eval_command(CLI::App& app);
 void add_generate_command(CLI::App& app);
 void add_arena_command(CLI::App& app);
+void add_render_command(CLI::App& app);
 
 }  // namespace korevo::cli

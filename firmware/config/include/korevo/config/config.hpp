@@ -24,7 +24,7 @@ struct CameraDescription {
   int width = 160, height = 120;
   int fps = 30;
   double height_m = 0.10;        // lens above the floor
-  double tilt_deg = 30.0;        // below the horizontal
+  double tilt_deg = 12.0;        // below the horizontal
   double hfov_deg = 50.0;        // horizontal field of view
   double latency_ms = 33.0;      // capture to delivery
   int exposure = -1, gain = -1, white_balance = -1;  // fixed controls; -1 leaves the driver's value

@@ -1,0 +1,31 @@
+// The planar camera: 160x120 YUV420 frames a second, one thread, from poses
+// that move across a seeded world (docs/benchmarks.md).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <vector>
+
+#include "korevo/core/yuv420.hpp"
+#include "korevo/desktop/planar_camera.hpp"
+
+namespace {
+
+void BM_planar_camera(benchmark::State& st) {
+  using namespace korevo::desktop;
+  const World world = generate_world(4);
+  const PlanarCamera camera(world, CameraGeometry{});
+  ViewSettings view;
+  view.fog = st.range(0) != 0;
+  std::vector<std::uint8_t> frame(korevo::yuv420_bytes(160, 120, 160));
+  int k = 0;
+  for (auto _ : st) {
+    const double a = 0.01 * (k++ % 600);
+    camera.render_yuv420(Pose{1.2 * std::cos(a), 1.2 * std::sin(a), a + M_PI / 2}, view, frame.data());
+    benchmark::DoNotOptimize(frame.data());
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+}  // namespace
+
+BENCHMARK(BM_planar_camera)->Name("camera/planar")->Arg(0)->Arg(1);

@@ -1,0 +1,93 @@
+// The planar camera against the geometry it models: the horizon row, the
+// ground point of the optical axis, fog by depth, YUV420 output.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "korevo/core/yuv420.hpp"
+#include "korevo/desktop/planar_camera.hpp"
+
+namespace korevo::desktop {
+namespace {
+
+// A world with no spots and a straight east-west line along y = 0.
+World straight_line_world() {
+  WorldConfig cfg;
+  cfg.spot_count = 0;
+  World w = generate_world(1, cfg);
+  NurbsCurve line({Vec2(-2, 0), Vec2(2, 0)}, {1.0, 1.0}, {0, 0, 1, 1}, 1);
+  std::vector<Vec2> poly;
+  for (int i = 0; i <= 400; ++i) poly.push_back(line.point(i / 400.0));
+  return World{line, {}, poly, {}, cfg, 1};
+}
+
+constexpr double kTilt = 12.0, kHeight = 0.10;
+
+TEST(PlanarCamera, HorizonRowMatchesTheTilt) {
+  const World w = straight_line_world();
+  const PlanarCamera cam(w, CameraGeometry{160, 120, kHeight, kTilt, 50.0, 0.0});
+  ViewSettings view;
+  view.background_gray = 0;
+  std::vector<std::uint8_t> img(160 * 120);
+  cam.render_gray(Pose{0, -1.5, M_PI / 2}, view, img.data());
+  // Rows whose ray points at or above the horizon: v + 0.5 - 60 <= -f tan(tilt).
+  const double f = 80 / std::tan(25 * M_PI / 180);
+  const int horizon = static_cast<int>(std::floor(60 - 0.5 - f * std::tan(kTilt * M_PI / 180)));  // last sky row
+  ASSERT_EQ(horizon, 23);
+  for (int u = 0; u < 160; ++u) {
+    for (int v = 0; v <= horizon; ++v) ASSERT_EQ(img[v * 160 + u], 0) << u << "," << v;
+    // Just below the horizon the floor is farther than its edge (4 m ahead):
+    // still background. Row 30 looks 1.05 m ahead: floor.
+    EXPECT_EQ(img[(horizon + 1) * 160 + u], 0) << u;
+    EXPECT_GT(img[30 * 160 + u], 50) << u;
+  }
+}
+
+TEST(PlanarCamera, TheOpticalAxisMeetsTheFloorWhereGeometrySays) {
+  const World w = straight_line_world();
+  const PlanarCamera cam(w, CameraGeometry{160, 120, kHeight, kTilt, 50.0, 0.0});
+  const ViewSettings view;
+  std::vector<std::uint8_t> img(160 * 120);
+  // Facing north, the axis meets the floor h / tan(tilt) ahead; the line is there.
+  const double ahead = kHeight / std::tan(kTilt * M_PI / 180);
+  cam.render_gray(Pose{0.3, -ahead, M_PI / 2}, view, img.data());
+  // The 2 cm line spans about two rows there: the darkest of rows 58..62.
+  int darkest = 255;
+  for (int v = 58; v <= 62; ++v) darkest = std::min<int>(darkest, img[v * 160 + 80]);
+  EXPECT_LT(darkest, 60);               // on the line
+  EXPECT_GT(img[119 * 160 + 80], 190);  // clear floor in front of the robot
+  cam.render_gray(Pose{0.3, -ahead - 0.15, M_PI / 2}, view, img.data());
+  EXPECT_GT(img[60 * 160 + 80], 190);   // 15 cm further back: floor at the centre
+}
+
+TEST(PlanarCamera, FogBlendsTowardsTheBackgroundWithDepth) {
+  const World w = straight_line_world();
+  const PlanarCamera cam(w, CameraGeometry{160, 120, kHeight, kTilt, 50.0, 0.0});
+  ViewSettings clear, fog;
+  clear.background_gray = fog.background_gray = 0;
+  fog.fog = true;
+  std::vector<std::uint8_t> a(160 * 120), b(160 * 120);
+  const Pose pose{0.5, -1.5, M_PI / 2};
+  cam.render_gray(pose, clear, a.data());
+  cam.render_gray(pose, fog, b.data());
+  EXPECT_EQ(a[119 * 160 + 80], b[119 * 160 + 80]);  // nearer than fog_start
+  EXPECT_LT(b[30 * 160 + 80], a[30 * 160 + 80] / 2);  // far: mostly background
+  EXPECT_LT(b[30 * 160 + 80], b[80 * 160 + 80]);
+}
+
+TEST(PlanarCamera, FramesAreYuv420WithVideoRangeLuma) {
+  const World w = straight_line_world();
+  const PlanarCamera cam(w, CameraGeometry{});
+  std::vector<std::uint8_t> gray(160 * 120), frame(yuv420_bytes(160, 120, 160));
+  const Pose pose{0, -0.5, M_PI / 2};
+  cam.render_gray(pose, {}, gray.data());
+  cam.render_yuv420(pose, {}, frame.data());
+  for (int i = 0; i < 160 * 120; ++i) ASSERT_EQ(frame[i], bt601_luma(gray[i]));
+  for (std::size_t i = 160 * 120; i < frame.size(); ++i) ASSERT_EQ(frame[i], 128);
+  EXPECT_EQ(bt601_luma(0), 16);
+  EXPECT_EQ(bt601_luma(255), 235);
+}
+
+}  // namespace
+}  // namespace korevo::desktop

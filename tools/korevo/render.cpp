@@ -1,0 +1,68 @@
+// korevo render: the robot's camera view at a pose in a seeded world, like
+// figures 3 and 4 of the paper.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include "commands.hpp"
+#include "korevo/config/config.hpp"
+#include "korevo/core/yuv420.hpp"
+#include "korevo/desktop/image_file.hpp"
+#include "korevo/desktop/planar_camera.hpp"
+
+namespace korevo::cli {
+
+void add_render_command(CLI::App& app) {
+  struct Options {
+    std::string pose, camera = "planar", background = "gray", config = config::kDefaultRobotPath, out;
+    std::uint64_t seed = 1;
+    bool fog = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("render", "Render the robot camera's view at a pose in a seeded world; writes "
+                                               "the Y plane the program sees (PNG, PGM) or the whole YUV420 frame (.yuv)");
+  cmd->add_option("--pose", o->pose, "X,Y,HEADING: metres from the floor's centre, heading in degrees "
+                                     "counter-clockwise from east")->required();
+  cmd->add_option("--seed", o->seed, "world seed")->capture_default_str();
+  cmd->add_option("--camera", o->camera, "renderer: planar (the OSMesa renderer comes with the desktop-twin issue)")
+      ->check(CLI::IsMember({"planar"}))->capture_default_str();
+  cmd->add_option("--background", o->background, "outside the floor: gray (first stage) or black")
+      ->check(CLI::IsMember({"gray", "black"}))->capture_default_str();
+  cmd->add_flag("--fog", o->fog, "linear fog towards the background with depth");
+  cmd->add_option("--config", o->config, "robot description (camera geometry)")->capture_default_str();
+  cmd->add_option("--out", o->out, "output: .png or .pgm (Y plane), or .yuv (YUV420 frame)")->required();
+  cmd->callback([o] {
+    desktop::Pose pose;
+    double heading_deg = 0;
+    char c1 = 0, c2 = 0;
+    if (std::sscanf(o->pose.c_str(), "%lf%c%lf%c%lf", &pose.x, &c1, &pose.y, &c2, &heading_deg) != 5 || c1 != ',' ||
+        c2 != ',' || !std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(heading_deg))
+      throw CommandError("render: --pose must be X,Y,HEADING, got '" + o->pose + "'");
+    pose.heading = heading_deg * M_PI / 180;
+    config::RobotDescription robot;
+    config::ConfigError cerr;
+    if (!config::load_robot(o->config, robot, cerr)) throw CommandError(cerr.message);
+    const desktop::World world = desktop::generate_world(o->seed);
+    const config::CameraDescription& cd = robot.camera;
+    const desktop::CameraGeometry geometry{cd.width, cd.height, cd.height_m, cd.tilt_deg, cd.hfov_deg, 0.0};
+    const desktop::PlanarCamera camera(world, geometry);
+    desktop::ViewSettings view;
+    view.background_gray = o->background == "black" ? world.config.background_gray_black
+                                                     : world.config.background_gray_medium;
+    view.fog = o->fog;
+    std::vector<std::uint8_t> frame(yuv420_bytes(cd.width, cd.height, cd.width));
+    camera.render_yuv420(pose, view, frame.data());
+    if (o->out.size() > 4 && o->out.compare(o->out.size() - 4, 4, ".yuv") == 0) {
+      std::ofstream f(o->out, std::ios::binary);
+      f.write(reinterpret_cast<const char*>(frame.data()), static_cast<std::streamsize>(frame.size()));
+      if (!f) throw CommandError(o->out + ": cannot write");
+    } else {
+      const GrayImage y{cd.width, cd.height, std::vector<std::uint8_t>(frame.begin(), frame.begin() + cd.width * cd.height)};
+      std::string err;
+      if (!desktop::save_gray_png(o->out, y, err)) throw CommandError(err);
+    }
+  });
+}
+
+}  // namespace korevo::cli
