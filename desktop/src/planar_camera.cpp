@@ -30,37 +30,25 @@ PlanarCamera::PlanarCamera(const World& world, const CameraGeometry& g, double t
     size = half;
   }
   focal_px_ = (g.width / 2.0) / std::tan(g.hfov_deg * M_PI / 360);
-  ray_right_.resize(static_cast<std::size_t>(g.width) * g.height);
-  ray_down_.resize(ray_right_.size());
-  for (int v = 0; v < g.height; ++v)
-    for (int u = 0; u < g.width; ++u) {
-      ray_right_[static_cast<std::size_t>(v) * g.width + u] = (u + 0.5 - g.width / 2.0) / focal_px_;
-      ray_down_[static_cast<std::size_t>(v) * g.width + u] = (v + 0.5 - g.height / 2.0) / focal_px_;
-    }
 }
 
-double PlanarCamera::sample(double x, double y, double footprint_m) const {
-  if (std::abs(x) >= floor_half_ || std::abs(y) >= floor_half_) return -1;
-  // Level whose texel matches the footprint; linear between two levels.
-  const double lod = std::max(0.0, std::log2(std::max(footprint_m * texels_per_m_, 1e-9)));
-  const int l0 = std::min(static_cast<int>(lod), static_cast<int>(levels_.size()) - 1);
-  const int l1 = std::min(l0 + 1, static_cast<int>(levels_.size()) - 1);
-  const double frac = std::min(1.0, lod - l0);
-  auto bilinear = [&](int l) {
-    const int n = level_size_[l];
-    const double scale = n / (2 * floor_half_);
-    const double fx = (x + floor_half_) * scale - 0.5, fy = (floor_half_ - y) * scale - 0.5;
-    const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
-    const double ax = fx - x0, ay = fy - y0;
-    auto at = [&](int c, int r) {
-      c = std::clamp(c, 0, n - 1);
-      r = std::clamp(r, 0, n - 1);
-      return static_cast<double>(levels_[l][static_cast<std::size_t>(r) * n + c]);
-    };
-    return (1 - ay) * ((1 - ax) * at(x0, y0) + ax * at(x0 + 1, y0)) + ay * ((1 - ax) * at(x0, y0 + 1) + ax * at(x0 + 1, y0 + 1));
-  };
-  const double a = bilinear(l0);
-  return l1 == l0 ? a : a + frac * (bilinear(l1) - a);
+double PlanarCamera::bilinear(int l, double x, double y) const {
+  const int n = level_size_[l];
+  const double scale = n / (2 * floor_half_);
+  const double fx = (x + floor_half_) * scale - 0.5, fy = (floor_half_ - y) * scale - 0.5;
+  const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+  const double ax = fx - x0, ay = fy - y0;
+  const float* t = levels_[l].data();
+  const int c0 = std::clamp(x0, 0, n - 1), c1 = std::clamp(x0 + 1, 0, n - 1);
+  const int r0 = std::clamp(y0, 0, n - 1), r1 = std::clamp(y0 + 1, 0, n - 1);
+  const double top = (1 - ax) * t[static_cast<std::size_t>(r0) * n + c0] + ax * t[static_cast<std::size_t>(r0) * n + c1];
+  const double bottom = (1 - ax) * t[static_cast<std::size_t>(r1) * n + c0] + ax * t[static_cast<std::size_t>(r1) * n + c1];
+  return (1 - ay) * top + ay * bottom;
+}
+
+double PlanarCamera::sample_levels(double x, double y, int l0, int l1, double frac) const {
+  const double a = bilinear(l0, x, y);
+  return l1 == l0 || frac <= 0 ? a : a + frac * (bilinear(l1, x, y) - a);
 }
 
 void PlanarCamera::render_gray(const Pose& pose, const ViewSettings& view, std::uint8_t* gray) const {
@@ -68,35 +56,43 @@ void PlanarCamera::render_gray(const Pose& pose, const ViewSettings& view, std::
   const double tilt = g.tilt_deg * M_PI / 180, ct = std::cos(tilt), st = std::sin(tilt);
   const double ch = std::cos(pose.heading), sh = std::sin(pose.heading);
   // World axes of the camera: forward f, left l, up z; optical axis
-  // zc = ct f - st z, image down yc = -st f - ct z, image right xc = -l.
+  // zc = ct f - st z, image down yc = -st f - ct z, image right xc = -l. A
+  // pixel's ray r xc + d yc + zc meets the floor at depth t = h / (st + d ct),
+  // which depends on the row only: along a row the floor point moves linearly
+  // in r, and the mip level is taken once, at the row's centre.
   const double camx = pose.x + g.forward_m * ch, camy = pose.y + g.forward_m * sh;
   const double bg = view.background_gray;
-  for (std::size_t i = 0; i < ray_right_.size(); ++i) {
-    const double r = ray_right_[i], d = ray_down_[i];
-    // Ray = r * xc + d * yc + zc, in world coordinates.
-    const double fwd = ct - d * st;       // along f
-    const double up = -st - d * ct;       // along z
-    const double left = -r;               // along l
-    double value = bg;
-    if (up < -1e-9) {
-      const double t = g.height_m / -up;  // the ray's depth along the optical axis
-      const double wx = camx + t * (fwd * ch - left * sh);
-      const double wy = camy + t * (fwd * sh + left * ch);
-      const double range = t * std::sqrt(1 + r * r + d * d);
-      // The pixel's footprint on the floor: its size at that range across the
-      // view, stretched by the grazing angle along it. The mip level takes
-      // their geometric mean: the longer axis alone blurs thin lines that a
-      // camera resolves, the shorter alone lets them alias.
-      const double across = range / focal_px_;
-      const double footprint = across * std::sqrt(std::min(20.0, std::sqrt(1 + r * r + d * d) / -up));
-      const double s = sample(wx, wy, footprint);
-      value = s < 0 ? bg : s;
-      if (view.fog) {
-        const double k = std::clamp((view.fog_end_m - t) / (view.fog_end_m - view.fog_start_m), 0.0, 1.0);
-        value = k * value + (1 - k) * bg;
-      }
+  const int last_level = static_cast<int>(levels_.size()) - 1;
+  for (int v = 0; v < g.height; ++v) {
+    std::uint8_t* out = gray + static_cast<std::size_t>(v) * g.width;
+    const double d = (v + 0.5 - g.height / 2.0) / focal_px_;
+    const double down = st + d * ct;  // minus the ray's vertical component
+    if (down <= 1e-9) {                // at or above the horizon
+      std::fill(out, out + g.width, static_cast<std::uint8_t>(std::clamp(view.background_gray, 0, 255)));
+      continue;
     }
-    gray[i] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+    const double t = g.height_m / down;
+    const double fwd = ct - d * st;
+    // Footprint at the row's centre: geometric mean of the pixel's size across
+    // the view and along it (stretched by the grazing angle, at most 20x).
+    const double across = t * std::sqrt(1 + d * d) / focal_px_;
+    const double footprint = across * std::sqrt(std::min(20.0, std::sqrt(1 + d * d) / down));
+    const double lod = std::max(0.0, std::log2(std::max(footprint * texels_per_m_, 1e-9)));
+    const int l0 = std::min(static_cast<int>(lod), last_level);
+    const int l1 = std::min(l0 + 1, last_level);
+    const double frac = std::min(1.0, lod - l0);
+    double k = 1.0;  // fog factor: depth is the same along the row
+    if (view.fog) k = std::clamp((view.fog_end_m - t) / (view.fog_end_m - view.fog_start_m), 0.0, 1.0);
+    const double x0 = camx + t * fwd * ch, y0 = camy + t * fwd * sh;
+    const double dx = t * sh, dy = -t * ch;  // per unit of r (left = -r)
+    for (int u = 0; u < g.width; ++u) {
+      const double r = (u + 0.5 - g.width / 2.0) / focal_px_;
+      const double wx = x0 + r * dx, wy = y0 + r * dy;
+      double value = bg;
+      if (std::abs(wx) < floor_half_ && std::abs(wy) < floor_half_) value = sample_levels(wx, wy, l0, l1, frac);
+      value = k * value + (1 - k) * bg;
+      out[u] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+    }
   }
 }
 

@@ -46,13 +46,14 @@ class PlanarCamera {
   const CameraGeometry& geometry() const { return geometry_; }
 
  private:
-  double sample(double x, double y, double footprint_m) const;  // floor gray at (x, y), or -1 off the floor
+  // Floor gray at (x, y), blended between mip levels l0 and l1.
+  double sample_levels(double x, double y, int l0, int l1, double frac) const;
+  double bilinear(int level, double x, double y) const;
 
   CameraGeometry geometry_;
   double floor_half_, texels_per_m_;
   std::vector<std::vector<float>> levels_;  // mip pyramid: level 0 is the full texture
   std::vector<int> level_size_;
-  std::vector<double> ray_right_, ray_down_;  // per pixel, camera frame (z forward = 1)
   double focal_px_;
 };
 
