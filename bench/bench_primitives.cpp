@@ -11,6 +11,7 @@
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/kernels.hpp"
 #include "korevo/evolve/generator.hpp"
+#include "camera_like_frame.hpp"
 
 namespace {
 
@@ -18,21 +19,9 @@ using namespace korevo;
 
 constexpr int kW = 160, kH = 120, kN = kW * kH;
 
-// Light floor, dark spots, a dark line, noise.
 const cv::Mat& frame8() {
-  static const cv::Mat m = [] {
-    cv::Mat img(kH, kW, CV_8UC1);
-    std::uint32_t s = 7;
-    for (int y = 0; y < kH; ++y)
-      for (int x = 0; x < kW; ++x) {
-        s = s * 1664525u + 1013904223u;
-        int v = 180 + static_cast<int>((s >> 24) % 25) - 12;
-        if ((x * 7 + y * 13) % 97 < 9) v -= 40;
-        if (std::abs(x - kW / 3 - y / 2) < 3) v = 25;
-        img.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(v);
-      }
-    return img;
-  }();
+  static const std::vector<std::uint8_t> pixels = profile::camera_like_frame(kW, kH, 7);
+  static const cv::Mat m(kH, kW, CV_8UC1, const_cast<std::uint8_t*>(pixels.data()));
   return m;
 }
 

@@ -14,27 +14,7 @@
 
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/program_text.hpp"
-
-namespace {
-
-// Light floor with dark spots and a dark diagonal line, with noise: the data
-// the interpreter meets on the robot (data-dependent paths such as STDV's
-// search and division see realistic values).
-std::vector<std::uint8_t> camera_like(int w, int h) {
-  std::vector<std::uint8_t> img(static_cast<std::size_t>(w) * h);
-  std::uint32_t s = 12345;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      s = s * 1664525u + 1013904223u;
-      int v = 180 + static_cast<int>((s >> 24) % 25) - 12;
-      if ((x * 7 + y * 13) % 97 < 9) v -= 40;
-      if (std::abs(x - w / 3 - y / 2) < 3) v = 25;
-      img[static_cast<std::size_t>(y) * w + x] = static_cast<std::uint8_t>(v);
-    }
-  return img;
-}
-
-}  // namespace
+#include "camera_like_frame.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 5) {
@@ -42,7 +22,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int w = std::atoi(argv[2]), h = std::atoi(argv[3]), reps = std::atoi(argv[4]);
-  const std::vector<std::uint8_t> img = camera_like(w, h);
+  const std::vector<std::uint8_t> img = korevo::profile::camera_like_frame(w, h, 12345);
   auto interp = std::make_unique<korevo::Interpreter>(korevo::CostProfile{});
   if (!interp->set_image(img.data(), w, h, w)) {
     std::fprintf(stderr, "image size out of range\n");
