@@ -13,7 +13,7 @@ namespace {
 void BM_planar_camera(benchmark::State& st) {
   using namespace korevo::desktop;
   const World world = generate_world(4);
-  const PlanarCamera camera(world, CameraGeometry{});
+  PlanarCamera camera(world, CameraGeometry{});
   ViewSettings view;
   view.fog = st.range(0) != 0;
   std::vector<std::uint8_t> frame(korevo::yuv420_bytes(160, 120, 160));

@@ -1,7 +1,14 @@
-# The desktop twin: image files, the simulated world (NURBS line, spots);
-# cameras, robot dynamics and the simulated board follow (issue 3).
+# The desktop twin: image files, the simulated world (NURBS line, spots), the
+# cameras, the robot dynamics, fitness, and whole runs on the simulated board.
 find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-add_library(korevo_desktop STATIC src/image_file.cpp src/nurbs.cpp src/world.cpp src/planar_camera.cpp)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+add_library(korevo_desktop STATIC
+  src/image_file.cpp src/nurbs.cpp src/world.cpp src/planar_camera.cpp
+  src/motor_model.cpp src/line_index.cpp src/simulation.cpp src/run.cpp src/top_view.cpp src/cameras.cpp
+  src/gl_camera.cpp src/osmesa_context.cpp)
 target_include_directories(korevo_desktop PUBLIC include)
-target_link_libraries(korevo_desktop PUBLIC korevo_core Eigen3::Eigen PRIVATE OpenCV::core OpenCV::imgcodecs)
+target_link_libraries(korevo_desktop
+  PUBLIC korevo_core korevo_config korevo_hal_sim Eigen3::Eigen
+  PRIVATE korevo_controller PkgConfig::OSMESA OpenCV::core OpenCV::imgproc OpenCV::imgcodecs)

@@ -96,7 +96,7 @@ void PlanarCamera::render_gray(const Pose& pose, const ViewSettings& view, std::
   }
 }
 
-void PlanarCamera::render_yuv420(const Pose& pose, const ViewSettings& view, std::uint8_t* frame) const {
+void PlanarCamera::render_yuv420(const Pose& pose, const ViewSettings& view, std::uint8_t* frame) {
   const int n = geometry_.width * geometry_.height;
   render_gray(pose, view, frame);
   for (int i = 0; i < n; ++i) frame[i] = bt601_luma(frame[i]);

@@ -78,7 +78,7 @@ TEST(PlanarCamera, FogBlendsTowardsTheBackgroundWithDepth) {
 
 TEST(PlanarCamera, FramesAreYuv420WithVideoRangeLuma) {
   const World w = straight_line_world();
-  const PlanarCamera cam(w, CameraGeometry{});
+  PlanarCamera cam(w, CameraGeometry{});
   std::vector<std::uint8_t> gray(160 * 120), frame(yuv420_bytes(160, 120, 160));
   const Pose pose{0, -0.5, M_PI / 2};
   cam.render_gray(pose, {}, gray.data());

@@ -15,5 +15,6 @@ void add_eval_command(CLI::App& app);
 void add_generate_command(CLI::App& app);
 void add_arena_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
 
 }  // namespace korevo::cli

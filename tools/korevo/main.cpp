@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   korevo::cli::add_generate_command(app);
   korevo::cli::add_arena_command(app);
   korevo::cli::add_render_command(app);
+  korevo::cli::add_simulate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

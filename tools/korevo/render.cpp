@@ -9,7 +9,7 @@
 #include "korevo/config/config.hpp"
 #include "korevo/core/yuv420.hpp"
 #include "korevo/desktop/image_file.hpp"
-#include "korevo/desktop/planar_camera.hpp"
+#include "korevo/desktop/cameras.hpp"
 
 namespace korevo::cli {
 
@@ -25,8 +25,8 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--pose", o->pose, "X,Y,HEADING: metres from the floor's centre, heading in degrees "
                                      "counter-clockwise from east")->required();
   cmd->add_option("--seed", o->seed, "world seed")->capture_default_str();
-  cmd->add_option("--camera", o->camera, "renderer: planar (the OSMesa renderer comes with the desktop-twin issue)")
-      ->check(CLI::IsMember({"planar"}))->capture_default_str();
+  cmd->add_option("--camera", o->camera, "renderer: planar (ray-plane, fast) or osmesa (rasterised with OSMesa)")
+      ->check(CLI::IsMember({"planar", "osmesa"}))->capture_default_str();
   cmd->add_option("--background", o->background, "outside the floor: gray (first stage) or black")
       ->check(CLI::IsMember({"gray", "black"}))->capture_default_str();
   cmd->add_flag("--fog", o->fog, "linear fog towards the background with depth");
@@ -46,13 +46,18 @@ void add_render_command(CLI::App& app) {
     const desktop::World world = desktop::generate_world(o->seed);
     const config::CameraDescription& cd = robot.camera;
     const desktop::CameraGeometry geometry{cd.width, cd.height, cd.height_m, cd.tilt_deg, cd.hfov_deg, 0.0};
-    const desktop::PlanarCamera camera(world, geometry);
+    std::unique_ptr<desktop::ViewCamera> camera;
+    try {
+      camera = desktop::make_view_camera(o->camera, world, geometry);
+    } catch (const std::exception& e) {
+      throw CommandError(std::string("render: ") + e.what());
+    }
     desktop::ViewSettings view;
     view.background_gray = o->background == "black" ? world.config.background_gray_black
                                                      : world.config.background_gray_medium;
     view.fog = o->fog;
     std::vector<std::uint8_t> frame(yuv420_bytes(cd.width, cd.height, cd.width));
-    camera.render_yuv420(pose, view, frame.data());
+    camera->render_yuv420(pose, view, frame.data());
     if (o->out.size() > 4 && o->out.compare(o->out.size() - 4, 4, ".yuv") == 0) {
       std::ofstream f(o->out, std::ios::binary);
       f.write(reinterpret_cast<const char*>(frame.data()), static_cast<std::streamsize>(frame.size()));

@@ -186,9 +186,9 @@ bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) 
                            "x" + std::to_string(kMaxHeight), false;
     if (cam.fps < 1 || cam.fps > 120) return err.message = path + ": camera.fps must be in [1, 120]", false;
     if (cam.height_m <= 0 || cam.tilt_deg < 0 || cam.tilt_deg >= 90 || cam.hfov_deg <= 0 || cam.hfov_deg >= 180 ||
-        cam.latency_ms < 0)
+        cam.latency_ms < 0 || cam.latency_ms * cam.fps > 10'000)
       return err.message = path + ": camera: height_m > 0, tilt_deg in [0, 90), hfov_deg in (0, 180) and "
-                                  "latency_ms >= 0 are required", false;
+                                  "latency_ms in [0, 10 frame periods] are required", false;
   }
   if (!t.ok()) return false;
   if (const toml::table* m = t.sub("motors", false)) {
@@ -200,6 +200,7 @@ bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) 
     s.get("invert_left", mot.invert_left);
     s.get("invert_right", mot.invert_right);
     s.get("units_per_mps", mot.units_per_mps);
+    s.get("counts_per_m", mot.counts_per_m);
     s.get("lag_s", mot.lag_s);
     s.get("acceleration_mps2", mot.acceleration_mps2);
     s.get("command_latency_ms", mot.command_latency_ms);
@@ -212,10 +213,10 @@ bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) 
     s.get("profile_acceleration", mot.profile_acceleration);
     s.finish();
     if (!s.ok()) return false;
-    if (mot.units_per_mps <= 0 || mot.lag_s < 0 || mot.acceleration_mps2 <= 0 || mot.command_latency_ms < 0 ||
+    if (mot.units_per_mps <= 0 || mot.counts_per_m <= 0 || mot.lag_s < 0 || mot.acceleration_mps2 <= 0 || mot.command_latency_ms < 0 ||
         mot.pid_kp < 0 || mot.pid_kd < 0 || mot.pid_ki < 0 || mot.sample_time <= 0 || mot.current_limit <= 0 ||
         mot.profile_max_speed <= 0 || mot.profile_acceleration <= 0)
-      return err.message = path + ": motors: units_per_mps, acceleration_mps2, sample_time, current_limit and the "
+      return err.message = path + ": motors: units_per_mps, counts_per_m, acceleration_mps2, sample_time, current_limit and the "
                                   "profile must be positive; lag_s, command_latency_ms and the PID gains not negative",
              false;
     for (int a : {mot.left_address, mot.right_address})

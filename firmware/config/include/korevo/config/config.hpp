@@ -35,6 +35,7 @@ struct MotorDescription {
   int left_address = 0x0B, right_address = 0x0C;
   bool invert_left = false, invert_right = true;
   double units_per_mps = 144000.0;  // KoreMotor speed units per m/s (calibrate, see docs)
+  double counts_per_m = 20000.0;    // position register counts per metre of wheel travel (calibrate)
   double lag_s = 0.05;              // speed loop's first-order time constant
   double acceleration_mps2 = 1.0;   // profile's acceleration limit
   double command_latency_ms = 2.0;  // set point written to motor response

@@ -1,0 +1,39 @@
+#pragma once
+// Whole runs: a scenario (a seeded line and start), an evolved program
+// driving the robot through the robot's own controller loop on the simulated
+// board, and the oracle that shows the physical limit of a run.
+#include <cstdint>
+
+#include "korevo/core/interpreter.hpp"
+#include "korevo/core/kinematics.hpp"
+#include "korevo/core/program.hpp"
+#include "korevo/desktop/simulation.hpp"
+#include "korevo/desktop/world.hpp"
+
+namespace korevo::desktop {
+
+// Run `run` of a seed: its own line and its own start.
+struct Scenario {
+  std::uint64_t seed = 0;   // the run's seed: noise streams come from it
+  World world;
+  LineIndex index;
+  Pose start;
+};
+Scenario make_scenario(std::uint64_t seed, int run, const WorldConfig& world = {});
+
+// `program` (checked) drives the robot for the run through
+// korevo::controller::Controller on a hal::SimulatedBoard; robot time
+// advances by the program's cycles under the interpreter's cost profile.
+RunResult run_program(Simulation& sim, const Program& program, Interpreter& interpreter, const RobotModel& robot,
+                      const DriveLimits& limits);
+
+// Pure pursuit on the true line at the robot's top speed, through the same
+// motor model: an estimate of the best fitness a run of this length allows.
+struct OracleConfig {
+  double lookahead_m = 0.12;      // target point this far along the line ahead of the nearest point
+  double control_period_s = 0.01;
+};
+RunResult run_oracle(Simulation& sim, const LineIndex& index, const RobotModel& robot, const DriveLimits& limits,
+                     const OracleConfig& config = {});
+
+}  // namespace korevo::desktop

@@ -1,0 +1,126 @@
+#pragma once
+// One simulated run: the robot's dynamics (two KoreMotor wheels, differential
+// drive) integrated at a fixed physics step in a world, the camera's shutter
+// and rendering, Jakobi's noise envelope, and the paper's fitness (section
+// 3.2): the fraction of the line's segments visited. The simulation is the
+// world behind hal::SimulatedBoard; the controller loop that drives it is the
+// robot's own (korevo::controller::Controller).
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "korevo/config/config.hpp"
+#include "korevo/core/random.hpp"
+#include "korevo/desktop/line_index.hpp"
+#include "korevo/desktop/motor_model.hpp"
+#include "korevo/desktop/view_camera.hpp"
+#include "korevo/hal/simulated_world.hpp"
+
+namespace korevo::desktop {
+
+// Jakobi's envelope: vary what the controller must not rely on, a little, on
+// every trial. Deterministic from the run's seed.
+struct NoiseConfig {
+  bool enabled = false;
+  double motor_gain_run_sd = 0.05;   // per run and wheel: the wheel's gain is 1 + N(0, sd)
+  double motor_gain_step_sd = 0.02;  // per physics step and wheel, on top
+  double camera_noise_sd = 2.0;      // gray levels per pixel (triangular distribution)
+  double pose_jitter_m = 0.002;      // per frame: the camera's position, sd on each axis
+  double heading_jitter_deg = 0.5;   // per frame: the camera's heading, sd
+};
+
+struct SimulationConfig {
+  double seconds = 20.0;             // test time of a run (the paper's 20 s)
+  double physics_step_s = 0.002;     // fixed integration step (at most 5 ms)
+  double visit_distance_m = 0.10;    // a segment counts when the robot is this close to it
+  // The paper's proposed "food" variant: each newly visited segment adds this
+  // much time to the run (0: off), up to max_seconds.
+  double food_seconds_per_segment = 0.0;
+  double max_seconds = 120.0;
+  NoiseConfig noise;
+  bool record_trajectory = false;    // keep the pose at every physics step
+};
+
+// The robot as the simulator needs it, from the robot description.
+struct RobotModel {
+  double wheelbase_m = 0.105;
+  double length_m = 0.110, width_m = 0.125;
+  MotorParameters motors;
+  double counts_per_m = 20000.0;
+  CameraGeometry camera;
+  int fps = 30;
+  double camera_latency_s = 0.033;
+};
+RobotModel robot_model(const config::RobotDescription& robot);
+
+struct TrajectoryPoint {
+  double t, x, y, heading, left_mps, right_mps;
+  int segment;                       // nearest segment within reach, or -1
+  double distance;                   // to the line, when within reach
+};
+
+struct RunResult {
+  int visited = 0;                   // segments visited
+  int segments = 0;
+  double fitness = 0;                // phi = visited / segments
+  double seconds = 0;                // robot time simulated
+  double distance_m = 0;             // path length of the robot's centre
+  double time_near_s = 0;            // time within visit_distance of the line
+  double collinearity = 0;           // mean |cos| between heading and line while near it (0 if never)
+  std::uint32_t frames_captured = 0, frames_used = 0, steps = 0;
+};
+
+class Simulation final : public hal::SimulatedWorld {
+ public:
+  Simulation(const LineIndex& index, ViewCamera& camera, const RobotModel& robot,
+             const ViewSettings& view, const SimulationConfig& config, const Pose& start, std::uint64_t seed);
+
+  // hal::SimulatedWorld
+  void advance_to(std::int64_t t_ns) override;
+  void capture(std::uint32_t sequence) override;
+  void render(std::uint32_t sequence, std::uint8_t* yuv420) override;
+  void command_wheels(std::int32_t left_q16, std::int32_t right_q16) override;
+  hal::Odometry odometry() override;
+
+  // Commands in m/s (the oracle's way in).
+  void command_wheels_mps(double left, double right);
+
+  // The run ends here; with food, later as segments are found.
+  std::int64_t end_ns() const { return end_ns_; }
+  bool finished() const { return time_ns_ >= end_ns_; }
+  std::int64_t time_ns() const { return time_ns_; }
+  const Pose& pose() const { return pose_; }
+  RunResult result() const;
+  const std::vector<TrajectoryPoint>& trajectory() const { return trajectory_; }
+  const std::vector<bool>& visited() const { return visited_; }
+
+ private:
+  void physics_step();
+
+  const LineIndex& index_;
+  ViewCamera& camera_;
+  RobotModel robot_;
+  ViewSettings view_;
+  SimulationConfig config_;
+  std::int64_t step_ns_, time_ns_ = 0, requested_ns_ = 0, end_ns_, max_end_ns_;
+  Pose pose_;
+  MotorModel left_, right_;
+  double gain_left_ = 1, gain_right_ = 1;
+  double wheel_left_m_ = 0, wheel_right_m_ = 0;
+  Rng motor_rng_, camera_rng_;  // camera_rng_ only seeds each frame's own stream
+  std::array<Pose, hal::SimulatedWorld::kCaptureHistory> captured_{};
+  std::vector<bool> visited_;
+  RunResult stats_;
+  double collinearity_sum_ = 0;
+  std::uint32_t near_steps_ = 0;
+  std::vector<TrajectoryPoint> trajectory_;
+};
+
+// A start "mostly around the centre" (section 3.2): each coordinate normal
+// with sd 0.3 m, clamped to [-0.75, 0.75] m, and a uniform heading.
+Pose random_start(Rng& rng);
+
+// A normal deviate (Box-Muller; one per call).
+double gaussian(Rng& rng);
+
+}  // namespace korevo::desktop

@@ -1,0 +1,90 @@
+#include "korevo/desktop/line_index.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace korevo::desktop {
+namespace {
+
+// Squared distance from p to the piece ab, and the piece's parameter there.
+double piece_distance2(const Vec2& p, const Vec2& a, const Vec2& b, double& t) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).squaredNorm();
+}
+
+}  // namespace
+
+LineIndex::LineIndex(const World& w, double reach_m, double cell_m)
+    : polyline_(w.polyline),
+      segments_(w.config.segments),
+      per_segment_(static_cast<int>((w.polyline.size() - 1) / w.config.segments)),
+      reach_(reach_m),
+      cell_(cell_m),
+      half_(w.config.floor_size_m / 2) {
+  if (segments_ > 254) throw std::invalid_argument("LineIndex holds at most 254 segments");
+  cells_ = static_cast<int>(std::ceil(2 * half_ / cell_));
+  cell_segment_.assign(static_cast<std::size_t>(cells_) * cells_, 255);
+  std::vector<float> best(cell_segment_.size(), 1e9f);
+  // A cell's centre within reach + a cell's diagonal of a piece: any query
+  // point in the cell within reach of the line is then covered.
+  const double margin = reach_ + cell_;
+  for (std::size_t i = 0; i + 1 < polyline_.size(); ++i) {
+    const Vec2 a = polyline_[i], b = polyline_[i + 1];
+    const int segment = static_cast<int>(i) / per_segment_;
+    const int c0 = std::max(0, static_cast<int>((std::min(a.x(), b.x()) - margin + half_) / cell_));
+    const int c1 = std::min(cells_ - 1, static_cast<int>((std::max(a.x(), b.x()) + margin + half_) / cell_));
+    const int r0 = std::max(0, static_cast<int>((std::min(a.y(), b.y()) - margin + half_) / cell_));
+    const int r1 = std::min(cells_ - 1, static_cast<int>((std::max(a.y(), b.y()) + margin + half_) / cell_));
+    for (int r = r0; r <= r1; ++r)
+      for (int c = c0; c <= c1; ++c) {
+        const Vec2 centre(-half_ + (c + 0.5) * cell_, -half_ + (r + 0.5) * cell_);
+        double t;
+        const double d2 = piece_distance2(centre, a, b, t);
+        const std::size_t k = static_cast<std::size_t>(r) * cells_ + c;
+        if (d2 <= margin * margin && d2 < best[k]) {
+          best[k] = static_cast<float>(d2);
+          cell_segment_[k] = static_cast<std::uint8_t>(segment);
+        }
+      }
+  }
+}
+
+LineDistance LineIndex::nearest_in(double x, double y, int first, int last) const {
+  const Vec2 p(x, y);
+  LineDistance out;
+  double best = 1e300;
+  const int i0 = std::max(first, 0) * per_segment_;
+  const int i1 = std::min(last + 1, segments_) * per_segment_;
+  for (int i = i0; i < i1; ++i) {
+    double t;
+    const double d2 = piece_distance2(p, polyline_[i], polyline_[i + 1], t);
+    if (d2 < best) {
+      best = d2;
+      out.segment = i / per_segment_;
+      const Vec2 dir = (polyline_[i + 1] - polyline_[i]).normalized();
+      out.tangent_x = dir.x();
+      out.tangent_y = dir.y();
+    }
+  }
+  out.distance = std::sqrt(best);
+  return out;
+}
+
+LineDistance LineIndex::nearest(double x, double y) const {
+  const int c = static_cast<int>(std::floor((x + half_) / cell_)), r = static_cast<int>(std::floor((y + half_) / cell_));
+  if (c < 0 || r < 0 || c >= cells_ || r >= cells_) return {};
+  const int s = cell_segment_[static_cast<std::size_t>(r) * cells_ + c];
+  if (s == 255) return {};
+  // Within a cell the nearest segment moves by at most a neighbour or two
+  // (segments are a few centimetres long; the cell is 2 cm).
+  LineDistance d = nearest_in(x, y, s - 2, s + 2);
+  if (d.distance > reach_) return {};
+  return d;
+}
+
+LineDistance LineIndex::nearest_exhaustive(double x, double y) const { return nearest_in(x, y, 0, segments_ - 1); }
+
+}  // namespace korevo::desktop

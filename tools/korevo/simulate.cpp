@@ -1,0 +1,144 @@
+// korevo simulate: a program drives the simulated robot on seeded lines
+// through the robot's own controller loop; prints each run's fitness beside
+// the oracle's, and leaves the trajectory (CSV), a top view (PNG, like
+// figure 6) and optionally the camera's view (video).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <opencv2/videoio.hpp>
+
+#include "commands.hpp"
+#include "korevo/config/config.hpp"
+#include "korevo/core/program_text.hpp"
+#include "korevo/core/yuv420.hpp"
+#include "korevo/desktop/cameras.hpp"
+#include "korevo/desktop/run.hpp"
+#include "korevo/desktop/top_view.hpp"
+
+namespace korevo::cli {
+namespace {
+
+// Passes frames through and writes each one the controller used to a video.
+class RecordingCamera final : public desktop::ViewCamera {
+ public:
+  RecordingCamera(desktop::ViewCamera& inner, const std::string& path, int fps) : inner_(inner) {
+    const desktop::CameraGeometry& g = inner.geometry();
+    writer_.open(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, cv::Size(g.width, g.height), false);
+    if (!writer_.isOpened()) throw CommandError(path + ": cannot open a video writer (MJPG in .avi)");
+  }
+  void render_yuv420(const desktop::Pose& pose, const desktop::ViewSettings& view, std::uint8_t* frame) override {
+    inner_.render_yuv420(pose, view, frame);
+    const desktop::CameraGeometry& g = inner_.geometry();
+    writer_.write(cv::Mat(g.height, g.width, CV_8UC1, frame).clone());
+  }
+  const desktop::CameraGeometry& geometry() const override { return inner_.geometry(); }
+
+ private:
+  desktop::ViewCamera& inner_;
+  cv::VideoWriter writer_;
+};
+
+void write_csv(const std::string& path, const std::vector<desktop::TrajectoryPoint>& t) {
+  std::ofstream f(path);
+  f << "t_s,x_m,y_m,heading_rad,left_mps,right_mps,segment,distance_m\n";
+  char line[200];
+  for (const desktop::TrajectoryPoint& p : t) {
+    std::snprintf(line, sizeof line, "%.3f,%.5f,%.5f,%.5f,%.4f,%.4f,%d,%.4f\n", p.t, p.x, p.y, p.heading, p.left_mps,
+                  p.right_mps, p.segment, p.distance);
+    f << line;
+  }
+  if (!f) throw CommandError(path + ": cannot write");
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  struct Options {
+    std::string program, camera = "planar", background = "gray", config = config::kDefaultRobotPath, profile,
+                                                   out = "simulate-out";
+    std::uint64_t seed = 1;
+    int runs = 3;
+    double seconds = 20;
+    bool fog = false, noise = false, video = false, food = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate", "Run a program on the simulated robot (the robot's controller loop, robot time from the cost "
+                  "profile) on seeded lines; print each run's fitness beside the oracle's and write the "
+                  "trajectories and top views");
+  cmd->add_option("program", o->program, "program file (.kvp)")->required();
+  cmd->add_option("--seed", o->seed, "seed of the lines, starts and noise")->capture_default_str();
+  cmd->add_option("--runs", o->runs, "runs, each with its own line and start (the paper's q)")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--seconds", o->seconds, "test time of a run")->check(CLI::Range(0.1, 3600.0))->capture_default_str();
+  cmd->add_option("--camera", o->camera, "renderer: planar (ray-plane, fast) or osmesa (rasterised with OSMesa)")
+      ->check(CLI::IsMember({"planar", "osmesa"}))->capture_default_str();
+  cmd->add_option("--background", o->background, "outside the floor: gray (first stage) or black")
+      ->check(CLI::IsMember({"gray", "black"}))->capture_default_str();
+  cmd->add_flag("--fog", o->fog, "linear fog towards the background with depth");
+  cmd->add_flag("--noise", o->noise, "Jakobi's noise envelope: motor gains, camera noise, pose jitter");
+  cmd->add_flag("--food", o->food, "the food variant: each newly visited segment adds 0.1 s to the run");
+  cmd->add_option("--config", o->config, "robot description")->capture_default_str();
+  cmd->add_option("--profile", o->profile, "cost profile (default: the robot description's)");
+  cmd->add_option("--out", o->out, "folder for run-K.csv (trajectory) and run-K.png (top view)")->capture_default_str();
+  cmd->add_flag("--video", o->video, "also write the camera frames the program saw, run-K-camera.avi (MJPG)");
+  cmd->callback([o] {
+    config::RobotSetup setup;
+    config::ConfigError cerr;
+    if (!config::load_setup(o->config, o->profile, setup, cerr)) throw CommandError(cerr.message);
+    Program program;
+    LoadError lerr;
+    if (!load_program_file(o->program, program, lerr)) throw CommandError(lerr.to_string(o->program));
+    std::error_code ec;
+    std::filesystem::create_directories(o->out, ec);
+    if (ec) throw CommandError(o->out + ": " + ec.message());
+
+    const desktop::RobotModel robot = desktop::robot_model(setup.robot);
+    const DriveLimits limits = setup.robot.drive_limits();
+    desktop::SimulationConfig sc;
+    sc.seconds = o->seconds;
+    sc.noise.enabled = o->noise;
+    sc.food_seconds_per_segment = o->food ? 0.1 : 0.0;
+    auto interpreter = std::make_unique<Interpreter>(setup.profile);
+    std::printf("program %s, %d runs of %.1f s, camera %s, background %s%s%s, profile %s\n", o->program.c_str(),
+                o->runs, o->seconds, o->camera.c_str(), o->background.c_str(), o->fog ? ", fog" : "",
+                o->noise ? ", noise" : "", setup.profile_path.c_str());
+    std::printf("%4s %8s %8s %8s %7s %7s %8s %8s\n", "run", "line_m", "fitness", "oracle", "ratio", "frames",
+                "path_m", "near_s");
+    double sum = 0, sum_oracle = 0;
+    for (int k = 0; k < o->runs; ++k) {
+      const desktop::Scenario sn = desktop::make_scenario(o->seed, k);
+      desktop::ViewSettings view;
+      view.background_gray = o->background == "black" ? sn.world.config.background_gray_black
+                                                       : sn.world.config.background_gray_medium;
+      view.fog = o->fog;
+      std::unique_ptr<desktop::ViewCamera> camera = desktop::make_view_camera(o->camera, sn.world, robot.camera);
+      std::unique_ptr<RecordingCamera> recorder;
+      desktop::ViewCamera* cam = camera.get();
+      const std::string stem = o->out + "/run-" + std::to_string(k + 1);
+      if (o->video) cam = (recorder = std::make_unique<RecordingCamera>(*camera, stem + "-camera.avi", robot.fps)).get();
+      desktop::SimulationConfig with_path = sc;
+      with_path.record_trajectory = true;
+      desktop::Simulation sim(sn.index, *cam, robot, view, with_path, sn.start, sn.seed);
+      const desktop::RunResult r = desktop::run_program(sim, program, *interpreter, robot, limits);
+      desktop::Simulation oracle_sim(sn.index, *camera, robot, view, sc, sn.start, sn.seed);
+      const desktop::RunResult ro = desktop::run_oracle(oracle_sim, sn.index, robot, limits);
+      sum += r.fitness;
+      sum_oracle += ro.fitness;
+      std::printf("%4d %8.2f %8.3f %8.3f %6.0f%% %7u %8.2f %8.2f\n", k + 1, sn.world.line.length(), r.fitness,
+                  ro.fitness, ro.fitness > 0 ? 100 * r.fitness / ro.fitness : 0.0, r.frames_used, r.distance_m,
+                  r.time_near_s);
+      write_csv(stem + ".csv", sim.trajectory());
+      std::string err;
+      if (!desktop::save_top_view(stem + ".png", sn.world, sim.visited(), sim.trajectory(), sn.start, 100, err))
+        throw CommandError(err);
+    }
+    std::printf("mean fitness %.3f, oracle %.3f (%.0f%% of the oracle)\n", sum / o->runs, sum_oracle / o->runs,
+                sum_oracle > 0 ? 100 * sum / sum_oracle : 0.0);
+    std::printf("wrote %s/run-K.csv and run-K.png%s\n", o->out.c_str(), o->video ? " and run-K-camera.avi" : "");
+  });
+}
+
+}  // namespace korevo::cli
