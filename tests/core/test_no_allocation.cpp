@@ -2,35 +2,14 @@
 // global allocator while programs of every signature run on several frames.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <memory>
-#include <new>
 #include <vector>
 
 #include "../controller/test_board.hpp"
+#include "../support/counting_allocator.hpp"
 #include "korevo/controller/controller.hpp"
 #include "korevo/core/interpreter.hpp"
 #include "test_support.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// gcc sees the replaced operators inlined into each other and warns about a
-// malloc/delete pair that is in fact consistent.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace korevo {
 namespace {
@@ -43,19 +22,19 @@ TEST(NoAllocation, EvaluationMakesNoHeapAllocation) {
   std::vector<std::vector<std::uint8_t>> frames;
   for (int f = 0; f < 3; ++f) frames.push_back(test::line_image(rng, 160, 120));
 
-  const long before = g_allocations.load();
+  const long before = test::allocations();
   std::int64_t total_cycles = 0;
   for (int round = 0; round < 3; ++round)
     for (const auto& frame : frames) {
       ASSERT_TRUE(interp->set_image(frame.data(), 160, 120, 160));
       for (const auto& p : programs) total_cycles += interp->run(*p).cycles;
     }
-  const long during = g_allocations.load() - before;
+  const long during = test::allocations() - before;
   EXPECT_EQ(during, 0);
   EXPECT_GT(total_cycles, 0);
   // The counter works: an allocation outside evaluation is seen.
   auto probe = std::make_unique<int>(1);
-  EXPECT_GT(g_allocations.load() - before, during);
+  EXPECT_GT(test::allocations() - before, during);
 }
 
 TEST(NoAllocation, ControllerStepsMakeNoHeapAllocation) {
@@ -67,11 +46,11 @@ TEST(NoAllocation, ControllerStepsMakeNoHeapAllocation) {
   controller::Controller ctl(hal::Board{camera, motors, clock}, *interp, {});
   std::vector<std::unique_ptr<Program>> programs;
   for (const std::string& e : test::every_signature_programs()) programs.push_back(test::program(e));
-  const long before = g_allocations.load();
+  const long before = test::allocations();
   int ok = 0;
   for (int round = 0; round < 2; ++round)
     for (const auto& p : programs) ok += ctl.step(*p).status == controller::StepStatus::Ok;
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(test::allocations() - before, 0);
   EXPECT_EQ(ok, 2 * static_cast<int>(programs.size()));
 }
 

@@ -7,20 +7,12 @@
 
 #include "korevo/core/yuv420.hpp"
 #include "korevo/desktop/planar_camera.hpp"
+#include "test_worlds.hpp"
 
 namespace korevo::desktop {
 namespace {
 
-// A world with no spots and a straight east-west line along y = 0.
-World straight_line_world() {
-  WorldConfig cfg;
-  cfg.spot_count = 0;
-  World w = generate_world(1, cfg);
-  NurbsCurve line({Vec2(-2, 0), Vec2(2, 0)}, {1.0, 1.0}, {0, 0, 1, 1}, 1);
-  std::vector<Vec2> poly;
-  for (int i = 0; i <= 400; ++i) poly.push_back(line.point(i / 400.0));
-  return World{line, {}, poly, {}, cfg, 1};
-}
+using test::straight_line_world;
 
 constexpr double kTilt = 12.0, kHeight = 0.10;
 

@@ -2,9 +2,11 @@
 // The planar camera: the floor is a plane, so each pixel of the robot's
 // camera is a ray-plane intersection (a homography) that samples a
 // precomputed floor texture. The texture is a mip pyramid, sampled at the
-// level that matches the pixel's footprint on the floor (bilinear between
-// texels, linear between levels), which keeps the thin line from aliasing
-// at a distance. Above the horizon and off the floor is the background.
+// level nearest the pixel's footprint on the floor (bilinear between
+// texels), which keeps the thin line from aliasing
+// at a distance. Depth, footprint and fog are the same along a row, so they
+// are computed once a row; the texel walk along the row is in 16.16 fixed
+// point, about 1 ns a pixel. Above the horizon and off the floor is the background.
 // Linear fog blends the scene with the background in proportion to depth
 // (figure 4 of the paper). Frames are YUV420 as the real camera delivers them.
 #include <cstdint>
@@ -25,14 +27,16 @@ class PlanarCamera final : public ViewCamera {
   const CameraGeometry& geometry() const override { return geometry_; }
 
  private:
-  // Floor gray at (x, y), blended between mip levels l0 and l1.
-  double sample_levels(double x, double y, int l0, int l1, double frac) const;
-  double bilinear(int level, double x, double y) const;
+  // A mip level as 8-bit texels with a one-texel border that repeats the
+  // edge, so bilinear taps near the floor's edge need no clamping.
+  struct Level {
+    int size = 0;                       // texels a side, without the border
+    std::vector<std::uint8_t> texels;   // (size + 2)^2, texel (c, r) at (r + 1) * (size + 2) + c + 1
+  };
 
   CameraGeometry geometry_;
   double floor_half_, texels_per_m_;
-  std::vector<std::vector<float>> levels_;  // mip pyramid: level 0 is the full texture
-  std::vector<int> level_size_;
+  std::vector<Level> levels_;  // mip pyramid: level 0 is the full texture
   double focal_px_;
 };
 

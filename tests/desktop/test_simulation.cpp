@@ -1,0 +1,236 @@
+// The simulator's models against what they model: the motor's step response,
+// the differential drive against equation 3's geometry, the fitness rule on
+// hand-made paths, the food variant and the noise envelope.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "korevo/core/yuv420.hpp"
+#include "korevo/desktop/line_index.hpp"
+#include "korevo/desktop/motor_model.hpp"
+#include "korevo/desktop/run.hpp"
+#include "korevo/desktop/simulation.hpp"
+#include "test_worlds.hpp"
+
+namespace korevo::desktop {
+namespace {
+
+constexpr double kStep = 0.002;
+constexpr std::int64_t kStepNs = 2'000'000;
+
+// Steps a motor from t = 0 with one command and returns its speed each step.
+std::vector<double> step_response(const MotorParameters& p, double command, int steps) {
+  MotorModel m(p, kStep);
+  m.command(0, command);
+  std::vector<double> v;
+  for (int k = 1; k <= steps; ++k) {
+    m.step(k * kStepNs);
+    v.push_back(m.speed());
+  }
+  return v;
+}
+
+TEST(MotorModel, PureLagReachesTwoThirdsAfterOneTimeConstant) {
+  MotorParameters p;
+  p.lag_s = 0.05;
+  p.acceleration_mps2 = 1e6;  // no profile limit
+  p.latency_s = 0;
+  const std::vector<double> v = step_response(p, 0.2, 200);
+  // 25 steps of 2 ms = one time constant: 1 - 1/e of the way.
+  EXPECT_NEAR(v[24], 0.2 * (1 - std::exp(-1.0)), 1e-9);
+  EXPECT_NEAR(v[199], 0.2, 1e-4);
+  for (std::size_t k = 1; k < v.size(); ++k) EXPECT_GE(v[k], v[k - 1]);  // no overshoot, monotone
+}
+
+TEST(MotorModel, AccelerationLimitMakesARamp) {
+  MotorParameters p;
+  p.lag_s = 0;  // the set point at once, but for the profile
+  p.acceleration_mps2 = 1.0;
+  p.latency_s = 0;
+  const std::vector<double> v = step_response(p, 0.2, 150);
+  EXPECT_NEAR(v[49], 0.1, 1e-12);   // 0.1 s at 1 m/s^2
+  EXPECT_NEAR(v[99], 0.2, 1e-12);   // reached after 0.2 s
+  EXPECT_NEAR(v[149], 0.2, 1e-12);
+  for (std::size_t k = 1; k < v.size(); ++k) EXPECT_LE(v[k] - v[k - 1], 1.0 * kStep + 1e-15);
+}
+
+TEST(MotorModel, LatencyDelaysTheCommand) {
+  MotorParameters p;
+  p.latency_s = 0.010;
+  const std::vector<double> v = step_response(p, 0.2, 20);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(v[k], 0.0) << "step " << k;  // until 10 ms
+  EXPECT_GT(v[5], 0.0);
+}
+
+TEST(MotorModel, SetPointAndSpeedSaturate) {
+  MotorParameters p;
+  p.max_speed_mps = 0.3;
+  p.latency_s = 0;
+  const std::vector<double> v = step_response(p, 5.0, 1000);
+  EXPECT_NEAR(v.back(), 0.3, 1e-9);
+  for (double s : v) EXPECT_LE(s, 0.3);
+  const std::vector<double> back = step_response(p, -5.0, 1000);
+  EXPECT_NEAR(back.back(), -0.3, 1e-9);
+}
+
+// A camera that is never looked at by these tests' drivers.
+class FlatCamera final : public ViewCamera {
+ public:
+  void render_yuv420(const Pose&, const ViewSettings&, std::uint8_t* frame) override {
+    std::fill(frame, frame + yuv420_bytes(g_.width, g_.height, g_.width), std::uint8_t{128});
+  }
+  const CameraGeometry& geometry() const override { return g_; }
+
+ private:
+  CameraGeometry g_;
+};
+
+// An ideal robot: wheels follow their set points at once.
+RobotModel ideal_robot() {
+  RobotModel r;
+  r.motors.lag_s = 0;
+  r.motors.acceleration_mps2 = 1e9;
+  r.motors.latency_s = 0;
+  r.motors.max_speed_mps = 1.0;
+  return r;
+}
+
+// Drives constant wheel speeds from `start` for `seconds`.
+RunResult drive(const LineIndex& index, const Pose& start, double left, double right, double seconds,
+                Pose* end = nullptr, SimulationConfig config = {}) {
+  FlatCamera camera;
+  config.seconds = seconds;
+  Simulation sim(index, camera, ideal_robot(), {}, config, start, 1);
+  sim.command_wheels_mps(left, right);
+  while (!sim.finished()) sim.advance_to(sim.end_ns() + kStepNs);  // with food the end moves on
+  if (end) *end = sim.pose();
+  return sim.result();
+}
+
+TEST(Kinematics, ConstantWheelSpeedsDriveTheCircleOfEquationThree) {
+  const World w = test::straight_line_world();
+  const LineIndex index(w);
+  // v_l = V - omega B / 2, v_r = V + omega B / 2 with V = 0.2, omega = 1.
+  const double b = ideal_robot().wheelbase_m, v = 0.2, omega = 1.0;
+  Pose end;
+  const double t = 2.0;
+  drive(index, Pose{0, -1, 0}, v - omega * b / 2, v + omega * b / 2, t, &end);
+  // The circle of radius V / omega through the start, heading east, turning left.
+  const double r = v / omega;
+  EXPECT_NEAR(end.x, r * std::sin(omega * t), 1e-6);
+  EXPECT_NEAR(end.y, -1 + r * (1 - std::cos(omega * t)), 1e-6);
+  EXPECT_NEAR(end.heading, omega * t, 1e-9);
+}
+
+TEST(Fitness, StraightThroughTheLineVisitsOneSegment) {
+  const World w = test::straight_line_world();
+  const LineIndex index(w);
+  // North across the line at x = 0.01 (inside segment 100).
+  const RunResult r = drive(index, Pose{0.01, -1, M_PI / 2}, 0.3, 0.3, 6.0);
+  EXPECT_EQ(r.visited, 1);
+  EXPECT_NEAR(r.time_near_s, 0.2 / 0.3, 0.01);  // 20 cm of path within 10 cm of the line
+}
+
+TEST(Fitness, AlongTheLineVisitsEverySegmentPassed) {
+  const World w = test::straight_line_world();
+  const LineIndex index(w);
+  // East along the line from x = -1.51 (segment 24) for 10 s at 0.3 m/s: to
+  // x = 1.49 (segment 174), 151 segments.
+  const RunResult r = drive(index, Pose{-1.51, 0, 0}, 0.3, 0.3, 10.0);
+  EXPECT_EQ(r.visited, 151);
+  EXPECT_NEAR(r.fitness, 151 / 200.0, 1e-12);
+  EXPECT_NEAR(r.collinearity, 1.0, 1e-9);
+}
+
+TEST(Fitness, ParallelAtNineCentimetresCountsAtElevenItDoesNot) {
+  const World w = test::straight_line_world();
+  const LineIndex index(w);
+  EXPECT_EQ(drive(index, Pose{-1.51, 0.09, 0}, 0.3, 0.3, 10.0).visited, 151);
+  EXPECT_EQ(drive(index, Pose{-1.51, -0.09, 0}, 0.3, 0.3, 10.0).visited, 151);
+  EXPECT_EQ(drive(index, Pose{-1.5, 0.11, 0}, 0.3, 0.3, 10.0).visited, 0);
+  EXPECT_EQ(drive(index, Pose{-1.5, -0.11, 0}, 0.3, 0.3, 10.0).visited, 0);
+}
+
+TEST(Fitness, IndexAgreesWithExhaustiveSearchNearARealLine) {
+  const World w = generate_world(7);
+  const LineIndex index(w);
+  Rng rng(5);
+  int near = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double x = -2.5 + 5 * rng.unit(), y = -2.5 + 5 * rng.unit();
+    const LineDistance fast = index.nearest(x, y), full = index.nearest_exhaustive(x, y);
+    if (full.distance <= index.reach()) {
+      ++near;
+      ASSERT_EQ(fast.segment, full.segment) << x << "," << y;
+      ASSERT_DOUBLE_EQ(fast.distance, full.distance);
+    } else {
+      ASSERT_EQ(fast.segment, -1);
+    }
+  }
+  EXPECT_GT(near, 100);
+}
+
+TEST(Fitness, FoodExtendsTheRunForEachNewSegment) {
+  const World w = test::straight_line_world();
+  const LineIndex index(w);
+  SimulationConfig food;
+  food.food_seconds_per_segment = 0.05;
+  // 0.6 m from x = -1.51: segments 24 to 54.
+  const RunResult plain = drive(index, Pose{-1.51, 0, 0}, 0.3, 0.3, 2.0);
+  const RunResult fed = drive(index, Pose{-1.51, 0, 0}, 0.3, 0.3, 2.0, nullptr, food);
+  EXPECT_EQ(plain.visited, 31);
+  EXPECT_GT(fed.visited, plain.visited);
+  // The run lasts its 2 s plus 0.05 s for each segment found; a 2 cm segment
+  // takes 1/15 s and earns 0.05 s, so the run goes on to about 2 / (1 - 0.75) s.
+  EXPECT_NEAR(fed.seconds, 2.0 + 0.05 * fed.visited, kStep);
+  EXPECT_NEAR(fed.seconds, 8.0, 0.25);
+  // Off the line nothing is found and the run ends on time.
+  EXPECT_NEAR(drive(index, Pose{-1.5, 0.5, 0}, 0.3, 0.3, 2.0, nullptr, food).seconds, 2.0, 1e-9);
+}
+
+TEST(Noise, DeterministicFromTheSeedAndOffByDefault) {
+  const World w = test::straight_line_world();
+  const LineIndex index(w);
+  FlatCamera camera;
+  auto run = [&](bool noise, std::uint64_t seed) {
+    SimulationConfig c;
+    c.seconds = 3;
+    c.noise.enabled = noise;
+    Simulation sim(index, camera, RobotModel{}, {}, c, Pose{-1, 0, 0}, seed);
+    sim.command_wheels_mps(0.2, 0.2);
+    sim.advance_to(sim.end_ns());
+    return sim.pose();
+  };
+  const Pose quiet = run(false, 1), quiet2 = run(false, 2);
+  EXPECT_EQ(quiet.x, quiet2.x);  // without noise the seed does not matter
+  EXPECT_EQ(quiet.heading, 0.0);
+  const Pose a = run(true, 1), b = run(true, 1), c = run(true, 2);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.heading, b.heading);
+  EXPECT_NE(a.heading, c.heading);
+  EXPECT_NE(a.heading, 0.0);  // unequal wheel gains turn the robot
+}
+
+TEST(Noise, CameraNoiseIsPerFrameAndBounded) {
+  const World w = test::straight_line_world();
+  const LineIndex index(w);
+  FlatCamera camera;
+  SimulationConfig c;
+  c.noise.enabled = true;
+  Simulation sim(index, camera, RobotModel{}, {}, c, Pose{}, 9);
+  const std::size_t bytes = yuv420_bytes(160, 120, 160);
+  std::vector<std::uint8_t> f0(bytes), f1(bytes), f0_again(bytes);
+  sim.capture(0);
+  sim.capture(1);
+  sim.render(0, f0.data());
+  sim.render(1, f1.data());
+  sim.render(0, f0_again.data());
+  EXPECT_EQ(f0, f0_again);
+  EXPECT_NE(f0, f1);
+  double sum2 = 0;
+  for (int i = 0; i < 160 * 120; ++i) sum2 += (f0[i] - 128.0) * (f0[i] - 128.0);
+  EXPECT_NEAR(std::sqrt(sum2 / (160 * 120)), c.noise.camera_noise_sd, 0.3);
+}
+
+}  // namespace
+}  // namespace korevo::desktop
