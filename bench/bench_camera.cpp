@@ -1,4 +1,4 @@
-// The planar camera: 160x120 YUV420 frames a second, one thread, from poses
+// The two cameras: 160x120 YUV420 frames a second, one thread, from poses
 // that move across a seeded world (docs/benchmarks.md).
 #include <benchmark/benchmark.h>
 
@@ -6,14 +6,13 @@
 #include <vector>
 
 #include "korevo/core/yuv420.hpp"
+#include "korevo/desktop/gl_camera.hpp"
 #include "korevo/desktop/planar_camera.hpp"
 
 namespace {
 
-void BM_planar_camera(benchmark::State& st) {
+void render_loop(benchmark::State& st, korevo::desktop::ViewCamera& camera) {
   using namespace korevo::desktop;
-  const World world = generate_world(4);
-  PlanarCamera camera(world, CameraGeometry{});
   ViewSettings view;
   view.fog = st.range(0) != 0;
   std::vector<std::uint8_t> frame(korevo::yuv420_bytes(160, 120, 160));
@@ -26,6 +25,29 @@ void BM_planar_camera(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations());
 }
 
+void BM_planar_camera(benchmark::State& st) {
+  using namespace korevo::desktop;
+  const World world = generate_world(4);
+  PlanarCamera camera(world, CameraGeometry{});
+  render_loop(st, camera);
+}
+
+void BM_planar_camera_portable(benchmark::State& st) {
+  using namespace korevo::desktop;
+  const World world = generate_world(4);
+  PlanarCamera camera(world, CameraGeometry{}, 200, PlanarCamera::Kernel::Portable);
+  render_loop(st, camera);
+}
+
+void BM_osmesa_camera(benchmark::State& st) {
+  using namespace korevo::desktop;
+  const World world = generate_world(4);
+  GlCamera camera(make_osmesa_context(160, 120), world, CameraGeometry{});
+  render_loop(st, camera);
+}
+
 }  // namespace
 
 BENCHMARK(BM_planar_camera)->Name("camera/planar")->Arg(0)->Arg(1);
+BENCHMARK(BM_planar_camera_portable)->Name("camera/planar-portable")->Arg(0)->Arg(1);
+BENCHMARK(BM_osmesa_camera)->Name("camera/osmesa")->Arg(0)->Arg(1);

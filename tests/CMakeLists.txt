@@ -69,6 +69,11 @@ add_test(NAME eval_host_matches_robot_program
                  $<TARGET_FILE:korevo> $<TARGET_FILE:korevo-robot> "" $<TARGET_FILE:korevo-test-frames>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/eval-host)
 
+# korevo simulate end to end.
+add_test(NAME simulate_command
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/simulate.sh $<TARGET_FILE:korevo> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/simulate)
+
 # The twin: the same programs give the same outputs on the host and on the ARM
 # build under qemu-arm (1000 random programs on several frames). Registered
 # when the XScale build exists at configure time (scripts/test-all.sh builds

@@ -6,10 +6,20 @@
 
 #include "korevo/core/yuv420.hpp"
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define KOREVO_PLANAR_AVX2 1
+#include <immintrin.h>
+#else
+#define KOREVO_PLANAR_AVX2 0
+#endif
+
 namespace korevo::desktop {
 namespace {
 
 constexpr int kFrac = 16;  // texel coordinates in 16.16 fixed point
+
+// Nearest integer, ties away from zero (std::lround without the call).
+inline std::int32_t round_int(double x) { return static_cast<std::int32_t>(x >= 0 ? x + 0.5 : x - 0.5); }
 
 // The pixel range [lo, hi) where a + b u lies strictly inside (-half, half).
 void inside_range(double a, double b, double half, int width, int& lo, int& hi) {
@@ -24,10 +34,77 @@ void inside_range(double a, double b, double half, int width, int& lo, int& hi) 
   hi = std::min(hi, static_cast<int>(std::clamp(std::ceil(u1), 0.0, static_cast<double>(width))));
 }
 
+// One row's walk through a mip level: texel coordinates in 16.16 (with the
+// border's +1) and their steps, and the fog's blend.
+struct RowWalk {
+  const std::uint8_t* tex;
+  int stride;
+  std::int32_t tx, ty, stx, sty;
+  std::uint32_t fog_q8, bg_term;
+};
+
+// Bilinear as three lerps (gray * 256, then gray * 65536), then the fog, all
+// in unsigned 32 bits: value * fog + bg * 65536 * (256 - fog) < 2^32.
+void sample_row(RowWalk w, std::uint8_t* out, int n) {
+  for (int u = 0; u < n; ++u, w.tx += w.stx, w.ty += w.sty) {
+    const int ix = w.tx >> kFrac, iy = w.ty >> kFrac;
+    const std::int32_t fx = (w.tx >> 8) & 0xFF, fy = (w.ty >> 8) & 0xFF;
+    const std::uint8_t* p = w.tex + static_cast<std::ptrdiff_t>(iy) * w.stride + ix;
+    const std::int32_t top = p[0] * 256 + (p[1] - p[0]) * fx;
+    const std::int32_t bottom = p[w.stride] * 256 + (p[w.stride + 1] - p[w.stride]) * fx;
+    const auto value = static_cast<std::uint32_t>(top * 256 + (bottom - top) * fy);
+    out[u] = static_cast<std::uint8_t>((value * w.fog_q8 + w.bg_term + (1u << 23)) >> 24);
+  }
+}
+
+#if KOREVO_PLANAR_AVX2
+// The same arithmetic eight pixels at a time, the four taps by two dword
+// gathers (texels a pixel apart are adjacent bytes). Bit-identical to
+// sample_row, which the tests check.
+__attribute__((target("avx2"))) void sample_row_avx2(RowWalk w, std::uint8_t* out, int n) {
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  __m256i tx = _mm256_add_epi32(_mm256_set1_epi32(w.tx), _mm256_mullo_epi32(lane, _mm256_set1_epi32(w.stx)));
+  __m256i ty = _mm256_add_epi32(_mm256_set1_epi32(w.ty), _mm256_mullo_epi32(lane, _mm256_set1_epi32(w.sty)));
+  const __m256i step_x = _mm256_set1_epi32(8 * w.stx), step_y = _mm256_set1_epi32(8 * w.sty);
+  const __m256i stride = _mm256_set1_epi32(w.stride), byte = _mm256_set1_epi32(0xFF);
+  const __m256i fog = _mm256_set1_epi32(static_cast<int>(w.fog_q8));
+  const __m256i bias = _mm256_set1_epi32(static_cast<int>(w.bg_term + (1u << 23)));
+  const auto* base = reinterpret_cast<const int*>(w.tex);
+  int u = 0;
+  for (; u + 8 <= n; u += 8) {
+    const __m256i ix = _mm256_srai_epi32(tx, kFrac), iy = _mm256_srai_epi32(ty, kFrac);
+    const __m256i fx = _mm256_and_si256(_mm256_srai_epi32(tx, 8), byte);
+    const __m256i fy = _mm256_and_si256(_mm256_srai_epi32(ty, 8), byte);
+    const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(iy, stride), ix);
+    const __m256i row0 = _mm256_i32gather_epi32(base, at, 1);
+    const __m256i row1 = _mm256_i32gather_epi32(base, _mm256_add_epi32(at, stride), 1);
+    const __m256i a = _mm256_and_si256(row0, byte), b = _mm256_and_si256(_mm256_srli_epi32(row0, 8), byte);
+    const __m256i c = _mm256_and_si256(row1, byte), d = _mm256_and_si256(_mm256_srli_epi32(row1, 8), byte);
+    const __m256i top = _mm256_add_epi32(_mm256_slli_epi32(a, 8), _mm256_mullo_epi32(_mm256_sub_epi32(b, a), fx));
+    const __m256i bottom = _mm256_add_epi32(_mm256_slli_epi32(c, 8), _mm256_mullo_epi32(_mm256_sub_epi32(d, c), fx));
+    const __m256i value =
+        _mm256_add_epi32(_mm256_slli_epi32(top, 8), _mm256_mullo_epi32(_mm256_sub_epi32(bottom, top), fy));
+    const __m256i mixed = _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(value, fog), bias), 24);
+    const __m128i words = _mm_packus_epi32(_mm256_castsi256_si128(mixed), _mm256_extracti128_si256(mixed, 1));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out + u), _mm_packus_epi16(words, words));
+    tx = _mm256_add_epi32(tx, step_x);
+    ty = _mm256_add_epi32(ty, step_y);
+  }
+  w.tx += u * w.stx;
+  w.ty += u * w.sty;
+  sample_row(w, out + u, n - u);
+}
+#endif
+
 }  // namespace
 
-PlanarCamera::PlanarCamera(const World& world, const CameraGeometry& g, double texels_per_m)
+PlanarCamera::PlanarCamera(const World& world, const CameraGeometry& g, double texels_per_m, Kernel kernel)
     : geometry_(g), floor_half_(world.config.floor_size_m / 2), texels_per_m_(texels_per_m) {
+#if KOREVO_PLANAR_AVX2
+  avx2_ = kernel == Kernel::Fastest && __builtin_cpu_supports("avx2");
+#else
+  (void)kernel;
+#endif
   if (g.width < 1 || g.height < 1) throw std::invalid_argument("PlanarCamera: empty image");
   const GrayImage floor = render_floor(world, texels_per_m);
   std::vector<float> level(floor.pixels.begin(), floor.pixels.end());
@@ -36,7 +113,7 @@ PlanarCamera::PlanarCamera(const World& world, const CameraGeometry& g, double t
     Level l;
     l.size = size;
     const int stride = size + 2;
-    l.texels.resize(static_cast<std::size_t>(stride) * stride);
+    l.texels.resize(static_cast<std::size_t>(stride) * stride + 4);  // + 4: a dword gather's tail
     for (int r = -1; r <= size; ++r)
       for (int c = -1; c <= size; ++c) {
         const int rr = std::clamp(r, 0, size - 1), cc = std::clamp(c, 0, size - 1);
@@ -58,40 +135,50 @@ PlanarCamera::PlanarCamera(const World& world, const CameraGeometry& g, double t
     size = half;
   }
   focal_px_ = (g.width / 2.0) / std::tan(g.hfov_deg * M_PI / 360);
+
+  // What depends on the row alone. World axes of the camera: forward f, left
+  // l, up z; optical axis zc = ct f - st z, image down yc = -st f - ct z,
+  // image right xc = -l. A pixel's ray r xc + d yc + zc meets the floor at
+  // depth t = h / (st + d ct), which depends on the row only: along a row the
+  // floor point moves linearly in r, and the mip level is taken once, at the
+  // row's centre.
+  const double tilt = g.tilt_deg * M_PI / 180, ct = std::cos(tilt), st = std::sin(tilt);
+  const int last_level = static_cast<int>(levels_.size()) - 1;
+  for (int v = 0; v < g.height; ++v) {
+    Row row;
+    const double d = (v + 0.5 - g.height / 2.0) / focal_px_;
+    const double down = st + d * ct;  // minus the ray's vertical component
+    if (down > 1e-9) {
+      row.depth = g.height_m / down;
+      row.forward = ct - d * st;
+      // Footprint at the row's centre: geometric mean of the pixel's size
+      // across the view and along it (stretched by the grazing angle, at most 20x).
+      const double across = row.depth * std::sqrt(1 + d * d) / focal_px_;
+      const double footprint = across * std::sqrt(std::min(20.0, std::sqrt(1 + d * d) / down));
+      const double lod = std::max(0.0, std::log2(std::max(footprint * texels_per_m_, 1e-9)));
+      row.level = std::min(static_cast<int>(lod + 0.5), last_level);  // the nearest level
+    }
+    rows_.push_back(row);
+  }
 }
 
 void PlanarCamera::render_gray(const Pose& pose, const ViewSettings& view, std::uint8_t* gray) const {
   const CameraGeometry& g = geometry_;
-  const double tilt = g.tilt_deg * M_PI / 180, ct = std::cos(tilt), st = std::sin(tilt);
   const double ch = std::cos(pose.heading), sh = std::sin(pose.heading);
-  // World axes of the camera: forward f, left l, up z; optical axis
-  // zc = ct f - st z, image down yc = -st f - ct z, image right xc = -l. A
-  // pixel's ray r xc + d yc + zc meets the floor at depth t = h / (st + d ct),
-  // which depends on the row only: along a row the floor point moves linearly
-  // in r, and the mip level is taken once, at the row's centre.
   const double camx = pose.x + g.forward_m * ch, camy = pose.y + g.forward_m * sh;
   const int bg = std::clamp(view.background_gray, 0, 255);
-  const int last_level = static_cast<int>(levels_.size()) - 1;
   for (int v = 0; v < g.height; ++v) {
     std::uint8_t* out = gray + static_cast<std::size_t>(v) * g.width;
-    const double d = (v + 0.5 - g.height / 2.0) / focal_px_;
-    const double down = st + d * ct;  // minus the ray's vertical component
-    if (down <= 1e-9) {                // at or above the horizon
+    const Row& row = rows_[static_cast<std::size_t>(v)];
+    if (row.level < 0) {  // at or above the horizon
       std::fill(out, out + g.width, static_cast<std::uint8_t>(bg));
       continue;
     }
-    const double t = g.height_m / down;
-    const double fwd = ct - d * st;
-    // Footprint at the row's centre: geometric mean of the pixel's size across
-    // the view and along it (stretched by the grazing angle, at most 20x).
-    const double across = t * std::sqrt(1 + d * d) / focal_px_;
-    const double footprint = across * std::sqrt(std::min(20.0, std::sqrt(1 + d * d) / down));
-    const double lod = std::max(0.0, std::log2(std::max(footprint * texels_per_m_, 1e-9)));
-    const int level = std::min(static_cast<int>(lod + 0.5), last_level);  // the nearest level
+    const double t = row.depth, fwd = row.forward;
+    const int level = row.level;
     int fog_q8 = 256;  // the scene's share; depth is the same along the row
     if (view.fog)
-      fog_q8 = static_cast<int>(
-          std::lround(std::clamp((view.fog_end_m - t) / (view.fog_end_m - view.fog_start_m), 0.0, 1.0) * 256));
+      fog_q8 = round_int(std::clamp((view.fog_end_m - t) / (view.fog_end_m - view.fog_start_m), 0.0, 1.0) * 256);
     // The floor point of pixel u: (ax + bx u, ay + by u).
     const double r0 = (0.5 - g.width / 2.0) / focal_px_, dr = 1 / focal_px_;
     const double x0 = camx + t * fwd * ch, y0 = camy + t * fwd * sh;
@@ -109,27 +196,23 @@ void PlanarCamera::render_gray(const Pose& pose, const ViewSettings& view, std::
     const double scale = lv.size / (2 * floor_half_);
     // Texel coordinates (with the border's +1), sampled at texel centres.
     const double fx = (ax + floor_half_) * scale + 0.5, fy = (floor_half_ - ay) * scale + 0.5;
-    std::int32_t tx = static_cast<std::int32_t>(std::llround((fx + lo * bx * scale) * (1 << kFrac)));
-    std::int32_t ty = static_cast<std::int32_t>(std::llround((fy - lo * by * scale) * (1 << kFrac)));
-    const std::int32_t stx = static_cast<std::int32_t>(std::llround(bx * scale * (1 << kFrac)));
-    const std::int32_t sty = static_cast<std::int32_t>(std::llround(-by * scale * (1 << kFrac)));
-    const std::uint8_t* tex = lv.texels.data();
+    const std::int32_t tx = round_int(((fx + lo * bx * scale) * (1 << kFrac)));
+    const std::int32_t ty = round_int(((fy - lo * by * scale) * (1 << kFrac)));
+    const std::int32_t stx = round_int((bx * scale * (1 << kFrac)));
+    const std::int32_t sty = round_int((-by * scale * (1 << kFrac)));
     // Fog: out = (value * fog + bg * (256 - fog)) / 256, value in gray * 65536.
-    const std::uint64_t bg_term = (static_cast<std::uint64_t>(bg) << 16) * static_cast<std::uint32_t>(256 - fog_q8);
+    const std::uint32_t bg_term = (static_cast<std::uint32_t>(bg) << 16) * static_cast<std::uint32_t>(256 - fog_q8);
     const std::uint8_t bg8 = static_cast<std::uint8_t>(bg);
     std::fill(out, out + lo, bg8);
     std::fill(out + hi, out + g.width, bg8);
-    for (int u = lo; u < hi; ++u, tx += stx, ty += sty) {
-      const int ix = tx >> kFrac, iy = ty >> kFrac;
-      const std::int32_t wx = (tx >> 8) & 0xFF, wy = (ty >> 8) & 0xFF;
-      const std::uint8_t* p = tex + static_cast<std::ptrdiff_t>(iy) * stride + ix;
-      // Bilinear as three lerps, in gray * 256 then gray * 65536.
-      const std::int32_t top = p[0] * 256 + (p[1] - p[0]) * wx;
-      const std::int32_t bottom = p[stride] * 256 + (p[stride + 1] - p[stride]) * wx;
-      const auto value = static_cast<std::uint32_t>(top * 256 + (bottom - top) * wy);
-      const std::uint64_t mixed = static_cast<std::uint64_t>(value) * static_cast<std::uint32_t>(fog_q8) + bg_term;
-      out[u] = static_cast<std::uint8_t>((mixed + (1u << 23)) >> 24);
+    const RowWalk walk{lv.texels.data(), stride, tx, ty, stx, sty, static_cast<std::uint32_t>(fog_q8), bg_term};
+#if KOREVO_PLANAR_AVX2
+    if (avx2_) {
+      sample_row_avx2(walk, out + lo, hi - lo);
+      continue;
     }
+#endif
+    sample_row(walk, out + lo, hi - lo);
   }
 }
 

@@ -40,34 +40,52 @@ RunResult run_oracle(Simulation& sim, const LineIndex& index, const RobotModel& 
   // Cumulative length along the sampled line.
   std::vector<double> s(line.size(), 0.0);
   for (int i = 1; i <= last; ++i) s[i] = s[i - 1] + (line[i] - line[i - 1]).norm();
-  // Drive towards the end with more line left from the start's nearest point.
-  int direction = 0;
+  int entry = -1;  // the sample to reach first; -1 once on the line
+  if (config.entry >= 0)
+    entry = static_cast<int>(std::lower_bound(s.begin(), s.end(), std::min(config.entry, 1.0) * s[last]) - s.begin());
+  int direction = config.first_direction >= 0 ? 1 : -1;
+  int spin = 0;      // turning on the spot: +1 left, -1 right
+  int nearest = -1;  // the nearest sample, tracked along the line once found
   const std::int64_t period_ns = std::llround(config.control_period_s * 1e9);
   for (std::int64_t t = 0; !sim.finished(); t += period_ns) {
     sim.advance_to(t);
     const Pose p = sim.pose();
-    const LineDistance d = index.nearest_exhaustive(p.x, p.y);
-    // The nearest sample of the line (within the nearest segment's points).
-    int nearest = 0;
-    double best = 1e300;
-    const int per = index.points_per_segment();
-    for (int i = d.segment * per; i <= std::min(last, (d.segment + 1) * per); ++i) {
-      const double dd = (line[i] - Vec2(p.x, p.y)).squaredNorm();
-      if (dd < best) best = dd, nearest = i;
+    const Vec2 here(p.x, p.y);
+    int target;
+    if (entry >= 0 && (line[entry] - here).norm() > config.lookahead_m) {
+      target = entry;  // on the way to the entry point
+    } else {
+      entry = -1;
+      // The nearest sample: everywhere at first, then near the last one.
+      const int lo = nearest < 0 ? 0 : std::max(0, nearest - 64), hi = nearest < 0 ? last : std::min(last, nearest + 64);
+      double best = 1e300;
+      for (int i = lo; i <= hi; ++i) {
+        const double dd = (line[i] - here).squaredNorm();
+        if (dd < best) best = dd, nearest = i;
+      }
+      // At an end, turn back: the rest of the line lies the other way.
+      const int end = direction > 0 ? last : 0;
+      if (std::abs(s[end] - s[nearest]) < config.lookahead_m / 4 && (line[end] - here).norm() < 0.1)
+        direction = -direction;
+      target = nearest;
+      while (target + direction >= 0 && target + direction <= last &&
+             std::abs(s[target] - s[nearest]) < config.lookahead_m)
+        target += direction;
     }
-    if (direction == 0) direction = s[last] - s[nearest] >= s[nearest] ? 1 : -1;
-    int target = nearest;
-    while (target > 0 && target < last && std::abs(s[target] - s[nearest]) < config.lookahead_m) target += direction;
     // The target in the robot's frame; pure pursuit's curvature 2 y / L^2.
-    const Vec2 rel = line[target] - Vec2(p.x, p.y);
+    const Vec2 rel = line[target] - here;
     const double fx = rel.x() * std::cos(p.heading) + rel.y() * std::sin(p.heading);
     const double fy = -rel.x() * std::sin(p.heading) + rel.y() * std::cos(p.heading);
     const double l2 = std::max(fx * fx + fy * fy, 1e-6);
     double left, right;
-    if (fx < 0 && std::abs(fy) < std::sqrt(l2) * 0.9) {  // behind: turn on the spot towards it
-      left = fy > 0 ? -v_max : v_max;
-      right = -left;
+    if (fx < 0 && std::abs(fy) < std::sqrt(l2) * 0.9) {
+      // Behind: turn on the spot towards it, keeping the side first chosen
+      // (a target straight behind would otherwise flip it every tick).
+      if (spin == 0) spin = fy >= 0 ? 1 : -1;
+      left = -spin * v_max;
+      right = spin * v_max;
     } else {
+      spin = 0;
       const double k = 2 * fy / l2;
       left = 1 - k * b / 2;
       right = 1 + k * b / 2;
@@ -78,6 +96,26 @@ RunResult run_oracle(Simulation& sim, const LineIndex& index, const RobotModel& 
     sim.command_wheels_mps(left, right);
   }
   return sim.result();
+}
+
+RunResult oracle_fitness(const Scenario& sn, ViewCamera& camera, const RobotModel& robot, const ViewSettings& view,
+                         const SimulationConfig& config, const DriveLimits& limits, std::unique_ptr<Simulation>* best) {
+  RunResult best_result;
+  bool first = true;
+  for (const double entry : {-1.0, 0.0, 0.25, 0.5, 0.75, 1.0})
+    for (const int direction : {1, -1}) {
+      auto sim = std::make_unique<Simulation>(sn.index, camera, robot, view, config, sn.start, sn.seed);
+      OracleConfig oc;
+      oc.entry = entry;
+      oc.first_direction = direction;
+      const RunResult r = run_oracle(*sim, sn.index, robot, limits, oc);
+      if (first || r.visited > best_result.visited) {
+        best_result = r;
+        if (best) *best = std::move(sim);
+      }
+      first = false;
+    }
+  return best_result;
 }
 
 }  // namespace korevo::desktop

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "korevo/core/random.hpp"
 #include "korevo/core/yuv420.hpp"
 #include "korevo/desktop/planar_camera.hpp"
 #include "test_worlds.hpp"
@@ -79,6 +80,30 @@ TEST(PlanarCamera, FramesAreYuv420WithVideoRangeLuma) {
   for (std::size_t i = 160 * 120; i < frame.size(); ++i) ASSERT_EQ(frame[i], 128);
   EXPECT_EQ(bt601_luma(0), 16);
   EXPECT_EQ(bt601_luma(255), 235);
+}
+
+}  // namespace
+}  // namespace korevo::desktop
+
+namespace korevo::desktop {
+namespace {
+
+// The vector row kernel and the portable one give the same frames, bit for
+// bit, so results do not depend on the processor's instruction set.
+TEST(PlanarCamera, FastestAndPortableKernelsAgreeBitForBit) {
+  const World w = generate_world(6);
+  const PlanarCamera fast(w, CameraGeometry{}), portable(w, CameraGeometry{}, 200, PlanarCamera::Kernel::Portable);
+  std::vector<std::uint8_t> a(160 * 120), b(160 * 120);
+  Rng rng(8);
+  for (int k = 0; k < 200; ++k) {
+    const Pose pose{-2.6 + 5.2 * rng.unit(), -2.6 + 5.2 * rng.unit(), 2 * M_PI * rng.unit()};
+    ViewSettings view;
+    view.fog = k % 2 == 1;
+    view.background_gray = k % 3 == 0 ? 0 : 255;
+    fast.render_gray(pose, view, a.data());
+    portable.render_gray(pose, view, b.data());
+    ASSERT_EQ(a, b) << "pose " << k;
+  }
 }
 
 }  // namespace

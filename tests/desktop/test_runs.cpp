@@ -94,8 +94,7 @@ TEST(Runs, ReferenceControllerReachesEightyPercentOfTheOracle) {
     const double f = run_program(sim, s.reference, *interp, s.model, s.robot.robot.drive_limits()).fitness;
     sum += f;
     std::printf("run %d: %.3f\n", k + 1, f);
-    Simulation oracle(sn.index, camera, s.model, {}, {}, sn.start, sn.seed);
-    sum_oracle += run_oracle(oracle, sn.index, s.model, s.robot.robot.drive_limits()).fitness;
+    sum_oracle += oracle_fitness(sn, camera, s.model, {}, {}, s.robot.robot.drive_limits()).fitness;
   }
   std::printf("30 seeded lines: reference mean fitness %.3f, oracle %.3f (%.1f%%)\n", sum / 30, sum_oracle / 30,
               100 * sum / sum_oracle);

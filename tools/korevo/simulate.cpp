@@ -82,7 +82,8 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_flag("--food", o->food, "the food variant: each newly visited segment adds 0.1 s to the run");
   cmd->add_option("--config", o->config, "robot description")->capture_default_str();
   cmd->add_option("--profile", o->profile, "cost profile (default: the robot description's)");
-  cmd->add_option("--out", o->out, "folder for run-K.csv (trajectory) and run-K.png (top view)")->capture_default_str();
+  cmd->add_option("--out", o->out, "folder for run-K.csv (trajectory), run-K.png (top view) and run-K-oracle.png "
+                                   "(the oracle's top view)")->capture_default_str();
   cmd->add_flag("--video", o->video, "also write the camera frames the program saw, run-K-camera.avi (MJPG)");
   cmd->callback([o] {
     config::RobotSetup setup;
@@ -123,21 +124,25 @@ void add_simulate_command(CLI::App& app) {
       with_path.record_trajectory = true;
       desktop::Simulation sim(sn.index, *cam, robot, view, with_path, sn.start, sn.seed);
       const desktop::RunResult r = desktop::run_program(sim, program, *interpreter, robot, limits);
-      desktop::Simulation oracle_sim(sn.index, *camera, robot, view, sc, sn.start, sn.seed);
-      const desktop::RunResult ro = desktop::run_oracle(oracle_sim, sn.index, robot, limits);
+      std::unique_ptr<desktop::Simulation> oracle;
+      const desktop::RunResult ro = desktop::oracle_fitness(sn, *camera, robot, view, with_path, limits, &oracle);
       sum += r.fitness;
       sum_oracle += ro.fitness;
       std::printf("%4d %8.2f %8.3f %8.3f %6.0f%% %7u %8.2f %8.2f\n", k + 1, sn.world.line.length(), r.fitness,
                   ro.fitness, ro.fitness > 0 ? 100 * r.fitness / ro.fitness : 0.0, r.frames_used, r.distance_m,
                   r.time_near_s);
       write_csv(stem + ".csv", sim.trajectory());
+      write_csv(stem + "-oracle.csv", oracle->trajectory());
       std::string err;
-      if (!desktop::save_top_view(stem + ".png", sn.world, sim.visited(), sim.trajectory(), sn.start, 100, err))
+      if (!desktop::save_top_view(stem + ".png", sn.world, sim.visited(), sim.trajectory(), sn.start, 100, err) ||
+          !desktop::save_top_view(stem + "-oracle.png", sn.world, oracle->visited(), oracle->trajectory(),
+                                  sn.start, 100, err))
         throw CommandError(err);
     }
     std::printf("mean fitness %.3f, oracle %.3f (%.0f%% of the oracle)\n", sum / o->runs, sum_oracle / o->runs,
                 sum_oracle > 0 ? 100 * sum / sum_oracle : 0.0);
-    std::printf("wrote %s/run-K.csv and run-K.png%s\n", o->out.c_str(), o->video ? " and run-K-camera.avi" : "");
+    std::printf("wrote %s/run-K.csv, run-K.png, run-K-oracle.png%s\n", o->out.c_str(),
+                o->video ? " and run-K-camera.avi" : "");
   });
 }
 

@@ -399,7 +399,15 @@ KOREVO_VECTOR_CLONES void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar
       // The scalar joins the matrix as the nearest integer (clamped: beyond
       // +-65536 every result saturates anyway).
       const std::int32_t si = std::clamp(fixed_round(s), -65536, 65536);
-      if (op == Arith::Add)
+      if (kVectorUnit && si >= kElemMin && si <= kElemMax) {  // 16-bit saturating lanes, same results
+        const auto e = static_cast<Elem>(si);
+        if (op == Arith::Add)
+          for (int i = 0; i < n; ++i) out[i] = sat_add16(m[i], e);
+        else if (scalar_first)
+          for (int i = 0; i < n; ++i) out[i] = sat_sub16(e, m[i]);
+        else
+          for (int i = 0; i < n; ++i) out[i] = sat_sub16(m[i], e);
+      } else if (op == Arith::Add)
         for (int i = 0; i < n; ++i) out[i] = sat_elem(m[i] + si);
       else if (scalar_first)
         for (int i = 0; i < n; ++i) out[i] = sat_elem(si - m[i]);

@@ -19,7 +19,11 @@ namespace korevo::desktop {
 
 class PlanarCamera final : public ViewCamera {
  public:
-  PlanarCamera(const World& world, const CameraGeometry& geometry, double texels_per_m = 200);
+  // The row kernel: the fastest this processor has (AVX2 gathers on x86-64)
+  // or the portable one; their frames are bit-identical.
+  enum class Kernel { Fastest, Portable };
+  PlanarCamera(const World& world, const CameraGeometry& geometry, double texels_per_m = 200,
+               Kernel kernel = Kernel::Fastest);
 
   // Renders the gray view into `gray` (width * height bytes).
   void render_gray(const Pose& pose, const ViewSettings& view, std::uint8_t* gray) const;
@@ -34,10 +38,19 @@ class PlanarCamera final : public ViewCamera {
     std::vector<std::uint8_t> texels;   // (size + 2)^2, texel (c, r) at (r + 1) * (size + 2) + c + 1
   };
 
+  // A row's depth along the optical axis, the forward part of its ray, and
+  // its mip level (-1: at or above the horizon): the same for every pose.
+  struct Row {
+    double depth = 0, forward = 0;
+    int level = -1;
+  };
+
   CameraGeometry geometry_;
   double floor_half_, texels_per_m_;
+  std::vector<Row> rows_;
   std::vector<Level> levels_;  // mip pyramid: level 0 is the full texture
   double focal_px_;
+  bool avx2_ = false;
 };
 
 }  // namespace korevo::desktop

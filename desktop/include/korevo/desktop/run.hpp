@@ -3,6 +3,7 @@
 // driving the robot through the robot's own controller loop on the simulated
 // board, and the oracle that shows the physical limit of a run.
 #include <cstdint>
+#include <memory>
 
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/kinematics.hpp"
@@ -28,12 +29,23 @@ RunResult run_program(Simulation& sim, const Program& program, Interpreter& inte
                       const DriveLimits& limits);
 
 // Pure pursuit on the true line at the robot's top speed, through the same
-// motor model: an estimate of the best fitness a run of this length allows.
+// motor model: straight to an entry point on the line, then along the line
+// one way to its end, then back to the other end.
 struct OracleConfig {
   double lookahead_m = 0.12;      // target point this far along the line ahead of the nearest point
   double control_period_s = 0.01;
+  double entry = -1;              // where to join the line, as a fraction of its length; < 0: its nearest point
+  int first_direction = 1;        // +1: towards the line's last segment first; -1: towards its first
 };
 RunResult run_oracle(Simulation& sim, const LineIndex& index, const RobotModel& robot, const DriveLimits& limits,
                      const OracleConfig& config = {});
+
+// The oracle's estimate of the best fitness a run of this length allows:
+// from the run's start, every combination of six entry points (the nearest
+// point, both ends, the quarters) and both directions is driven, and the best
+// run is returned (its simulation too, for its path, when `best` is given).
+RunResult oracle_fitness(const Scenario& scenario, ViewCamera& camera, const RobotModel& robot,
+                         const ViewSettings& view, const SimulationConfig& config, const DriveLimits& limits,
+                         std::unique_ptr<Simulation>* best = nullptr);
 
 }  // namespace korevo::desktop

@@ -1,0 +1,112 @@
+// Whole simulated runs on one core: 20 s of robot time with the planar
+// camera, the program through the robot's controller loop, and the physics
+// at 2 ms (docs/benchmarks.md). Goal: at least 1000 times faster than real
+// time, 20 ms a run (33 us a frame for camera, program and physics together).
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <vector>
+
+#include "korevo/config/config.hpp"
+#include "korevo/core/program_text.hpp"
+#include "korevo/desktop/planar_camera.hpp"
+#include "korevo/desktop/run.hpp"
+#include "korevo/evolve/generator.hpp"
+
+namespace {
+
+using namespace korevo;
+using namespace korevo::desktop;
+
+struct Bench {
+  config::RobotSetup setup;
+  RobotModel robot;
+  Program reference;
+  Scenario scenario = make_scenario(1, 0);
+};
+
+const Bench& bench() {
+  static const Bench b = [] {
+    Bench out;
+    config::ConfigError err;
+    const std::string root = KOREVO_SOURCE_DIR;
+    if (!config::load_setup(root + "/configs/korebot.toml", "", out.setup, err)) throw std::runtime_error(err.message);
+    out.robot = robot_model(out.setup.robot);
+    LoadError lerr;
+    if (!load_program_file(root + "/examples/reference-line-follower.kvp", out.reference, lerr))
+      throw std::runtime_error(lerr.message);
+    return out;
+  }();
+  return b;
+}
+
+// Runs per second are reported; 1 / that is the time of a 20 s run.
+void report(benchmark::State& st, std::int64_t frames) {
+  st.SetItemsProcessed(st.iterations());
+  st.counters["frames_per_run"] = static_cast<double>(frames) / static_cast<double>(st.iterations());
+  st.counters["realtime_factor"] =
+      benchmark::Counter(20.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_reference_run(benchmark::State& st) {
+  const Bench& b = bench();
+  PlanarCamera camera(b.scenario.world, b.robot.camera);
+  auto interp = std::make_unique<Interpreter>(b.setup.profile);
+  std::int64_t frames = 0;
+  for (auto _ : st) {
+    Simulation sim(b.scenario.index, camera, b.robot, {}, {}, b.scenario.start, b.scenario.seed);
+    frames += run_program(sim, b.reference, *interp, b.robot, b.setup.robot.drive_limits()).frames_used;
+  }
+  report(st, frames);
+}
+
+// 20 generated programs (ramped half-and-half, seed 1), one run each.
+void BM_generated_runs(benchmark::State& st) {
+  const Bench& b = bench();
+  PlanarCamera camera(b.scenario.world, b.robot.camera);
+  auto interp = std::make_unique<Interpreter>(b.setup.profile);
+  std::vector<Program> programs(20);
+  Rng rng(1);
+  for (Program& p : programs) evolve::ramped_program(rng, evolve::GeneratorConfig{}, p);
+  std::int64_t frames = 0;
+  for (auto _ : st)
+    for (const Program& p : programs) {
+      Simulation sim(b.scenario.index, camera, b.robot, {}, {}, b.scenario.start, b.scenario.seed);
+      frames += run_program(sim, p, *interp, b.robot, b.setup.robot.drive_limits()).frames_used;
+    }
+  st.SetItemsProcessed(st.iterations() * 20);
+  st.counters["frames_per_run"] = static_cast<double>(frames) / static_cast<double>(st.iterations() * 20);
+  st.counters["realtime_factor"] =
+      benchmark::Counter(20.0 * 20 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+
+// The physics and fitness alone: the oracle's 20 s (no camera, no program).
+void BM_oracle_run(benchmark::State& st) {
+  const Bench& b = bench();
+  PlanarCamera camera(b.scenario.world, b.robot.camera);
+  for (auto _ : st) {
+    Simulation sim(b.scenario.index, camera, b.robot, {}, {}, b.scenario.start, b.scenario.seed);
+    benchmark::DoNotOptimize(run_oracle(sim, b.scenario.index, b.robot, b.setup.robot.drive_limits()).visited);
+  }
+  report(st, 0);
+}
+
+// What a new line costs: the world, its fitness index and the planar
+// camera's floor texture (once per line per generation in evolution).
+void BM_scenario_setup(benchmark::State& st) {
+  const Bench& b = bench();
+  int k = 0;
+  for (auto _ : st) {
+    const Scenario sn = make_scenario(7, k++);
+    PlanarCamera camera(sn.world, b.robot.camera);
+    benchmark::DoNotOptimize(&camera);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+}  // namespace
+
+BENCHMARK(BM_reference_run)->Name("run20s/reference")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_generated_runs)->Name("run20s/generated-20")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_oracle_run)->Name("run20s/oracle-physics-only")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_scenario_setup)->Name("scenario/setup")->Unit(benchmark::kMillisecond);
