@@ -45,6 +45,8 @@ korevo_test(test_kernels_opencv core/test_kernels_opencv.cpp core/test_support.c
 target_link_libraries(test_kernels_opencv PRIVATE OpenCV::core OpenCV::imgproc)
 korevo_test(test_generator evolve/test_generator.cpp)
 target_link_libraries(test_generator PRIVATE korevo_evolve)
+korevo_test(test_operators evolve/test_operators.cpp)
+target_link_libraries(test_operators PRIVATE korevo_evolve)
 korevo_test(test_world desktop/test_world.cpp desktop/test_planar_camera.cpp)
 korevo_test(test_simulation desktop/test_simulation.cpp)
 target_link_libraries(test_simulation PRIVATE korevo_desktop)
