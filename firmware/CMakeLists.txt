@@ -28,7 +28,7 @@ if(CMAKE_CROSSCOMPILING)
 endif()
 add_library(korevo_config STATIC config/src/config.cpp config/src/eval_session.cpp)
 target_include_directories(korevo_config PUBLIC config/include)
-target_include_directories(korevo_config SYSTEM PRIVATE ${KOREVO_TOMLPP_INCLUDE})
+target_include_directories(korevo_config SYSTEM PUBLIC ${KOREVO_TOMLPP_INCLUDE})
 target_link_libraries(korevo_config PUBLIC korevo_core)
 
 # The controller loop shared by the robot and the simulation: core + HAL.

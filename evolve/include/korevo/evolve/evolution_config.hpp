@@ -1,0 +1,58 @@
+#pragma once
+// Everything an evolution run is made of, each parameter with its default
+// and meaning (Open BEAGLE's self-describing parameters): the defaults are
+// the seed paper's setup (Table 1 and section 3). configs/paper.toml spells
+// them out; docs/evolution.md explains each.
+#include <cstdint>
+#include <string>
+
+#include "korevo/config/config.hpp"
+#include "korevo/desktop/simulation.hpp"
+#include "korevo/evolve/breeding.hpp"
+
+namespace korevo::evolve {
+
+struct FitnessWeights {
+  double visited = 1.0;       // phi: the fraction of the line's segments visited (the paper's)
+  double near = 0.0;          // the fraction of the run spent within the visit distance of the line
+  double collinearity = 0.0;  // mean |cos| of heading against the line while near it, times the near fraction
+};
+
+struct EvolutionConfig {
+  // [evolution]
+  std::uint64_t seed = 1;            // every random stream derives from it
+  int population = 100;              // N, the parents kept by decimation
+  int generations = 50;              // generations after generation 0
+  double oversize_ratio = 7.0;       // the oversize operator's ratio
+  bool ratio_counts_parents = true;  // true: ratio x N individuals in all, (ratio - 1) N children (Open BEAGLE >= 3.0.2); false: ratio x N children
+  // [initialisation]
+  GeneratorConfig generator;         // ramped half-and-half depths 2..5
+  // [operators]
+  BreedingConfig breeding;
+  // [evaluation]
+  int runs = 3;                      // q: runs per individual, each on its own line and start
+  bool reevaluate_parents = true;    // parents meet the generation's new lines too (the paper tests every individual every generation)
+  std::string camera = "planar";     // planar or osmesa
+  desktop::SimulationConfig simulation;  // test time 20 s, physics step, visit distance, food, noise
+  FitnessWeights fitness;
+  // [stages] the paper's incremental realism
+  int black_background_from = 15;    // medium gray background before this generation, black from it
+  int fog_from = 30;                 // linear fog from this generation
+  // [robot]
+  std::string robot = config::kDefaultRobotPath;  // robot description
+  std::string profile;               // cost profile; empty: the robot description's
+
+  int children() const;              // children bred each generation
+};
+
+// Reads an evolution configuration strictly: an unknown, ill-typed or
+// out-of-range key is refused with file:line:column and its key path.
+bool load_evolution_config(const std::string& path, EvolutionConfig& out, config::ConfigError& err);
+bool parse_evolution_config(const std::string& text, const std::string& source_name, EvolutionConfig& out,
+                            config::ConfigError& err);
+
+// The visual stage of a generation: "gray", "black" or "black+fog".
+const char* stage_name(const EvolutionConfig& c, int generation);
+desktop::ViewSettings stage_view(const EvolutionConfig& c, int generation, const desktop::WorldConfig& world);
+
+}  // namespace korevo::evolve

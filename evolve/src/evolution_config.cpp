@@ -1,0 +1,164 @@
+#include "korevo/evolve/evolution_config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "korevo/config/toml_table.hpp"
+
+namespace korevo::evolve {
+
+using config::ConfigError;
+using config::Table;
+
+int EvolutionConfig::children() const {
+  const double c = (ratio_counts_parents ? oversize_ratio - 1 : oversize_ratio) * population;
+  return std::max(1, static_cast<int>(std::lround(c)));
+}
+
+const char* stage_name(const EvolutionConfig& c, int g) {
+  if (g < c.black_background_from) return g >= c.fog_from ? "gray+fog" : "gray";
+  return g >= c.fog_from ? "black+fog" : "black";
+}
+
+desktop::ViewSettings stage_view(const EvolutionConfig& c, int g, const desktop::WorldConfig& world) {
+  desktop::ViewSettings v;
+  v.background_gray = g < c.black_background_from ? world.background_gray_medium : world.background_gray_black;
+  v.fog = g >= c.fog_from;
+  return v;
+}
+
+namespace {
+
+bool range(Table& t, bool ok, const std::string& what) {
+  if (!ok && t.ok()) t.fail(t.source(), what);
+  return ok;
+}
+
+}  // namespace
+
+bool parse_evolution_config(const std::string& text, const std::string& name, EvolutionConfig& c, ConfigError& err) {
+  toml::parse_result r = toml::parse(text, name);
+  if (!r) {
+    const auto& e = r.error();
+    err.message = name + ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column) +
+                  ": " + std::string(e.description());
+    return false;
+  }
+  const toml::table root = std::move(r).table();
+  Table t(name, root, "", err);
+  if (!config::check_format(t, "korevo-evolution 1", err, name)) return false;
+  auto section = [&](const char* key, auto&& read) {
+    if (!t.ok()) return;
+    if (const toml::table* s = t.sub(key, false)) {
+      Table st(name, *s, key, err);
+      read(st);
+      st.finish();
+      t.absorb(st);
+    }
+  };
+  section("evolution", [&](Table& s) {
+    s.get("seed", c.seed);
+    s.get("population", c.population);
+    s.get("generations", c.generations);
+    s.get("oversize_ratio", c.oversize_ratio);
+    s.get("ratio_counts_parents", c.ratio_counts_parents);
+    range(s, c.population >= 2 && c.population <= 100000, "evolution.population: must be in [2, 100000]");
+    range(s, c.generations >= 0 && c.generations <= 100000, "evolution.generations: must be in [0, 100000]");
+    range(s, c.oversize_ratio >= 1.01 && c.oversize_ratio <= 100, "evolution.oversize_ratio: must be in [1.01, 100]");
+  });
+  section("initialisation", [&](Table& s) {
+    s.get("min_depth", c.generator.min_depth);
+    s.get("max_depth", c.generator.max_depth);
+    s.get("unit_constant_share", c.generator.unit_constant_share);
+    range(s, c.generator.min_depth >= 2 && c.generator.min_depth <= c.generator.max_depth &&
+                 c.generator.max_depth <= kMaxDepth,
+          "initialisation: 2 <= min_depth <= max_depth <= 17 is required");
+    range(s, c.generator.unit_constant_share >= 0 && c.generator.unit_constant_share <= 1,
+          "initialisation.unit_constant_share: must be in [0, 1]");
+  });
+  section("operators", [&](Table& s) {
+    BreedingConfig& b = c.breeding;
+    s.get("crossover", b.crossover);
+    s.get("standard_mutation", b.standard_mutation);
+    s.get("shrink_mutation", b.shrink_mutation);
+    s.get("swap_mutation", b.swap_mutation);
+    s.get("ephemeral_mutation", b.ephemeral_mutation);
+    s.get("tournament_size", b.tournament_size);
+    s.get("internal_point_share", b.operators.internal_point_share);
+    s.get("mutation_max_depth", b.operators.mutation_max_depth);
+    s.get("max_depth", b.operators.max_depth);
+    const double w[] = {b.crossover, b.standard_mutation, b.shrink_mutation, b.swap_mutation, b.ephemeral_mutation};
+    double sum = 0;
+    bool nonneg = true;
+    for (double x : w) sum += x, nonneg = nonneg && x >= 0;
+    range(s, nonneg && sum > 0, "operators: weights must not be negative and must not all be 0");
+    range(s, b.tournament_size >= 1 && b.tournament_size <= 1000, "operators.tournament_size: must be in [1, 1000]");
+    range(s, b.operators.internal_point_share >= 0 && b.operators.internal_point_share <= 1,
+          "operators.internal_point_share: must be in [0, 1]");
+    range(s, b.operators.mutation_max_depth >= 1 && b.operators.mutation_max_depth <= kMaxDepth,
+          "operators.mutation_max_depth: must be in [1, 17]");
+    range(s, b.operators.max_depth >= 3 && b.operators.max_depth <= kMaxDepth,
+          "operators.max_depth: must be in [3, 17] (the interpreter's limit)");
+  });
+  section("evaluation", [&](Table& s) {
+    desktop::SimulationConfig& sim = c.simulation;
+    s.get("runs", c.runs);
+    s.get("seconds", sim.seconds);
+    s.get("physics_step_s", sim.physics_step_s);
+    s.get("visit_distance_m", sim.visit_distance_m);
+    s.get("food_seconds_per_segment", sim.food_seconds_per_segment);
+    s.get("max_seconds", sim.max_seconds);
+    s.get("reevaluate_parents", c.reevaluate_parents);
+    s.get("camera", c.camera);
+    range(s, c.runs >= 1 && c.runs <= 1000, "evaluation.runs: must be in [1, 1000]");
+    range(s, sim.seconds > 0 && sim.seconds <= 3600, "evaluation.seconds: must be in (0, 3600]");
+    range(s, sim.physics_step_s >= 1e-4 && sim.physics_step_s <= 0.005,
+          "evaluation.physics_step_s: must be in [0.0001, 0.005]");
+    range(s, sim.visit_distance_m > 0 && sim.visit_distance_m <= 1, "evaluation.visit_distance_m: must be in (0, 1]");
+    range(s, sim.food_seconds_per_segment >= 0 && sim.max_seconds >= sim.seconds && sim.max_seconds <= 3600,
+          "evaluation: food_seconds_per_segment >= 0 and seconds <= max_seconds <= 3600 are required");
+    range(s, c.camera == "planar" || c.camera == "osmesa", "evaluation.camera: must be \"planar\" or \"osmesa\"");
+  });
+  section("fitness", [&](Table& s) {
+    s.get("visited", c.fitness.visited);
+    s.get("near", c.fitness.near);
+    s.get("collinearity", c.fitness.collinearity);
+  });
+  section("noise", [&](Table& s) {
+    desktop::NoiseConfig& n = c.simulation.noise;
+    s.get("enabled", n.enabled);
+    s.get("motor_gain_run_sd", n.motor_gain_run_sd);
+    s.get("motor_gain_step_sd", n.motor_gain_step_sd);
+    s.get("camera_noise_sd", n.camera_noise_sd);
+    s.get("pose_jitter_m", n.pose_jitter_m);
+    s.get("heading_jitter_deg", n.heading_jitter_deg);
+    range(s, n.motor_gain_run_sd >= 0 && n.motor_gain_step_sd >= 0 && n.camera_noise_sd >= 0 &&
+                 n.pose_jitter_m >= 0 && n.heading_jitter_deg >= 0,
+          "noise: deviations must not be negative");
+  });
+  section("stages", [&](Table& s) {
+    s.get("black_background_from", c.black_background_from);
+    s.get("fog_from", c.fog_from);
+    range(s, c.black_background_from >= 0 && c.fog_from >= 0, "stages: generations must not be negative");
+  });
+  section("robot", [&](Table& s) {
+    s.get("description", c.robot);
+    s.get("profile", c.profile);
+  });
+  if (!t.ok()) return false;
+  t.finish();
+  return t.ok();
+}
+
+bool load_evolution_config(const std::string& path, EvolutionConfig& out, ConfigError& err) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) {
+    err.message = path + ": cannot open";
+    return false;
+  }
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse_evolution_config(ss.str(), path, out, err);
+}
+
+}  // namespace korevo::evolve
