@@ -145,6 +145,8 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("description", c.robot);
     s.get("profile", c.profile);
   });
+  c.robot = config::resolve_path(name, c.robot);
+  c.profile = config::resolve_path(name, c.profile);
   if (!t.ok()) return false;
   t.finish();
   return t.ok();

@@ -15,11 +15,15 @@ int main(int argc, char** argv) {
   korevo::cli::add_arena_command(app);
   korevo::cli::add_render_command(app);
   korevo::cli::add_simulate_command(app);
+  korevo::cli::add_evolve_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const korevo::cli::CommandError& e) {
+    std::fprintf(stderr, "korevo: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
     std::fprintf(stderr, "korevo: %s\n", e.what());
     return 1;
   }

@@ -119,15 +119,19 @@ bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) 
   return t.ok();
 }
 
-std::string profile_path(const std::string& robot_path, const RobotDescription& robot) {
-  if (!robot.profile.empty() && robot.profile[0] == '/') return robot.profile;
+std::string resolve_path(const std::string& from_file, const std::string& name) {
+  if (name.empty() || name[0] == '/') return name;
   // Relative names are resolved against the folder above configs/ (the
-  // project's root) when the description lives in a configs/ folder, else
-  // against the description's own folder.
-  std::string dir = robot_path.substr(0, robot_path.find_last_of('/') + 1);
+  // project's root) when the file lives in a configs/ folder, else against
+  // the file's own folder.
+  std::string dir = from_file.substr(0, from_file.find_last_of('/') + 1);
   if (dir == "configs/" || (dir.size() > 8 && dir.compare(dir.size() - 9, 9, "/configs/") == 0))
     dir.resize(dir.size() - 8);
-  return dir + robot.profile;
+  return dir + name;
+}
+
+std::string profile_path(const std::string& robot_path, const RobotDescription& robot) {
+  return resolve_path(robot_path, robot.profile);
 }
 
 bool load_profile(const std::string& path, CostProfile& p, ProfileInfo& info, ConfigError& err) {

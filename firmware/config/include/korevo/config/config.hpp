@@ -64,6 +64,10 @@ bool load_robot(const std::string& path, RobotDescription& out, ConfigError& err
 // project's root when the description sits in a configs/ folder (so
 // configs/korebot.toml names profiles/...), else against its own folder.
 std::string profile_path(const std::string& robot_path, const RobotDescription& robot);
+// A file name written in the configuration file `from_file`: absolute as it
+// is; relative to the project's root when `from_file` is in a configs/
+// folder, else to `from_file`'s folder.
+std::string resolve_path(const std::string& from_file, const std::string& name);
 
 struct ProfileInfo {
   std::string kind;         // "estimated" or "measured"

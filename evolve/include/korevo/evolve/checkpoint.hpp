@@ -1,0 +1,36 @@
+#pragma once
+// The checkpoint written after every generation: the population with its
+// fitness, the statistics so far, the configuration's text and the hashes of
+// the robot description and cost profile. Random streams derive from the
+// seed, the generation and the slot, so no generator state needs saving.
+// Written atomically (a temporary file, fsync, rename, fsync of the folder),
+// so a run killed at any moment leaves the previous checkpoint or the new
+// one, never half of one; read strictly, with a checksum, so a damaged or
+// mismatched checkpoint is refused whole.
+#include <cstdint>
+#include <string>
+
+#include "korevo/evolve/evolver.hpp"
+
+namespace korevo::evolve {
+
+inline constexpr const char* kCheckpointFile = "checkpoint.json";
+
+struct CheckpointMeta {
+  std::string config_text;   // the evolution configuration, as read
+  std::string config_name;   // where it was read from
+  std::uint64_t seed = 0;    // the run's seed and cost profile (the configuration's, or the command line's)
+  std::string profile;
+  std::string robot_hash, profile_hash;
+  std::string korevo_version;
+};
+
+bool save_checkpoint(const std::string& dir, const EvolutionState& state, const CheckpointMeta& meta,
+                     std::string& err);
+bool load_checkpoint(const std::string& path, EvolutionState& state, CheckpointMeta& meta, std::string& err);
+
+// Writes `text` to `path` atomically (temporary file, fsync, rename, fsync
+// of the folder).
+bool write_file_atomically(const std::string& path, const std::string& text, std::string& err);
+
+}  // namespace korevo::evolve

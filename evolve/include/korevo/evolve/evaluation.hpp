@@ -1,0 +1,72 @@
+#pragma once
+// Evaluating individuals: every individual of a generation meets the same q
+// lines and starts (new ones each generation), in the generation's visual
+// stage. An evaluation depends only on the program, the seed and the
+// generation, never on the worker that runs it, so any spread of the work
+// (one thread, many, MPI ranks) gives the same fitness bit for bit.
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "korevo/config/config.hpp"
+#include "korevo/core/interpreter.hpp"
+#include "korevo/desktop/run.hpp"
+#include "korevo/evolve/evolution_config.hpp"
+
+namespace korevo::evolve {
+
+// The generation's lines, starts and view, and the planar cameras over them
+// (read-only, shared by every worker).
+struct GenerationWork {
+  int generation = 0;
+  std::vector<desktop::Scenario> scenarios;
+  std::vector<std::unique_ptr<desktop::ViewCamera>> shared_cameras;  // planar only; OSMesa cameras are per worker
+  desktop::ViewSettings view;
+};
+GenerationWork make_generation_work(const EvolutionConfig& config, const desktop::RobotModel& robot, int generation);
+
+struct Evaluation {
+  double fitness = 0;     // the weighted fitness terms, mean over the runs
+  double visited = 0;     // phi, mean over the runs (the paper's fitness)
+  std::string failure;    // why the individual could not be evaluated (it then has fitness 0)
+};
+
+// One worker's own interpreter and cameras.
+class Worker {
+ public:
+  Worker(const EvolutionConfig& config, const config::RobotSetup& setup);
+  Evaluation evaluate(const Program& program, const GenerationWork& work);
+
+ private:
+  const EvolutionConfig& config_;
+  desktop::RobotModel robot_;
+  DriveLimits limits_;
+  std::unique_ptr<Interpreter> interpreter_;
+  int cameras_generation_ = -1;
+  std::vector<std::unique_ptr<desktop::ViewCamera>> own_cameras_;  // OSMesa: one context per worker
+};
+
+// Evaluates a batch: implemented by threads here and by MPI ranks (mpi_evaluator.hpp).
+class Evaluator {
+ public:
+  virtual ~Evaluator() = default;
+  virtual void evaluate(const std::vector<const Program*>& programs, int generation, std::vector<Evaluation>& out) = 0;
+  virtual std::string describe() const = 0;
+};
+
+// All cores by default: `threads` workers pull individuals from a shared
+// counter (0: the machine's hardware threads).
+class ThreadEvaluator final : public Evaluator {
+ public:
+  ThreadEvaluator(const EvolutionConfig& config, const config::RobotSetup& setup, int threads);
+  void evaluate(const std::vector<const Program*>& programs, int generation, std::vector<Evaluation>& out) override;
+  std::string describe() const override;
+
+ private:
+  const EvolutionConfig& config_;
+  const config::RobotSetup& setup_;
+  std::vector<std::unique_ptr<Worker>> workers_;
+};
+
+}  // namespace korevo::evolve

@@ -1,0 +1,57 @@
+#pragma once
+// The generational loop of the seed paper: generation 0 by ramped
+// half-and-half; then each generation oversize (breed children from the
+// parents) and decimation (keep the N best of parents and children), with
+// every individual evaluated on the generation's new lines. Every random
+// stream derives from (seed, generation, slot), so the run is a function of
+// its configuration: a checkpoint needs no generator state, and a resumed
+// run ends bit-identical to one never interrupted.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "korevo/evolve/evaluation.hpp"
+
+namespace korevo::evolve {
+
+struct GenerationStats {
+  int generation = 0;
+  std::string stage;                   // the visual stage: gray, black, black+fog
+  double best = 0, mean = 0, sd = 0;   // fitness of the population kept
+  double best_visited = 0;             // the best individual's phi
+  double mean_depth = 0, mean_size = 0;
+  int max_depth = 0, max_size = 0;
+  long evaluations = 0;                // this generation's
+  int failures = 0;                    // individuals that could not be evaluated
+  double wall_s = 0;                   // this generation's wall time
+};
+
+struct EvolutionState {
+  int generation = -1;                 // the last generation completed
+  std::vector<Program> population;     // sorted best first
+  std::vector<double> fitness, visited;
+  std::vector<GenerationStats> stats;  // one per completed generation
+  long evaluations = 0;                // in all
+};
+
+class Evolver {
+ public:
+  Evolver(const EvolutionConfig& config, Evaluator& evaluator);
+
+  // Makes and evaluates generation 0.
+  void initialise(EvolutionState& state);
+  // Breeds, evaluates and decimates the next generation.
+  void next_generation(EvolutionState& state);
+
+  // Called for each individual that could not be evaluated.
+  std::function<void(int generation, const std::string& program, const std::string& reason)> on_failure;
+
+ private:
+  GenerationStats summarise(const EvolutionState& s, int generation, long evaluations, int failures,
+                            double wall_s) const;
+
+  const EvolutionConfig& config_;
+  Evaluator& evaluator_;
+};
+
+}  // namespace korevo::evolve

@@ -1,0 +1,158 @@
+#include "korevo/evolve/checkpoint.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "korevo/config/provenance.hpp"
+#include "korevo/core/program_text.hpp"
+
+namespace korevo::evolve {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kFormat = "korevo-checkpoint 1";
+constexpr std::size_t kMaxCheckpointBytes = std::size_t{1} << 30;
+
+bool fail(std::string& err, const std::string& what) {
+  err = what;
+  return false;
+}
+
+json stats_json(const GenerationStats& g) {
+  return json{{"generation", g.generation}, {"stage", g.stage}, {"best", g.best}, {"mean", g.mean}, {"sd", g.sd},
+              {"best_visited", g.best_visited}, {"mean_depth", g.mean_depth}, {"max_depth", g.max_depth},
+              {"mean_size", g.mean_size}, {"max_size", g.max_size}, {"evaluations", g.evaluations},
+              {"failures", g.failures}, {"wall_s", g.wall_s}};
+}
+
+GenerationStats stats_from(const json& j) {
+  GenerationStats g;
+  g.generation = j.at("generation").get<int>();
+  g.stage = j.at("stage").get<std::string>();
+  g.best = j.at("best").get<double>();
+  g.mean = j.at("mean").get<double>();
+  g.sd = j.at("sd").get<double>();
+  g.best_visited = j.at("best_visited").get<double>();
+  g.mean_depth = j.at("mean_depth").get<double>();
+  g.max_depth = j.at("max_depth").get<int>();
+  g.mean_size = j.at("mean_size").get<double>();
+  g.max_size = j.at("max_size").get<int>();
+  g.evaluations = j.at("evaluations").get<long>();
+  g.failures = j.at("failures").get<int>();
+  g.wall_s = j.at("wall_s").get<double>();
+  return g;
+}
+
+}  // namespace
+
+bool write_file_atomically(const std::string& path, const std::string& text, std::string& err) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return fail(err, tmp + ": " + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string why = std::strerror(errno);
+      ::close(fd);
+      return fail(err, tmp + ": " + why);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) return fail(err, tmp + ": " + std::strerror(errno));
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) return fail(err, path + ": " + std::strerror(errno));
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  const int dfd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {  // the rename itself reaches the disk
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+  return true;
+}
+
+bool save_checkpoint(const std::string& dir, const EvolutionState& s, const CheckpointMeta& meta, std::string& err) {
+  json body;
+  body["format"] = kFormat;
+  body["korevo"] = meta.korevo_version;
+  body["config"] = meta.config_text;
+  body["config_name"] = meta.config_name;
+  body["seed"] = meta.seed;
+  body["profile"] = meta.profile;
+  body["robot_hash"] = meta.robot_hash;
+  body["profile_hash"] = meta.profile_hash;
+  body["generation"] = s.generation;
+  body["evaluations"] = s.evaluations;
+  json pop = json::array();
+  for (std::size_t i = 0; i < s.population.size(); ++i)
+    pop.push_back({{"program", format_expression(s.population[i])}, {"fitness", s.fitness[i]},
+                   {"visited", s.visited[i]}});
+  body["population"] = pop;
+  json stats = json::array();
+  for (const GenerationStats& g : s.stats) stats.push_back(stats_json(g));
+  body["stats"] = stats;
+  const std::string text = body.dump();
+  json whole = body;
+  whole["checksum"] = config::hash_hex(text);
+  return write_file_atomically(dir + "/" + kCheckpointFile, whole.dump(1) + "\n", err);
+}
+
+bool load_checkpoint(const std::string& path, EvolutionState& s, CheckpointMeta& meta, std::string& err) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return fail(err, path + ": cannot open");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string text = ss.str();
+  if (text.size() > kMaxCheckpointBytes) return fail(err, path + ": larger than 1 GiB, not a checkpoint");
+  json whole = json::parse(text, nullptr, false);
+  if (whole.is_discarded() || !whole.is_object()) return fail(err, path + ": not valid JSON (damaged or truncated)");
+  try {
+    if (whole.value("format", std::string()) != kFormat)
+      return fail(err, path + ": format is not '" + std::string(kFormat) + "'");
+    const std::string checksum = whole.at("checksum").get<std::string>();
+    json body = whole;
+    body.erase("checksum");
+    if (config::hash_hex(body.dump()) != checksum) return fail(err, path + ": checksum mismatch (the file is damaged)");
+    EvolutionState r;
+    CheckpointMeta m;
+    m.config_text = body.at("config").get<std::string>();
+    m.config_name = body.at("config_name").get<std::string>();
+    m.seed = body.at("seed").get<std::uint64_t>();
+    m.profile = body.at("profile").get<std::string>();
+    m.robot_hash = body.at("robot_hash").get<std::string>();
+    m.profile_hash = body.at("profile_hash").get<std::string>();
+    m.korevo_version = body.at("korevo").get<std::string>();
+    r.generation = body.at("generation").get<int>();
+    r.evaluations = body.at("evaluations").get<long>();
+    int k = 0;
+    for (const json& ind : body.at("population")) {
+      Program p;
+      LoadError le;
+      if (!parse_expression(ind.at("program").get<std::string>(), p, le))
+        return fail(err, path + ": population[" + std::to_string(k) + "]: " + le.to_string("program"));
+      r.population.push_back(p);
+      r.fitness.push_back(ind.at("fitness").get<double>());
+      r.visited.push_back(ind.at("visited").get<double>());
+      ++k;
+    }
+    for (const json& g : body.at("stats")) r.stats.push_back(stats_from(g));
+    if (r.population.empty() || r.generation < 0 || static_cast<int>(r.stats.size()) != r.generation + 1)
+      return fail(err, path + ": inconsistent (population, generation and statistics disagree)");
+    s = std::move(r);
+    meta = std::move(m);
+  } catch (const json::exception& e) {
+    return fail(err, path + ": " + e.what());
+  }
+  return true;
+}
+
+}  // namespace korevo::evolve

@@ -1,0 +1,92 @@
+#include "korevo/evolve/evaluation.hpp"
+
+#include <exception>
+#include <thread>
+
+#include "korevo/desktop/cameras.hpp"
+
+namespace korevo::evolve {
+
+namespace {
+constexpr std::uint64_t kScenarioStream = 0x5CE7A410;
+}
+
+GenerationWork make_generation_work(const EvolutionConfig& c, const desktop::RobotModel& robot, int generation) {
+  GenerationWork w;
+  w.generation = generation;
+  const std::uint64_t seed = Rng::derive(c.seed, kScenarioStream, static_cast<std::uint64_t>(generation)).next();
+  for (int k = 0; k < c.runs; ++k) w.scenarios.push_back(desktop::make_scenario(seed, k));
+  w.view = stage_view(c, generation, w.scenarios.front().world.config);
+  if (c.camera == "planar")
+    for (const desktop::Scenario& s : w.scenarios)
+      w.shared_cameras.push_back(desktop::make_view_camera("planar", s.world, robot.camera));
+  return w;
+}
+
+Worker::Worker(const EvolutionConfig& config, const config::RobotSetup& setup)
+    : config_(config),
+      robot_(desktop::robot_model(setup.robot)),
+      limits_(setup.robot.drive_limits()),
+      interpreter_(std::make_unique<Interpreter>(setup.profile)) {}
+
+Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) {
+  Evaluation e;
+  try {
+    if (!check_program(program).ok) {
+      e.failure = "the program breaks the interpreter's limits";
+      return e;
+    }
+    if (work.shared_cameras.empty() && cameras_generation_ != work.generation) {
+      own_cameras_.clear();
+      for (const desktop::Scenario& s : work.scenarios)
+        own_cameras_.push_back(desktop::make_view_camera(config_.camera, s.world, robot_.camera));
+      cameras_generation_ = work.generation;
+    }
+    const FitnessWeights& w = config_.fitness;
+    double sum = 0, visited = 0;
+    for (std::size_t k = 0; k < work.scenarios.size(); ++k) {
+      const desktop::Scenario& s = work.scenarios[k];
+      desktop::ViewCamera& camera = work.shared_cameras.empty() ? *own_cameras_[k] : *work.shared_cameras[k];
+      desktop::Simulation sim(s.index, camera, robot_, work.view, config_.simulation, s.start, s.seed);
+      const desktop::RunResult r = desktop::run_program(sim, program, *interpreter_, robot_, limits_);
+      const double near = r.seconds > 0 ? r.time_near_s / r.seconds : 0;
+      sum += w.visited * r.fitness + w.near * near + w.collinearity * r.collinearity * near;
+      visited += r.fitness;
+    }
+    const double n = static_cast<double>(work.scenarios.size());
+    e.fitness = sum / n;
+    e.visited = visited / n;
+  } catch (const std::exception& ex) {
+    e = Evaluation{};
+    e.failure = std::string("evaluation failed: ") + ex.what();
+  }
+  return e;
+}
+
+ThreadEvaluator::ThreadEvaluator(const EvolutionConfig& config, const config::RobotSetup& setup, int threads)
+    : config_(config), setup_(setup) {
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  for (int k = 0; k < threads; ++k) workers_.push_back(std::make_unique<Worker>(config, setup));
+}
+
+std::string ThreadEvaluator::describe() const { return std::to_string(workers_.size()) + " threads"; }
+
+void ThreadEvaluator::evaluate(const std::vector<const Program*>& programs, int generation,
+                               std::vector<Evaluation>& out) {
+  const desktop::RobotModel robot = desktop::robot_model(setup_.robot);
+  const GenerationWork work = make_generation_work(config_, robot, generation);
+  out.assign(programs.size(), Evaluation{});
+  std::atomic<std::size_t> next{0};
+  auto run = [&](Worker& w) {
+    for (std::size_t i = next++; i < programs.size(); i = next++) out[i] = w.evaluate(*programs[i], work);
+  };
+  if (workers_.size() == 1) {
+    run(*workers_[0]);
+    return;
+  }
+  std::vector<std::thread> threads;
+  for (auto& w : workers_) threads.emplace_back(run, std::ref(*w));
+  for (std::thread& t : threads) t.join();
+}
+
+}  // namespace korevo::evolve

@@ -1,0 +1,130 @@
+#include "korevo/evolve/evolver.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "korevo/core/program_text.hpp"
+
+namespace korevo::evolve {
+namespace {
+
+constexpr std::uint64_t kInitStream = 0x1417, kBreedStream = 0xB4EED;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+Evolver::Evolver(const EvolutionConfig& config, Evaluator& evaluator) : config_(config), evaluator_(evaluator) {}
+
+GenerationStats Evolver::summarise(const EvolutionState& s, int generation, long evaluations, int failures,
+                                   double wall_s) const {
+  GenerationStats g;
+  g.generation = generation;
+  g.stage = stage_name(config_, generation);
+  const double n = static_cast<double>(s.population.size());
+  double sum = 0, sum2 = 0, depth = 0, size = 0;
+  for (std::size_t i = 0; i < s.population.size(); ++i) {
+    sum += s.fitness[i];
+    sum2 += s.fitness[i] * s.fitness[i];
+    ProgramShape shape;
+    check_program(s.population[i], &shape);
+    depth += shape.depth;
+    size += s.population[i].count;
+    g.max_depth = std::max(g.max_depth, shape.depth);
+    g.max_size = std::max<int>(g.max_size, s.population[i].count);
+  }
+  g.best = s.fitness.front();
+  g.best_visited = s.visited.front();
+  g.mean = sum / n;
+  g.sd = std::sqrt(std::max(0.0, sum2 / n - g.mean * g.mean));
+  g.mean_depth = depth / n;
+  g.mean_size = size / n;
+  g.evaluations = evaluations;
+  g.failures = failures;
+  g.wall_s = wall_s;
+  return g;
+}
+
+namespace {
+
+// Keeps the best `keep` of the candidates, best first.
+void keep_best(std::vector<Program>& programs, std::vector<Evaluation>& evals, int keep, EvolutionState& s) {
+  std::vector<double> f(evals.size());
+  for (std::size_t i = 0; i < evals.size(); ++i) f[i] = evals[i].fitness;
+  const std::vector<int> order = decimate(f, keep);
+  s.population.clear();
+  s.fitness.clear();
+  s.visited.clear();
+  for (int i : order) {
+    s.population.push_back(programs[static_cast<std::size_t>(i)]);
+    s.fitness.push_back(evals[static_cast<std::size_t>(i)].fitness);
+    s.visited.push_back(evals[static_cast<std::size_t>(i)].visited);
+  }
+}
+
+int report_failures(const std::vector<Program>& programs, const std::vector<Evaluation>& evals, int generation,
+                    const std::function<void(int, const std::string&, const std::string&)>& on_failure) {
+  int n = 0;
+  for (std::size_t i = 0; i < evals.size(); ++i)
+    if (!evals[i].failure.empty()) {
+      ++n;
+      if (on_failure) on_failure(generation, format_expression(programs[i]), evals[i].failure);
+    }
+  return n;
+}
+
+}  // namespace
+
+void Evolver::initialise(EvolutionState& s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Program> programs(static_cast<std::size_t>(config_.population));
+  for (int i = 0; i < config_.population; ++i) {
+    Rng rng = Rng::derive(config_.seed, kInitStream, static_cast<std::uint64_t>(i));
+    if (!ramped_program(rng, config_.generator, programs[static_cast<std::size_t>(i)]))
+      programs[static_cast<std::size_t>(i)] = Program{};  // cannot happen with sane depths; evaluated as a failure
+  }
+  std::vector<const Program*> batch;
+  for (const Program& p : programs) batch.push_back(&p);
+  std::vector<Evaluation> evals;
+  evaluator_.evaluate(batch, 0, evals);
+  const int failures = report_failures(programs, evals, 0, on_failure);
+  keep_best(programs, evals, config_.population, s);
+  s.generation = 0;
+  s.evaluations = static_cast<long>(batch.size());
+  s.stats.clear();
+  s.stats.push_back(summarise(s, 0, static_cast<long>(batch.size()), failures, seconds_since(t0)));
+}
+
+void Evolver::next_generation(EvolutionState& s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int g = s.generation + 1;
+  // Oversize: the children, each from its own stream.
+  const int n_children = config_.children();
+  std::vector<Program> programs(s.population);
+  programs.resize(s.population.size() + static_cast<std::size_t>(n_children));
+  for (int k = 0; k < n_children; ++k) {
+    Rng rng = Rng::derive(config_.seed, kBreedStream, static_cast<std::uint64_t>(g), static_cast<std::uint64_t>(k));
+    breed(rng, config_.breeding, s.population, s.fitness, programs[s.population.size() + static_cast<std::size_t>(k)]);
+  }
+  // Evaluate on this generation's lines: the children, and the parents again
+  // unless their old scores are kept.
+  const std::size_t first = config_.reevaluate_parents ? 0 : s.population.size();
+  std::vector<const Program*> batch;
+  for (std::size_t i = first; i < programs.size(); ++i) batch.push_back(&programs[i]);
+  std::vector<Evaluation> fresh;
+  evaluator_.evaluate(batch, g, fresh);
+  std::vector<Evaluation> evals(programs.size());
+  for (std::size_t i = 0; i < first; ++i) evals[i] = Evaluation{s.fitness[i], s.visited[i], {}};
+  for (std::size_t i = first; i < programs.size(); ++i) evals[i] = fresh[i - first];
+  std::vector<Program> evaluated(programs.begin() + static_cast<std::ptrdiff_t>(first), programs.end());
+  const int failures = report_failures(evaluated, fresh, g, on_failure);
+  // Decimation.
+  keep_best(programs, evals, config_.population, s);
+  s.generation = g;
+  s.evaluations += static_cast<long>(batch.size());
+  s.stats.push_back(summarise(s, g, static_cast<long>(batch.size()), failures, seconds_since(t0)));
+}
+
+}  // namespace korevo::evolve

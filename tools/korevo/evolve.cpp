@@ -1,0 +1,185 @@
+// korevo evolve: the project's main job. Evolves line-following controllers
+// in the simulation with the seed paper's setup (configs/paper.toml), on all
+// cores or on a cluster through MPI, with a checkpoint after every
+// generation; writes statistics, plots and programs the robot loads as they
+// are (docs/evolution.md).
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "commands.hpp"
+#include "evolve_output.hpp"
+#include "korevo/config/provenance.hpp"
+#include "korevo/core/program_text.hpp"
+#include "korevo/evolve/checkpoint.hpp"
+#include "korevo/evolve/evolver.hpp"
+#include "korevo/evolve/mpi_evaluator.hpp"
+
+namespace korevo::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw CommandError(path + ": cannot open");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::string duration(double s) {
+  char b[32];
+  if (s >= 3600) std::snprintf(b, sizeof b, "%dh%02dm", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
+  else if (s >= 60) std::snprintf(b, sizeof b, "%dm%02ds", static_cast<int>(s / 60), static_cast<int>(s) % 60);
+  else std::snprintf(b, sizeof b, "%.0fs", s);
+  return b;
+}
+
+// A progress bar on a terminal, a plain log line otherwise. The time left is
+// estimated from the evaluations done in this session.
+void progress(const evolve::EvolutionState& s, const evolve::EvolutionConfig& c, double elapsed_s,
+              long evaluations_this_session) {
+  const evolve::GenerationStats& g = s.stats.back();
+  const long per_generation = c.children() + (c.reevaluate_parents ? c.population : 0);
+  const double left = evaluations_this_session > 0 ? elapsed_s / static_cast<double>(evaluations_this_session) *
+                                                          static_cast<double>(per_generation) * (c.generations - s.generation)
+                                                    : 0.0;
+  if (isatty(STDOUT_FILENO)) {
+    const int width = 24, filled = c.generations > 0 ? width * s.generation / c.generations : width;
+    std::printf("\rgeneration %d/%d [%s%s] %ld evaluations, best %.3f, mean %.3f, %s, %s left   ", s.generation,
+                c.generations, std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                std::string(static_cast<std::size_t>(width - filled), '.').c_str(), s.evaluations, g.best, g.mean,
+                g.stage.c_str(), duration(left).c_str());
+    if (s.generation == c.generations) std::printf("\n");
+  } else {
+    std::printf("generation %d/%d: best %.4f (visited %.4f), mean %.4f, sd %.4f, depth %.1f, size %.1f, %s, %ld "
+                "evaluations in %.1f s, %s left\n",
+                s.generation, c.generations, g.best, g.best_visited, g.mean, g.sd, g.mean_depth, g.mean_size,
+                g.stage.c_str(), g.evaluations, g.wall_s, duration(left).c_str());
+  }
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+void add_evolve_command(CLI::App& app) {
+  struct Options {
+    std::string config = "configs/paper.toml", out = "evolve-out", resume, profile;
+    int generations = -1, workers = 0;
+    std::uint64_t seed = 0;
+    bool seed_given = false, mpi = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "evolve", "Evolve line-following controllers in the simulation with the seed paper's setup; a checkpoint after "
+                "every generation (--resume continues a run), statistics, plots and the best programs in --out");
+  cmd->add_option("--config", o->config, "evolution configuration (TOML, docs/evolution.md)")->capture_default_str();
+  cmd->add_option("--out", o->out, "output folder: stats.csv, best.kvp, best/gen-NNN.kvp, plots, paths, "
+                                   "checkpoint.json")->capture_default_str();
+  cmd->add_option("--generations", o->generations, "generations after generation 0 (default: the configuration's); "
+                                                   "with --resume, extends or shortens the run");
+  cmd->add_option("--seed", o->seed, "seed of every random stream (default: the configuration's)")
+      ->each([o](const std::string&) { o->seed_given = true; });
+  cmd->add_option("--workers", o->workers, "evaluation threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--profile", o->profile, "cost profile (default: the configuration's, else the robot's)");
+  cmd->add_option("--resume", o->resume, "continue the run whose checkpoint is in this folder (its configuration "
+                                         "is the one the run started with)");
+  cmd->add_flag("--mpi", o->mpi, std::string("evaluate on MPI ranks: rank 0 breeds, the others evaluate (start with "
+                                             "mpirun -np K korevo evolve --mpi ...)") +
+                                     (evolve::kMpiAvailable ? "" : "; this build has no MPI"));
+  cmd->callback([o] {
+    evolve::MpiSession mpi(o->mpi);
+    evolve::EvolutionConfig cfg;
+    evolve::CheckpointMeta meta;
+    evolve::EvolutionState state;
+    config::ConfigError cerr;
+    std::string err;
+    const bool resuming = !o->resume.empty();
+    std::string out = resuming ? o->resume : o->out;
+    if (resuming) {
+      if (!evolve::load_checkpoint(out + "/" + evolve::kCheckpointFile, state, meta, err)) throw CommandError(err);
+      if (!evolve::parse_evolution_config(meta.config_text, meta.config_name + " (as saved in the checkpoint)", cfg,
+                                          cerr))
+        throw CommandError(cerr.message);
+      if (o->seed_given || !o->profile.empty())
+        throw CommandError("evolve --resume: --seed and --profile are the run's own; they cannot change");
+      cfg.seed = meta.seed;  // the command line's overrides when the run started
+      cfg.profile = meta.profile;
+    } else {
+      meta.config_text = read_text(o->config);
+      meta.config_name = o->config;
+      if (!evolve::parse_evolution_config(meta.config_text, o->config, cfg, cerr)) throw CommandError(cerr.message);
+      if (o->seed_given) cfg.seed = o->seed;
+      if (!o->profile.empty()) cfg.profile = o->profile;
+    }
+    if (o->generations >= 0) cfg.generations = o->generations;
+    config::RobotSetup setup;
+    if (!config::load_setup(cfg.robot, cfg.profile, setup, cerr)) throw CommandError(cerr.message);
+    std::string robot_hash, profile_hash;
+    config::file_hash(cfg.robot, robot_hash);
+    config::file_hash(setup.profile_path, profile_hash);
+    if (resuming && (robot_hash != meta.robot_hash || profile_hash != meta.profile_hash))
+      throw CommandError("evolve --resume: " + cfg.robot + " or " + setup.profile_path +
+                         " changed since the run started (their hashes differ from the checkpoint's)");
+    meta.seed = cfg.seed;
+    meta.profile = cfg.profile;
+    meta.robot_hash = robot_hash;
+    meta.profile_hash = profile_hash;
+    meta.korevo_version = KOREVO_VERSION;
+
+    std::unique_ptr<evolve::Evaluator> evaluator;
+    if (o->mpi) {
+      evaluator = evolve::make_mpi_evaluator(cfg, setup, mpi);
+      if (!mpi.is_root()) {  // the evaluating ranks serve until rank 0 is done
+        evolve::serve_mpi_evaluations(cfg, setup, mpi);
+        return;
+      }
+    } else {
+      evaluator = std::make_unique<evolve::ThreadEvaluator>(cfg, setup, o->workers);
+    }
+    if (!resuming) {
+      std::error_code ec;
+      fs::create_directories(out, ec);
+      if (ec) throw CommandError(out + ": " + ec.message());
+      if (fs::exists(out + "/" + evolve::kCheckpointFile))
+        throw CommandError(out + " holds a run already: continue it with --resume " + out + " or choose another --out");
+    }
+    EvolveOutput output(out, cfg, meta, setup);
+    evolve::Evolver evolver(cfg, *evaluator);
+    evolver.on_failure = [&output](int g, const std::string& program, const std::string& reason) {
+      output.log_failure(g, program, reason);
+    };
+    std::printf("korevo evolve: population %d, %d children a generation, %d runs of %.0f s, %s, %s, seed %llu, "
+                "output %s%s\n",
+                cfg.population, cfg.children(), cfg.runs, cfg.simulation.seconds, cfg.camera.c_str(),
+                evaluator->describe().c_str(), static_cast<unsigned long long>(cfg.seed), out.c_str(),
+                resuming ? (", resuming after generation " + std::to_string(state.generation)).c_str() : "");
+    std::fflush(stdout);
+    const auto t0 = std::chrono::steady_clock::now();
+    const long evaluations_before = state.evaluations;
+    auto after_generation = [&] {
+      output.write_generation(state);
+      if (!evolve::save_checkpoint(out, state, meta, err)) throw CommandError(err);
+      progress(state, cfg, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+               state.evaluations - evaluations_before);
+    };
+    if (!resuming) {
+      evolver.initialise(state);
+      after_generation();
+    }
+    while (state.generation < cfg.generations) {
+      evolver.next_generation(state);
+      after_generation();
+    }
+    output.write_final(state);
+  });
+}
+
+}  // namespace korevo::cli

@@ -1,0 +1,118 @@
+#include "evolve_output.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "commands.hpp"
+#include "korevo/config/provenance.hpp"
+#include "korevo/core/program_text.hpp"
+#include "korevo/desktop/cameras.hpp"
+#include "korevo/desktop/run.hpp"
+#include "korevo/desktop/top_view.hpp"
+
+namespace korevo::cli {
+
+namespace fs = std::filesystem;
+
+EvolveOutput::EvolveOutput(std::string dir, const evolve::EvolutionConfig& config, const evolve::CheckpointMeta& meta,
+                           const config::RobotSetup& setup)
+    : dir_(std::move(dir)), config_(config), meta_(meta), setup_(setup) {
+  std::error_code ec;
+  fs::create_directories(dir_ + "/best", ec);
+  if (ec) throw CommandError(dir_ + "/best: " + ec.message());
+}
+
+void EvolveOutput::log_failure(int generation, const std::string& program, const std::string& reason) {
+  std::ofstream f(dir_ + "/failures.log", std::ios::app);
+  f << "generation " << generation << ": " << reason << ": " << program << "\n";
+}
+
+std::string EvolveOutput::program_file(const evolve::EvolutionState& s, int generation) const {
+  config::Provenance p;
+  p.config = config::hash_hex(meta_.config_text);
+  p.robot = meta_.robot_hash;
+  p.profile = meta_.profile_hash;
+  p.seed = config_.seed;
+  p.generation = generation;
+  char fit[160];
+  std::snprintf(fit, sizeof fit, "fitness %.4f (visited %.4f), mean over %d runs of generation %d's lines",
+                s.fitness.front(), s.visited.front(), config_.runs, generation);
+  const std::string comments = "evolved by korevo " + meta_.korevo_version + " from " + meta_.config_name + ", " +
+                               config_.robot + ", " + setup_.profile_path + "\n" + fit + "\n" +
+                               config::format_provenance(p);
+  return format_program(s.population.front(), comments);
+}
+
+void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
+  std::string err;
+  char name[64];
+  std::snprintf(name, sizeof name, "/best/gen-%03d.kvp", s.generation);
+  if (!evolve::write_file_atomically(dir_ + name, program_file(s, s.generation), err)) throw CommandError(err);
+  std::string csv =
+      "generation,stage,best,mean,sd,best_visited,mean_depth,max_depth,mean_size,max_size,evaluations,failures,"
+      "wall_s\n";
+  for (const evolve::GenerationStats& g : s.stats) {
+    char line[320];
+    std::snprintf(line, sizeof line, "%d,%s,%.6f,%.6f,%.6f,%.6f,%.3f,%d,%.3f,%d,%ld,%d,%.3f\n", g.generation,
+                  g.stage.c_str(), g.best, g.mean, g.sd, g.best_visited, g.mean_depth, g.max_depth, g.mean_size,
+                  g.max_size, g.evaluations, g.failures, g.wall_s);
+    csv += line;
+  }
+  if (!evolve::write_file_atomically(dir_ + "/stats.csv", csv, err)) throw CommandError(err);
+}
+
+void EvolveOutput::write_final(const evolve::EvolutionState& s) {
+  std::string err;
+  if (!evolve::write_file_atomically(dir_ + "/best.kvp", program_file(s, s.generation), err)) throw CommandError(err);
+  // Figure 5: fitness, depth and size against generation, by gnuplot.
+  const std::string script = dir_ + "/plots.gp";
+  {
+    std::ofstream g(script);
+    g << "# Plots of stats.csv (korevo evolve); run again with: gnuplot plots.gp\n"
+         "set datafile separator ','\nset terminal pngcairo size 900,1000 font ',10'\n"
+         "set output 'evolution.png'\nset multiplot layout 3,1 title 'korevo evolve: "
+      << meta_.config_name << ", seed " << config_.seed
+      << "'\nset key left top\nset grid\nset xlabel 'generation'\n"
+         "set ylabel 'fitness'\nset yrange [0:1]\n"
+         "plot 'stats.csv' every ::1 using 1:3 with lines lw 2 title 'best', "
+         "'' every ::1 using 1:4 with lines lw 2 title 'mean', "
+         "'' every ::1 using 1:($4-$5):($4+$5) with filledcurves fs transparent solid 0.2 noborder title 'mean +- sd'\n"
+         "set autoscale y\nset ylabel 'tree depth'\n"
+         "plot 'stats.csv' every ::1 using 1:7 with lines lw 2 title 'mean', '' every ::1 using 1:8 with lines lw 2 "
+         "title 'max'\n"
+         "set ylabel 'tree size (nodes)'\n"
+         "plot 'stats.csv' every ::1 using 1:9 with lines lw 2 title 'mean', '' every ::1 using 1:10 with lines lw 2 "
+         "title 'max'\nunset multiplot\n";
+  }
+  const std::string cmd = "cd '" + dir_ + "' && gnuplot plots.gp 2>&1";
+  if (FILE* p = popen(cmd.c_str(), "r")) {
+    char buf[256];
+    std::string output;
+    while (fgets(buf, sizeof buf, p)) output += buf;
+    if (pclose(p) != 0) std::fprintf(stderr, "korevo evolve: gnuplot failed, no plots: %s", output.c_str());
+  }
+  // Figure 6: the best individual on three lines it never met.
+  fs::create_directories(dir_ + "/paths");
+  const desktop::RobotModel robot = desktop::robot_model(setup_.robot);
+  auto interpreter = std::make_unique<Interpreter>(setup_.profile);
+  const evolve::GenerationWork last = evolve::make_generation_work(config_, robot, s.generation);
+  std::printf("the best individual on unseen lines:");
+  for (int k = 0; k < 3; ++k) {
+    const desktop::Scenario sn = desktop::make_scenario(Rng::derive(config_.seed, 0x0A5EE9).next(), k);
+    auto camera = desktop::make_view_camera(config_.camera, sn.world, robot.camera);
+    desktop::SimulationConfig sc = config_.simulation;
+    sc.record_trajectory = true;
+    desktop::Simulation sim(sn.index, *camera, robot, last.view, sc, sn.start, sn.seed);
+    const desktop::RunResult r =
+        desktop::run_program(sim, s.population.front(), *interpreter, robot, setup_.robot.drive_limits());
+    std::printf(" %.3f", r.fitness);
+    if (!desktop::save_top_view(dir_ + "/paths/line-" + std::to_string(k + 1) + ".png", sn.world, sim.visited(),
+                                sim.trajectory(), sn.start, 100, err))
+      throw CommandError(err);
+  }
+  std::printf("\nwrote %s: stats.csv, best.kvp, best/gen-NNN.kvp, evolution.png, paths/line-K.png, checkpoint.json\n",
+              dir_.c_str());
+}
+
+}  // namespace korevo::cli

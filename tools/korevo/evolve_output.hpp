@@ -1,0 +1,32 @@
+#pragma once
+// What a run leaves in its folder: stats.csv, the best program of every
+// generation (best/gen-NNN.kvp) and of the run (best.kvp), each with its
+// provenance; failures.log; at the end the plots (gnuplot) and the paths of
+// the best individual on unseen lines (paths/line-K.png), like figures 5
+// and 6 of the paper.
+#include <string>
+
+#include "korevo/config/config.hpp"
+#include "korevo/evolve/checkpoint.hpp"
+
+namespace korevo::cli {
+
+class EvolveOutput {
+ public:
+  EvolveOutput(std::string dir, const evolve::EvolutionConfig& config, const evolve::CheckpointMeta& meta,
+               const config::RobotSetup& setup);
+
+  void log_failure(int generation, const std::string& program, const std::string& reason);
+  void write_generation(const evolve::EvolutionState& state);
+  void write_final(const evolve::EvolutionState& state);
+
+ private:
+  std::string program_file(const evolve::EvolutionState& state, int generation) const;
+
+  std::string dir_;
+  const evolve::EvolutionConfig& config_;
+  const evolve::CheckpointMeta& meta_;
+  const config::RobotSetup& setup_;
+};
+
+}  // namespace korevo::cli
