@@ -47,6 +47,9 @@ korevo_test(test_generator evolve/test_generator.cpp)
 target_link_libraries(test_generator PRIVATE korevo_evolve)
 korevo_test(test_operators evolve/test_operators.cpp)
 target_link_libraries(test_operators PRIVATE korevo_evolve)
+korevo_test(test_evolution_config evolve/test_evolution_config.cpp)
+target_link_libraries(test_evolution_config PRIVATE korevo_evolve)
+target_compile_definitions(test_evolution_config PRIVATE KOREVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 korevo_test(test_world desktop/test_world.cpp desktop/test_planar_camera.cpp)
 korevo_test(test_simulation desktop/test_simulation.cpp)
 target_link_libraries(test_simulation PRIVATE korevo_desktop)
@@ -75,6 +78,15 @@ add_test(NAME eval_host_matches_robot_program
 add_test(NAME simulate_command
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/simulate.sh $<TARGET_FILE:korevo> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/simulate)
+
+# korevo evolve end to end: threads, MPI (when built), kill and resume.
+if(KOREVO_MPI)
+  find_program(KOREVO_MPIRUN mpirun REQUIRED)
+endif()
+add_test(NAME evolve_command
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/evolve.sh $<TARGET_FILE:korevo> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/evolve "${KOREVO_MPIRUN}")
+set_tests_properties(evolve_command PROPERTIES TIMEOUT 900)
 
 # The twin: the same programs give the same outputs on the host and on the ARM
 # build under qemu-arm (1000 random programs on several frames). Registered

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# korevo evolve end to end: results do not depend on how the work is spread
+# (1 thread, 2 threads, MPI with 3 ranks give bit-identical populations), a
+# run killed with SIGKILL and resumed equals one never interrupted, a damaged
+# or mismatched checkpoint is refused, and the outputs are there.
+# usage: evolve.sh KOREVO SOURCE_DIR WORK_DIR [MPIRUN]
+set -euo pipefail
+korevo=$1 src=$2 work=$3 mpirun=${4:-}
+rm -rf "$work" && mkdir -p "$work"
+cd "$src"
+config=tests/evolve/tiny.toml
+
+# What must be identical: the checkpoint without wall times and its checksum.
+population() { grep -v -e '"wall_s"' -e '"checksum"' "$1/checkpoint.json"; }
+same() {
+  if ! diff <(population "$1") <(population "$2") > "$work/diff.txt"; then
+    echo "DIFFERENT: $1 and $2"; head -20 "$work/diff.txt"; exit 1
+  fi
+}
+
+"$korevo" evolve --config $config --out "$work/one" --workers 1 > "$work/one.txt"
+cat "$work/one.txt"
+for f in stats.csv best.kvp best/gen-000.kvp best/gen-003.kvp checkpoint.json paths/line-1.png evolution.png; do
+  [ -s "$work/one/$f" ] || { echo "missing $f"; exit 1; }
+done
+[ "$(wc -l < "$work/one/stats.csv")" -eq 5 ] || { echo "stats.csv: expected 4 generations"; exit 1; }
+grep -q "^; korevo-provenance config=[0-9a-f]* robot=[0-9a-f]* profile=[0-9a-f]* seed=7 generation=3$" "$work/one/best.kvp"
+cut -d, -f2 "$work/one/stats.csv" | tr '\n' ' ' | grep -q "stage gray black black+fog black+fog" \
+  || { echo "stages do not switch as configured"; cat "$work/one/stats.csv"; exit 1; }
+# The best program loads in the evaluator as it is.
+"$korevo" eval "$work/one/best.kvp" --image examples/line.pgm > /dev/null
+
+"$korevo" evolve --config $config --out "$work/two" --workers 2 > /dev/null
+same "$work/one" "$work/two"
+echo "1 thread = 2 threads"
+
+if [ -n "$mpirun" ]; then
+  "$mpirun" --allow-run-as-root --oversubscribe -np 3 "$korevo" evolve --mpi --config $config --out "$work/mpi" \
+    > "$work/mpi.txt"
+  grep -q "2 MPI evaluating ranks" "$work/mpi.txt"
+  same "$work/one" "$work/mpi"
+  echo "1 thread = MPI with 3 ranks"
+fi
+
+# Kill with SIGKILL once the first checkpoint is there, then resume.
+"$korevo" evolve --config $config --out "$work/killed" --workers 1 > "$work/killed.txt" &
+pid=$!
+for _ in $(seq 1 600); do
+  [ -s "$work/killed/checkpoint.json" ] && break
+  sleep 0.05
+done
+kill -9 $pid 2> /dev/null || true
+wait $pid 2> /dev/null || true
+grep -q '"generation": 3' "$work/killed/checkpoint.json" && echo "note: the run had finished before the kill"
+"$korevo" evolve --resume "$work/killed" > "$work/resumed.txt"
+grep -q "resuming after generation" "$work/resumed.txt"
+same "$work/one" "$work/killed"
+echo "killed and resumed = uninterrupted"
+
+# A finished run resumed with more generations goes on.
+cp -r "$work/one" "$work/longer"
+"$korevo" evolve --resume "$work/longer" --generations 4 > /dev/null
+grep -q '"generation": 4' "$work/longer/checkpoint.json"
+
+# A damaged checkpoint is refused whole, with a message.
+cp -r "$work/one" "$work/damaged"
+sed -i '0,/"fitness": 0/s//"fitness": 1/' "$work/damaged/checkpoint.json"
+if "$korevo" evolve --resume "$work/damaged" 2> "$work/damaged.txt"; then echo "a damaged checkpoint was accepted"; exit 1; fi
+grep -q "checksum mismatch" "$work/damaged.txt" || { cat "$work/damaged.txt"; exit 1; }
+head -c 300 "$work/one/checkpoint.json" > "$work/damaged/checkpoint.json"
+if "$korevo" evolve --resume "$work/damaged" 2> "$work/truncated.txt"; then echo "a truncated checkpoint was accepted"; exit 1; fi
+grep -q "not valid JSON" "$work/truncated.txt" || { cat "$work/truncated.txt"; exit 1; }
+# Starting over an existing run is refused; so is changing its seed on resume.
+if "$korevo" evolve --config $config --out "$work/one" 2> "$work/again.txt"; then echo "overwrote a run"; exit 1; fi
+grep -q "holds a run already" "$work/again.txt"
+if "$korevo" evolve --resume "$work/one" --seed 3 2> "$work/seed.txt"; then echo "changed a run's seed"; exit 1; fi
+grep -q "cannot change" "$work/seed.txt"
+# A bad configuration names its key.
+printf 'format = "korevo-evolution 1"\n[evolution]\npopulaton = 3\n' > "$work/bad.toml"
+if "$korevo" evolve --config "$work/bad.toml" --out "$work/bad" 2> "$work/bad.txt"; then echo "bad config accepted"; exit 1; fi
+grep -q "bad.toml:3:13: evolution.populaton: unknown key" "$work/bad.txt" || { cat "$work/bad.txt"; exit 1; }
+echo "evolve: ok"

@@ -1,0 +1,77 @@
+// The evolution configuration: configs/paper.toml is Table 1, the stages
+// switch where the paper says, and bad configurations are refused with the
+// key named.
+#include <gtest/gtest.h>
+
+#include "korevo/evolve/evolution_config.hpp"
+
+namespace korevo::evolve {
+namespace {
+
+const std::string kHeader = "format = \"korevo-evolution 1\"\n";
+
+std::string refusal(const std::string& text) {
+  EvolutionConfig c;
+  config::ConfigError err;
+  EXPECT_FALSE(parse_evolution_config(text, "t.toml", c, err)) << text;
+  return err.message;
+}
+
+TEST(EvolutionConfig, PaperConfigurationIsTableOne) {
+  EvolutionConfig c;
+  config::ConfigError err;
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR) + "/configs/paper.toml", c, err)) << err.message;
+  EXPECT_EQ(c.population, 100);
+  EXPECT_EQ(c.generations, 50);
+  EXPECT_EQ(c.children(), 600);  // oversize ratio 7, parents counted
+  EXPECT_DOUBLE_EQ(c.breeding.crossover, 0.9);
+  EXPECT_DOUBLE_EQ(c.breeding.standard_mutation, 0.05);
+  EXPECT_DOUBLE_EQ(c.breeding.shrink_mutation, 0.05);
+  EXPECT_DOUBLE_EQ(c.breeding.swap_mutation, 0.05);
+  EXPECT_EQ(c.runs, 3);
+  EXPECT_DOUBLE_EQ(c.simulation.seconds, 20.0);
+  EXPECT_EQ(c.generator.min_depth, 2);
+  EXPECT_EQ(c.generator.max_depth, 5);
+  EXPECT_EQ(c.breeding.operators.max_depth, 17);
+  EXPECT_EQ(c.robot, std::string(KOREVO_SOURCE_DIR) + "/configs/korebot.toml");  // relative to the project
+  // The defaults are the same setup: an empty file is the paper too.
+  EvolutionConfig d;
+  ASSERT_TRUE(parse_evolution_config(kHeader, "empty.toml", d, err)) << err.message;
+  EXPECT_EQ(d.children(), c.children());
+  EXPECT_EQ(d.black_background_from, c.black_background_from);
+}
+
+TEST(EvolutionConfig, StagesSwitchAtFifteenAndThirty) {
+  const EvolutionConfig c;
+  const desktop::WorldConfig w;
+  EXPECT_STREQ(stage_name(c, 0), "gray");
+  EXPECT_STREQ(stage_name(c, 14), "gray");
+  EXPECT_STREQ(stage_name(c, 15), "black");
+  EXPECT_STREQ(stage_name(c, 29), "black");
+  EXPECT_STREQ(stage_name(c, 30), "black+fog");
+  EXPECT_EQ(stage_view(c, 14, w).background_gray, w.background_gray_medium);
+  EXPECT_EQ(stage_view(c, 15, w).background_gray, w.background_gray_black);
+  EXPECT_FALSE(stage_view(c, 29, w).fog);
+  EXPECT_TRUE(stage_view(c, 30, w).fog);
+}
+
+TEST(EvolutionConfig, ChildrenCountIsAParameter) {
+  EvolutionConfig c;
+  config::ConfigError err;
+  ASSERT_TRUE(parse_evolution_config(kHeader + "[evolution]\nratio_counts_parents = false\n", "t.toml", c, err));
+  EXPECT_EQ(c.children(), 700);  // 7N, Open BEAGLE before 3.0.2
+}
+
+TEST(EvolutionConfig, BadConfigurationsAreRefusedWithTheKeyNamed) {
+  EXPECT_EQ(refusal(kHeader + "[evolution]\npopulaton = 100\n"), "t.toml:3:13: evolution.populaton: unknown key");
+  EXPECT_EQ(refusal(kHeader + "[evolution]\npopulation = \"many\"\n"),
+            "t.toml:3:14: evolution.population: expected an integer");
+  EXPECT_NE(refusal(kHeader + "[operators]\ncrossover = -1.0\n").find("operators: weights"), std::string::npos);
+  EXPECT_NE(refusal(kHeader + "[evaluation]\ncamera = \"fisheye\"\n").find("evaluation.camera"), std::string::npos);
+  EXPECT_NE(refusal(kHeader + "[mutation]\nrate = 1\n").find("mutation: unknown key"), std::string::npos);
+  EXPECT_NE(refusal("format = \"korevo-robot 1\"\n").find("expected 'korevo-evolution 1'"), std::string::npos);
+  EXPECT_NE(refusal(kHeader + "[evolution\n").find("t.toml:2"), std::string::npos);  // a TOML syntax error
+}
+
+}  // namespace
+}  // namespace korevo::evolve
