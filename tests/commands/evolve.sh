@@ -27,8 +27,13 @@ done
 grep -q "^; korevo-provenance config=[0-9a-f]* robot=[0-9a-f]* profile=[0-9a-f]* seed=7 generation=3$" "$work/one/best.kvp"
 cut -d, -f2 "$work/one/stats.csv" | tr '\n' ' ' | grep -q "stage gray black black+fog black+fog" \
   || { echo "stages do not switch as configured"; cat "$work/one/stats.csv"; exit 1; }
-# The best program loads in the evaluator as it is.
-"$korevo" eval "$work/one/best.kvp" --image examples/line.pgm > /dev/null
+# The best program loads in the evaluator as it is, and says when the robot
+# description differs from the one it was evolved with.
+"$korevo" eval "$work/one/best.kvp" --image examples/line.pgm > /dev/null 2> "$work/warn.txt"
+[ ! -s "$work/warn.txt" ] || { echo "unexpected warning"; cat "$work/warn.txt"; exit 1; }
+sed 's/^wheelbase_m = 0.105/wheelbase_m = 0.106/; s|^profile = "|profile = "'"$src"'/|' configs/korebot.toml > "$work/other.toml"
+"$korevo" eval "$work/one/best.kvp" --image examples/line.pgm --config "$work/other.toml" > /dev/null 2> "$work/warn.txt"
+grep -q "is not the robot description this program was evolved with" "$work/warn.txt"
 
 "$korevo" evolve --config $config --out "$work/two" --workers 2 > /dev/null
 same "$work/one" "$work/two"

@@ -106,9 +106,9 @@ void add_simulate_command(CLI::App& app) {
     std::printf("program %s, %d runs of %.1f s, camera %s, background %s%s%s, profile %s\n", o->program.c_str(),
                 o->runs, o->seconds, o->camera.c_str(), o->background.c_str(), o->fog ? ", fog" : "",
                 o->noise ? ", noise" : "", setup.profile_path.c_str());
-    std::printf("%4s %8s %8s %8s %7s %7s %8s %8s\n", "run", "line_m", "fitness", "oracle", "ratio", "frames",
-                "path_m", "near_s");
-    double sum = 0, sum_oracle = 0;
+    std::printf("%4s %8s %8s %8s %7s %7s %8s %8s %7s\n", "run", "line_m", "fitness", "oracle", "ratio", "frames",
+                "path_m", "near_s", "collin");
+    double sum = 0, sum_oracle = 0, sum_near = 0, sum_collinear = 0;
     for (int k = 0; k < o->runs; ++k) {
       const desktop::Scenario sn = desktop::make_scenario(o->seed, k);
       desktop::ViewSettings view;
@@ -128,9 +128,11 @@ void add_simulate_command(CLI::App& app) {
       const desktop::RunResult ro = desktop::oracle_fitness(sn, *camera, robot, view, with_path, limits, &oracle);
       sum += r.fitness;
       sum_oracle += ro.fitness;
-      std::printf("%4d %8.2f %8.3f %8.3f %6.0f%% %7u %8.2f %8.2f\n", k + 1, sn.world.line.length(), r.fitness,
+      std::printf("%4d %8.2f %8.3f %8.3f %6.0f%% %7u %8.2f %8.2f %7.3f\n", k + 1, sn.world.line.length(), r.fitness,
                   ro.fitness, ro.fitness > 0 ? 100 * r.fitness / ro.fitness : 0.0, r.frames_used, r.distance_m,
-                  r.time_near_s);
+                  r.time_near_s, r.collinearity);
+      sum_near += r.time_near_s / r.seconds;
+      sum_collinear += r.collinearity * r.time_near_s / r.seconds;
       write_csv(stem + ".csv", sim.trajectory());
       write_csv(stem + "-oracle.csv", oracle->trajectory());
       std::string err;
@@ -141,6 +143,8 @@ void add_simulate_command(CLI::App& app) {
     }
     std::printf("mean fitness %.3f, oracle %.3f (%.0f%% of the oracle)\n", sum / o->runs, sum_oracle / o->runs,
                 sum_oracle > 0 ? 100 * sum / sum_oracle : 0.0);
+    std::printf("mean fitness terms: visited %.3f, near %.3f, collinearity %.3f\n", sum / o->runs, sum_near / o->runs,
+                sum_collinear / o->runs);
     std::printf("wrote %s/run-K.csv, run-K.png, run-K-oracle.png%s\n", o->out.c_str(),
                 o->video ? " and run-K-camera.avi" : "");
   });

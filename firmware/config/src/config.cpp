@@ -226,6 +226,7 @@ namespace korevo::config {
 
 bool load_setup(const std::string& robot_path, const std::string& profile_override, RobotSetup& out, ConfigError& err) {
   if (!load_robot(robot_path, out.robot, err)) return false;
+  out.robot_path = robot_path;
   out.profile_path = profile_override.empty() ? profile_path(robot_path, out.robot) : profile_override;
   return load_profile(out.profile_path, out.profile, out.profile_info, err);
 }

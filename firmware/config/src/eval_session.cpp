@@ -3,6 +3,7 @@
 #include <fstream>
 #include <memory>
 
+#include "korevo/config/provenance.hpp"
 #include "korevo/core/eval_report.hpp"
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/program_text.hpp"
@@ -24,6 +25,15 @@ bool run_eval(const RobotSetup& setup, const EvalRequest& req, std::FILE* out, s
   if (!req.program_path.empty()) {
     LoadError le;
     if (!load_program_file(req.program_path, *program, le)) return err = le.to_string(req.program_path), false;
+    // An evolved program says what it was evolved with; warn when this differs.
+    if (std::FILE* f = std::fopen(req.program_path.c_str(), "rb")) {
+      char head[4096];
+      const std::size_t n = std::fread(head, 1, sizeof head, f);
+      std::fclose(f);
+      for (const std::string& w :
+           provenance_warnings(read_provenance(std::string_view(head, n)), setup.robot_path, setup.profile_path))
+        std::fprintf(stderr, "%s\n", w.c_str());
+    }
     if (!set_frame(0)) return false;
     const EvalResult r = interp->run(*program);
     const DriveCommand c = drive_command(r.omega, r.v, setup.robot.drive_limits());

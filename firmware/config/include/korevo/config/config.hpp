@@ -91,6 +91,7 @@ struct RobotSetup {
   RobotDescription robot;
   CostProfile profile;
   ProfileInfo profile_info;
+  std::string robot_path;
   std::string profile_path;
 };
 bool load_setup(const std::string& robot_path, const std::string& profile_override, RobotSetup& out, ConfigError& err);
