@@ -8,3 +8,9 @@ target_include_directories(korevo_hal INTERFACE include)
 add_library(korevo_hal_sim STATIC sim/src/simulated_board.cpp)
 target_include_directories(korevo_hal_sim PUBLIC sim/include)
 target_link_libraries(korevo_hal_sim PUBLIC korevo_hal)
+
+# The robot's drivers: V4L2 camera, KoreMotors over i2c-dev, behind the
+# system-call seam (hal::Syscalls) that the tests emulate devices at.
+add_library(korevo_hal_linux STATIC linux/src/syscalls.cpp linux/src/v4l2_camera.cpp linux/src/koremotor.cpp)
+target_include_directories(korevo_hal_linux PUBLIC linux/include)
+target_link_libraries(korevo_hal_linux PUBLIC korevo_hal)

@@ -29,6 +29,10 @@ korevo_test(test_no_allocation core/test_no_allocation.cpp core/test_support.cpp
 target_link_libraries(test_no_allocation PRIVATE korevo_controller)
 korevo_test(test_controller controller/test_controller.cpp core/test_support.cpp core/test_images.cpp)
 target_link_libraries(test_controller PRIVATE korevo_controller)
+korevo_test(test_v4l2_camera hal/test_v4l2_camera.cpp)
+target_link_libraries(test_v4l2_camera PRIVATE korevo_hal_linux)
+korevo_test(test_koremotor hal/test_koremotor.cpp)
+target_link_libraries(test_koremotor PRIVATE korevo_hal_linux)
 korevo_test(test_simulated_board controller/test_simulated_board.cpp core/test_support.cpp core/test_images.cpp)
 target_link_libraries(test_simulated_board PRIVATE korevo_controller korevo_hal_sim)
 
