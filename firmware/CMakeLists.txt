@@ -37,6 +37,10 @@ target_include_directories(korevo_controller PUBLIC controller/include)
 target_link_libraries(korevo_controller PUBLIC korevo_core korevo_hal)
 
 # The robot program.
-add_executable(korevo-robot robot/main.cpp robot/eval_command.cpp)
+add_library(korevo_robot_run STATIC robot/robot_run.cpp)
+target_include_directories(korevo_robot_run PUBLIC robot)
+find_package(Threads REQUIRED)
+target_link_libraries(korevo_robot_run PUBLIC korevo_controller korevo_config korevo_hal_linux Threads::Threads)
+add_executable(korevo-robot robot/main.cpp robot/eval_command.cpp robot/run_command.cpp)
 target_compile_definitions(korevo-robot PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
-target_link_libraries(korevo-robot PRIVATE korevo_core korevo_config)
+target_link_libraries(korevo-robot PRIVATE korevo_core korevo_config korevo_robot_run)

@@ -33,6 +33,9 @@ korevo_test(test_v4l2_camera hal/test_v4l2_camera.cpp)
 target_link_libraries(test_v4l2_camera PRIVATE korevo_hal_linux)
 korevo_test(test_koremotor hal/test_koremotor.cpp)
 target_link_libraries(test_koremotor PRIVATE korevo_hal_linux)
+korevo_test(test_robot_run robot/test_robot_run.cpp support/counting_allocator.cpp)
+target_link_libraries(test_robot_run PRIVATE korevo_robot_run)
+target_compile_definitions(test_robot_run PRIVATE KOREVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 korevo_test(test_simulated_board controller/test_simulated_board.cpp core/test_support.cpp core/test_images.cpp)
 target_link_libraries(test_simulated_board PRIVATE korevo_controller korevo_hal_sim)
 
@@ -107,4 +110,7 @@ if(KOREVO_XSCALE_BUILD_DIR AND EXISTS ${KOREVO_XSCALE_BUILD_DIR}/firmware/korevo
                    $<TARGET_FILE:korevo> ${KOREVO_XSCALE_BUILD_DIR}/firmware/korevo-robot "${KOREVO_QEMU_ARM} -cpu pxa255"
                    $<TARGET_FILE:korevo-test-frames> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fidelity)
   set_tests_properties(twin_fidelity_1000_programs PROPERTIES TIMEOUT 1500)
+  add_test(NAME deploy_local_then_run_under_qemu
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/deploy.sh ${PROJECT_SOURCE_DIR} ${KOREVO_XSCALE_BUILD_DIR}
+                   "${KOREVO_QEMU_ARM} -cpu pxa255" ${CMAKE_CURRENT_BINARY_DIR}/deploy)
 endif()

@@ -20,6 +20,13 @@ constexpr const char* kUsage =
     "  korevo-robot eval --list PROGRAMS --image FILE [--image FILE ...] [--config FILE]\n"
     "      Evaluate every program of a program list (one expression a line) on\n"
     "      every image; one line each: program image omega_raw v_raw cycles.\n"
+    "  korevo-robot run PROGRAM [--seconds S] [--telemetry FILE] [--config FILE]\n"
+    "      Drive the robot with PROGRAM through the controller loop the simulation\n"
+    "      runs; SIGINT/SIGTERM and a 200 ms watchdog stop the motors.\n"
+    "  korevo-robot selftest [--config FILE]\n"
+    "      Probe the camera and the motors; report the kernel, ABI and clock.\n"
+    "  korevo-robot capture --frames N --out DIR [--config FILE]\n"
+    "      Save N camera frames (PGM and .yuv) to compare with `korevo render`.\n"
     "  korevo-robot --help | --version\n"
     "\n"
     "options:\n"
@@ -40,6 +47,9 @@ int main(int argc, char** argv) {
   }
   const std::string command = argv[1];
   if (command == "eval") return korevo::robot::eval_command(argc - 2, argv + 2);
+  if (command == "run") return korevo::robot::run_command(argc - 2, argv + 2);
+  if (command == "selftest") return korevo::robot::selftest_command(argc - 2, argv + 2);
+  if (command == "capture") return korevo::robot::capture_command(argc - 2, argv + 2);
   std::fprintf(stderr, "korevo-robot: unknown command '%s' (try --help)\n", command.c_str());
   return 2;
 }

@@ -15,7 +15,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <deque>
 #include <map>
 #include <string>
 #include <vector>
@@ -23,6 +22,29 @@
 #include "korevo/hal/syscalls.hpp"
 
 namespace korevo::test {
+
+// A bounded queue that never allocates, so the emulated kernel's own work
+// does not count as the driver's in the no-allocation tests.
+template <typename T, std::size_t N>
+class FixedQueue {
+ public:
+  bool empty() const { return count_ == 0; }
+  std::size_t size() const { return count_; }
+  const T& front() const { return items_[head_]; }
+  void push_back(const T& v) {
+    if (count_ == N) return;  // never more than the driver's buffers
+    items_[(head_ + count_++) % N] = v;
+  }
+  void pop_front() {
+    head_ = (head_ + 1) % N;
+    --count_;
+  }
+  void clear() { head_ = count_ = 0; }
+
+ private:
+  std::array<T, N> items_{};
+  std::size_t head_ = 0, count_ = 0;
+};
 
 class EmulatedKernel : public hal::Syscalls {
  public:
@@ -47,12 +69,12 @@ class EmulatedKernel : public hal::Syscalls {
     std::int64_t stream_start_us = 0;
     std::uint32_t produced = 0;      // frames the sensor has delivered (dropped ones too)
     std::vector<std::vector<std::uint8_t>> buffers;
-    std::deque<std::uint32_t> queued;  // buffer indices the driver gave us
+    FixedQueue<std::uint32_t, 8> queued;  // buffer indices the driver gave us
     struct Ready {
       std::uint32_t index, sequence, flags;
       std::int64_t t_us;
     };
-    std::deque<Ready> ready;
+    FixedQueue<Ready, 8> ready;
   } camera;
 
   // ---- the I2C bus and its KoreMotors ----
@@ -144,9 +166,14 @@ class EmulatedKernel : public hal::Syscalls {
       const std::uint32_t i = camera.queued.front();
       camera.queued.pop_front();
       std::vector<std::uint8_t>& b = camera.buffers[i];
-      for (int r = 0; r < camera.height; ++r)  // a frame's rows carry its sequence number
-        std::memset(b.data() + static_cast<std::size_t>(r) * camera.bytes_per_line, static_cast<int>(seq & 0xFF),
-                    static_cast<std::size_t>(camera.width));
+      // A light floor with a dark line right of the centre (columns 110 to
+      // 119); each row's first byte carries the frame's sequence number.
+      for (int r = 0; r < camera.height; ++r) {
+        std::uint8_t* row = b.data() + static_cast<std::size_t>(r) * camera.bytes_per_line;
+        std::memset(row, 200, static_cast<std::size_t>(camera.width));
+        std::memset(row + 110, 20, 10);
+        row[0] = static_cast<std::uint8_t>(seq & 0xFF);
+      }
       camera.ready.push_back({i, seq, seq == camera.error_sequence ? V4L2_BUF_FLAG_ERROR : 0u,
                               camera.stream_start_us + std::int64_t{seq} * camera.period_us});
     }

@@ -1,0 +1,90 @@
+#pragma once
+// The robot's telemetry: one fixed-size record a control step, in a ring of
+// `capacity` records behind a small header, all in one memory region (on
+// the robot, a file mapped shared, so the records reach the file even if the
+// loop crashes). Little-endian, as both the XScale and x86-64 are. The
+// desktop reads the same layout (docs/telemetry.md).
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace korevo::controller {
+
+inline constexpr char kTelemetryMagic[8] = {'K', 'V', 'T', 'L', 'M', '1', 0, 0};
+
+struct TelemetryHeader {
+  char magic[8];
+  std::uint32_t record_size;   // sizeof(TelemetryRecord)
+  std::uint32_t capacity;      // records in the ring
+  std::uint64_t written;       // records written in all; the newest is (written - 1) % capacity
+  std::int32_t cpu_hz;         // of the cost profile the cycles are counted with
+  std::uint32_t reserved;
+};
+static_assert(sizeof(TelemetryHeader) == 32);
+
+struct TelemetryRecord {
+  std::uint32_t sequence;      // the frame's
+  std::uint8_t status;         // controller::StepStatus
+  std::uint8_t reserved[3];
+  std::int64_t capture_us;     // the frame's capture time (CLOCK_MONOTONIC)
+  std::int64_t start_us;       // the step's start and end
+  std::int64_t end_us;
+  std::int64_t program_cycles; // the evaluation's cycles under the cost profile
+  std::int32_t omega_q16, v_q16, left_q16, right_q16;  // the command sent
+  std::int32_t odometry_left, odometry_right;          // position registers after the command
+};
+static_assert(sizeof(TelemetryRecord) == 64);
+
+inline std::size_t telemetry_bytes(std::uint32_t capacity) {
+  return sizeof(TelemetryHeader) + std::size_t{capacity} * sizeof(TelemetryRecord);
+}
+
+// Writes records into a region of telemetry_bytes(capacity) bytes; no
+// allocation, so it can run inside the control loop.
+class TelemetryRing {
+ public:
+  TelemetryRing(void* region, std::uint32_t capacity, std::int32_t cpu_hz)
+      : header_(static_cast<TelemetryHeader*>(region)),
+        records_(reinterpret_cast<TelemetryRecord*>(static_cast<char*>(region) + sizeof(TelemetryHeader))) {
+    TelemetryHeader h{};
+    std::memcpy(h.magic, kTelemetryMagic, sizeof h.magic);
+    h.record_size = sizeof(TelemetryRecord);
+    h.capacity = capacity;
+    h.cpu_hz = cpu_hz;
+    *header_ = h;
+  }
+  void append(const TelemetryRecord& r) {
+    records_[header_->written % header_->capacity] = r;
+    ++header_->written;  // after the record: a reader never sees a count ahead of its data
+  }
+  std::uint64_t written() const { return header_->written; }
+
+ private:
+  TelemetryHeader* header_;
+  TelemetryRecord* records_;
+};
+
+// Reads a telemetry file's bytes: the records in the order they were
+// written (the last `capacity` of them). False with `err` for anything that
+// is not a complete telemetry file.
+inline bool read_telemetry(const std::string& bytes, TelemetryHeader& header, std::vector<TelemetryRecord>& out,
+                           std::string& err) {
+  if (bytes.size() < sizeof(TelemetryHeader)) return err = "too short for a telemetry header", false;
+  std::memcpy(&header, bytes.data(), sizeof header);
+  if (std::memcmp(header.magic, kTelemetryMagic, sizeof header.magic) != 0) return err = "not a korevo telemetry file", false;
+  if (header.record_size != sizeof(TelemetryRecord)) return err = "record size " + std::to_string(header.record_size) + ", expected 64", false;
+  if (header.capacity == 0 || bytes.size() < telemetry_bytes(header.capacity))
+    return err = "truncated: the header promises " + std::to_string(header.capacity) + " records", false;
+  const std::uint64_t n = header.written < header.capacity ? header.written : header.capacity;
+  out.clear();
+  for (std::uint64_t k = header.written - n; k < header.written; ++k) {
+    TelemetryRecord r;
+    std::memcpy(&r, bytes.data() + sizeof(TelemetryHeader) + (k % header.capacity) * sizeof(TelemetryRecord), sizeof r);
+    out.push_back(r);
+  }
+  return true;
+}
+
+}  // namespace korevo::controller

@@ -1,0 +1,267 @@
+#include "robot_run.hpp"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstring>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "korevo/controller/controller.hpp"
+#include "korevo/controller/telemetry.hpp"
+#include "korevo/hal/koremotor.hpp"
+#include "korevo/hal/v4l2_camera.hpp"
+
+namespace korevo::robot {
+namespace {
+
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+void on_signal(int s) { g_signal.store(s); }
+
+std::int64_t real_monotonic_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
+}
+
+// On the robot time passes by itself: elapse() has nothing to do.
+class RobotClock final : public hal::Clock {
+ public:
+  explicit RobotClock(hal::Syscalls& sys) : sys_(sys) {}
+  std::int64_t now_us() override { return sys_.monotonic_us(); }
+  void elapse(std::int64_t, std::int32_t) override {}
+
+ private:
+  hal::Syscalls& sys_;
+};
+
+// The motors shared by the loop and the watchdog thread.
+class GuardedMotors final : public hal::Motors {
+ public:
+  explicit GuardedMotors(hal::KoreMotors& m) : m_(m) {}
+  bool check_errors() {
+    std::lock_guard<std::mutex> g(mutex_);
+    return m_.check_errors();
+  }
+  bool set_wheel_speeds(std::int32_t l, std::int32_t r) override {
+    std::lock_guard<std::mutex> g(mutex_);
+    return m_.set_wheel_speeds(l, r);
+  }
+  void stop() override {
+    std::lock_guard<std::mutex> g(mutex_);
+    m_.stop();
+  }
+  bool read_odometry(hal::Odometry& o) override {
+    std::lock_guard<std::mutex> g(mutex_);
+    return m_.read_odometry(o);
+  }
+
+ private:
+  hal::KoreMotors& m_;
+  std::mutex mutex_;
+};
+
+// Stops the motors when the loop has not beaten within the deadline (real
+// time), and when a signal arrives, at once.
+class Watchdog {
+ public:
+  Watchdog(hal::Motors& motors, std::int64_t deadline_us) : motors_(motors), deadline_us_(deadline_us) {
+    beat();
+    thread_ = std::thread([this] { run(); });
+  }
+  ~Watchdog() {
+    done_.store(true);
+    thread_.join();
+  }
+  void beat() { last_beat_us_.store(real_monotonic_us()); }
+  std::uint32_t trips() const { return trips_.load(); }
+
+ private:
+  void run() {
+    bool tripped = false;
+    while (!done_.load()) {
+      const std::int64_t late = real_monotonic_us() - last_beat_us_.load();
+      if ((late > deadline_us_ || g_signal.load() != 0) && !tripped) {
+        motors_.stop();
+        trips_.fetch_add(g_signal.load() != 0 ? 0 : 1);
+        tripped = true;
+      } else if (late <= deadline_us_ && g_signal.load() == 0) {
+        tripped = false;
+      }
+      timespec ts{0, 10'000'000};  // 10 ms
+      nanosleep(&ts, nullptr);
+    }
+  }
+
+  hal::Motors& motors_;
+  std::int64_t deadline_us_;
+  std::atomic<std::int64_t> last_beat_us_{0};
+  std::atomic<std::uint32_t> trips_{0};
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
+// The telemetry ring in a file mapped shared.
+class TelemetryFile {
+ public:
+  bool open(const std::string& path, std::uint32_t capacity, std::int32_t cpu_hz, std::string& err) {
+    bytes_ = controller::telemetry_bytes(capacity);
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd_ < 0 || ::ftruncate(fd_, static_cast<off_t>(bytes_)) != 0) {
+      err = path + ": cannot create the telemetry file: " + std::strerror(errno);
+      return false;
+    }
+    region_ = ::mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_SHARED, fd_, 0);
+    if (region_ == MAP_FAILED) {
+      region_ = nullptr;
+      err = path + ": cannot map the telemetry file: " + std::strerror(errno);
+      return false;
+    }
+    ring_ = std::make_unique<controller::TelemetryRing>(region_, capacity, cpu_hz);
+    return true;
+  }
+  ~TelemetryFile() {
+    if (region_) {
+      ::msync(region_, bytes_, MS_SYNC);
+      ::munmap(region_, bytes_);
+    }
+    if (fd_ >= 0) ::close(fd_);
+  }
+  controller::TelemetryRing& ring() { return *ring_; }
+
+ private:
+  int fd_ = -1;
+  void* region_ = nullptr;
+  std::size_t bytes_ = 0;
+  std::unique_ptr<controller::TelemetryRing> ring_;
+};
+
+}  // namespace
+
+bool stop_requested() { return g_signal.load() != 0; }
+void request_stop(int signal) { g_signal.store(signal); }
+
+RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const Program& program,
+                    const RunOptions& opt, std::FILE* log) {
+  RunReport report;
+  g_signal.store(0);
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  const config::RobotDescription& rd = setup.robot;
+  hal::V4l2Settings cs;
+  cs.device = rd.camera.device;
+  cs.width = rd.camera.width;
+  cs.height = rd.camera.height;
+  cs.fps = rd.camera.fps;
+  cs.exposure = rd.camera.exposure;
+  cs.gain = rd.camera.gain;
+  cs.white_balance = rd.camera.white_balance;
+  hal::V4l2Camera camera(sys, cs);
+  if (!camera.open()) {
+    std::fprintf(log, "korevo-robot run: %s\n", camera.error().c_str());
+    report.exit_code = 3;
+    report.stopped_by = "camera";
+    return report;
+  }
+  hal::KoreMotorSettings ms;
+  ms.device = rd.motors.i2c_device;
+  ms.left_address = rd.motors.left_address;
+  ms.right_address = rd.motors.right_address;
+  ms.invert_left = rd.motors.invert_left;
+  ms.invert_right = rd.motors.invert_right;
+  ms.units_per_mps = rd.motors.units_per_mps;
+  ms.pid_kp = rd.motors.pid_kp;
+  ms.pid_kd = rd.motors.pid_kd;
+  ms.pid_ki = rd.motors.pid_ki;
+  ms.sample_time = rd.motors.sample_time;
+  ms.profile_max_speed = rd.motors.profile_max_speed;
+  ms.profile_acceleration = rd.motors.profile_acceleration;
+  hal::KoreMotors motors(sys, ms);
+  if (!motors.open()) {
+    std::fprintf(log, "korevo-robot run: %s\n", motors.error().c_str());
+    report.exit_code = 3;
+    report.stopped_by = "motors";
+    return report;
+  }
+  TelemetryFile telemetry;
+  std::string err;
+  if (!telemetry.open(opt.telemetry_path, opt.telemetry_capacity, setup.profile.cpu_hz, err)) {
+    motors.stop();
+    std::fprintf(log, "korevo-robot run: %s\n", err.c_str());
+    report.exit_code = 3;
+    report.stopped_by = "telemetry";
+    return report;
+  }
+
+  GuardedMotors guarded(motors);
+  RobotClock clock(sys);
+  auto interpreter = std::make_unique<Interpreter>(setup.profile);
+  controller::ControllerConfig cc;
+  cc.limits = rd.drive_limits();
+  cc.frame_timeout_us = opt.watchdog_us;
+  controller::Controller loop(hal::Board{camera, guarded, clock}, *interpreter, cc);
+  const std::int64_t start_us = clock.now_us();
+  const std::int64_t end_us = opt.seconds > 0 ? start_us + static_cast<std::int64_t>(opt.seconds * 1e6) : INT64_MAX;
+  const std::int64_t error_check_us = 1'000'000;
+  std::int64_t next_error_check = start_us + error_check_us;
+  {
+    Watchdog watchdog(guarded, opt.watchdog_us);
+    while (!stop_requested() && clock.now_us() < end_us) {
+      watchdog.beat();
+      const controller::StepReport r = loop.step(program);
+      hal::Odometry odo;
+      guarded.read_odometry(odo);
+      controller::TelemetryRecord rec{};
+      rec.sequence = r.sequence;
+      rec.status = static_cast<std::uint8_t>(r.status);
+      rec.capture_us = r.capture_us;
+      rec.start_us = r.start_us;
+      rec.end_us = r.end_us;
+      rec.program_cycles = r.program_cycles;
+      rec.omega_q16 = r.command.omega;
+      rec.v_q16 = r.command.v;
+      rec.left_q16 = r.command.left;
+      rec.right_q16 = r.command.right;
+      rec.odometry_left = odo.left;
+      rec.odometry_right = odo.right;
+      telemetry.ring().append(rec);
+      ++report.steps;
+      if (opt.on_step) opt.on_step(opt.context, report.steps);
+      if (r.status == controller::StepStatus::CameraFault || r.status == controller::StepStatus::CameraTimeout)
+        ++report.camera_faults;  // the controller stopped the motors; the camera reopens with back-off
+      if (r.status == controller::StepStatus::MotorFault) {
+        report.stopped_by = "motor fault: " + motors.error();
+        report.exit_code = 4;
+        break;
+      }
+      if (clock.now_us() >= next_error_check) {  // any active error flag disables the motor: log, reset
+        next_error_check += error_check_us;
+        if (!guarded.check_errors())
+          std::fprintf(log, "korevo-robot run: motor error flags 0x%02X 0x%02X, reset\n",
+                       motors.stats().last_error_flags[0], motors.stats().last_error_flags[1]);
+      }
+    }
+    report.watchdog_trips = watchdog.trips();
+  }
+  guarded.stop();
+  if (report.stopped_by.empty())
+    report.stopped_by = g_signal.load() == SIGTERM ? "SIGTERM" : g_signal.load() == SIGINT ? "SIGINT" : "time limit";
+  std::fprintf(log, "korevo-robot run: %llu steps, stopped by %s; camera: %u frames, %u dropped, %u faults, %u reopens; "
+                    "watchdog trips %u; motors stopped\n",
+               static_cast<unsigned long long>(report.steps), report.stopped_by.c_str(), camera.stats().frames,
+               camera.stats().dropped, report.camera_faults, camera.stats().reopens, report.watchdog_trips);
+  return report;
+}
+
+}  // namespace korevo::robot

@@ -1,0 +1,241 @@
+// korevo-robot run, selftest and capture: the commands that use the robot's
+// camera and motors.
+#include <sys/utsname.h>
+#include <time.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "korevo/config/config.hpp"
+#include "korevo/config/provenance.hpp"
+#include "korevo/core/program_text.hpp"
+#include "korevo/hal/koremotor.hpp"
+#include "korevo/hal/v4l2_camera.hpp"
+#include "robot_run.hpp"
+
+namespace korevo::robot {
+namespace {
+
+// Options every command takes; false (message printed) on a bad argument.
+struct Args {
+  std::string positional, config = config::kDefaultRobotPath, profile, out, telemetry = "korevo-telemetry.bin";
+  double seconds = 0;
+  int frames = 10;
+  bool help = false;
+};
+
+bool parse(const char* cmd, int argc, char** argv, Args& a) {
+  for (int i = 0; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto value = [&](std::string& out) {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "korevo-robot %s: %s needs a value\n", cmd, s.c_str());
+        return false;
+      }
+      out = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (s == "--help" || s == "-h") {
+      a.help = true;
+    } else if (s == "--config") {
+      if (!value(a.config)) return false;
+    } else if (s == "--profile") {
+      if (!value(a.profile)) return false;
+    } else if (s == "--out") {
+      if (!value(a.out)) return false;
+    } else if (s == "--telemetry") {
+      if (!value(a.telemetry)) return false;
+    } else if (s == "--seconds" || s == "--frames") {
+      if (!value(v)) return false;
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end || !(x >= 0) || x > 1e6) {
+        std::fprintf(stderr, "korevo-robot %s: %s: '%s' is not a non-negative number\n", cmd, s.c_str(), v.c_str());
+        return false;
+      }
+      if (s == "--seconds") a.seconds = x;
+      else a.frames = static_cast<int>(x);
+    } else if (!s.empty() && s[0] != '-' && a.positional.empty()) {
+      a.positional = s;
+    } else {
+      std::fprintf(stderr, "korevo-robot %s: unexpected argument '%s' (try --help)\n", cmd, s.c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
+bool load(const char* cmd, const Args& a, config::RobotSetup& setup) {
+  config::ConfigError err;
+  if (!config::load_setup(a.config, a.profile, setup, err)) {
+    std::fprintf(stderr, "korevo-robot %s: %s\n", cmd, err.message.c_str());
+    return false;
+  }
+  return true;
+}
+
+hal::V4l2Settings camera_settings(const config::RobotDescription& r) {
+  hal::V4l2Settings s;
+  s.device = r.camera.device;
+  s.width = r.camera.width;
+  s.height = r.camera.height;
+  s.fps = r.camera.fps;
+  s.exposure = r.camera.exposure;
+  s.gain = r.camera.gain;
+  s.white_balance = r.camera.white_balance;
+  return s;
+}
+
+}  // namespace
+
+const char* const kRunUsage =
+    "usage: korevo-robot run PROGRAM [--config FILE] [--profile FILE] [--seconds S] [--telemetry FILE]\n"
+    "Loads and checks PROGRAM (a bad file is refused before the motors move), opens the\n"
+    "camera and the motors and drives the robot with the controller loop the simulation\n"
+    "runs. SIGINT or SIGTERM stop the motors and end the run; a watchdog stops them when\n"
+    "the loop misses its 200 ms deadline.\n"
+    "  --seconds S       run-time limit (default: until stopped)\n"
+    "  --telemetry FILE  per-frame telemetry ring (default: korevo-telemetry.bin; docs/telemetry.md)\n";
+
+int run_command(int argc, char** argv) {
+  Args a;
+  if (!parse("run", argc, argv, a)) return 2;
+  if (a.help) return std::fputs(kRunUsage, stdout), 0;
+  if (a.positional.empty()) return std::fputs(kRunUsage, stderr), 2;
+  config::RobotSetup setup;
+  if (!load("run", a, setup)) return 2;
+  auto program = std::make_unique<Program>();
+  LoadError le;
+  if (!load_program_file(a.positional, *program, le)) {
+    std::fprintf(stderr, "korevo-robot run: %s\n", le.to_string(a.positional).c_str());
+    return 2;
+  }
+  std::ifstream f(a.positional, std::ios::binary);
+  std::string head(4096, '\0');
+  f.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(f.gcount()));
+  for (const std::string& w :
+       config::provenance_warnings(config::read_provenance(head), setup.robot_path, setup.profile_path))
+    std::fprintf(stderr, "korevo-robot run: %s\n", w.c_str());
+  RunOptions opt;
+  opt.seconds = a.seconds;
+  opt.telemetry_path = a.telemetry;
+  const RunReport r = run_robot(hal::linux_syscalls(), setup, *program, opt, stderr);
+  return r.exit_code;
+}
+
+const char* const kSelftestUsage =
+    "usage: korevo-robot selftest [--config FILE]\n"
+    "Probes the camera and the motors the robot description names and reports what it\n"
+    "found, with the kernel version, this binary's ABI and the monotonic clock's resolution.\n";
+
+int selftest_command(int argc, char** argv) {
+  Args a;
+  if (!parse("selftest", argc, argv, a)) return 2;
+  if (a.help) return std::fputs(kSelftestUsage, stdout), 0;
+  config::RobotSetup setup;
+  if (!load("selftest", a, setup)) return 2;
+  utsname u{};
+  uname(&u);
+  std::printf("kernel      %s %s %s\n", u.sysname, u.release, u.machine);
+#if defined(__arm__)
+  std::printf("binary      ARM %s, %s float, static\n",
+#if defined(__ARM_EABI__)
+              "EABI",
+#else
+              "OABI",
+#endif
+#if defined(__ARM_PCS_VFP)
+              "hard"
+#else
+              "soft"
+#endif
+  );
+#else
+  std::printf("binary      %s (a host build)\n", u.machine);
+#endif
+  timespec res{};
+  clock_getres(CLOCK_MONOTONIC, &res);
+  std::printf("clock       CLOCK_MONOTONIC resolution %ld ns%s\n", res.tv_nsec,
+              res.tv_nsec >= 1'000'000 ? " (no high-resolution timers: time steps with this tick)" : "");
+  int failures = 0;
+  hal::V4l2Camera camera(hal::linux_syscalls(), camera_settings(setup.robot));
+  if (camera.open()) {
+    std::printf("camera      %s: %s, %dx%d YUV420, %d bytes a row, %u bytes a frame, %.1f FPS\n",
+                setup.robot.camera.device.c_str(), camera.driver().c_str(), camera.width(), camera.height(),
+                camera.bytes_per_line(), camera.image_size(), 1 / camera.frame_interval_s());
+    for (const hal::CameraControl& c : camera.controls())
+      std::printf("  control   %-32s %d (%d..%d)\n", c.name.c_str(), c.value, c.minimum, c.maximum);
+  } else {
+    std::printf("camera      FAILED: %s\n", camera.error().c_str());
+    ++failures;
+  }
+  hal::KoreMotorSettings ms;
+  ms.device = setup.robot.motors.i2c_device;
+  ms.left_address = setup.robot.motors.left_address;
+  ms.right_address = setup.robot.motors.right_address;
+  hal::KoreMotors motors(hal::linux_syscalls(), ms);
+  if (motors.open()) {
+    motors.check_errors();
+    std::printf("motors      %s: left 0x%02X firmware %d.%d, right 0x%02X firmware %d.%d, error flags 0x%02X 0x%02X\n",
+                ms.device.c_str(), ms.left_address, motors.version(0) >> 4, motors.version(0) & 15, ms.right_address,
+                motors.version(1) >> 4, motors.version(1) & 15, motors.stats().last_error_flags[0],
+                motors.stats().last_error_flags[1]);
+    motors.stop();
+  } else {
+    std::printf("motors      FAILED: %s\n", motors.error().c_str());
+    ++failures;
+  }
+  return failures ? 1 : 0;
+}
+
+const char* const kCaptureUsage =
+    "usage: korevo-robot capture --frames N --out DIR [--config FILE]\n"
+    "Saves N camera frames as DIR/frame-NNN.pgm (the Y plane the program sees) and\n"
+    "DIR/frame-NNN.yuv (the whole YUV420 frame), to compare with `korevo render`.\n";
+
+int capture_command(int argc, char** argv) {
+  Args a;
+  if (!parse("capture", argc, argv, a)) return 2;
+  if (a.help) return std::fputs(kCaptureUsage, stdout), 0;
+  if (a.out.empty()) return std::fputs(kCaptureUsage, stderr), 2;
+  config::RobotSetup setup;
+  if (!load("capture", a, setup)) return 2;
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  hal::Syscalls& sys = hal::linux_syscalls();
+  hal::V4l2Camera camera(sys, camera_settings(setup.robot));
+  if (!camera.open()) return std::fprintf(stderr, "korevo-robot capture: %s\n", camera.error().c_str()), 1;
+  for (int k = 0; k < a.frames; ++k) {
+    hal::Frame f;
+    if (camera.next_frame(sys.monotonic_us() + 2'000'000, f) != hal::CameraStatus::Ok)
+      return std::fprintf(stderr, "korevo-robot capture: no frame: %s\n", camera.error().c_str()), 1;
+    char name[64];
+    std::snprintf(name, sizeof name, "/frame-%03d", k);
+    std::ofstream pgm(a.out + name + ".pgm", std::ios::binary);
+    pgm << "P5\n" << f.width << " " << f.height << "\n255\n";
+    for (int r = 0; r < f.height; ++r)
+      pgm.write(reinterpret_cast<const char*>(f.data) + static_cast<std::ptrdiff_t>(r) * f.bytes_per_line, f.width);
+    // The .yuv frame without the row padding, as the readers expect it.
+    std::ofstream yuv(a.out + name + ".yuv", std::ios::binary);
+    const int cw = f.width / 2, ch = f.height / 2, cstride = f.bytes_per_line / 2;
+    const std::uint8_t* u = f.data + static_cast<std::ptrdiff_t>(f.bytes_per_line) * f.height;
+    const std::uint8_t* v = u + static_cast<std::ptrdiff_t>(cstride) * ch;
+    for (int r = 0; r < f.height; ++r)
+      yuv.write(reinterpret_cast<const char*>(f.data) + static_cast<std::ptrdiff_t>(r) * f.bytes_per_line, f.width);
+    for (const std::uint8_t* plane : {u, v})
+      for (int r = 0; r < ch; ++r)
+        yuv.write(reinterpret_cast<const char*>(plane) + static_cast<std::ptrdiff_t>(r) * cstride, cw);
+    if (!pgm || !yuv) return std::fprintf(stderr, "korevo-robot capture: %s: cannot write\n", a.out.c_str()), 1;
+  }
+  std::printf("captured %d frames into %s (%u dropped)\n", a.frames, a.out.c_str(), camera.stats().dropped);
+  return 0;
+}
+
+}  // namespace korevo::robot
