@@ -10,9 +10,9 @@ endif()
 find_package(CLI11 CONFIG REQUIRED)
 find_package(OpenCVModules REQUIRED COMPONENTS videoio)
 add_executable(korevo korevo/main.cpp korevo/eval.cpp korevo/generate.cpp korevo/arena.cpp korevo/render.cpp
-  korevo/simulate.cpp korevo/evolve.cpp korevo/evolve_output.cpp)
+  korevo/simulate.cpp korevo/evolve.cpp korevo/evolve_output.cpp korevo/telemetry.cpp)
 target_compile_definitions(korevo PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
-target_link_libraries(korevo PRIVATE korevo_core korevo_config korevo_desktop korevo_evolve CLI11::CLI11
+target_link_libraries(korevo PRIVATE korevo_core korevo_config korevo_desktop korevo_evolve korevo_controller CLI11::CLI11
   OpenCV::core OpenCV::videoio)
 
 add_library(korevo_xscale_model STATIC profile/xscale_model.cpp)

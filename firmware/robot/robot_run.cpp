@@ -20,10 +20,11 @@
 namespace korevo::robot {
 namespace {
 
-std::atomic<int> g_signal{0};
-static_assert(std::atomic<int>::is_always_lock_free);
+// What a signal handler may write: the XScale (ARMv5) has no atomic
+// instructions, so the flag is the standard volatile sig_atomic_t.
+volatile std::sig_atomic_t g_signal = 0;
 
-void on_signal(int s) { g_signal.store(s); }
+void on_signal(int s) { g_signal = s; }
 
 std::int64_t real_monotonic_us() {
   timespec ts{};
@@ -80,19 +81,21 @@ class Watchdog {
     done_.store(true);
     thread_.join();
   }
-  void beat() { last_beat_us_.store(real_monotonic_us()); }
+  // Milliseconds in 32 bits: 64-bit atomics would need libatomic on ARMv5.
+  void beat() { last_beat_ms_.store(static_cast<std::uint32_t>(real_monotonic_us() / 1000)); }
   std::uint32_t trips() const { return trips_.load(); }
 
  private:
   void run() {
     bool tripped = false;
     while (!done_.load()) {
-      const std::int64_t late = real_monotonic_us() - last_beat_us_.load();
-      if ((late > deadline_us_ || g_signal.load() != 0) && !tripped) {
+      const std::int64_t late =
+          std::int64_t{static_cast<std::uint32_t>(real_monotonic_us() / 1000) - last_beat_ms_.load()} * 1000;
+      if ((late > deadline_us_ || g_signal != 0) && !tripped) {
         motors_.stop();
-        trips_.fetch_add(g_signal.load() != 0 ? 0 : 1);
+        trips_.fetch_add(g_signal != 0 ? 0 : 1);
         tripped = true;
-      } else if (late <= deadline_us_ && g_signal.load() == 0) {
+      } else if (late <= deadline_us_ && g_signal == 0) {
         tripped = false;
       }
       timespec ts{0, 10'000'000};  // 10 ms
@@ -102,7 +105,7 @@ class Watchdog {
 
   hal::Motors& motors_;
   std::int64_t deadline_us_;
-  std::atomic<std::int64_t> last_beat_us_{0};
+  std::atomic<std::uint32_t> last_beat_ms_{0};
   std::atomic<std::uint32_t> trips_{0};
   std::atomic<bool> done_{false};
   std::thread thread_;
@@ -145,13 +148,13 @@ class TelemetryFile {
 
 }  // namespace
 
-bool stop_requested() { return g_signal.load() != 0; }
-void request_stop(int signal) { g_signal.store(signal); }
+bool stop_requested() { return g_signal != 0; }
+void request_stop(int signal) { g_signal = signal; }
 
 RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const Program& program,
                     const RunOptions& opt, std::FILE* log) {
   RunReport report;
-  g_signal.store(0);
+  g_signal = 0;
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
@@ -256,7 +259,7 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
   }
   guarded.stop();
   if (report.stopped_by.empty())
-    report.stopped_by = g_signal.load() == SIGTERM ? "SIGTERM" : g_signal.load() == SIGINT ? "SIGINT" : "time limit";
+    report.stopped_by = g_signal == SIGTERM ? "SIGTERM" : g_signal == SIGINT ? "SIGINT" : "time limit";
   std::fprintf(log, "korevo-robot run: %llu steps, stopped by %s; camera: %u frames, %u dropped, %u faults, %u reopens; "
                     "watchdog trips %u; motors stopped\n",
                static_cast<unsigned long long>(report.steps), report.stopped_by.c_str(), camera.stats().frames,

@@ -117,3 +117,38 @@ TEST(Controller, RefusesFramesItCannotRead) {
 
 }  // namespace
 }  // namespace korevo
+
+#include "korevo/controller/telemetry.hpp"
+
+namespace korevo::controller {
+namespace {
+
+// The telemetry ring keeps the newest records and reads back in order; a
+// file that is not telemetry, or is cut short, is refused.
+TEST(Telemetry, RingWrapsAndReadsBackInOrder) {
+  std::string file(telemetry_bytes(4), '\0');
+  TelemetryRing ring(file.data(), 4, 400'000'000);
+  for (std::uint32_t k = 0; k < 10; ++k) {
+    TelemetryRecord r{};
+    r.sequence = k;
+    r.program_cycles = 1000 + k;
+    ring.append(r);
+  }
+  TelemetryHeader h;
+  std::vector<TelemetryRecord> recs;
+  std::string err;
+  ASSERT_TRUE(read_telemetry(file, h, recs, err)) << err;
+  EXPECT_EQ(h.written, 10u);
+  ASSERT_EQ(recs.size(), 4u);
+  for (std::uint32_t k = 0; k < 4; ++k) EXPECT_EQ(recs[k].sequence, 6 + k);
+  EXPECT_EQ(recs.back().program_cycles, 1009);
+  EXPECT_FALSE(read_telemetry(file.substr(0, file.size() - 1), h, recs, err));
+  EXPECT_NE(err.find("truncated"), std::string::npos);
+  std::string other = file;
+  other[0] = 'X';
+  EXPECT_FALSE(read_telemetry(other, h, recs, err));
+  EXPECT_EQ(err, "not a korevo telemetry file");
+}
+
+}  // namespace
+}  // namespace korevo::controller

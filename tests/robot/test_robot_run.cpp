@@ -27,9 +27,12 @@ struct RobotRunTest : ::testing::Test {
   Program program;
   RunOptions opt;
   std::FILE* log = std::tmpfile();
-  std::string telemetry = ::testing::TempDir() + "korevo-telemetry-test.bin";
+  std::string telemetry;  // one file a test: ctest runs them in parallel
 
   void SetUp() override {
+    telemetry = ::testing::TempDir() + "korevo-telemetry-" +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name() + "-" + std::to_string(getpid()) +
+                ".bin";
     config::ConfigError err;
     const std::string root = KOREVO_SOURCE_DIR;
     ASSERT_TRUE(config::load_setup(root + "/configs/korebot.toml", "", setup, err)) << err.message;
@@ -39,7 +42,10 @@ struct RobotRunTest : ::testing::Test {
     opt.telemetry_path = telemetry;
     opt.telemetry_capacity = 1000;
   }
-  void TearDown() override { std::fclose(log); }
+  void TearDown() override {
+    std::fclose(log);
+    std::remove(telemetry.c_str());
+  }
   std::int32_t left() { return test::EmulatedKernel::set_point(k.motors[0x0B]); }
   std::int32_t right() { return test::EmulatedKernel::set_point(k.motors[0x0C]); }
 };

@@ -17,5 +17,6 @@ void add_arena_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_evolve_command(CLI::App& app);
+void add_telemetry_command(CLI::App& app);
 
 }  // namespace korevo::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   korevo::cli::add_render_command(app);
   korevo::cli::add_simulate_command(app);
   korevo::cli::add_evolve_command(app);
+  korevo::cli::add_telemetry_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

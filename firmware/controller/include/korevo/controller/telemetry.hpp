@@ -46,22 +46,27 @@ inline std::size_t telemetry_bytes(std::uint32_t capacity) {
 class TelemetryRing {
  public:
   TelemetryRing(void* region, std::uint32_t capacity, std::int32_t cpu_hz)
-      : header_(static_cast<TelemetryHeader*>(region)),
+      : capacity_(capacity ? capacity : 1),
+        header_(static_cast<TelemetryHeader*>(region)),
         records_(reinterpret_cast<TelemetryRecord*>(static_cast<char*>(region) + sizeof(TelemetryHeader))) {
     TelemetryHeader h{};
     std::memcpy(h.magic, kTelemetryMagic, sizeof h.magic);
     h.record_size = sizeof(TelemetryRecord);
-    h.capacity = capacity;
+    h.capacity = capacity_;
     h.cpu_hz = cpu_hz;
     *header_ = h;
   }
+  // The ring's own count and capacity, not the file's: another process
+  // touching the file cannot make the writer index out of its region.
   void append(const TelemetryRecord& r) {
-    records_[header_->written % header_->capacity] = r;
-    ++header_->written;  // after the record: a reader never sees a count ahead of its data
+    records_[written_ % capacity_] = r;
+    header_->written = ++written_;  // after the record: a reader never sees a count ahead of its data
   }
-  std::uint64_t written() const { return header_->written; }
+  std::uint64_t written() const { return written_; }
 
  private:
+  std::uint32_t capacity_;
+  std::uint64_t written_ = 0;
   TelemetryHeader* header_;
   TelemetryRecord* records_;
 };
