@@ -197,10 +197,8 @@ void GlCamera::render_gray(const Pose& pose, const ViewSettings& view, std::uint
 }
 
 void GlCamera::render_yuv420(const Pose& pose, const ViewSettings& view, std::uint8_t* frame) {
-  const int n = geometry_.width * geometry_.height;
   render_gray(pose, view, frame);
-  for (int i = 0; i < n; ++i) frame[i] = bt601_luma(frame[i]);
-  std::fill(frame + n, frame + yuv420_bytes(geometry_.width, geometry_.height, geometry_.width), std::uint8_t{128});
+  gray_to_yuv420(frame, geometry_.width, geometry_.height);
 }
 
 }  // namespace korevo::desktop

@@ -14,8 +14,6 @@
 
 #include "korevo/controller/controller.hpp"
 #include "korevo/controller/telemetry.hpp"
-#include "korevo/hal/koremotor.hpp"
-#include "korevo/hal/v4l2_camera.hpp"
 
 namespace korevo::robot {
 namespace {
@@ -148,6 +146,35 @@ class TelemetryFile {
 
 }  // namespace
 
+hal::V4l2Settings camera_settings(const config::RobotDescription& r) {
+  hal::V4l2Settings s;
+  s.device = r.camera.device;
+  s.width = r.camera.width;
+  s.height = r.camera.height;
+  s.fps = r.camera.fps;
+  s.exposure = r.camera.exposure;
+  s.gain = r.camera.gain;
+  s.white_balance = r.camera.white_balance;
+  return s;
+}
+
+hal::KoreMotorSettings motor_settings(const config::RobotDescription& r) {
+  hal::KoreMotorSettings m;
+  m.device = r.motors.i2c_device;
+  m.left_address = r.motors.left_address;
+  m.right_address = r.motors.right_address;
+  m.invert_left = r.motors.invert_left;
+  m.invert_right = r.motors.invert_right;
+  m.units_per_mps = r.motors.units_per_mps;
+  m.pid_kp = r.motors.pid_kp;
+  m.pid_kd = r.motors.pid_kd;
+  m.pid_ki = r.motors.pid_ki;
+  m.sample_time = r.motors.sample_time;
+  m.profile_max_speed = r.motors.profile_max_speed;
+  m.profile_acceleration = r.motors.profile_acceleration;
+  return m;
+}
+
 bool stop_requested() { return g_signal != 0; }
 void request_stop(int signal) { g_signal = signal; }
 
@@ -162,35 +189,14 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
   sigaction(SIGTERM, &sa, nullptr);
 
   const config::RobotDescription& rd = setup.robot;
-  hal::V4l2Settings cs;
-  cs.device = rd.camera.device;
-  cs.width = rd.camera.width;
-  cs.height = rd.camera.height;
-  cs.fps = rd.camera.fps;
-  cs.exposure = rd.camera.exposure;
-  cs.gain = rd.camera.gain;
-  cs.white_balance = rd.camera.white_balance;
-  hal::V4l2Camera camera(sys, cs);
+  hal::V4l2Camera camera(sys, camera_settings(rd));
   if (!camera.open()) {
     std::fprintf(log, "korevo-robot run: %s\n", camera.error().c_str());
     report.exit_code = 3;
     report.stopped_by = "camera";
     return report;
   }
-  hal::KoreMotorSettings ms;
-  ms.device = rd.motors.i2c_device;
-  ms.left_address = rd.motors.left_address;
-  ms.right_address = rd.motors.right_address;
-  ms.invert_left = rd.motors.invert_left;
-  ms.invert_right = rd.motors.invert_right;
-  ms.units_per_mps = rd.motors.units_per_mps;
-  ms.pid_kp = rd.motors.pid_kp;
-  ms.pid_kd = rd.motors.pid_kd;
-  ms.pid_ki = rd.motors.pid_ki;
-  ms.sample_time = rd.motors.sample_time;
-  ms.profile_max_speed = rd.motors.profile_max_speed;
-  ms.profile_acceleration = rd.motors.profile_acceleration;
-  hal::KoreMotors motors(sys, ms);
+  hal::KoreMotors motors(sys, motor_settings(rd));
   if (!motors.open()) {
     std::fprintf(log, "korevo-robot run: %s\n", motors.error().c_str());
     report.exit_code = 3;

@@ -12,7 +12,9 @@
 
 #include "korevo/config/config.hpp"
 #include "korevo/core/program.hpp"
+#include "korevo/hal/koremotor.hpp"
 #include "korevo/hal/syscalls.hpp"
+#include "korevo/hal/v4l2_camera.hpp"
 
 namespace korevo::robot {
 
@@ -35,6 +37,10 @@ struct RunReport {
 
 RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const Program& program,
                     const RunOptions& options, std::FILE* log);
+
+// The drivers' settings from the robot description.
+hal::V4l2Settings camera_settings(const config::RobotDescription& robot);
+hal::KoreMotorSettings motor_settings(const config::RobotDescription& robot);
 
 // The flag the signal handlers set; run_robot installs them.
 bool stop_requested();

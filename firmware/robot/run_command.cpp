@@ -80,18 +80,6 @@ bool load(const char* cmd, const Args& a, config::RobotSetup& setup) {
   return true;
 }
 
-hal::V4l2Settings camera_settings(const config::RobotDescription& r) {
-  hal::V4l2Settings s;
-  s.device = r.camera.device;
-  s.width = r.camera.width;
-  s.height = r.camera.height;
-  s.fps = r.camera.fps;
-  s.exposure = r.camera.exposure;
-  s.gain = r.camera.gain;
-  s.white_balance = r.camera.white_balance;
-  return s;
-}
-
 }  // namespace
 
 const char* const kRunUsage =
@@ -176,10 +164,7 @@ int selftest_command(int argc, char** argv) {
     std::printf("camera      FAILED: %s\n", camera.error().c_str());
     ++failures;
   }
-  hal::KoreMotorSettings ms;
-  ms.device = setup.robot.motors.i2c_device;
-  ms.left_address = setup.robot.motors.left_address;
-  ms.right_address = setup.robot.motors.right_address;
+  const hal::KoreMotorSettings ms = motor_settings(setup.robot);
   hal::KoreMotors motors(hal::linux_syscalls(), ms);
   if (motors.open()) {
     motors.check_errors();

@@ -41,4 +41,8 @@ constexpr std::uint8_t bt601_luma(int gray) {
   return static_cast<std::uint8_t>(((66 + 129 + 25) * gray + 128) / 256 + 16);
 }
 
+// Turns a gray view in the first width * height bytes of `frame` into a
+// YUV420 frame in place: BT.601 luma, neutral chroma.
+void gray_to_yuv420(std::uint8_t* frame, int width, int height);
+
 }  // namespace korevo::desktop
