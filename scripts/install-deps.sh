@@ -19,7 +19,7 @@ packages=(
   # command lines
   libcli11-dev
   # desktop geometry (the simulated world)
-  libeigen3-dev libosmesa6-dev libopencv-videoio-dev nlohmann-json3-dev gnuplot-nox openmpi-bin libopenmpi-dev
+  libeigen3-dev libosmesa6-dev libopencv-videoio-dev nlohmann-json3-dev gnuplot-nox openmpi-bin libopenmpi-dev libv4l-dev
 )
 
 missing=()

@@ -179,7 +179,7 @@ bool stop_requested() { return g_signal != 0; }
 void request_stop(int signal) { g_signal = signal; }
 
 RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const Program& program,
-                    const RunOptions& opt, std::FILE* log) {
+                    const RunOptions& opt, std::FILE* log, hal::Syscalls* camera_sys) {
   RunReport report;
   g_signal = 0;
   struct sigaction sa {};
@@ -189,7 +189,7 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
   sigaction(SIGTERM, &sa, nullptr);
 
   const config::RobotDescription& rd = setup.robot;
-  hal::V4l2Camera camera(sys, camera_settings(rd));
+  hal::V4l2Camera camera(camera_sys ? *camera_sys : sys, camera_settings(rd));
   if (!camera.open()) {
     std::fprintf(log, "korevo-robot run: %s\n", camera.error().c_str());
     report.exit_code = 3;

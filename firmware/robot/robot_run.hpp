@@ -35,8 +35,9 @@ struct RunReport {
   std::uint32_t watchdog_trips = 0, camera_faults = 0;
 };
 
+// `camera_sys`: the camera's calls when they differ (libv4l2); nullptr: `sys`.
 RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const Program& program,
-                    const RunOptions& options, std::FILE* log);
+                    const RunOptions& options, std::FILE* log, hal::Syscalls* camera_sys = nullptr);
 
 // The drivers' settings from the robot description.
 hal::V4l2Settings camera_settings(const config::RobotDescription& robot);

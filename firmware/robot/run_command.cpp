@@ -26,7 +26,7 @@ struct Args {
   std::string positional, config = config::kDefaultRobotPath, profile, out, telemetry = "korevo-telemetry.bin";
   double seconds = 0;
   int frames = 10;
-  bool help = false;
+  bool help = false, libv4l2 = false;
 };
 
 bool parse(const char* cmd, int argc, char** argv, Args& a) {
@@ -43,6 +43,8 @@ bool parse(const char* cmd, int argc, char** argv, Args& a) {
     std::string v;
     if (s == "--help" || s == "-h") {
       a.help = true;
+    } else if (s == "--libv4l2") {
+      a.libv4l2 = true;
     } else if (s == "--config") {
       if (!value(a.config)) return false;
     } else if (s == "--profile") {
@@ -71,6 +73,14 @@ bool parse(const char* cmd, int argc, char** argv, Args& a) {
   return true;
 }
 
+// The camera's system calls: raw, or through libv4l2 with --libv4l2.
+hal::Syscalls* camera_calls(const char* cmd, const Args& a) {
+  if (!a.libv4l2) return &hal::linux_syscalls();
+  hal::Syscalls* s = hal::libv4l2_syscalls();
+  if (!s) std::fprintf(stderr, "korevo-robot %s: --libv4l2: this build has no libv4l2 (KOREVO_LIBV4L2)\n", cmd);
+  return s;
+}
+
 bool load(const char* cmd, const Args& a, config::RobotSetup& setup) {
   config::ConfigError err;
   if (!config::load_setup(a.config, a.profile, setup, err)) {
@@ -89,7 +99,8 @@ const char* const kRunUsage =
     "runs. SIGINT or SIGTERM stop the motors and end the run; a watchdog stops them when\n"
     "the loop misses its 200 ms deadline.\n"
     "  --seconds S       run-time limit (default: until stopped)\n"
-    "  --telemetry FILE  per-frame telemetry ring (default: korevo-telemetry.bin; docs/telemetry.md)\n";
+    "  --telemetry FILE  per-frame telemetry ring (default: korevo-telemetry.bin; docs/robot.md)\n"
+    "  --libv4l2         the camera through libv4l2 (cameras without YUV420; host builds with libv4l2)\n";
 
 int run_command(int argc, char** argv) {
   Args a;
@@ -114,7 +125,9 @@ int run_command(int argc, char** argv) {
   RunOptions opt;
   opt.seconds = a.seconds;
   opt.telemetry_path = a.telemetry;
-  const RunReport r = run_robot(hal::linux_syscalls(), setup, *program, opt, stderr);
+  hal::Syscalls* cam = camera_calls("run", a);
+  if (!cam) return 2;
+  const RunReport r = run_robot(hal::linux_syscalls(), setup, *program, opt, stderr, cam);
   return r.exit_code;
 }
 
@@ -153,7 +166,9 @@ int selftest_command(int argc, char** argv) {
   std::printf("clock       CLOCK_MONOTONIC resolution %ld ns%s\n", res.tv_nsec,
               res.tv_nsec >= 1'000'000 ? " (no high-resolution timers: time steps with this tick)" : "");
   int failures = 0;
-  hal::V4l2Camera camera(hal::linux_syscalls(), camera_settings(setup.robot));
+  hal::Syscalls* cam = camera_calls("selftest", a);
+  if (!cam) return 2;
+  hal::V4l2Camera camera(*cam, camera_settings(setup.robot));
   if (camera.open()) {
     std::printf("camera      %s: %s, %dx%d YUV420, %d bytes a row, %u bytes a frame, %.1f FPS\n",
                 setup.robot.camera.device.c_str(), camera.driver().c_str(), camera.width(), camera.height(),
@@ -194,7 +209,9 @@ int capture_command(int argc, char** argv) {
   if (!load("capture", a, setup)) return 2;
   std::error_code ec;
   std::filesystem::create_directories(a.out, ec);
-  hal::Syscalls& sys = hal::linux_syscalls();
+  hal::Syscalls* cam = camera_calls("capture", a);
+  if (!cam) return 2;
+  hal::Syscalls& sys = *cam;
   hal::V4l2Camera camera(sys, camera_settings(setup.robot));
   if (!camera.open()) return std::fprintf(stderr, "korevo-robot capture: %s\n", camera.error().c_str()), 1;
   for (int k = 0; k < a.frames; ++k) {

@@ -43,4 +43,8 @@ Syscalls& linux_syscalls() {
   return s;
 }
 
+#if !KOREVO_HAS_LIBV4L2
+Syscalls* libv4l2_syscalls() { return nullptr; }
+#endif
+
 }  // namespace korevo::hal

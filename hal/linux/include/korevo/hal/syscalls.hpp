@@ -31,5 +31,8 @@ class Syscalls {
 
 // The real system calls.
 Syscalls& linux_syscalls();
+// The camera's calls through libv4l2 (user-space format conversion), or
+// nullptr when this build has no libv4l2 (KOREVO_LIBV4L2 off).
+Syscalls* libv4l2_syscalls();
 
 }  // namespace korevo::hal
