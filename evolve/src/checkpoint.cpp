@@ -69,7 +69,13 @@ bool write_file_atomically(const std::string& path, const std::string& text, std
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) return fail(err, tmp + ": " + std::strerror(errno));
+  const bool synced = ::fsync(fd) == 0;
+  const int sync_errno = errno;
+  if (::close(fd) != 0 || !synced) {
+    const std::string why = std::strerror(synced ? errno : sync_errno);
+    std::remove(tmp.c_str());
+    return fail(err, tmp + ": " + why);
+  }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) return fail(err, path + ": " + std::strerror(errno));
   const std::string dir = std::filesystem::path(path).parent_path().string();
   const int dfd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);

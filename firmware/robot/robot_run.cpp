@@ -7,10 +7,12 @@
 
 #include <atomic>
 #include <csignal>
+#include <cerrno>
 #include <cstring>
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "korevo/controller/controller.hpp"
 #include "korevo/controller/telemetry.hpp"
@@ -23,6 +25,33 @@ namespace {
 volatile std::sig_atomic_t g_signal = 0;
 
 void on_signal(int s) { g_signal = s; }
+
+// For a fatal signal: the bus and the addresses, set once the motors are
+// open, so that the handler can stop the wheels with raw ioctls before the
+// process dies.
+volatile int g_bus_fd = -1;
+int g_left_address = 0, g_right_address = 0;
+
+void on_fatal_signal(int s) {
+  hal::stop_motors_raw(g_bus_fd, g_left_address, g_right_address);
+  std::signal(s, SIG_DFL);
+  std::raise(s);
+}
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  // Ending the run: a terminal closed (SIGHUP, an ssh or WiFi drop), a stop
+  // key (SIGTSTP would freeze the watchdog with the wheels turning).
+  for (const int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGTSTP}) sigaction(s, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);  // a closed log pipe is not a reason to die
+  struct sigaction fatal {};
+  fatal.sa_handler = on_fatal_signal;
+  sigemptyset(&fatal.sa_mask);
+  fatal.sa_flags = SA_RESETHAND;
+  for (const int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) sigaction(s, &fatal, nullptr);
+}
 
 std::int64_t real_monotonic_us() {
   timespec ts{};
@@ -51,7 +80,19 @@ class GuardedMotors final : public hal::Motors {
   }
   bool set_wheel_speeds(std::int32_t l, std::int32_t r) override {
     std::lock_guard<std::mutex> g(mutex_);
+    if (g_signal != 0) {  // stopping: a step that was under way must not start the wheels again
+      m_.stop();
+      return true;
+    }
     return m_.set_wheel_speeds(l, r);
+  }
+  std::string error() {
+    std::lock_guard<std::mutex> g(mutex_);
+    return m_.error();
+  }
+  hal::KoreMotorStats stats() {
+    std::lock_guard<std::mutex> g(mutex_);
+    return m_.stats();
   }
   void stop() override {
     std::lock_guard<std::mutex> g(mutex_);
@@ -87,8 +128,11 @@ class Watchdog {
   void run() {
     bool tripped = false;
     while (!done_.load()) {
-      const std::int64_t late =
-          std::int64_t{static_cast<std::uint32_t>(real_monotonic_us() / 1000) - last_beat_ms_.load()} * 1000;
+      // The beat first, then the clock: a beat between the two cannot make
+      // the difference negative (and wrap).
+      const std::uint32_t beat = last_beat_ms_.load();
+      const auto since = static_cast<std::int32_t>(static_cast<std::uint32_t>(real_monotonic_us() / 1000) - beat);
+      const std::int64_t late = std::int64_t{since > 0 ? since : 0} * 1000;
       if ((late > deadline_us_ || g_signal != 0) && !tripped) {
         motors_.stop();
         trips_.fetch_add(g_signal != 0 ? 0 : 1);
@@ -109,21 +153,30 @@ class Watchdog {
   std::thread thread_;
 };
 
-// The telemetry ring in a file mapped shared.
+// The telemetry ring in a file mapped shared: the records reach the file
+// even if the process dies. The file's blocks are allocated first, so a full
+// disk is an error at the start rather than a SIGBUS mid-run. Where a shared
+// writable mapping is not allowed (JFFS2 flash), the ring lives in memory
+// and each record is written through with pwrite.
 class TelemetryFile {
  public:
   bool open(const std::string& path, std::uint32_t capacity, std::int32_t cpu_hz, std::string& err) {
     bytes_ = controller::telemetry_bytes(capacity);
     fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd_ < 0 || ::ftruncate(fd_, static_cast<off_t>(bytes_)) != 0) {
-      err = path + ": cannot create the telemetry file: " + std::strerror(errno);
-      return false;
+    if (fd_ < 0) return fail(path, "cannot create the telemetry file", err);
+    const int e = posix_fallocate(fd_, 0, static_cast<off_t>(bytes_));
+    if (e != 0 && e != EOPNOTSUPP && e != EINVAL) {
+      errno = e;
+      return fail(path, "cannot allocate the telemetry file (disk full?)", err);
     }
+    if (e != 0 && ::ftruncate(fd_, static_cast<off_t>(bytes_)) != 0) return fail(path, "cannot size the telemetry file", err);
     region_ = ::mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_SHARED, fd_, 0);
-    if (region_ == MAP_FAILED) {
+    if (region_ == MAP_FAILED) {  // written through instead
       region_ = nullptr;
-      err = path + ": cannot map the telemetry file: " + std::strerror(errno);
-      return false;
+      memory_.assign(bytes_, 0);
+      ring_ = std::make_unique<controller::TelemetryRing>(memory_.data(), capacity, cpu_hz);
+      capacity_ = capacity;
+      return write_through(0);
     }
     ring_ = std::make_unique<controller::TelemetryRing>(region_, capacity, cpu_hz);
     return true;
@@ -135,12 +188,27 @@ class TelemetryFile {
     }
     if (fd_ >= 0) ::close(fd_);
   }
-  controller::TelemetryRing& ring() { return *ring_; }
+  void append(const controller::TelemetryRecord& r) {
+    ring_->append(r);
+    if (!region_) write_through((ring_->written() - 1) % capacity_);
+  }
 
  private:
+  bool fail(const std::string& path, const char* what, std::string& err) {
+    err = path + ": " + what + ": " + std::strerror(errno);
+    return false;
+  }
+  bool write_through(std::uint64_t slot) {
+    const std::size_t at = sizeof(controller::TelemetryHeader) + slot * sizeof(controller::TelemetryRecord);
+    return ::pwrite(fd_, memory_.data() + at, sizeof(controller::TelemetryRecord), static_cast<off_t>(at)) >= 0 &&
+           ::pwrite(fd_, memory_.data(), sizeof(controller::TelemetryHeader), 0) >= 0;
+  }
+
   int fd_ = -1;
   void* region_ = nullptr;
   std::size_t bytes_ = 0;
+  std::uint32_t capacity_ = 1;
+  std::vector<char> memory_;
   std::unique_ptr<controller::TelemetryRing> ring_;
 };
 
@@ -182,11 +250,7 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
                     const RunOptions& opt, std::FILE* log, hal::Syscalls* camera_sys) {
   RunReport report;
   g_signal = 0;
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  install_signal_handlers();
 
   const config::RobotDescription& rd = setup.robot;
   hal::V4l2Camera camera(camera_sys ? *camera_sys : sys, camera_settings(rd));
@@ -203,6 +267,9 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
     report.stopped_by = "motors";
     return report;
   }
+  g_left_address = rd.motors.left_address;
+  g_right_address = rd.motors.right_address;
+  g_bus_fd = motors.bus_fd();
   TelemetryFile telemetry;
   std::string err;
   if (!telemetry.open(opt.telemetry_path, opt.telemetry_capacity, setup.profile.cpu_hz, err)) {
@@ -218,7 +285,7 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
   auto interpreter = std::make_unique<Interpreter>(setup.profile);
   controller::ControllerConfig cc;
   cc.limits = rd.drive_limits();
-  cc.frame_timeout_us = opt.watchdog_us;
+  cc.frame_timeout_us = opt.watchdog_us * 3 / 4;  // a silent camera is a fault before the watchdog's deadline
   controller::Controller loop(hal::Board{camera, guarded, clock}, *interpreter, cc);
   const std::int64_t start_us = clock.now_us();
   const std::int64_t end_us = opt.seconds > 0 ? start_us + static_cast<std::int64_t>(opt.seconds * 1e6) : INT64_MAX;
@@ -244,28 +311,36 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
       rec.right_q16 = r.command.right;
       rec.odometry_left = odo.left;
       rec.odometry_right = odo.right;
-      telemetry.ring().append(rec);
+      telemetry.append(rec);
       ++report.steps;
       if (opt.on_step) opt.on_step(opt.context, report.steps);
       if (r.status == controller::StepStatus::CameraFault || r.status == controller::StepStatus::CameraTimeout)
         ++report.camera_faults;  // the controller stopped the motors; the camera reopens with back-off
       if (r.status == controller::StepStatus::MotorFault) {
-        report.stopped_by = "motor fault: " + motors.error();
+        report.stopped_by = "motor fault: " + guarded.error();
         report.exit_code = 4;
         break;
       }
       if (clock.now_us() >= next_error_check) {  // any active error flag disables the motor: log, reset
         next_error_check += error_check_us;
-        if (!guarded.check_errors())
-          std::fprintf(log, "korevo-robot run: motor error flags 0x%02X 0x%02X, reset\n",
-                       motors.stats().last_error_flags[0], motors.stats().last_error_flags[1]);
+        if (!guarded.check_errors()) {
+          const hal::KoreMotorStats st = guarded.stats();
+          std::fprintf(log, "korevo-robot run: motor error flags 0x%02X 0x%02X, reset\n", st.last_error_flags[0],
+                       st.last_error_flags[1]);
+        }
       }
     }
     report.watchdog_trips = watchdog.trips();
   }
   guarded.stop();
+  g_bus_fd = -1;
   if (report.stopped_by.empty())
-    report.stopped_by = g_signal == SIGTERM ? "SIGTERM" : g_signal == SIGINT ? "SIGINT" : "time limit";
+    report.stopped_by = g_signal == 0        ? "time limit"
+                        : g_signal == SIGTERM ? "SIGTERM"
+                        : g_signal == SIGINT  ? "SIGINT"
+                        : g_signal == SIGHUP  ? "SIGHUP"
+                        : g_signal == SIGQUIT ? "SIGQUIT"
+                                              : "SIGTSTP";
   std::fprintf(log, "korevo-robot run: %llu steps, stopped by %s; camera: %u frames, %u dropped, %u faults, %u reopens; "
                     "watchdog trips %u; motors stopped\n",
                static_cast<unsigned long long>(report.steps), report.stopped_by.c_str(), camera.stats().frames,

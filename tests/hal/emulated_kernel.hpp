@@ -174,7 +174,8 @@ class EmulatedKernel : public hal::Syscalls {
         std::memset(row + 110, 20, 10);
         row[0] = static_cast<std::uint8_t>(seq & 0xFF);
       }
-      camera.ready.push_back({i, seq, seq == camera.error_sequence ? V4L2_BUF_FLAG_ERROR : 0u,
+      camera.ready.push_back({i, seq,
+                              V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | (seq == camera.error_sequence ? V4L2_BUF_FLAG_ERROR : 0u),
                               camera.stream_start_us + std::int64_t{seq} * camera.period_us});
     }
   }

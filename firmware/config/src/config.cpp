@@ -105,10 +105,12 @@ bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) 
     s.finish();
     if (!s.ok()) return false;
     if (mot.units_per_mps <= 0 || mot.counts_per_m <= 0 || mot.lag_s < 0 || mot.acceleration_mps2 <= 0 || mot.command_latency_ms < 0 ||
-        mot.pid_kp < 0 || mot.pid_kd < 0 || mot.pid_ki < 0 || mot.sample_time <= 0 || mot.current_limit <= 0 ||
+        mot.pid_kp < 0 || mot.pid_kd < 0 || mot.pid_ki < 0 || mot.pid_kp > 65535 || mot.pid_kd > 65535 ||
+        mot.pid_ki > 65535 || mot.sample_time > 65535 || mot.profile_max_speed > 255 ||
+        mot.profile_acceleration > 255 || mot.sample_time <= 0 || mot.current_limit <= 0 ||
         mot.profile_max_speed <= 0 || mot.profile_acceleration <= 0)
       return err.message = path + ": motors: units_per_mps, counts_per_m, acceleration_mps2, sample_time, current_limit and the "
-                                  "profile must be positive; lag_s, command_latency_ms and the PID gains not negative",
+                                  "profile must be positive; lag_s, command_latency_ms and the PID gains not negative; the PID gains and sample_time fit 16 bits and the profile 8 (the motor's registers)",
              false;
     for (int a : {mot.left_address, mot.right_address})
       if (a < 0x03 || a > 0x77 || a == 0x20)

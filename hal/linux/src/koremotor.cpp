@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <linux/i2c-dev.h>
 #include <linux/i2c.h>
+#include <sys/ioctl.h>
 
 #include <cerrno>
 #include <cmath>
@@ -144,7 +145,8 @@ void KoreMotors::close() {
 }
 
 std::int32_t KoreMotors::speed_units(std::int32_t mps_q16, bool invert) const {
-  const double units = std::round(mps_q16 / 65536.0 * settings_.units_per_mps);
+  double units = std::round(mps_q16 / 65536.0 * settings_.units_per_mps);
+  if (!std::isfinite(units)) units = 0;  // never full speed from a bad constant
   const double clamped = std::fmax(-2147483647.0, std::fmin(2147483647.0, units));
   return static_cast<std::int32_t>(invert ? -clamped : clamped);
 }
@@ -192,6 +194,17 @@ bool KoreMotors::check_errors() {
     }
   }
   return clear;
+}
+
+void stop_motors_raw(int fd, int left_address, int right_address) {
+  if (fd < 0) return;
+  for (const int address : {left_address, right_address})
+    for (int k = 3; k >= 0; --k) {
+      std::uint8_t b[2] = {static_cast<std::uint8_t>(kmot::kSetPoint + k), 0};
+      i2c_msg m{static_cast<std::uint16_t>(address), 0, 2, b};
+      i2c_rdwr_ioctl_data d{&m, 1};
+      ::ioctl(fd, I2C_RDWR, &d);  // the real call: no seam, no allocation
+    }
 }
 
 }  // namespace korevo::hal

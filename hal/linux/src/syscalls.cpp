@@ -5,6 +5,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <cerrno>
+
 #include "korevo/hal/syscalls.hpp"
 
 namespace korevo::hal {
@@ -30,8 +32,9 @@ class LinuxSyscalls final : public Syscalls {
     return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
   }
   void sleep_us(std::int64_t us) override {
+    if (us <= 0) return;
     timespec ts{static_cast<time_t>(us / 1'000'000), static_cast<long>(us % 1'000'000) * 1000};
-    while (nanosleep(&ts, &ts) != 0) {
+    while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {
     }
   }
 };

@@ -218,7 +218,11 @@ CameraStatus V4l2Camera::next_frame(std::int64_t deadline_us, Frame& out) {
       out.width = width_;
       out.height = height_;
       out.bytes_per_line = bytes_per_line_;
-      out.capture_us = static_cast<std::int64_t>(newest.timestamp.tv_sec) * 1'000'000 + newest.timestamp.tv_usec;
+      // The driver's capture time when it is on CLOCK_MONOTONIC; older
+      // drivers stamp wall-clock time, so the dequeue time stands in.
+      out.capture_us = (newest.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC
+                           ? static_cast<std::int64_t>(newest.timestamp.tv_sec) * 1'000'000 + newest.timestamp.tv_usec
+                           : sys_.monotonic_us();
       out.sequence = newest.sequence;
       return CameraStatus::Ok;
     }

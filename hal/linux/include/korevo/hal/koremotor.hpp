@@ -62,6 +62,8 @@ class KoreMotors final : public Motors {
   bool check_errors();
 
   const std::string& error() const { return error_; }
+  // The bus, for an emergency stop from a signal handler (stop_motors_raw).
+  int bus_fd() const { return fd_; }
   const KoreMotorStats& stats() const { return stats_; }
   int version(int motor) const { return version_[motor]; }  // high nibble version, low revision
   // Speed units of a wheel speed (m/s, Q16.16), inversion applied.
@@ -82,5 +84,9 @@ class KoreMotors final : public Motors {
   std::string error_;
   KoreMotorStats stats_;
 };
+
+// Writes a zero set point to both motors with raw ioctls and nothing else:
+// async-signal-safe, for a fatal signal's handler.
+void stop_motors_raw(int bus_fd, int left_address, int right_address);
 
 }  // namespace korevo::hal
