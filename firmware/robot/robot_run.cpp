@@ -199,7 +199,8 @@ class TelemetryFile {
     return false;
   }
   bool write_through(std::uint64_t slot) {
-    const std::size_t at = sizeof(controller::TelemetryHeader) + slot * sizeof(controller::TelemetryRecord);
+    const std::size_t at =
+        sizeof(controller::TelemetryHeader) + static_cast<std::size_t>(slot) * sizeof(controller::TelemetryRecord);
     return ::pwrite(fd_, memory_.data() + at, sizeof(controller::TelemetryRecord), static_cast<off_t>(at)) >= 0 &&
            ::pwrite(fd_, memory_.data(), sizeof(controller::TelemetryHeader), 0) >= 0;
   }

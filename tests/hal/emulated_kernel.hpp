@@ -262,8 +262,8 @@ class EmulatedKernel : public hal::Syscalls {
         b->sequence = r.sequence;
         b->flags = r.flags;
         b->bytesused = static_cast<std::uint32_t>(camera.buffers[r.index].size());
-        b->timestamp.tv_sec = r.t_us / 1'000'000;
-        b->timestamp.tv_usec = r.t_us % 1'000'000;
+        b->timestamp.tv_sec = static_cast<decltype(b->timestamp.tv_sec)>(r.t_us / 1'000'000);
+        b->timestamp.tv_usec = static_cast<decltype(b->timestamp.tv_usec)>(r.t_us % 1'000'000);
         return 0;
       }
       default: return errno = ENOTTY, -1;
