@@ -2,7 +2,7 @@
 set datafile separator ','
 set terminal pngcairo size 900,1000 font ',10'
 set output 'evolution.png'
-set multiplot layout 3,1 title 'korevo evolve: configs/paper.toml, seed 1, generations 0 to 46'
+set multiplot layout 3,1 title 'korevo evolve: configs/paper.toml, seed 1'
 set key left top
 set grid
 set xlabel 'generation'
