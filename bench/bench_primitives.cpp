@@ -11,7 +11,7 @@
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/kernels.hpp"
 #include "korevo/evolve/generator.hpp"
-#include "camera_like_frame.hpp"
+#include "korevo/calibration/camera_like_frame.hpp"
 
 namespace {
 
@@ -20,7 +20,7 @@ using namespace korevo;
 constexpr int kW = 160, kH = 120, kN = kW * kH;
 
 const cv::Mat& frame8() {
-  static const std::vector<std::uint8_t> pixels = profile::camera_like_frame(kW, kH, 7);
+  static const std::vector<std::uint8_t> pixels = calibration::camera_like_frame(kW, kH, 7);
   static const cv::Mat m(kH, kW, CV_8UC1, const_cast<std::uint8_t*>(pixels.data()));
   return m;
 }

@@ -11,6 +11,11 @@ target_include_directories(korevo_core PUBLIC core/include)
 target_compile_definitions(korevo_core PUBLIC
   KOREVO_MAX_WIDTH=${KOREVO_MAX_WIDTH} KOREVO_MAX_HEIGHT=${KOREVO_MAX_HEIGHT})
 
+# The HIL protocol's codec (standard library only; fuzzed).
+add_library(korevo_hil_protocol STATIC hil/src/protocol.cpp)
+target_include_directories(korevo_hil_protocol PUBLIC hil/include)
+target_link_libraries(korevo_hil_protocol PUBLIC korevo_core)
+
 if(KOREVO_FUZZ)
   return()
 endif()
@@ -37,10 +42,21 @@ target_include_directories(korevo_controller PUBLIC controller/include)
 target_link_libraries(korevo_controller PUBLIC korevo_core korevo_hal)
 
 # The robot program.
-add_library(korevo_robot_run STATIC robot/robot_run.cpp)
+add_library(korevo_robot_run STATIC robot/robot_run.cpp robot/calibration.cpp robot/hil_server.cpp)
 target_include_directories(korevo_robot_run PUBLIC robot)
 find_package(Threads REQUIRED)
-target_link_libraries(korevo_robot_run PUBLIC korevo_controller korevo_config korevo_hal_linux Threads::Threads)
-add_executable(korevo-robot robot/main.cpp robot/eval_command.cpp robot/run_command.cpp)
+target_link_libraries(korevo_robot_run PUBLIC korevo_controller korevo_config korevo_hal_linux korevo_calibration korevo_hil
+  Threads::Threads)
+add_executable(korevo-robot robot/main.cpp robot/eval_command.cpp robot/run_command.cpp robot/command_args.cpp
+  robot/calibrate_command.cpp)
 target_compile_definitions(korevo-robot PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(korevo-robot PRIVATE korevo_core korevo_config korevo_robot_run)
+
+# Calibration's measurement plan and sample files, written on the robot and
+# fitted on the desktop (standard library only); the HIL connection (POSIX
+# sockets).
+add_library(korevo_calibration STATIC calibration/src/plan.cpp calibration/src/samples.cpp)
+target_include_directories(korevo_calibration PUBLIC calibration/include)
+target_link_libraries(korevo_calibration PUBLIC korevo_core)
+add_library(korevo_hil STATIC hil/src/connection.cpp)
+target_link_libraries(korevo_hil PUBLIC korevo_hil_protocol)

@@ -2,20 +2,21 @@
 
 # Runs a program under qemu-arm for instruction counting (tools/profile).
 add_executable(korevo-cost-harness profile/cost_harness.cpp)
-target_link_libraries(korevo-cost-harness PRIVATE korevo_core)
+target_link_libraries(korevo-cost-harness PRIVATE korevo_core korevo_calibration)
 if(CMAKE_CROSSCOMPILING)
   return()
 endif()
 
 find_package(CLI11 CONFIG REQUIRED)
-find_package(OpenCVModules REQUIRED COMPONENTS videoio)
+find_package(OpenCVModules REQUIRED COMPONENTS videoio imgproc imgcodecs)
 add_executable(korevo korevo/main.cpp korevo/eval.cpp korevo/generate.cpp korevo/arena.cpp korevo/render.cpp
-  korevo/simulate.cpp korevo/evolve.cpp korevo/evolve_output.cpp korevo/telemetry.cpp)
+  korevo/simulate.cpp korevo/evolve.cpp korevo/evolve_output.cpp korevo/telemetry.cpp korevo/calibrate.cpp korevo/hil.cpp
+  korevo/replay.cpp korevo/compare_frames.cpp korevo/plot.cpp)
 target_compile_definitions(korevo PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(korevo PRIVATE korevo_core korevo_config korevo_desktop korevo_evolve korevo_controller CLI11::CLI11
-  OpenCV::core OpenCV::videoio)
+  OpenCV::core OpenCV::videoio OpenCV::imgproc OpenCV::imgcodecs)
 
 add_library(korevo_xscale_model STATIC profile/xscale_model.cpp)
 target_include_directories(korevo_xscale_model PUBLIC profile)
 add_executable(korevo-estimate-profile profile/estimate_profile.cpp)
-target_link_libraries(korevo-estimate-profile PRIVATE korevo_xscale_model korevo_config CLI11::CLI11)
+target_link_libraries(korevo-estimate-profile PRIVATE korevo_xscale_model korevo_config korevo_calibration CLI11::CLI11)

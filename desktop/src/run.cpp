@@ -16,18 +16,25 @@ Scenario make_scenario(std::uint64_t seed, int run, const WorldConfig& config) {
   return Scenario{run_seed, std::move(world), std::move(index), random_start(start_rng)};
 }
 
-RunResult run_program(Simulation& sim, const Program& program, Interpreter& interpreter, const RobotModel& robot,
-                      const DriveLimits& limits) {
+hal::SimulatedCameraTiming camera_timing(const RobotModel& robot) {
   hal::SimulatedCameraTiming timing;
   timing.width = robot.camera.width;
   timing.height = robot.camera.height;
   timing.period_ns = 1'000'000'000 / robot.fps;
   timing.latency_ns = std::llround(robot.camera_latency_s * 1e9);
-  hal::SimulatedBoard board(sim, timing);
+  return timing;
+}
+
+RunResult run_program(Simulation& sim, const Program& program, Interpreter& interpreter, const RobotModel& robot,
+                      const DriveLimits& limits, std::vector<controller::StepReport>* steps) {
+  hal::SimulatedBoard board(sim, camera_timing(robot));
   controller::ControllerConfig cc;
   cc.limits = limits;
   controller::Controller loop(board.board(), interpreter, cc);
-  while (!sim.finished()) loop.step(program);
+  while (!sim.finished()) {
+    const controller::StepReport r = loop.step(program);
+    if (steps) steps->push_back(r);
+  }
   return sim.result();
 }
 

@@ -8,5 +8,8 @@ int eval_command(int argc, char** argv);
 int run_command(int argc, char** argv);
 int selftest_command(int argc, char** argv);
 int capture_command(int argc, char** argv);
+// `korevo-robot calibrate|hil ...` (calibrate_command.cpp).
+int calibrate_command(int argc, char** argv);
+int hil_command(int argc, char** argv);
 
 }  // namespace korevo::robot

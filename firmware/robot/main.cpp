@@ -27,6 +27,14 @@ constexpr const char* kUsage =
     "      Probe the camera and the motors; report the kernel, ABI and clock.\n"
     "  korevo-robot capture --frames N --out DIR [--config FILE]\n"
     "      Save N camera frames (PGM and .yuv) to compare with `korevo render`.\n"
+    "  korevo-robot calibrate --out SAMPLES [--quick] [--no-motors]\n"
+    "      Time every primitive, the frame read-out, the loop and the motors' I2C writes\n"
+    "      for `korevo fit-profile` (docs/calibration.md). Nothing moves.\n"
+    "  korevo-robot calibrate --motors --out SAMPLES\n"
+    "      Speed steps on both wheels (MOVES THE ROBOT) for `korevo fit-motors`.\n"
+    "  korevo-robot hil --listen ADDRESS:PORT [--sessions N]\n"
+    "      Serve hardware-in-the-loop runs of `korevo hil`: evaluate the frames the\n"
+    "      desktop sends and answer with the outputs and measured times. No motors.\n"
     "  korevo-robot --help | --version\n"
     "\n"
     "options:\n"
@@ -50,6 +58,8 @@ int main(int argc, char** argv) {
   if (command == "run") return korevo::robot::run_command(argc - 2, argv + 2);
   if (command == "selftest") return korevo::robot::selftest_command(argc - 2, argv + 2);
   if (command == "capture") return korevo::robot::capture_command(argc - 2, argv + 2);
+  if (command == "calibrate") return korevo::robot::calibrate_command(argc - 2, argv + 2);
+  if (command == "hil") return korevo::robot::hil_command(argc - 2, argv + 2);
   std::fprintf(stderr, "korevo-robot: unknown command '%s' (try --help)\n", command.c_str());
   return 2;
 }

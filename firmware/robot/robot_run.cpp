@@ -38,7 +38,10 @@ void on_fatal_signal(int s) {
   std::raise(s);
 }
 
-void install_signal_handlers() {
+}  // namespace
+
+void install_stop_handlers() {
+  g_signal = 0;
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
@@ -52,6 +55,14 @@ void install_signal_handlers() {
   fatal.sa_flags = SA_RESETHAND;
   for (const int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) sigaction(s, &fatal, nullptr);
 }
+
+void arm_fatal_motor_stop(int bus_fd, int left_address, int right_address) {
+  g_left_address = left_address;
+  g_right_address = right_address;
+  g_bus_fd = bus_fd;
+}
+
+namespace {
 
 std::int64_t real_monotonic_us() {
   timespec ts{};
@@ -250,8 +261,7 @@ void request_stop(int signal) { g_signal = signal; }
 RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const Program& program,
                     const RunOptions& opt, std::FILE* log, hal::Syscalls* camera_sys) {
   RunReport report;
-  g_signal = 0;
-  install_signal_handlers();
+  install_stop_handlers();
 
   const config::RobotDescription& rd = setup.robot;
   hal::V4l2Camera camera(camera_sys ? *camera_sys : sys, camera_settings(rd));
@@ -268,9 +278,7 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
     report.stopped_by = "motors";
     return report;
   }
-  g_left_address = rd.motors.left_address;
-  g_right_address = rd.motors.right_address;
-  g_bus_fd = motors.bus_fd();
+  arm_fatal_motor_stop(motors.bus_fd(), rd.motors.left_address, rd.motors.right_address);
   TelemetryFile telemetry;
   std::string err;
   if (!telemetry.open(opt.telemetry_path, opt.telemetry_capacity, setup.profile.cpu_hz, err)) {
@@ -334,7 +342,7 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
     report.watchdog_trips = watchdog.trips();
   }
   guarded.stop();
-  g_bus_fd = -1;
+  arm_fatal_motor_stop(-1, 0, 0);
   if (report.stopped_by.empty())
     report.stopped_by = g_signal == 0        ? "time limit"
                         : g_signal == SIGTERM ? "SIGTERM"

@@ -43,8 +43,14 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
 hal::V4l2Settings camera_settings(const config::RobotDescription& robot);
 hal::KoreMotorSettings motor_settings(const config::RobotDescription& robot);
 
-// The flag the signal handlers set; run_robot installs them.
+// The flag the signal handlers set; run_robot installs them, and every
+// command that moves or serves installs them with install_stop_handlers():
+// SIGINT, SIGTERM, SIGHUP, SIGQUIT and SIGTSTP set the flag (and interrupt
+// blocking calls); SIGPIPE is ignored; a fatal signal stops the motors armed
+// with arm_fatal_motor_stop (bus -1: none) with raw ioctls, then kills.
 bool stop_requested();
 void request_stop(int signal);
+void install_stop_handlers();
+void arm_fatal_motor_stop(int bus_fd, int left_address, int right_address);
 
 }  // namespace korevo::robot

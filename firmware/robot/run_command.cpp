@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "command_args.hpp"
 #include "commands.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/config/provenance.hpp"
@@ -19,78 +20,6 @@
 #include "robot_run.hpp"
 
 namespace korevo::robot {
-namespace {
-
-// Options every command takes; false (message printed) on a bad argument.
-struct Args {
-  std::string positional, config = config::kDefaultRobotPath, profile, out, telemetry = "korevo-telemetry.bin";
-  double seconds = 0;
-  int frames = 10;
-  bool help = false, libv4l2 = false;
-};
-
-bool parse(const char* cmd, int argc, char** argv, Args& a) {
-  for (int i = 0; i < argc; ++i) {
-    const std::string s = argv[i];
-    auto value = [&](std::string& out) {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "korevo-robot %s: %s needs a value\n", cmd, s.c_str());
-        return false;
-      }
-      out = argv[++i];
-      return true;
-    };
-    std::string v;
-    if (s == "--help" || s == "-h") {
-      a.help = true;
-    } else if (s == "--libv4l2") {
-      a.libv4l2 = true;
-    } else if (s == "--config") {
-      if (!value(a.config)) return false;
-    } else if (s == "--profile") {
-      if (!value(a.profile)) return false;
-    } else if (s == "--out") {
-      if (!value(a.out)) return false;
-    } else if (s == "--telemetry") {
-      if (!value(a.telemetry)) return false;
-    } else if (s == "--seconds" || s == "--frames") {
-      if (!value(v)) return false;
-      char* end = nullptr;
-      const double x = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end || !(x >= 0) || x > 1e6) {
-        std::fprintf(stderr, "korevo-robot %s: %s: '%s' is not a non-negative number\n", cmd, s.c_str(), v.c_str());
-        return false;
-      }
-      if (s == "--seconds") a.seconds = x;
-      else a.frames = static_cast<int>(x);
-    } else if (!s.empty() && s[0] != '-' && a.positional.empty()) {
-      a.positional = s;
-    } else {
-      std::fprintf(stderr, "korevo-robot %s: unexpected argument '%s' (try --help)\n", cmd, s.c_str());
-      return false;
-    }
-  }
-  return true;
-}
-
-// The camera's system calls: raw, or through libv4l2 with --libv4l2.
-hal::Syscalls* camera_calls(const char* cmd, const Args& a) {
-  if (!a.libv4l2) return &hal::linux_syscalls();
-  hal::Syscalls* s = hal::libv4l2_syscalls();
-  if (!s) std::fprintf(stderr, "korevo-robot %s: --libv4l2: this build has no libv4l2 (KOREVO_LIBV4L2)\n", cmd);
-  return s;
-}
-
-bool load(const char* cmd, const Args& a, config::RobotSetup& setup) {
-  config::ConfigError err;
-  if (!config::load_setup(a.config, a.profile, setup, err)) {
-    std::fprintf(stderr, "korevo-robot %s: %s\n", cmd, err.message.c_str());
-    return false;
-  }
-  return true;
-}
-
-}  // namespace
 
 const char* const kRunUsage =
     "usage: korevo-robot run PROGRAM [--config FILE] [--profile FILE] [--seconds S] [--telemetry FILE]\n"

@@ -10,3 +10,16 @@ add_test(NAME fuzz_program_loader
          COMMAND bash -c "mkdir -p '${corpus}' && cp '${PROJECT_SOURCE_DIR}'/examples/*.kvp '${PROJECT_SOURCE_DIR}'/tests/commands/programs/*.kvp '${corpus}/' && \
 $<TARGET_FILE:fuzz_program_loader> -max_total_time=${KOREVO_FUZZ_SECONDS} -max_len=4096 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 '${corpus}'")
 set_tests_properties(fuzz_program_loader PROPERTIES TIMEOUT 600)
+
+# The HIL protocol's decoder, seeded with one valid message of each type
+# (written by the seed generator below).
+add_executable(fuzz_hil_protocol fuzz_hil_protocol.cpp)
+target_link_libraries(fuzz_hil_protocol PRIVATE korevo_hil_protocol)
+target_link_options(fuzz_hil_protocol PRIVATE -fsanitize=fuzzer,address,undefined)
+add_executable(hil_protocol_seeds hil_protocol_seeds.cpp)
+target_link_libraries(hil_protocol_seeds PRIVATE korevo_hil_protocol)
+set(hil_corpus ${CMAKE_CURRENT_BINARY_DIR}/hil-corpus)
+add_test(NAME fuzz_hil_protocol
+         COMMAND bash -c "mkdir -p '${hil_corpus}' && $<TARGET_FILE:hil_protocol_seeds> '${hil_corpus}' && \
+$<TARGET_FILE:fuzz_hil_protocol> -max_total_time=${KOREVO_FUZZ_SECONDS} -max_len=70000 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 '${hil_corpus}'")
+set_tests_properties(fuzz_hil_protocol PROPERTIES TIMEOUT 600)

@@ -18,5 +18,10 @@ void add_render_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_evolve_command(CLI::App& app);
 void add_telemetry_command(CLI::App& app);
+void add_fit_profile_command(CLI::App& app);
+void add_fit_motors_command(CLI::App& app);
+void add_hil_command(CLI::App& app);
+void add_replay_command(CLI::App& app);
+void add_compare_frames_command(CLI::App& app);
 
 }  // namespace korevo::cli

@@ -10,6 +10,7 @@
 #include "korevo/desktop/cameras.hpp"
 #include "korevo/desktop/run.hpp"
 #include "korevo/desktop/top_view.hpp"
+#include "plot.hpp"
 
 namespace korevo::cli {
 
@@ -85,13 +86,8 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s) {
          "plot 'stats.csv' every ::1 using 1:9 with lines lw 2 title 'mean', '' every ::1 using 1:10 with lines lw 2 "
          "title 'max'\nunset multiplot\n";
   }
-  const std::string cmd = "cd '" + dir_ + "' && gnuplot plots.gp 2>&1";
-  if (FILE* p = popen(cmd.c_str(), "r")) {
-    char buf[256];
-    std::string output;
-    while (fgets(buf, sizeof buf, p)) output += buf;
-    if (pclose(p) != 0) std::fprintf(stderr, "korevo evolve: gnuplot failed, no plots: %s", output.c_str());
-  }
+  if (std::string output; !run_gnuplot(dir_, "plots.gp", output))
+    std::fprintf(stderr, "korevo evolve: gnuplot failed, no plots: %s", output.c_str());
   // Figure 6: the best individual on three lines it never met.
   fs::create_directories(dir_ + "/paths");
   const desktop::RobotModel robot = desktop::robot_model(setup_.robot);

@@ -17,6 +17,11 @@ int main(int argc, char** argv) {
   korevo::cli::add_simulate_command(app);
   korevo::cli::add_evolve_command(app);
   korevo::cli::add_telemetry_command(app);
+  korevo::cli::add_fit_profile_command(app);
+  korevo::cli::add_fit_motors_command(app);
+  korevo::cli::add_hil_command(app);
+  korevo::cli::add_replay_command(app);
+  korevo::cli::add_compare_frames_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -14,7 +14,7 @@
 
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/program_text.hpp"
-#include "camera_like_frame.hpp"
+#include "korevo/calibration/camera_like_frame.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 5) {
@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int w = std::atoi(argv[2]), h = std::atoi(argv[3]), reps = std::atoi(argv[4]);
-  const std::vector<std::uint8_t> img = korevo::profile::camera_like_frame(w, h, 12345);
+  const std::vector<std::uint8_t> img = korevo::calibration::camera_like_frame(w, h, 12345);
   auto interp = std::make_unique<korevo::Interpreter>(korevo::CostProfile{});
   if (!interp->set_image(img.data(), w, h, w)) {
     std::fprintf(stderr, "image size out of range\n");

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "korevo/calibration/plan.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/core/cost_profile.hpp"
 #include "xscale_model.hpp"
@@ -148,71 +149,6 @@ struct Runner {
   }
 };
 
-// A cost entry's measurement: a program that executes the entry once, its
-// baseline without it, and whether the cost depends on the image size.
-struct Plan {
-  int entry;
-  std::string with, without;
-  bool per_pixel;
-};
-
-std::string filter_arg(int side) { return side == 3 ? "0" : side == 5 ? "0.4" : "0.9"; }
-std::string mask_literal(int side) {
-  std::string m = "[";
-  for (int i = 0; i < side * side; ++i) m += (i ? " " : "") + std::to_string((i * 7) % 33 - 16);
-  return m + "]";
-}
-
-std::vector<Plan> plans() {
-  std::vector<Plan> out;
-  const std::string base_scalar = "(ROOT 0 0)";
-  const std::string base_matrix = "(ROOT (MMEAN IMAGE) 0)";
-  for (int sig = 0; sig < kSignatureCount; ++sig) {
-    const Signature& s = kSignatures[sig];
-    const std::string name = op_name(s.op);
-    auto add = [&](int entry, const std::string& with, const std::string& without, bool pp) {
-      out.push_back({entry, with, without, pp});
-    };
-    switch (s.op) {
-      case Op::ROOT: add(cost_entry(sig), base_scalar, "", false); break;
-      case Op::IMAGE: case Op::Constant: case Op::MaskConstant: break;  // leaves are free (see above)
-      case Op::CoGH: case Op::CoGV: case Op::MMEAN:
-        add(cost_entry(sig), "(ROOT (" + name + " IMAGE) 0)", base_scalar, true);
-        break;
-      case Op::EXTRACT:
-        add(cost_entry(sig), "(ROOT (MMEAN (EXTRACT IMAGE 0 0 1 1)) 0)", base_matrix, true);
-        break;
-      case Op::THRESH:
-        add(cost_entry(sig), "(ROOT (MMEAN (THRESH IMAGE 100)) 0)", base_matrix, true);
-        break;
-      case Op::CONV:
-        for (int side : {3, 5, 7})
-          add(cost_entry(sig, side), "(ROOT (MMEAN (CONV IMAGE " + mask_literal(side) + ")) 0)", base_matrix, true);
-        break;
-      case Op::MAX: case Op::MIN: case Op::MEAN: case Op::MEDIAN: case Op::STDV:
-        for (int side : {3, 5, 7})
-          add(cost_entry(sig, side), "(ROOT (MMEAN (" + name + " IMAGE " + filter_arg(side) + ")) 0)", base_matrix, true);
-        break;
-      case Op::IfThenElse:
-        if (s.ret == Type::Scalar)
-          add(cost_entry(sig), "(ROOT (IfThenElse 0 1 0.5 0.25) 0)", base_scalar, false);
-        else
-          add(cost_entry(sig), "(ROOT (MMEAN (IfThenElse 0 1 IMAGE IMAGE)) 0)", base_matrix, false);
-        break;
-      default: {  // ADD, SUB, MUL, DIV
-        const bool a = s.args[0] == Type::Matrix, b = s.args[1] == Type::Matrix;
-        if (!a && !b) {
-          add(cost_entry(sig), "(ROOT (" + name + " 0.75 0.3) 0)", base_scalar, false);
-        } else {
-          const std::string x = a ? "IMAGE" : "0.75", y = b ? "IMAGE" : "0.3";
-          add(cost_entry(sig), "(ROOT (MMEAN (" + name + " " + x + " " + y + ")) 0)", base_matrix, true);
-        }
-      }
-    }
-  }
-  return out;
-}
-
 struct Fit {
   double base = 0, per_pixel = 0;            // cycles
   double insn_base = 0, insn_per_pixel = 0;  // instructions
@@ -280,7 +216,7 @@ int main(int argc, char** argv) {
     CostProfile p{};
     std::ostringstream table;
     table << "| entry | base cycles | cycles / pixel | instructions / pixel | fit residual |\n|---|---|---|---|---|\n";
-    for (const Plan& plan : plans()) {
+    for (const calibration::CostPlan& plan : calibration::cost_plans()) {
       const Fit f = measure(r, plan.with, plan.without, plan.per_pixel);
       p.op[plan.entry].base = static_cast<std::int32_t>(std::lround(f.base));
       p.op[plan.entry].per_pixel_q8 = static_cast<std::int32_t>(std::lround(f.per_pixel * 256));

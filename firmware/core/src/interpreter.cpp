@@ -61,8 +61,10 @@ void Interpreter::release(const Value& v) {
   if (v.slot >= 0) free_slots_ |= std::uint32_t{1} << v.slot;
 }
 
-EvalResult Interpreter::run(const Program& p) {
+EvalResult Interpreter::run(const Program& p, CostTally* tally) {
   cycles_ = 0;
+  tally_ = tally;
+  if (tally_) tally_->clear();
   free_slots_ = kAllSlots;
   exhausted_ = false;
   EvalResult r;
@@ -73,7 +75,7 @@ EvalResult Interpreter::run(const Program& p) {
   const int c1 = 1, c2 = 1 + p.nodes[1].size;
   r.omega = eval(p, c1).scalar;
   r.v = eval(p, c2).scalar;
-  cycles_ += profile_.op[cost_entry(p.nodes[0].sig)].cycles(0);
+  charge(cost_entry(p.nodes[0].sig), 0);
   r.cycles = cycles_;
   r.ok = !exhausted_;
   if (!r.ok) r.omega = r.v = 0;
@@ -87,11 +89,11 @@ Interpreter::Value Interpreter::eval(const Program& p, int i) {
   switch (sig.op) {
     case Op::Constant:
     case Op::MaskConstant:
-      cycles_ += profile_.op[cost_entry(n.sig)].cycles(0);
+      charge(cost_entry(n.sig), 0);
       out.scalar = n.value;
       return out;
     case Op::IMAGE:
-      cycles_ += profile_.op[cost_entry(n.sig)].cycles(0);
+      charge(cost_entry(n.sig), 0);
       out.data = image_;
       out.w = static_cast<std::int16_t>(image_w_);
       out.h = static_cast<std::int16_t>(image_h_);
@@ -101,7 +103,7 @@ Interpreter::Value Interpreter::eval(const Program& p, int i) {
       const int c2 = c1 + p.nodes[c1].size, c3 = c2 + p.nodes[c2].size;
       const Fixed a = eval(p, c0).scalar;
       const Fixed b = eval(p, c1).scalar;
-      cycles_ += profile_.op[cost_entry(n.sig)].cycles(0);
+      charge(cost_entry(n.sig), 0);
       return eval(p, a < b ? c2 : c3);  // only the branch taken runs
     }
     case Op::CoGH:
@@ -112,7 +114,7 @@ Interpreter::Value Interpreter::eval(const Program& p, int i) {
       out.scalar = sig.op == Op::CoGH   ? kernels::center_of_gravity_h(m.data, m.w, m.h)
                    : sig.op == Op::CoGV ? kernels::center_of_gravity_v(m.data, m.w, m.h)
                                         : kernels::matrix_mean(m.data, m.w * m.h);
-      cycles_ += profile_.op[cost_entry(n.sig)].cycles(pixels);
+      charge(cost_entry(n.sig), pixels);
       release(m);
       return out;
     }
@@ -123,7 +125,7 @@ Interpreter::Value Interpreter::eval(const Program& p, int i) {
     const int c0 = i + 1;
     const Fixed a = eval(p, c0).scalar;
     const Fixed b = eval(p, c0 + p.nodes[c0].size).scalar;
-    cycles_ += profile_.op[cost_entry(n.sig)].cycles(0);
+    charge(cost_entry(n.sig), 0);
     switch (sig.op) {
       case Op::ADD: out.scalar = fixed_add(a, b); break;
       case Op::SUB: out.scalar = fixed_sub(a, b); break;
@@ -211,7 +213,7 @@ Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Si
     default:
       break;
   }
-  cycles_ += profile_.op[cost_entry(p.nodes[i].sig, side)].cycles(std::int64_t{out.w} * out.h);
+  charge(cost_entry(p.nodes[i].sig, side), std::int64_t{out.w} * out.h);
   for (int k = 0; k < sig.arity; ++k) release(arg[k]);
   return out;
 }

@@ -5,7 +5,9 @@
 #include <cstdint>
 #include <memory>
 
+#include "korevo/controller/controller.hpp"
 #include "korevo/core/interpreter.hpp"
+#include "korevo/hal/simulated_board.hpp"
 #include "korevo/core/kinematics.hpp"
 #include "korevo/core/program.hpp"
 #include "korevo/desktop/simulation.hpp"
@@ -22,11 +24,16 @@ struct Scenario {
 };
 Scenario make_scenario(std::uint64_t seed, int run, const WorldConfig& world = {});
 
+// The simulated board's camera timing for a robot: its image size, frame
+// rate and latency.
+hal::SimulatedCameraTiming camera_timing(const RobotModel& robot);
+
 // `program` (checked) drives the robot for the run through
 // korevo::controller::Controller on a hal::SimulatedBoard; robot time
 // advances by the program's cycles under the interpreter's cost profile.
+// With `steps`, every step's report is appended to it.
 RunResult run_program(Simulation& sim, const Program& program, Interpreter& interpreter, const RobotModel& robot,
-                      const DriveLimits& limits);
+                      const DriveLimits& limits, std::vector<controller::StepReport>* steps = nullptr);
 
 // Pure pursuit on the true line at the robot's top speed, through the same
 // motor model: straight to an entry point on the line, then along the line

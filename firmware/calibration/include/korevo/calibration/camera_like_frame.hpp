@@ -2,12 +2,12 @@
 // A synthetic camera-like gray image: light floor with dark spots, a dark
 // diagonal line and noise. The data the interpreter meets on the robot, so
 // that data-dependent paths (STDV, division) see realistic values. Used by the
-// cost harness (on the ARM build) and the benchmarks; seeded for repeatability.
+// cost harness, robot calibration and the benchmarks; seeded for repeatability.
 #include <cstdint>
 #include <cstdlib>
 #include <vector>
 
-namespace korevo::profile {
+namespace korevo::calibration {
 
 inline std::vector<std::uint8_t> camera_like_frame(int w, int h, std::uint32_t seed) {
   std::vector<std::uint8_t> img(static_cast<std::size_t>(w) * h);
@@ -23,4 +23,4 @@ inline std::vector<std::uint8_t> camera_like_frame(int w, int h, std::uint32_t s
   return img;
 }
 
-}  // namespace korevo::profile
+}  // namespace korevo::calibration

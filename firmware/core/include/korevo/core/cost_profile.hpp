@@ -50,6 +50,20 @@ constexpr int cost_entry(int sig, int side = 3) {
 // Writes the entry's name ("MEDIAN.5") into out (at least 24 bytes).
 void cost_entry_name(int entry, char* out);
 
+// What one evaluation was charged for, entry by entry: the number of times
+// and the pixels summed over them. Under a profile whose per_pixel terms are
+// whole cycles, the evaluation's cycles are sum(base * calls + per_pixel *
+// pixels); calibration fits a measured profile on these counts.
+struct CostTally {
+  std::int64_t calls[kCostEntryCount]{};
+  std::int64_t pixels[kCostEntryCount]{};
+  void clear() { *this = CostTally{}; }
+  void add(int entry, std::int64_t n) {
+    ++calls[entry];
+    pixels[entry] += n;
+  }
+};
+
 struct CostProfile {
   CostTerm op[kCostEntryCount];
   CostTerm frame_readout;                 // copying the camera's Y plane into IMAGE

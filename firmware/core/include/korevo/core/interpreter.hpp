@@ -37,8 +37,9 @@ class Interpreter {
     return profile_.frame_readout.cycles(std::int64_t{image_w_} * image_h_);
   }
 
-  // Evaluates p, which must have passed check_program.
-  EvalResult run(const Program& p);
+  // Evaluates p, which must have passed check_program. With `tally`, also
+  // counts what each cost entry was charged for (calibration fits on it).
+  EvalResult run(const Program& p, CostTally* tally = nullptr);
 
   const CostProfile& profile() const { return profile_; }
   static constexpr std::size_t storage_bytes();
@@ -54,11 +55,16 @@ class Interpreter {
   Value eval(const Program& p, int i);
   Value eval_matrix_op(const Program& p, int i, const Signature& sig);
   Elem* acquire(std::int8_t& slot);
+  void charge(int entry, std::int64_t pixels) {
+    cycles_ += profile_.op[entry].cycles(pixels);
+    if (tally_) tally_->add(entry, pixels);
+  }
   void release(const Value& v);
 
   CostProfile profile_;
   const Program* program_ = nullptr;
   std::int64_t cycles_ = 0;
+  CostTally* tally_ = nullptr;
   std::uint32_t free_slots_ = 0;
   bool exhausted_ = false;
   int image_w_ = 0, image_h_ = 0;

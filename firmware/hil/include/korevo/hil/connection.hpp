@@ -1,0 +1,78 @@
+#pragma once
+// The HIL protocol over TCP (POSIX sockets; both ends are Linux). A
+// Connection sends whole messages and receives one at a time within a
+// deadline; its receive buffer is sized once to the protocol's largest
+// payload. Addresses are numeric IPv4, so the statically linked robot
+// program needs no name service.
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "korevo/hil/protocol.hpp"
+
+namespace korevo::hil {
+
+struct Endpoint {
+  std::uint32_t address = 0;  // host byte order
+  std::uint16_t port = 0;
+};
+// "A.B.C.D:PORT"; false with `err` naming what is wrong.
+bool parse_endpoint(std::string_view text, Endpoint& out, std::string& err);
+std::string to_string(const Endpoint& e);
+
+enum class Received : std::uint8_t {
+  Ok,
+  Timeout,    // nothing whole within the deadline
+  Closed,     // the peer closed or the connection broke
+  Malformed,  // refused by the decoder: the connection must be closed
+};
+
+class Connection {
+ public:
+  Connection() = default;
+  explicit Connection(int fd);
+  ~Connection();
+  Connection(Connection&& o) noexcept;
+  Connection& operator=(Connection&& o) noexcept;
+  Connection(const Connection&) = delete;
+  Connection& operator=(const Connection&) = delete;
+
+  static Connection connect(const Endpoint& to, int timeout_ms, std::string& err);
+  bool is_open() const { return fd_ >= 0; }
+  // The whole of `bytes` (one or more encoded messages); false if the
+  // connection broke (no SIGPIPE).
+  bool send(const std::vector<std::uint8_t>& bytes, std::string& err);
+  // One message; a Frame's pixels point into this connection's buffer and
+  // stay valid until the next receive.
+  Received receive(Message& out, int timeout_ms, std::string& err);
+  void close();
+
+ private:
+  // Reads exactly n bytes into p before the deadline.
+  Received read_exact(std::uint8_t* p, std::size_t n, std::int64_t deadline_ms, std::string& err);
+
+  int fd_ = -1;
+  std::vector<std::uint8_t> buffer_;
+};
+
+// A listening socket bound to exactly the address given (port 0: any free
+// port, see port()).
+class Listener {
+ public:
+  Listener() = default;
+  ~Listener();
+  Listener(const Listener&) = delete;
+  Listener& operator=(const Listener&) = delete;
+  bool open(const Endpoint& at, std::string& err);
+  std::uint16_t port() const { return port_; }
+  // A connection, or a closed one after timeout_ms (or on EINTR, so a
+  // signal flag can be checked between calls).
+  Connection accept(int timeout_ms, std::string& err);
+
+ private:
+  int fd_ = -1;
+  std::uint16_t port_ = 0;
+};
+
+}  // namespace korevo::hil

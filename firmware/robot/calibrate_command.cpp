@@ -1,0 +1,151 @@
+// korevo-robot calibrate and hil: the measurements behind the twin's models
+// (docs/calibration.md).
+#include <sys/utsname.h>
+#include <time.h>
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "calibration.hpp"
+#include "command_args.hpp"
+#include "commands.hpp"
+#include "hil_server.hpp"
+#include "korevo/hil/connection.hpp"
+#include "robot_run.hpp"
+
+namespace korevo::robot {
+namespace {
+
+std::vector<std::pair<std::string, std::string>> machine_meta(const config::RobotSetup& setup) {
+  utsname u{};
+  uname(&u);
+  return {{"program", std::string("korevo-robot ") + KOREVO_VERSION},
+          {"kernel", std::string(u.sysname) + " " + u.release},
+          {"machine", u.machine},
+          {"robot", setup.robot_path},
+          {"profile", setup.profile_path}};
+}
+
+bool write_text(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    f << text;
+    if (!f.flush()) return false;
+  }
+  return std::rename(tmp.c_str(), path.c_str()) == 0;
+}
+
+std::uint32_t clock_resolution_ns() {
+  timespec res{};
+  clock_getres(CLOCK_MONOTONIC, &res);
+  return static_cast<std::uint32_t>(res.tv_sec * 1'000'000'000 + res.tv_nsec);
+}
+
+}  // namespace
+
+const char* const kCalibrateUsage =
+    "usage: korevo-robot calibrate --out SAMPLES [--config FILE] [--profile FILE] [--quick] [--no-motors]\n"
+    "       korevo-robot calibrate --motors --out SAMPLES [--config FILE]\n"
+    "Timing (the default): times every primitive of the interpreter at the camera's image\n"
+    "size, half and a quarter of it, the frame read-out, the controller loop and both motors'\n"
+    "set-point writes, and writes the raw samples for `korevo fit-profile`. Takes about a\n"
+    "minute; nothing moves (the set points written are 0).\n"
+    "  --quick      short samples (5 ms, 2 of each): for testing the chain, not for a profile\n"
+    "  --no-motors  skip the I2C timing (no motor controllers)\n"
+    "Motors (--motors): MOVES THE ROBOT. Steps both wheels to 0.05, 0.10 and 0.20 m/s forwards\n"
+    "and backwards, 1.5 s each with 1 s at rest between, logging the position registers every\n"
+    "5 ms, for `korevo fit-motors`. Put the robot on a stand, or give it 50 cm each way.\n"
+    "SIGINT or SIGTERM stop the motors.\n";
+
+int calibrate_command(int argc, char** argv) {
+  Args a;
+  if (!parse("calibrate", argc, argv, a)) return 2;
+  if (a.help) return std::fputs(kCalibrateUsage, stdout), 0;
+  if (a.out.empty()) return std::fputs(kCalibrateUsage, stderr), 2;
+  config::RobotSetup setup;
+  if (!load("calibrate", a, setup)) return 2;
+  install_stop_handlers();
+  const hal::KoreMotorSettings ms = motor_settings(setup.robot);
+  hal::KoreMotors motors(hal::linux_syscalls(), ms);
+  std::string text;
+  if (a.motors) {
+    if (!motors.open()) return std::fprintf(stderr, "korevo-robot calibrate: %s\n", motors.error().c_str()), 3;
+    arm_fatal_motor_stop(motors.bus_fd(), ms.left_address, ms.right_address);
+    calibration::MotorSamples s;
+    std::string err;
+    const bool ok = calibrate_motors(hal::linux_syscalls(), motors, setup.robot, MotorCalibrationOptions{}, s, err);
+    arm_fatal_motor_stop(-1, 0, 0);
+    if (!ok) return std::fprintf(stderr, "korevo-robot calibrate --motors: %s (motors stopped)\n", err.c_str()), 4;
+    s.meta = machine_meta(setup);
+    text = calibration::format_motor_samples(s);
+    std::fprintf(stderr, "korevo-robot calibrate: %zu motor samples\n", s.samples.size());
+  } else {
+    const bool have_motors = !a.no_motors && motors.open();
+    if (!a.no_motors && !have_motors)
+      std::fprintf(stderr, "korevo-robot calibrate: no motor timing (%s); the fit keeps the profile's value\n",
+                   motors.error().c_str());
+    TimingOptions o;
+    o.width = setup.robot.camera.width;
+    o.height = setup.robot.camera.height;
+    if (a.quick) o.sample_ns = 5'000'000, o.samples_per_case = 2;
+    calibration::TimingSamples s;
+    if (!measure_timing(setup.profile, o, have_motors ? &motors : nullptr, s, stderr)) return 1;
+    s.meta = machine_meta(setup);
+    if (a.quick) s.meta.emplace_back("quick", "yes");
+    text = calibration::format_timing_samples(s);
+    std::fprintf(stderr, "korevo-robot calibrate: %zu timing samples; clock resolution %lld ns\n", s.samples.size(),
+                 static_cast<long long>(s.clock_resolution_ns));
+  }
+  if (!write_text(a.out, text)) return std::fprintf(stderr, "korevo-robot calibrate: %s: cannot write\n", a.out.c_str()), 1;
+  std::printf("wrote %s\n", a.out.c_str());
+  return 0;
+}
+
+const char* const kHilUsage =
+    "usage: korevo-robot hil --listen ADDRESS:PORT [--config FILE] [--profile FILE] [--sessions N]\n"
+    "Serves hardware-in-the-loop sessions for `korevo hil --robot ADDRESS:PORT`: evaluates the\n"
+    "desktop's program on every frame it sends and answers with the outputs and the measured\n"
+    "times. Listens only on ADDRESS (a numeric IPv4 address of this robot; port 0: any free\n"
+    "port, printed). The motors are never used. Ends on SIGINT/SIGTERM, or after N sessions.\n";
+
+int hil_command(int argc, char** argv) {
+  Args a;
+  if (!parse("hil", argc, argv, a)) return 2;
+  if (a.help) return std::fputs(kHilUsage, stdout), 0;
+  if (a.listen.empty()) return std::fputs(kHilUsage, stderr), 2;
+  hil::Endpoint at;
+  std::string err;
+  if (!hil::parse_endpoint(a.listen, at, err)) return std::fprintf(stderr, "korevo-robot hil: --listen: %s\n", err.c_str()), 2;
+  config::RobotSetup setup;
+  if (!load("hil", a, setup)) return 2;
+  install_stop_handlers();
+  hil::Listener listener;
+  if (!listener.open(at, err)) return std::fprintf(stderr, "korevo-robot hil: %s\n", err.c_str()), 3;
+  at.port = listener.port();
+  std::printf("korevo-robot hil: listening on %s (motors not used)\n", hil::to_string(at).c_str());
+  std::fflush(stdout);
+  auto interp = std::make_unique<Interpreter>(setup.profile);
+  HilServerOptions o;
+  o.clock_resolution_ns = clock_resolution_ns();
+  utsname u{};
+  uname(&u);
+  o.robot_text = std::string("korevo-robot ") + KOREVO_VERSION + " on " + u.sysname + " " + u.release + " " + u.machine;
+  int sessions = 0;
+  while (!stop_requested() && (a.sessions == 0 || sessions < a.sessions)) {
+    hil::Connection c = listener.accept(500, err);
+    if (!c.is_open()) {
+      if (!err.empty()) std::fprintf(stderr, "korevo-robot hil: %s\n", err.c_str()), err.clear();
+      continue;
+    }
+    ++sessions;
+    const HilSessionReport r = serve_hil_session(c, *interp, o);
+    std::fprintf(stderr, "korevo-robot hil: session %d: %llu frames, ended by %s\n", sessions,
+                 static_cast<unsigned long long>(r.frames), r.ended_by.c_str());
+  }
+  return 0;
+}
+
+}  // namespace korevo::robot

@@ -1,0 +1,79 @@
+// The options korevo-robot's device commands share.
+#include "command_args.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace korevo::robot {
+
+bool parse(const char* cmd, int argc, char** argv, Args& a) {
+  for (int i = 0; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto value = [&](std::string& out) {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "korevo-robot %s: %s needs a value\n", cmd, s.c_str());
+        return false;
+      }
+      out = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (s == "--help" || s == "-h") {
+      a.help = true;
+    } else if (s == "--libv4l2") {
+      a.libv4l2 = true;
+    } else if (s == "--config") {
+      if (!value(a.config)) return false;
+    } else if (s == "--profile") {
+      if (!value(a.profile)) return false;
+    } else if (s == "--out") {
+      if (!value(a.out)) return false;
+    } else if (s == "--telemetry") {
+      if (!value(a.telemetry)) return false;
+    } else if (s == "--listen") {
+      if (!value(a.listen)) return false;
+    } else if (s == "--motors") {
+      a.motors = true;
+    } else if (s == "--no-motors") {
+      a.no_motors = true;
+    } else if (s == "--quick") {
+      a.quick = true;
+    } else if (s == "--seconds" || s == "--frames" || s == "--sessions") {
+      if (!value(v)) return false;
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end || !(x >= 0) || x > 1e6) {
+        std::fprintf(stderr, "korevo-robot %s: %s: '%s' is not a non-negative number\n", cmd, s.c_str(), v.c_str());
+        return false;
+      }
+      if (s == "--seconds") a.seconds = x;
+      else if (s == "--frames") a.frames = static_cast<int>(x);
+      else a.sessions = static_cast<int>(x);
+    } else if (!s.empty() && s[0] != '-' && a.positional.empty()) {
+      a.positional = s;
+    } else {
+      std::fprintf(stderr, "korevo-robot %s: unexpected argument '%s' (try --help)\n", cmd, s.c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
+// The camera's system calls: raw, or through libv4l2 with --libv4l2.
+hal::Syscalls* camera_calls(const char* cmd, const Args& a) {
+  if (!a.libv4l2) return &hal::linux_syscalls();
+  hal::Syscalls* s = hal::libv4l2_syscalls();
+  if (!s) std::fprintf(stderr, "korevo-robot %s: --libv4l2: this build has no libv4l2 (KOREVO_LIBV4L2)\n", cmd);
+  return s;
+}
+
+bool load(const char* cmd, const Args& a, config::RobotSetup& setup) {
+  config::ConfigError err;
+  if (!config::load_setup(a.config, a.profile, setup, err)) {
+    std::fprintf(stderr, "korevo-robot %s: %s\n", cmd, err.message.c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace korevo::robot

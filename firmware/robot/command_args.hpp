@@ -1,0 +1,26 @@
+#pragma once
+// The options korevo-robot's device commands share, and their reading.
+#include <string>
+
+#include "korevo/config/config.hpp"
+#include "korevo/hal/syscalls.hpp"
+
+namespace korevo::robot {
+
+struct Args {
+  std::string positional, config = config::kDefaultRobotPath, profile, out, telemetry = "korevo-telemetry.bin";
+  std::string listen;     // hil: ADDRESS:PORT
+  double seconds = 0;
+  int frames = 10;
+  int sessions = 0;       // hil: end after this many sessions (0: until stopped)
+  bool help = false, libv4l2 = false, motors = false, quick = false, no_motors = false;
+};
+
+// False (message printed) on a bad argument.
+bool parse(const char* cmd, int argc, char** argv, Args& a);
+// The camera's system calls: raw, or through libv4l2 with --libv4l2.
+hal::Syscalls* camera_calls(const char* cmd, const Args& a);
+// The robot description and cost profile the options name.
+bool load(const char* cmd, const Args& a, config::RobotSetup& setup);
+
+}  // namespace korevo::robot

@@ -1,0 +1,141 @@
+// korevo fit-profile and fit-motors: the robot's calibration samples
+// (korevo-robot calibrate) fitted into a measured cost profile and a robot
+// description with the motors' measured parameters (docs/calibration.md).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "commands.hpp"
+#include "korevo/config/config.hpp"
+#include "korevo/desktop/calibration_fit.hpp"
+#include "measured_profile.hpp"
+
+namespace korevo::cli {
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw CommandError(path + ": cannot open");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    f << text;
+    if (!f.flush()) throw CommandError(path + ": cannot write");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+std::string measured_profile_text(const desktop::ProfileFit& fit, const std::string& source,
+                                  const std::string& machine, long pixels) {
+  char summary[512];
+  std::snprintf(summary, sizeof summary,
+                "Measured by korevo-robot calibrate on %s and fitted by korevo fit-profile from %s: %d samples, "
+                "median residual %.1f%%, largest %.1f%%, %d outliers down-weighted; entries not measured keep the "
+                "prior's values",
+                machine.c_str(), source.c_str(), fit.samples, 100 * fit.median_residual, 100 * fit.max_residual,
+                fit.outliers);
+  std::string text = config::format_profile(fit.profile, config::ProfileInfo{"measured", summary});
+  text += "\n# Measured against the prior profile (korevo fit-profile):\n";
+  std::istringstream table(desktop::profile_comparison(fit, pixels));
+  for (std::string line; std::getline(table, line);) text += "# " + line + "\n";
+  return text;
+}
+
+desktop::ProfileFit fit_profile_or_throw(const calibration::TimingSamples& samples, const std::string& prior_path,
+                                         CostProfile& prior) {
+  config::ProfileInfo info;
+  config::ConfigError cerr;
+  if (!config::load_profile(prior_path, prior, info, cerr)) throw CommandError(cerr.message);
+  desktop::ProfileFit fit;
+  std::string err;
+  if (!desktop::fit_profile(samples, prior, fit, err)) throw CommandError(err);
+  return fit;
+}
+
+void add_fit_profile_command(CLI::App& app) {
+  struct Options {
+    std::string samples, out, prior, config = config::kDefaultRobotPath;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "fit-profile", "Fit a measured cost profile to timing samples of korevo-robot calibrate (robust least "
+                     "squares) and compare it with the estimated one, entry by entry");
+  cmd->add_option("samples", o->samples, "timing samples (korevo-robot calibrate --out)")->required();
+  cmd->add_option("--out", o->out, "measured profile to write (TOML, the estimated one's format)")->required();
+  cmd->add_option("--prior", o->prior, "profile to compare with and keep where nothing was measured (default: the "
+                                       "robot description's)");
+  cmd->add_option("--config", o->config, "robot description")->capture_default_str();
+  cmd->callback([o] {
+    calibration::TimingSamples s;
+    std::string err;
+    if (!calibration::parse_timing_samples(read_file(o->samples), s, err)) throw CommandError(o->samples + ":" + err);
+    config::RobotSetup setup;
+    config::ConfigError cerr;
+    if (!config::load_setup(o->config, o->prior, setup, cerr)) throw CommandError(cerr.message);
+    CostProfile prior;
+    const desktop::ProfileFit fit = fit_profile_or_throw(s, setup.profile_path, prior);
+    std::string machine = "an unnamed machine";
+    for (const auto& [k, v] : s.meta)
+      if (k == "machine") machine = v;
+    for (const auto& [k, v] : s.meta)
+      if (k == "kernel") machine += " (" + v + ")";
+    const long pixels = long{setup.robot.camera.width} * setup.robot.camera.height;
+    write_file(o->out, measured_profile_text(fit, o->samples, machine, pixels));
+    config::ProfileInfo info;
+    CostProfile check;
+    if (!config::load_profile(o->out, check, info, cerr)) throw CommandError("the profile written does not load: " + cerr.message);
+    std::printf("%s", desktop::profile_comparison(fit, pixels).c_str());
+    std::printf("fit: %d samples, median residual %.1f%%, largest %.1f%%, %d outliers down-weighted, %d "
+                "coefficients clamped at 0\n",
+                fit.samples, 100 * fit.median_residual, 100 * fit.max_residual, fit.outliers, fit.clamped);
+    std::printf("wrote %s (measured; prior %s)\n", o->out.c_str(), setup.profile_path.c_str());
+  });
+}
+
+void add_fit_motors_command(CLI::App& app) {
+  struct Options {
+    std::string samples, out, config = config::kDefaultRobotPath;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "fit-motors", "Fit the motor model (gain, lag, acceleration, latency) and the speed-unit constant to motor "
+                    "samples of korevo-robot calibrate --motors; write them into a robot description");
+  cmd->add_option("samples", o->samples, "motor samples (korevo-robot calibrate --motors --out)")->required();
+  cmd->add_option("--config", o->config, "robot description to start from")->capture_default_str();
+  cmd->add_option("--out", o->out, "robot description to write (the input with the [motors] keys replaced)")->required();
+  cmd->callback([o] {
+    calibration::MotorSamples s;
+    std::string err;
+    if (!calibration::parse_motor_samples(read_file(o->samples), s, err)) throw CommandError(o->samples + ":" + err);
+    config::RobotDescription robot;
+    config::ConfigError cerr;
+    if (!config::load_robot(o->config, robot, cerr)) throw CommandError(cerr.message);
+    desktop::MotorFit fit;
+    if (!desktop::fit_motors(s, robot.max_wheel_speed_mps, fit, err)) throw CommandError(o->samples + ": " + err);
+    std::printf("%-6s %8s %9s %12s %11s %9s\n", "wheel", "gain", "lag_s", "accel_mps2", "latency_ms", "rms_mm");
+    const char* names[2] = {"left", "right"};
+    for (int w = 0; w < 2; ++w)
+      std::printf("%-6s %8.4f %9.4f %12.3f %11.2f %9.2f\n", names[w], fit.wheel[w].gain, fit.wheel[w].lag_s,
+                  fit.wheel[w].acceleration_mps2, fit.wheel[w].latency_s * 1e3, fit.wheel[w].rms_m * 1e3);
+    std::printf("units_per_mps %.1f (was %.1f): the set points now give the commanded speed\n", fit.units_per_mps,
+                s.units_per_mps);
+    if (std::abs(fit.wheel[0].gain - fit.wheel[1].gain) > 0.05 * (fit.wheel[0].gain + fit.wheel[1].gain) / 2)
+      std::printf("warning: the wheels' gains differ by more than 5%%; the description has one constant for both\n");
+    write_file(o->out, desktop::with_motor_fit(read_file(o->config), fit, o->samples));
+    config::RobotDescription check;
+    if (!config::load_robot(o->out, check, cerr)) throw CommandError("the description written does not load: " + cerr.message);
+    std::printf("wrote %s\n", o->out.c_str());
+  });
+}
+
+}  // namespace korevo::cli
