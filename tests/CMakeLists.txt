@@ -36,6 +36,8 @@ target_link_libraries(test_koremotor PRIVATE korevo_hal_linux)
 korevo_test(test_robot_run robot/test_robot_run.cpp support/counting_allocator.cpp)
 target_link_libraries(test_robot_run PRIVATE korevo_robot_run)
 target_compile_definitions(test_robot_run PRIVATE KOREVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+korevo_test(test_hil_protocol hil/test_protocol.cpp)
+target_link_libraries(test_hil_protocol PRIVATE korevo_hil_protocol)
 korevo_test(test_simulated_board controller/test_simulated_board.cpp core/test_support.cpp core/test_images.cpp)
 target_link_libraries(test_simulated_board PRIVATE korevo_controller korevo_hal_sim)
 
@@ -72,6 +74,13 @@ korevo_test(test_config config/test_config.cpp)
 target_link_libraries(test_config PRIVATE korevo_config)
 target_compile_definitions(test_config PRIVATE KOREVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+korevo_test(test_hil robot/test_hil.cpp)
+target_link_libraries(test_hil PRIVATE korevo_robot_run korevo_desktop)
+target_compile_definitions(test_hil PRIVATE KOREVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+korevo_test(test_calibration robot/test_calibration.cpp)
+target_link_libraries(test_calibration PRIVATE korevo_robot_run korevo_desktop)
+target_compile_definitions(test_calibration PRIVATE KOREVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_executable(korevo-test-frames tools/test_frames.cpp core/test_images.cpp)
 target_link_libraries(korevo-test-frames PRIVATE korevo_core)
 
@@ -80,6 +89,15 @@ add_test(NAME eval_host_matches_robot_program
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/eval_agreement.sh
                  $<TARGET_FILE:korevo> $<TARGET_FILE:korevo-robot> "" $<TARGET_FILE:korevo-test-frames>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/eval-host)
+
+add_executable(korevo-test-telemetry tools/test_telemetry.cpp)
+target_link_libraries(korevo-test-telemetry PRIVATE korevo_controller)
+
+# Calibration, HIL and replay with the host's robot program.
+add_test(NAME calibration_hil_host
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/calibration.sh $<TARGET_FILE:korevo>
+                 $<TARGET_FILE:korevo-robot> "" $<TARGET_FILE:korevo-test-telemetry> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/calibration-host)
 
 # korevo simulate end to end.
 add_test(NAME simulate_command
@@ -110,6 +128,12 @@ if(KOREVO_XSCALE_BUILD_DIR AND EXISTS ${KOREVO_XSCALE_BUILD_DIR}/firmware/korevo
                    $<TARGET_FILE:korevo> ${KOREVO_XSCALE_BUILD_DIR}/firmware/korevo-robot "${KOREVO_QEMU_ARM} -cpu pxa255"
                    $<TARGET_FILE:korevo-test-frames> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fidelity)
   set_tests_properties(twin_fidelity_1000_programs PROPERTIES TIMEOUT 1500)
+  # Calibration and HIL with the ARM robot program under qemu.
+  add_test(NAME calibration_hil_arm
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/calibration.sh $<TARGET_FILE:korevo>
+                   ${KOREVO_XSCALE_BUILD_DIR}/firmware/korevo-robot "${KOREVO_QEMU_ARM} -cpu pxa255"
+                   $<TARGET_FILE:korevo-test-telemetry> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/calibration-arm)
+  set_tests_properties(calibration_hil_arm PROPERTIES TIMEOUT 900)
   add_test(NAME deploy_local_then_run_under_qemu
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/deploy.sh ${PROJECT_SOURCE_DIR} ${KOREVO_XSCALE_BUILD_DIR}
                    "${KOREVO_QEMU_ARM} -cpu pxa255" ${CMAKE_CURRENT_BINARY_DIR}/deploy)

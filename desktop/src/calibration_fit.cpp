@@ -109,8 +109,13 @@ bool fit_profile(const calibration::TimingSamples& in, const CostProfile& prior,
   }
   // A faint pull towards the prior keeps the system solvable when the
   // samples cannot separate two coefficients; it is negligible otherwise.
+  // It is scaled by the coefficient that would explain a whole sample alone,
+  // so that it weighs alike for cycles a call and cycles a pixel.
   for (int j = 0; j < m; ++j) {
-    const double scale = 1e-4 / std::max(1.0, std::abs(cols[j].prior));
+    std::vector<double> whole;
+    for (int i = 0; i < n; ++i)
+      if (a(i, j) > 0) whole.push_back(y(i) / a(i, j));
+    const double scale = 1e-3 / std::max(median(whole), 1e-9);
     a(n + j, j) = scale;
     y(n + j) = cols[j].prior * scale;
   }

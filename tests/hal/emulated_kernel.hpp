@@ -11,6 +11,7 @@
 #include <poll.h>
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -83,6 +84,8 @@ class EmulatedKernel : public hal::Syscalls {
     double speed = 0;                // speed units
     double position = 0;             // counts
     double lag_s = 0.05;
+    double accel_units_s2 = 0;          // the profile's acceleration limit (0: none)
+    double units_per_count_s = 7.2;     // speed units per position count a second
     int writes = 0;
   };
   std::map<int, Motor> motors;       // by 7-bit address
@@ -153,7 +156,7 @@ class EmulatedKernel : public hal::Syscalls {
   ssize_t write(int, const void*, std::size_t) override { return errno = EINVAL, -1; }
   std::int64_t monotonic_us() override { return now; }
   void sleep_us(std::int64_t us) override {
-    if (us > 0) now += us;
+    if (us > 0) now += us, advance_motors(us);
   }
 
   // Frames the sensor has delivered by now go into queued buffers; with none
@@ -275,8 +278,16 @@ class EmulatedKernel : public hal::Syscalls {
     for (auto& [addr, m] : motors) {
       const bool running = m.reg[0x28] == 1 && (m.reg[0x2C] == 3 || m.reg[0x2C] == 4) && m.reg[0x2D] == 0;
       const double target = running ? set_point(m) : 0.0;
-      m.speed += (target - m.speed) * (1 - std::exp(-dt / m.lag_s));
-      m.position += m.speed * dt / 7.2;  // counts: an assumed 7.2 speed units per count a second
+      // A first-order lag whose rate of change the profile limits (as the
+      // twin's motor model), integrated in steps of at most 1 ms.
+      for (double left = dt; left > 1e-12;) {
+        const double h = std::min(left, 0.001);
+        double change = (target - m.speed) * (1 - std::exp(-h / m.lag_s));
+        if (m.accel_units_s2 > 0) change = std::clamp(change, -m.accel_units_s2 * h, m.accel_units_s2 * h);
+        m.speed += change;
+        m.position += m.speed * h / m.units_per_count_s;
+        left -= h;
+      }
       const auto p = static_cast<std::uint32_t>(static_cast<std::int64_t>(std::floor(m.position)));
       for (int k = 0; k < 4; ++k) m.reg[0x34 + k] = static_cast<std::uint8_t>(p >> (8 * k));
     }

@@ -126,8 +126,7 @@ bool decode_payload(const Header& h, const std::uint8_t* payload, Message& out, 
       m.cpu_hz = static_cast<std::int32_t>(r.u32());
       m.clock_resolution_ns = r.u32();
       const std::uint16_t n = r.u16(), reserved = r.u16();
-      const std::uint32_t more = r.u32();
-      if (reserved != 0 || more != 0) return fail(err, "Ready: reserved field not 0");
+      if (reserved != 0) return fail(err, "Ready: reserved field not 0");
       if (m.cpu_hz < 1'000'000) return fail(err, "Ready: cpu_hz " + std::to_string(m.cpu_hz) + " below 1 MHz");
       if (std::size_t{n} + 12 != h.length) return fail(err, "Ready: text length disagrees with the message's");
       if (has_nul(r.p, n)) return fail(err, "Ready: text holds a NUL byte");
@@ -197,7 +196,7 @@ void encode_ready(const Ready& m, std::vector<std::uint8_t>& out) {
   const std::size_t at = begin(w, Type::Ready);
   const std::size_t n = std::min(m.robot.size(), kMaxTextBytes);
   w.u32(static_cast<std::uint32_t>(m.cpu_hz)), w.u32(m.clock_resolution_ns);
-  w.u16(static_cast<std::uint16_t>(n)), w.u16(0), w.u32(0);
+  w.u16(static_cast<std::uint16_t>(n)), w.u16(0);
   w.bytes(m.robot.data(), n);
   finish(w, at);
 }

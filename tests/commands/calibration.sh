@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Calibration and HIL end to end with the robot program of one build (the
+# host's, or the ARM build under qemu-arm): timing samples fitted into a
+# profile that loads; HIL runs on loopback whose outputs equal the desktop
+# interpreter's bit for bit; telemetry replayed beside the twin; bad input
+# refused with its place named.
+# usage: calibration.sh KOREVO ROBOT EMULATOR TELEMETRY_TOOL SOURCE_DIR WORK_DIR
+set -euo pipefail
+korevo=$1 robot=$2 emulator=$3 telemetry_tool=$4 src=$5 work=$6
+rm -rf "$work" && mkdir -p "$work"
+config="$src/configs/korebot.toml"
+
+# Timing: quick samples (the times here say nothing of the robot), fitted.
+# shellcheck disable=SC2086
+$emulator "$robot" calibrate --quick --no-motors --config "$config" --out "$work/timing.samples" 2> "$work/calibrate.txt"
+head -1 "$work/timing.samples" | grep -qx "korevo-timing-samples 1"
+[ "$(grep -c "^sample	program" "$work/timing.samples")" -ge 100 ] || { echo "too few program samples"; exit 1; }
+"$korevo" fit-profile "$work/timing.samples" --config "$config" --out "$work/measured.toml" > "$work/fit.txt"
+grep -q '^kind = "measured"' "$work/measured.toml"
+[ "$(grep -c '^"' "$work/measured.toml")" -eq 45 ] || { echo "the profile does not have 45 entries"; exit 1; }
+grep -q "^| MEDIAN.7 | " "$work/fit.txt"
+# The measured profile is used as any other.
+"$korevo" eval "$src/examples/steer-to-dark.kvp" --image "$src/examples/line.pgm" --config "$config" \
+  --profile "$work/measured.toml" > /dev/null
+"$korevo" simulate "$src/examples/go-straight.kvp" --runs 1 --seconds 1 --config "$config" \
+  --profile "$work/measured.toml" --out "$work/sim" | grep -q "profile $work/measured.toml"
+# A damaged samples file is refused with its line.
+sed '12s/\t[0-9]*\t/\tlots\t/' "$work/timing.samples" > "$work/bad.samples"
+if "$korevo" fit-profile "$work/bad.samples" --config "$config" --out "$work/bad.toml" 2> "$work/bad.txt"; then
+  echo "a damaged samples file was fitted"; exit 1
+fi
+grep -q "bad.samples:12: sample:" "$work/bad.txt" || { cat "$work/bad.txt"; exit 1; }
+[ ! -e "$work/bad.toml" ] || { echo "a profile was written from bad samples"; exit 1; }
+
+# HIL: the robot program serves three sessions on loopback.
+# shellcheck disable=SC2086
+$emulator "$robot" hil --listen 127.0.0.1:0 --sessions 3 --config "$config" > "$work/robot.txt" 2> "$work/robot-log.txt" &
+server=$!
+trap 'kill $server 2> /dev/null || true' EXIT
+for _ in $(seq 100); do grep -q "listening on" "$work/robot.txt" 2> /dev/null && break; sleep 0.1; done
+port=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$work/robot.txt")
+[ -n "$port" ] || { echo "the robot program did not listen"; cat "$work/robot-log.txt"; exit 1; }
+k=0
+for program in "$src/examples/reference-line-follower.kvp" "$src/tests/commands/programs/p1.kvp" \
+               "$src/tests/commands/programs/p3.kvp"; do
+  k=$((k + 1))
+  "$korevo" hil --robot "127.0.0.1:$port" "$program" --seconds 3 --seed "$k" --config "$config" \
+    --out "$work/hil-$k" --fit-profile "$work/hil-$k.toml" > "$work/hil-$k.txt"
+  frames=$(sed -n 's/^frames \([0-9]*\),.*/\1/p' "$work/hil-$k.txt")
+  [ "$frames" -ge 60 ] || { echo "only $frames frames"; exit 1; }
+  grep -q "^outputs: $frames of $frames bit-identical" "$work/hil-$k.txt" || { cat "$work/hil-$k.txt"; exit 1; }
+  [ "$(wc -l < "$work/hil-$k/hil.csv")" -eq $((frames + 1)) ]
+  grep -q '^kind = "measured"' "$work/hil-$k.toml"
+done
+wait $server
+trap - EXIT
+[ "$(grep -c "ended by Bye" "$work/robot-log.txt")" -eq 3 ] || { cat "$work/robot-log.txt"; exit 1; }
+# The robot listens only where it is told, and refuses what is not an address.
+# shellcheck disable=SC2086
+if $emulator "$robot" hil --listen robot.local:7070 --config "$config" 2> "$work/addr.txt"; then exit 1; fi
+grep -q "not a numeric IPv4 address" "$work/addr.txt"
+
+# Replay: a circle driven by a synthetic robot, beside the twin.
+"$telemetry_tool" "$work/circle.bin" 20000 0.105
+"$korevo" replay "$work/circle.bin" --program "$src/examples/go-straight.kvp" --config "$config" \
+  --out "$work/replay" > "$work/replay.txt"
+[ "$(wc -l < "$work/replay/robot.csv")" -eq 301 ]
+[ -s "$work/replay/twin.csv" ] && [ -s "$work/replay/replay.png" ]
+# 299 steps of 1/30 s at 1 rad/s: the odometry's heading turned 9.97 rad from the start.
+python3 - "$work/replay/robot.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+turned = float(rows[-1]["heading_rad"]) - float(rows[0]["heading_rad"])
+assert abs(turned - 299 / 30) < 0.02, turned
+PY
+grep -q "the commands part at" "$work/replay.txt"
+echo "calibration: profile fitted, 3 HIL runs bit-identical, replay written"
