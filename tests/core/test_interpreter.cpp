@@ -216,5 +216,34 @@ TEST(Interpreter, EveryProgramOfEverySignatureRuns) {
   }
 }
 
+// The tally says what each entry was charged for: under a profile of whole
+// cycles a pixel, it reproduces the evaluation's cycles exactly, and it
+// counts only the branch an IfThenElse takes.
+TEST(Interpreter, TheCostTallyAccountsForEveryCycle) {
+  CostProfile p{};
+  for (int e = 0; e < kCostEntryCount; ++e) p.op[e] = {10 + 3 * e, (e % 5) * 256};
+  auto interp = std::make_unique<Interpreter>(p);
+  test::TestRng rng(9);
+  const std::vector<std::uint8_t> img = test::line_image(rng, 40, 30);
+  ASSERT_TRUE(interp->set_image(img.data(), 40, 30, 40));
+  CostTally t;
+  for (const std::string& e : test::every_signature_programs()) {
+    const EvalResult r = interp->run(*program(e), &t);
+    std::int64_t sum = 0;
+    for (int k = 0; k < kCostEntryCount; ++k) sum += p.op[k].base * t.calls[k] + p.op[k].per_pixel_q8 / 256 * t.pixels[k];
+    EXPECT_EQ(sum, r.cycles) << e;
+    EXPECT_EQ(t.calls[cost_entry(first_signature(Op::ROOT))], 1) << e;
+  }
+  interp->run(*program("(ROOT (IfThenElse 0 1 (MMEAN (THRESH IMAGE 9)) (CoGH IMAGE)) 0)"), &t);
+  EXPECT_EQ(t.calls[cost_entry(first_signature(Op::THRESH))], 1);
+  EXPECT_EQ(t.pixels[cost_entry(first_signature(Op::THRESH))], 40 * 30);
+  EXPECT_EQ(t.calls[cost_entry(first_signature(Op::CoGH))], 0);
+  // Without a tally nothing is counted, and the next tally starts from zero.
+  interp->run(*program("(ROOT (CoGH IMAGE) 0)"));
+  interp->run(*program("(ROOT 1 2)"), &t);
+  EXPECT_EQ(t.calls[cost_entry(first_signature(Op::THRESH))], 0);
+  EXPECT_EQ(t.calls[cost_entry(first_signature(Op::Constant))], 2);
+}
+
 }  // namespace
 }  // namespace korevo
