@@ -7,33 +7,13 @@
 #include <memory>
 #include <sstream>
 
+#include "command_support.hpp"
 #include "commands.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/desktop/calibration_fit.hpp"
 #include "measured_profile.hpp"
 
 namespace korevo::cli {
-namespace {
-
-std::string read_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw CommandError(path + ": cannot open");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-void write_file(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f.flush()) throw CommandError(path + ": cannot write");
-  }
-  std::filesystem::rename(tmp, path);
-}
-
-}  // namespace
 
 std::string measured_profile_text(const desktop::ProfileFit& fit, const std::string& source,
                                   const std::string& machine, long pixels) {
@@ -78,10 +58,8 @@ void add_fit_profile_command(CLI::App& app) {
   cmd->callback([o] {
     calibration::TimingSamples s;
     std::string err;
-    if (!calibration::parse_timing_samples(read_file(o->samples), s, err)) throw CommandError(o->samples + ":" + err);
-    config::RobotSetup setup;
-    config::ConfigError cerr;
-    if (!config::load_setup(o->config, o->prior, setup, cerr)) throw CommandError(cerr.message);
+    if (!calibration::parse_timing_samples(read_file_or_throw(o->samples), s, err)) throw CommandError(o->samples + ":" + err);
+    const config::RobotSetup setup = load_setup_or_throw(o->config, o->prior);
     CostProfile prior;
     const desktop::ProfileFit fit = fit_profile_or_throw(s, setup.profile_path, prior);
     std::string machine = "an unnamed machine";
@@ -90,8 +68,9 @@ void add_fit_profile_command(CLI::App& app) {
     for (const auto& [k, v] : s.meta)
       if (k == "kernel") machine += " (" + v + ")";
     const long pixels = long{setup.robot.camera.width} * setup.robot.camera.height;
-    write_file(o->out, measured_profile_text(fit, o->samples, machine, pixels));
+    write_file_or_throw(o->out, measured_profile_text(fit, o->samples, machine, pixels));
     config::ProfileInfo info;
+    config::ConfigError cerr;
     CostProfile check;
     if (!config::load_profile(o->out, check, info, cerr)) throw CommandError("the profile written does not load: " + cerr.message);
     std::printf("%s", desktop::profile_comparison(fit, pixels).c_str());
@@ -116,7 +95,7 @@ void add_fit_motors_command(CLI::App& app) {
   cmd->callback([o] {
     calibration::MotorSamples s;
     std::string err;
-    if (!calibration::parse_motor_samples(read_file(o->samples), s, err)) throw CommandError(o->samples + ":" + err);
+    if (!calibration::parse_motor_samples(read_file_or_throw(o->samples), s, err)) throw CommandError(o->samples + ":" + err);
     config::RobotDescription robot;
     config::ConfigError cerr;
     if (!config::load_robot(o->config, robot, cerr)) throw CommandError(cerr.message);
@@ -131,7 +110,7 @@ void add_fit_motors_command(CLI::App& app) {
                 s.units_per_mps);
     if (std::abs(fit.wheel[0].gain - fit.wheel[1].gain) > 0.05 * (fit.wheel[0].gain + fit.wheel[1].gain) / 2)
       std::printf("warning: the wheels' gains differ by more than 5%%; the description has one constant for both\n");
-    write_file(o->out, desktop::with_motor_fit(read_file(o->config), fit, o->samples));
+    write_file_or_throw(o->out, desktop::with_motor_fit(read_file_or_throw(o->config), fit, o->samples));
     config::RobotDescription check;
     if (!config::load_robot(o->out, check, cerr)) throw CommandError("the description written does not load: " + cerr.message);
     std::printf("wrote %s\n", o->out.c_str());

@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "command_support.hpp"
 #include "commands.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/core/random.hpp"
@@ -89,9 +90,7 @@ void add_compare_frames_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "folder for side-by-side.png (robot frames left, rendered right)")
       ->capture_default_str();
   cmd->callback([o] {
-    config::RobotSetup setup;
-    config::ConfigError cerr;
-    if (!config::load_setup(o->config, "", setup, cerr)) throw CommandError(cerr.message);
+    const config::RobotSetup setup = load_setup_or_throw(o->config, "");
     const desktop::RobotModel robot = desktop::robot_model(setup.robot);
     std::vector<std::string> names;
     std::error_code ec;
@@ -162,7 +161,7 @@ void add_compare_frames_command(CLI::App& app) {
                   best_sigma);
     else
       std::printf("  blur: the robot's edges are as sharp as the twin's\n");
-    std::filesystem::create_directories(o->out, ec);
+    make_folder_or_throw(o->out);
     const std::size_t rows = std::min<std::size_t>(6, std::min(captured.size(), rendered.size()));
     std::vector<cv::Mat> lines;
     for (std::size_t k = 0; k < rows; ++k) {

@@ -13,6 +13,7 @@
 #include <memory>
 #include <sstream>
 
+#include "command_support.hpp"
 #include "commands.hpp"
 #include "evolve_output.hpp"
 #include "korevo/config/provenance.hpp"
@@ -25,14 +26,6 @@ namespace korevo::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_text(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw CommandError(path + ": cannot open");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 std::string duration(double s) {
   char b[32];
@@ -113,7 +106,7 @@ void add_evolve_command(CLI::App& app) {
       cfg.seed = meta.seed;  // the command line's overrides when the run started
       cfg.profile = meta.profile;
     } else {
-      meta.config_text = read_text(o->config);
+      meta.config_text = read_file_or_throw(o->config);
       meta.config_name = o->config;
       if (!evolve::parse_evolution_config(meta.config_text, o->config, cfg, cerr)) throw CommandError(cerr.message);
       if (o->seed_given) cfg.seed = o->seed;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <memory>
 
+#include "command_support.hpp"
 #include "commands.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/core/program_text.hpp"
@@ -60,18 +61,13 @@ void add_hil_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "folder for hil.csv (one line a frame)")->capture_default_str();
   cmd->add_option("--fit-profile", o->fit, "refit the cost profile from the run's measurements and write it here");
   cmd->callback([o] {
-    config::RobotSetup setup;
-    config::ConfigError cerr;
-    if (!config::load_setup(o->config, o->profile, setup, cerr)) throw CommandError(cerr.message);
+    const config::RobotSetup setup = load_setup_or_throw(o->config, o->profile);
     Program program;
-    LoadError lerr;
-    if (!load_program_file(o->program, program, lerr)) throw CommandError(lerr.to_string(o->program));
+    load_program_or_throw(o->program, program);
     hil::Endpoint at;
     std::string err;
     if (!hil::parse_endpoint(o->robot, at, err)) throw CommandError("--robot: " + err);
-    std::error_code ec;
-    std::filesystem::create_directories(o->out, ec);
-    if (ec) throw CommandError(o->out + ": " + ec.message());
+    make_folder_or_throw(o->out);
 
     const desktop::RobotModel robot = desktop::robot_model(setup.robot);
     const desktop::Scenario sn = desktop::make_scenario(o->seed, 0);
@@ -137,8 +133,8 @@ void add_hil_command(CLI::App& app) {
       CostProfile prior;
       const desktop::ProfileFit fit = fit_profile_or_throw(
           desktop::hil_timing_samples(r, robot.camera.width, robot.camera.height), setup.profile_path, prior);
-      std::ofstream(o->fit) << measured_profile_text(fit, "korevo hil (" + o->program + ")", r.robot.robot,
-                                                     long{robot.camera.width} * robot.camera.height);
+      write_file_or_throw(o->fit, measured_profile_text(fit, "korevo hil (" + o->program + ")", r.robot.robot,
+                                                        long{robot.camera.width} * robot.camera.height));
       std::printf("wrote %s: %d samples, median residual %.1f%% (only the entries this program uses are refitted)\n",
                   o->fit.c_str(), fit.samples, 100 * fit.median_residual);
     }

@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 
+#include "command_support.hpp"
 #include "commands.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/controller/telemetry.hpp"
@@ -47,21 +48,12 @@ void add_replay_command(CLI::App& app) {
   cmd->add_option("--profile", o->profile, "cost profile of the prediction (default: the robot description's)");
   cmd->add_option("--out", o->out, "folder for robot.csv, twin.csv, replay.gp and replay.png")->capture_default_str();
   cmd->callback([o] {
-    config::RobotSetup setup;
-    config::ConfigError cerr;
-    if (!config::load_setup(o->config, o->profile, setup, cerr)) throw CommandError(cerr.message);
-    std::ifstream f(o->telemetry, std::ios::binary);
-    if (!f) throw CommandError(o->telemetry + ": cannot open");
-    std::stringstream ss;
-    ss << f.rdbuf();
+    const config::RobotSetup setup = load_setup_or_throw(o->config, o->profile);
     controller::TelemetryHeader h;
     std::vector<controller::TelemetryRecord> recs;
-    std::string err;
-    if (!controller::read_telemetry(ss.str(), h, recs, err)) throw CommandError(o->telemetry + ": " + err);
+    read_telemetry_or_throw(o->telemetry, h, recs);
     if (recs.size() < 2) throw CommandError(o->telemetry + ": fewer than 2 records");
-    std::error_code ec;
-    std::filesystem::create_directories(o->out, ec);
-    if (ec) throw CommandError(o->out + ": " + ec.message());
+    make_folder_or_throw(o->out);
 
     const desktop::RobotModel robot = desktop::robot_model(setup.robot);
     const desktop::Scenario sn = desktop::make_scenario(o->seed, 0);
@@ -114,8 +106,7 @@ void add_replay_command(CLI::App& app) {
     bool twin = false;
     if (!o->program.empty()) {
       Program program;
-      LoadError lerr;
-      if (!load_program_file(o->program, program, lerr)) throw CommandError(lerr.to_string(o->program));
+      load_program_or_throw(o->program, program);
       desktop::ViewSettings view;
       view.background_gray =
           o->background == "black" ? sn.world.config.background_gray_black : sn.world.config.background_gray_medium;

@@ -9,6 +9,7 @@
 #include <memory>
 #include <opencv2/videoio.hpp>
 
+#include "command_support.hpp"
 #include "commands.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/core/program_text.hpp"
@@ -86,15 +87,10 @@ void add_simulate_command(CLI::App& app) {
                                    "(the oracle's top view)")->capture_default_str();
   cmd->add_flag("--video", o->video, "also write the camera frames the program saw, run-K-camera.avi (MJPG)");
   cmd->callback([o] {
-    config::RobotSetup setup;
-    config::ConfigError cerr;
-    if (!config::load_setup(o->config, o->profile, setup, cerr)) throw CommandError(cerr.message);
+    const config::RobotSetup setup = load_setup_or_throw(o->config, o->profile);
     Program program;
-    LoadError lerr;
-    if (!load_program_file(o->program, program, lerr)) throw CommandError(lerr.to_string(o->program));
-    std::error_code ec;
-    std::filesystem::create_directories(o->out, ec);
-    if (ec) throw CommandError(o->out + ": " + ec.message());
+    load_program_or_throw(o->program, program);
+    make_folder_or_throw(o->out);
 
     const desktop::RobotModel robot = desktop::robot_model(setup.robot);
     const DriveLimits limits = setup.robot.drive_limits();

@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 
+#include "command_support.hpp"
 #include "commands.hpp"
 #include "korevo/controller/controller.hpp"
 #include "korevo/controller/telemetry.hpp"
@@ -22,14 +23,9 @@ void add_telemetry_command(CLI::App& app) {
   cmd->add_option("file", o->file, "telemetry file")->required();
   cmd->add_option("--csv", o->csv, "write every record to this CSV file");
   cmd->callback([o] {
-    std::ifstream f(o->file, std::ios::binary);
-    if (!f) throw CommandError(o->file + ": cannot open");
-    std::stringstream ss;
-    ss << f.rdbuf();
     controller::TelemetryHeader h;
     std::vector<controller::TelemetryRecord> recs;
-    std::string err;
-    if (!controller::read_telemetry(ss.str(), h, recs, err)) throw CommandError(o->file + ": " + err);
+    read_telemetry_or_throw(o->file, h, recs);
     std::printf("%s: %zu records (of %llu written, ring of %u)\n", o->file.c_str(), recs.size(),
                 static_cast<unsigned long long>(h.written), h.capacity);
     if (recs.empty()) return;
