@@ -85,11 +85,20 @@ bool fit_profile(const calibration::TimingSamples& in, const CostProfile& prior,
 
   // Rows: cycles of one repetition = sum(coefficient * count), weighted by
   // 1 / measured (relative errors: a 10 us primitive and a 10 ms one count
-  // alike). Leaves are charged at the prior's cost and taken off.
+  // alike). Leaves are charged at the prior's cost and taken off. A sample
+  // shorter than 20 clock ticks says nothing and is skipped.
+  std::vector<const calibration::TimingSample*> kept;
+  for (const auto* s : rows) {
+    if (s->total_ns <= 0 || s->total_ns < 20 * in.clock_resolution_ns) ++out.skipped;
+    else kept.push_back(s);
+  }
+  rows.swap(kept);
+  if (rows.empty()) return err = "no timing sample lasts 20 clock ticks (" + std::to_string(in.clock_resolution_ns) +
+                                 " ns each): nothing to fit", false;
   const int n = static_cast<int>(rows.size()), m = static_cast<int>(cols.size());
-  Eigen::MatrixXd a(n + m, m);
-  Eigen::VectorXd y(n + m);
-  a.setZero();
+  Eigen::MatrixXd a(n, m);
+  Eigen::VectorXd y(n), prior_coef(m);
+  for (int j = 0; j < m; ++j) prior_coef(j) = cols[j].prior;
   for (int i = 0; i < n; ++i) {
     const auto& s = *rows[i];
     double cycles = static_cast<double>(s.total_ns) / static_cast<double>(s.reps) * in.cpu_hz / 1e9;
@@ -107,45 +116,85 @@ bool fit_profile(const calibration::TimingSamples& in, const CostProfile& prior,
       a(i, j) = x;
     }
   }
-  // A faint pull towards the prior keeps the system solvable when the
-  // samples cannot separate two coefficients; it is negligible otherwise.
-  // It is scaled by the coefficient that would explain a whole sample alone,
-  // so that it weighs alike for cycles a call and cycles a pixel.
+  const Eigen::VectorXd inv = y.cwiseInverse();
+  // Can the samples tell the coefficients apart? (Not those of a HIL run:
+  // every frame charges the same entries.) Rank of the relative rows with
+  // the columns normalised.
+  Eigen::MatrixXd rel_rows = inv.asDiagonal() * a;
   for (int j = 0; j < m; ++j) {
-    std::vector<double> whole;
-    for (int i = 0; i < n; ++i)
-      if (a(i, j) > 0) whole.push_back(y(i) / a(i, j));
-    const double scale = 1e-3 / std::max(median(whole), 1e-9);
-    a(n + j, j) = scale;
-    y(n + j) = cols[j].prior * scale;
+    const double norm = rel_rows.col(j).norm();
+    if (norm > 0) rel_rows.col(j) /= norm;
   }
-  Eigen::VectorXd w = Eigen::VectorXd::Ones(n + m), coef(m);
-  Eigen::VectorXd inv = y.head(n).cwiseInverse();
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> rank_qr(rel_rows);
+  rank_qr.setThreshold(1e-6);
+  out.separable = rank_qr.rank() == m;
+
   std::vector<double> rel(static_cast<std::size_t>(n));
-  for (int iter = 0; iter < 20; ++iter) {
-    Eigen::VectorXd rw(n + m);
-    rw.head(n) = w.head(n).cwiseProduct(inv);
-    rw.tail(m).setOnes();
-    const Eigen::MatrixXd aw = rw.asDiagonal() * a;
-    const Eigen::VectorXd yw = rw.asDiagonal() * y;
-    coef = aw.colPivHouseholderQr().solve(yw);
-    const Eigen::VectorXd r = (a.topRows(n) * coef - y.head(n)).cwiseProduct(inv);
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(n), coef(m);
+  // Huber weights on the residuals scaled by their MAD.
+  auto reweight = [&](const Eigen::VectorXd& fitted) {
+    const Eigen::VectorXd r = (fitted - y).cwiseProduct(inv);
     for (int i = 0; i < n; ++i) rel[i] = std::abs(r(i));
-    // Huber weights on the residuals scaled by their MAD.
     const double scale = std::max(1.4826 * median(rel), 1e-4);
     for (int i = 0; i < n; ++i) w(i) = std::min(1.0, 1.345 * scale / std::max(rel[i], 1e-12));
+  };
+  if (out.separable) {
+    // Iteratively reweighted least squares (rows scaled by sqrt(w): the
+    // Huber loss), inside a non-negativity active set: a coefficient that
+    // comes out negative is fixed at 0 and the others are fitted again.
+    std::vector<bool> active(static_cast<std::size_t>(m), true);
+    for (int round = 0; round <= m; ++round) {
+      std::vector<int> idx;
+      for (int j = 0; j < m; ++j)
+        if (active[j]) idx.push_back(j);
+      Eigen::MatrixXd sub(n, static_cast<int>(idx.size()));
+      for (int k = 0; k < static_cast<int>(idx.size()); ++k) sub.col(k) = a.col(idx[k]);
+      Eigen::VectorXd c(static_cast<int>(idx.size()));
+      w.setOnes();
+      for (int iter = 0; iter < 20; ++iter) {
+        const Eigen::VectorXd rw = w.cwiseSqrt().cwiseProduct(inv);
+        c = (rw.asDiagonal() * sub).colPivHouseholderQr().solve(rw.asDiagonal() * y);
+        reweight(sub * c);
+      }
+      coef.setZero();
+      bool negative = false;
+      for (int k = 0; k < static_cast<int>(idx.size()); ++k) {
+        coef(idx[k]) = c(k);
+        if (c(k) < 0) active[idx[k]] = false, negative = true, ++out.clamped;
+      }
+      if (!negative) break;
+    }
+    coef = coef.cwiseMax(0.0);
+  } else {
+    // Scale the prior instead: one robust factor for the program's entries,
+    // one for the read-out, one for the loop, from the samples of each kind.
+    const int groups[3] = {0, -1, -2};
+    for (const int g : groups) {
+      std::vector<double> ratios;
+      for (int i = 0; i < n; ++i) {
+        double in_group = 0, rest = 0;
+        for (int j = 0; j < m; ++j) {
+          const bool mine = g == 0 ? cols[j].entry >= 0 : cols[j].entry == g;
+          (mine ? in_group : rest) += a(i, j) * prior_coef(j);
+        }
+        if (in_group > 0) ratios.push_back((y(i) - rest) / in_group);
+      }
+      const double factor = std::max(0.0, median(ratios));
+      for (int j = 0; j < m; ++j)
+        if (g == 0 ? cols[j].entry >= 0 : cols[j].entry == g) coef(j) = prior_coef(j) * factor;
+      if (g == 0) out.scale_program = factor;
+      if (g == -1) out.scale_readout = factor;
+    }
+    reweight(a * coef);
   }
   out.samples = n;
   out.median_residual = median(rel);
   out.max_residual = *std::max_element(rel.begin(), rel.end());
   for (int i = 0; i < n; ++i) out.outliers += w(i) < 0.5;
-
   for (int j = 0; j < m; ++j) {
-    double v = coef(j);
-    if (v < 0) v = 0, ++out.clamped;
     const Column& c = cols[j];
     EntryFit& f = c.entry >= 0 ? out.ops[c.entry] : c.entry == -1 ? out.readout : out.loop;
-    (c.per_pixel ? f.per_pixel : f.base) = v;
+    (c.per_pixel ? f.per_pixel : f.base) = coef(j);
   }
   auto term = [](const EntryFit& f) {
     return CostTerm{static_cast<std::int32_t>(std::lround(std::min(f.base, 1e9))),
@@ -196,9 +245,16 @@ std::string profile_comparison(const ProfileFit& fit, long pixels) {
 
 namespace {
 
-// Simulated position (m) of one wheel at each sample time under parameters
+// A register difference that survives the 32-bit counter wrapping.
+std::int32_t counts_delta(std::int32_t now, std::int32_t before) {
+  return static_cast<std::int32_t>(static_cast<std::uint32_t>(now) - static_cast<std::uint32_t>(before));
+}
+
+// Mean squared difference between the simulated and the measured positions
+// (m, from the first sample) of one wheel, under parameters
 // p = {gain, log lag, log acceleration, latency}.
-double wheel_error(const calibration::MotorSamples& ms, int wheel, const std::array<double, 4>& p, double max_speed) {
+double wheel_error(const calibration::MotorSamples& ms, int wheel, const std::vector<double>& measured_m,
+                   const std::array<double, 4>& p, double max_speed) {
   if (p[3] < 0 || p[3] > 0.2 || p[0] <= 0) return 1e30;
   MotorParameters mp;
   mp.lag_s = std::exp(p[1]);
@@ -212,7 +268,6 @@ double wheel_error(const calibration::MotorSamples& ms, int wheel, const std::ar
   std::int64_t t = 0;
   double pos = 0, err = 0;
   std::int32_t last = 0;
-  const double c0 = wheel ? s[0].right_counts : s[0].left_counts;
   for (std::size_t k = 0; k < s.size(); ++k) {
     const std::int64_t tk = s[k].t_us * 1000;
     const std::int32_t set = wheel ? s[k].right_q16 : s[k].left_q16;
@@ -224,8 +279,7 @@ double wheel_error(const calibration::MotorSamples& ms, int wheel, const std::ar
       model.step(t);
       pos += model.speed() * step;
     }
-    const double measured = ((wheel ? s[k].right_counts : s[k].left_counts) - c0) / ms.counts_per_m;
-    err += (pos - measured) * (pos - measured);
+    err += (pos - measured_m[k]) * (pos - measured_m[k]);
   }
   return err / static_cast<double>(s.size());
 }
@@ -292,24 +346,29 @@ bool fit_motors(const calibration::MotorSamples& ms, double max_speed, MotorFit&
   bool moved = false;
   for (const auto& s : ms.samples) moved = moved || s.left_q16 != 0 || s.right_q16 != 0;
   if (!moved) return err = "no sample commands a speed", false;
+  const auto& s = ms.samples;
   for (int wheel = 0; wheel < 2; ++wheel) {
-    // The gain first, from the speeds late in each hold (settled):
-    // least squares of measured on commanded speed.
+    auto counts = [&](std::size_t k) { return wheel ? s[k].right_counts : s[k].left_counts; };
+    auto set_point = [&](std::size_t k) { return wheel ? s[k].right_q16 : s[k].left_q16; };
+    std::vector<double> measured_m(s.size(), 0.0);
+    for (std::size_t k = 1; k < s.size(); ++k)
+      measured_m[k] = measured_m[k - 1] + counts_delta(counts(k), counts(k - 1)) / ms.counts_per_m;
+    // The gain first, from the settled part of each hold (0.4 s after the
+    // set point changed): least squares of measured on commanded speed.
     double sxy = 0, sxx = 0;
-    const auto& s = ms.samples;
+    std::int64_t changed_us = 0;
     for (std::size_t k = 1; k < s.size(); ++k) {
-      const std::int32_t set = wheel ? s[k].right_q16 : s[k].left_q16;
-      if (set == 0 || (wheel ? s[k - 1].right_q16 : s[k - 1].left_q16) != set) continue;
+      if (set_point(k) != set_point(k - 1)) changed_us = s[k].t_us;
+      if (set_point(k) == 0 || s[k].t_us - changed_us < 400'000) continue;
       const double dt = static_cast<double>(s[k].t_us - s[k - 1].t_us) * 1e-6;
-      const double v = ((wheel ? s[k].right_counts - s[k - 1].right_counts : s[k].left_counts - s[k - 1].left_counts)) /
-                       ms.counts_per_m / dt;
-      const double c = set / 65536.0;
+      const double v = (measured_m[k] - measured_m[k - 1]) / dt;
+      const double c = set_point(k) / 65536.0;
       sxy += v * c, sxx += c * c;
     }
     const double g0 = sxx > 0 && sxy > 0 ? sxy / sxx : 1.0;
-    auto f = [&](const std::array<double, 4>& p) { return wheel_error(ms, wheel, p, max_speed); };
+    auto f = [&](const std::array<double, 4>& p) { return wheel_error(ms, wheel, measured_m, p, max_speed); };
     std::array<double, 4> p{g0, std::log(0.05), std::log(1.0), 0.005};
-    for (int restart = 0; restart < 3; ++restart) p = minimise(f, p, {0.05, 0.7, 0.7, 0.01}, 150);
+    for (int restart = 0; restart < 6; ++restart) p = minimise(f, p, {0.05, 0.7, 0.7, 0.01}, 200);
     WheelFit& w = out.wheel[wheel];
     w.gain = p[0];
     w.lag_s = std::exp(p[1]);
@@ -325,6 +384,45 @@ bool fit_motors(const calibration::MotorSamples& ms, double max_speed, MotorFit&
   return true;
 }
 
+namespace {
+
+// The table a header line opens ("[ motors ]", "[\"motors\"]" -> motors), or
+// "" for a line that is no header.
+std::string header_name(const std::string& t) {
+  if (t.size() < 2 || t[0] != '[' || t[1] == '[') return "";
+  const std::size_t close = t.find(']');
+  if (close == std::string::npos) return "";
+  std::string name = t.substr(1, close - 1);
+  name.erase(0, name.find_first_not_of(" \t"));
+  name.erase(name.find_last_not_of(" \t") + 1);
+  if (name.size() >= 2 && (name.front() == '"' || name.front() == '\'') && name.back() == name.front())
+    name = name.substr(1, name.size() - 2);
+  return name;
+}
+
+// How much deeper in brackets a value line leaves us (strings and comments
+// skipped), to tell a multi-line array's lines from headers.
+int bracket_change(const std::string& line) {
+  int depth = 0;
+  char quote = 0;
+  for (char c : line) {
+    if (quote) {
+      if (c == quote) quote = 0;
+    } else if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '#') {
+      break;
+    } else if (c == '[' || c == '{') {
+      ++depth;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return depth;
+}
+
+}  // namespace
+
 std::string with_motor_fit(const std::string& text, const MotorFit& fit, const std::string& source) {
   char v[4][64];
   std::snprintf(v[0], sizeof v[0], "%.1f", fit.units_per_mps);
@@ -332,36 +430,51 @@ std::string with_motor_fit(const std::string& text, const MotorFit& fit, const s
   std::snprintf(v[2], sizeof v[2], "%.3f", fit.acceleration_mps2);
   std::snprintf(v[3], sizeof v[3], "%.2f", fit.latency_s * 1000);
   const char* keys[4] = {"units_per_mps", "lag_s", "acceleration_mps2", "command_latency_ms"};
+  const std::string note = "# fitted by korevo fit-motors from " + source;
   bool done[4] = {};
   std::istringstream in(text);
   std::ostringstream out;
   std::string line, section;
+  bool seen_motors = false;
+  int depth = 0;  // inside a multi-line array or inline table
   auto flush_missing = [&] {
     if (section != "motors") return;
     for (int k = 0; k < 4; ++k)
-      if (!done[k]) out << keys[k] << " = " << v[k] << "  # fitted by korevo fit-motors from " << source << "\n", done[k] = true;
+      if (!done[k]) out << keys[k] << " = " << v[k] << "  " << note << "\n", done[k] = true;
   };
   while (std::getline(in, line)) {
-    std::size_t a = line.find_first_not_of(" \t");
+    const std::size_t a = line.find_first_not_of(" \t");
     const std::string t = a == std::string::npos ? "" : line.substr(a);
-    if (!t.empty() && t[0] == '[') {
-      flush_missing();
-      section = t.substr(1, t.find(']') - 1);
+    if (depth == 0 && !t.empty() && t[0] == '[') {
+      const std::string name = header_name(t);
+      if (!name.empty()) {
+        flush_missing();
+        section = name;
+        seen_motors = seen_motors || name == "motors";
+        out << line << "\n";
+        continue;
+      }
     }
     bool replaced = false;
-    if (section == "motors")
+    if (depth == 0 && section == "motors")
       for (int k = 0; k < 4; ++k) {
         const std::string key = keys[k];
         if (t.compare(0, key.size(), key) == 0 && t.find('=') != std::string::npos &&
             t.find_first_not_of(" \t", key.size()) == t.find('=')) {
-          out << key << " = " << v[k] << "  # fitted by korevo fit-motors from " << source << "\n";
+          // The old comment stays, after the note.
+          const std::size_t hash = t.find('#');
+          out << key << " = " << v[k] << "  " << note
+              << (hash == std::string::npos ? "" : "; was: " + t.substr(t.find('=') + 1, hash - t.find('=') - 1) +
+                                                       t.substr(hash))
+              << "\n";
           done[k] = replaced = true;
         }
       }
     if (!replaced) out << line << "\n";
+    depth = std::max(0, depth + bracket_change(t));
   }
   flush_missing();
-  if (section != "motors" && !done[0]) {
+  if (!seen_motors) {
     out << "\n[motors]\n";
     section = "motors";
     flush_missing();

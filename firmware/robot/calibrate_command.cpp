@@ -65,6 +65,8 @@ int calibrate_command(int argc, char** argv) {
   if (!parse("calibrate", argc, argv, a)) return 2;
   if (a.help) return std::fputs(kCalibrateUsage, stdout), 0;
   if (a.out.empty()) return std::fputs(kCalibrateUsage, stderr), 2;
+  if (a.motors && (a.no_motors || a.quick))
+    return std::fputs("korevo-robot calibrate: --motors does not go with --no-motors or --quick\n", stderr), 2;
   config::RobotSetup setup;
   if (!load("calibrate", a, setup)) return 2;
   install_stop_handlers();

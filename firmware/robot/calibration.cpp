@@ -26,17 +26,18 @@ std::int64_t now_ns() {
   return std::int64_t{t.tv_sec} * 1'000'000'000 + t.tv_nsec;
 }
 
-// Times `work` (one repetition) often enough for `least_ns`: one trial run
-// sets the count. Returns the repetitions and their total time.
+// Times `work` (one repetition) often enough for `least_ns`: the count
+// doubles until a timing lasts that long, which holds on a coarse clock
+// too. Returns the repetitions and their total time.
 template <class Work>
 void time_repeated(std::int64_t least_ns, Work&& work, std::int64_t& reps, std::int64_t& total_ns) {
-  std::int64_t t0 = now_ns();
-  work();
-  const std::int64_t once = std::max<std::int64_t>(now_ns() - t0, 1000);
-  reps = std::clamp<std::int64_t>(least_ns / once + 1, 1, 1'000'000);
-  t0 = now_ns();
-  for (std::int64_t k = 0; k < reps; ++k) work();
-  total_ns = now_ns() - t0;
+  work();  // warm the caches and the branch predictor
+  for (reps = 1;; reps *= 2) {
+    const std::int64_t t0 = now_ns();
+    for (std::int64_t k = 0; k < reps; ++k) work();
+    total_ns = now_ns() - t0;
+    if (total_ns >= least_ns || reps >= (std::int64_t{1} << 24) || stop_requested()) return;
+  }
 }
 
 // A camera whose frame is always ready, motors that do nothing and the
@@ -165,20 +166,26 @@ bool calibrate_motors(hal::Syscalls& sys, hal::KoreMotors& motors, const config:
   out.counts_per_m = robot.motors.counts_per_m;
   const std::int64_t t0 = sys.monotonic_us();
   std::int64_t next = t0;
+  // Holds a set point for `seconds` of the clock (however long the reads
+  // take), reading the registers every period; a late read is not caught up.
   auto hold = [&](double mps, double seconds) {
     const auto q = static_cast<std::int32_t>(std::lround(std::clamp(mps, -robot.max_wheel_speed_mps,
                                                                     robot.max_wheel_speed_mps) * 65536));
+    if (stop_requested()) return err = "stopped by a signal", false;  // never a new set point after a stop
     if (!motors.set_wheel_speeds(q, q)) return err = "set point: " + motors.error(), false;
-    const std::int64_t end = next + static_cast<std::int64_t>(seconds * 1e6);
-    for (; next < end; next += o.period_us) {
+    const std::int64_t end = sys.monotonic_us() + static_cast<std::int64_t>(seconds * 1e6);
+    for (;;) {
       if (stop_requested()) return err = "stopped by a signal", false;
       const std::int64_t now = sys.monotonic_us();
-      if (now < next) sys.sleep_us(next - now);
+      if (now >= end) return true;
+      if (now < next) sys.sleep_us(std::min(next, end) - now);
       hal::Odometry od;
       if (!motors.read_odometry(od)) return err = "position registers: " + motors.error(), false;
-      out.samples.push_back({sys.monotonic_us() - t0, q, q, od.left, od.right});
+      const std::int64_t t = sys.monotonic_us();
+      if (out.samples.empty() || t - t0 > out.samples.back().t_us)
+        out.samples.push_back({t - t0, q, q, od.left, od.right});
+      next = std::max(next + o.period_us, t);
     }
-    return true;
   };
   bool ok = true;
   for (const double s : o.steps_mps) {

@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -33,7 +34,15 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
   HilSessionReport r;
   hil::Message m;
   std::string err;
-  hil::Received got = c.receive(m, o.hello_timeout_ms, err);
+  // Waits in slices of 500 ms, so that a stop signal ends the wait.
+  auto receive = [&](int timeout_ms) {
+    for (int waited = 0;; waited += 500) {
+      const hil::Received got = c.receive(m, std::min(500, timeout_ms - waited), err);
+      if (got != hil::Received::Timeout || stop_requested() || waited + 500 >= timeout_ms) return got;
+    }
+  };
+  hil::Received got = receive(o.hello_timeout_ms);
+  if (stop_requested()) return refuse(c, r, "the robot was stopped (signal)");
   if (got == hil::Received::Closed) return r.ended_by = "connection lost before Hello: " + err, r;
   if (got != hil::Received::Ok) return refuse(c, r, "expected Hello: " + err);
   if (m.type != hil::Type::Hello) return refuse(c, r, std::string("expected Hello, got ") + hil::type_name(m.type));
@@ -49,7 +58,7 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
   bool first = true;
   std::uint32_t last = 0;
   while (!stop_requested()) {
-    got = c.receive(m, o.idle_timeout_ms, err);
+    got = receive(o.idle_timeout_ms);
     if (stop_requested()) break;
     if (got == hil::Received::Timeout) return refuse(c, r, "no frame for " + std::to_string(o.idle_timeout_ms / 1000) + " s");
     if (got == hil::Received::Closed)

@@ -24,6 +24,10 @@ grep -q "^| MEDIAN.7 | " "$work/fit.txt"
   --profile "$work/measured.toml" > /dev/null
 "$korevo" simulate "$src/examples/go-straight.kvp" --runs 1 --seconds 1 --config "$config" \
   --profile "$work/measured.toml" --out "$work/sim" | grep -q "profile $work/measured.toml"
+# Moving the robot is never combined with the options of the timing run.
+# shellcheck disable=SC2086
+if $emulator "$robot" calibrate --motors --no-motors --out "$work/m.samples" 2> "$work/motors.txt"; then exit 1; fi
+grep -q "does not go with" "$work/motors.txt"
 # A damaged samples file is refused with its line.
 sed '12s/\t[0-9]*\t/\tlots\t/' "$work/timing.samples" > "$work/bad.samples"
 if "$korevo" fit-profile "$work/bad.samples" --config "$config" --out "$work/bad.toml" 2> "$work/bad.txt"; then

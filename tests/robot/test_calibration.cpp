@@ -54,17 +54,36 @@ TEST(MotorCalibration, TheFitRecoversTheEmulatedMotorsParameters) {
     EXPECT_NEAR(w.gain, 0.9, 0.01);
     EXPECT_NEAR(w.lag_s, 0.08, 0.08 * 0.15);
     EXPECT_NEAR(w.acceleration_mps2, 0.8, 0.8 * 0.15);
-    EXPECT_LT(w.latency_s, 0.003);
+    // The true latency is a few I2C transfers (under 1 ms); the position
+    // error hardly tells a few ms of latency from a shorter lag and a
+    // steeper ramp, so only their sum is sharp.
+    EXPECT_LT(w.latency_s, 0.01);
+    EXPECT_NEAR(w.lag_s + w.latency_s, 0.08, 0.08 * 0.1);
     EXPECT_LT(w.rms_m, 0.002);
   }
   EXPECT_NEAR(fit.units_per_mps, true_units_per_mps, true_units_per_mps * 0.01);
 
-  // The description written keeps everything else and loads.
-  const std::string text = desktop::with_motor_fit("name = \"k\"\n[motors]\nlag_s = 0.05   # assumed\npid_kp = 9\n", fit, "s.txt");
+}
+
+TEST(MotorCalibration, TheFittedKeysReplaceTheirLinesAndNothingElse) {
+  desktop::MotorFit fit;
+  fit.units_per_mps = 160000, fit.lag_s = 0.08, fit.acceleration_mps2 = 0.8, fit.latency_s = 0.001;
+  const std::string in =
+      "name = \"k\"\nlist = [\n  [1, 2],\n]\n[ motors ]\nlag_s = 0.05   # assumed\npid_kp = 9\n"
+      "[camera]\nlag_s = 3\n";
+  const std::string text = desktop::with_motor_fit(in, fit, "s.txt");
   EXPECT_NE(text.find("pid_kp = 9"), std::string::npos);
-  EXPECT_NE(text.find("lag_s = 0.0"), std::string::npos);
-  EXPECT_EQ(text.find("lag_s = 0.05"), std::string::npos);
-  EXPECT_NE(text.find("units_per_mps = 1"), std::string::npos) << text;
+  EXPECT_NE(text.find("lag_s = 0.0800  # fitted by korevo fit-motors from s.txt; was:  0.05   # assumed"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("[camera]\nlag_s = 3\n"), std::string::npos) << "other sections are left alone";
+  EXPECT_NE(text.find("  [1, 2],\n]\n"), std::string::npos) << "an array's line is not a header";
+  // The keys the file lacks go into its [motors], before the next table.
+  const std::size_t motors = text.find("[ motors ]"), camera = text.find("[camera]");
+  const std::size_t units = text.find("units_per_mps = 160000.0");
+  EXPECT_TRUE(units > motors && units < camera) << text;
+  EXPECT_EQ(text.find("[motors]"), std::string::npos) << "no second motors table";
+  // Without a [motors] table, one is added.
+  EXPECT_NE(desktop::with_motor_fit("name = \"k\"\n", fit, "s").find("[motors]\nunits_per_mps"), std::string::npos);
 }
 
 TEST(MotorCalibration, AFaultStopsTheMotorsAndSaysWhy) {
@@ -164,6 +183,45 @@ TEST(ProfileFit, RecoversAKnownProfileFromThePlansTalliesDespiteOutliers) {
   EXPECT_LT(fit.median_residual, 0.01);
 }
 
+// A HIL run charges the same entries on every frame: the fit cannot tell
+// them apart and scales the prior instead, by what the frames measured.
+TEST(ProfileFit, SamplesThatCannotSeparateTheEntriesScaleThePrior) {
+  CostProfile prior{};
+  for (int e = 0; e < kCostEntryCount; ++e) prior.op[e] = {1000, 2 * 256};
+  prior.frame_readout = {100, 256};
+  auto interp = std::make_unique<Interpreter>(prior);
+  auto program = std::make_unique<Program>();
+  LoadError le;
+  ASSERT_TRUE(parse_expression("(ROOT (CoGH (THRESH IMAGE 100)) (MMEAN IMAGE))", *program, le));
+  std::vector<std::uint8_t> img(160 * 120, 90);
+  interp->set_image(img.data(), 160, 120, 160);
+  calibration::TimingSamples samples;
+  samples.clock_resolution_ns = 1000;
+  for (int k = 0; k < 50; ++k) {
+    calibration::TimingSample s{calibration::SampleKind::Program, 160, 120, 1, 0, {}, "frame"};
+    const EvalResult e = interp->run(*program, &s.counts.ops);
+    s.total_ns = static_cast<std::int64_t>(static_cast<double>(e.cycles) * 1.3 * 1e9 / prior.cpu_hz) + (k % 3) * 100;
+    samples.samples.push_back(s);
+    calibration::TimingSample r{calibration::SampleKind::Readout, 160, 120, 1, 0, {}, "frame"};
+    r.counts.readout_calls = 1, r.counts.readout_pixels = 19200;
+    r.total_ns = static_cast<std::int64_t>(static_cast<double>(prior.frame_readout.cycles(19200)) * 0.5 * 1e9 / prior.cpu_hz);
+    samples.samples.push_back(r);
+  }
+  calibration::TimingSample tiny{calibration::SampleKind::Program, 160, 120, 1, 15'000, {}, "under 20 ticks"};
+  samples.samples.push_back(tiny);
+  desktop::ProfileFit fit;
+  std::string err;
+  ASSERT_TRUE(desktop::fit_profile(samples, prior, fit, err)) << err;
+  EXPECT_FALSE(fit.separable);
+  EXPECT_EQ(fit.skipped, 1);
+  EXPECT_NEAR(fit.scale_program, 1.3, 0.01);
+  EXPECT_NEAR(fit.scale_readout, 0.5, 0.01);
+  const int thresh = cost_entry(first_signature(Op::THRESH));
+  EXPECT_NEAR(fit.profile.op[thresh].base, 1300, 15);
+  EXPECT_NEAR(fit.profile.op[thresh].per_pixel_q8, 2.6 * 256, 8);
+  EXPECT_EQ(fit.profile.op[cost_entry(first_signature(Op::MEDIAN), 5)].base, 1000) << "not charged: kept";
+}
+
 TEST(TimingSamples, MalformedFilesAreRefusedWithTheLine) {
   calibration::TimingSamples s;
   std::string err;
@@ -182,6 +240,9 @@ TEST(TimingSamples, MalformedFilesAreRefusedWithTheLine) {
   EXPECT_FALSE(calibration::parse_motor_samples("korevo-motor-samples 1\nunits_per_mps\t1\ncounts_per_m\t1\n"
                                                 "step\t5\t0\t0\t0\t0\nstep\t5\t0\t0\t0\t0\n", m, err));
   EXPECT_NE(err.find("5: step: times must increase"), std::string::npos) << err;
+  EXPECT_FALSE(calibration::parse_motor_samples("korevo-motor-samples 1\nunits_per_mps\t1\ncounts_per_m\t1\n"
+                                                "step\t5\t0\t0\t0\t0\nstep\t2000006\t0\t0\t0\t0\n", m, err));
+  EXPECT_NE(err.find("5: step: more than 1 s after"), std::string::npos) << err;
 }
 
 TEST(TimingCalibration, QuickSamplesOnThisMachineFitIntoAProfileThatLoads) {

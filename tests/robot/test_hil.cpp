@@ -4,6 +4,8 @@
 // session with a reason, on both sides.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <csignal>
 #include <memory>
 #include <thread>
 
@@ -12,6 +14,7 @@
 #include "korevo/desktop/cameras.hpp"
 #include "korevo/desktop/hil_run.hpp"
 #include "korevo/desktop/run.hpp"
+#include "robot_run.hpp"
 
 namespace korevo {
 namespace {
@@ -173,6 +176,21 @@ TEST_F(HilTest, ALostDesktopEndsTheRobotsSessionCleanly) {
   server.join();
   EXPECT_FALSE(served.completed);
   EXPECT_NE(served.ended_by.find("connection lost"), std::string::npos) << served.ended_by;
+}
+
+TEST_F(HilTest, AStopSignalEndsAWaitingSessionPromptly) {
+  serve();
+  hil::Connection c = connect();
+  hello(c);
+  receive(c);
+  const auto t0 = std::chrono::steady_clock::now();
+  robot::request_stop(SIGINT);  // what the handler does
+  server.join();
+  robot::install_stop_handlers();  // clears the flag for the other tests
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
+  EXPECT_NE(served.ended_by.find("stopped"), std::string::npos) << served.ended_by;
+  const hil::Message m = receive(c);
+  ASSERT_EQ(m.type, hil::Type::Error);
 }
 
 TEST_F(HilTest, ALostRobotEndsTheDesktopsRunWithAReason) {

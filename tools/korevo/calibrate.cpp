@@ -15,15 +15,34 @@
 
 namespace korevo::cli {
 
+bool loads_as_profile(const std::string& file, std::string& why) {
+  CostProfile check;
+  config::ProfileInfo info;
+  config::ConfigError e;
+  return config::load_profile(file, check, info, e) || (why = e.message, false);
+}
+
+std::string fit_summary(const desktop::ProfileFit& fit) {
+  char s[512];
+  std::snprintf(s, sizeof s,
+                "%d samples (%d shorter than 20 clock ticks left out), median residual %.1f%%, largest %.1f%%, %d "
+                "outliers down-weighted, %d coefficients fixed at 0",
+                fit.samples, fit.skipped, 100 * fit.median_residual, 100 * fit.max_residual, fit.outliers, fit.clamped);
+  std::string text = s;
+  if (!fit.separable) {
+    std::snprintf(s, sizeof s,
+                  "; the samples cannot tell the entries apart, so the prior was scaled: its program entries by "
+                  "%.3f, its read-out by %.3f",
+                  fit.scale_program, fit.scale_readout);
+    text += s;
+  }
+  return text;
+}
+
 std::string measured_profile_text(const desktop::ProfileFit& fit, const std::string& source,
                                   const std::string& machine, long pixels) {
-  char summary[512];
-  std::snprintf(summary, sizeof summary,
-                "Measured by korevo-robot calibrate on %s and fitted by korevo fit-profile from %s: %d samples, "
-                "median residual %.1f%%, largest %.1f%%, %d outliers down-weighted; entries not measured keep the "
-                "prior's values",
-                machine.c_str(), source.c_str(), fit.samples, 100 * fit.median_residual, 100 * fit.max_residual,
-                fit.outliers);
+  const std::string summary = "Measured on " + machine + " and fitted by korevo fit-profile from " + source + ": " +
+                              fit_summary(fit) + "; entries not measured keep the prior's values";
   std::string text = config::format_profile(fit.profile, config::ProfileInfo{"measured", summary});
   text += "\n# Measured against the prior profile (korevo fit-profile):\n";
   std::istringstream table(desktop::profile_comparison(fit, pixels));
@@ -68,15 +87,9 @@ void add_fit_profile_command(CLI::App& app) {
     for (const auto& [k, v] : s.meta)
       if (k == "kernel") machine += " (" + v + ")";
     const long pixels = long{setup.robot.camera.width} * setup.robot.camera.height;
-    write_file_or_throw(o->out, measured_profile_text(fit, o->samples, machine, pixels));
-    config::ProfileInfo info;
-    config::ConfigError cerr;
-    CostProfile check;
-    if (!config::load_profile(o->out, check, info, cerr)) throw CommandError("the profile written does not load: " + cerr.message);
+    write_checked_or_throw(o->out, measured_profile_text(fit, o->samples, machine, pixels), loads_as_profile);
     std::printf("%s", desktop::profile_comparison(fit, pixels).c_str());
-    std::printf("fit: %d samples, median residual %.1f%%, largest %.1f%%, %d outliers down-weighted, %d "
-                "coefficients clamped at 0\n",
-                fit.samples, 100 * fit.median_residual, 100 * fit.max_residual, fit.outliers, fit.clamped);
+    std::printf("fit: %s\n", fit_summary(fit).c_str());
     std::printf("wrote %s (measured; prior %s)\n", o->out.c_str(), setup.profile_path.c_str());
   });
 }
@@ -110,9 +123,12 @@ void add_fit_motors_command(CLI::App& app) {
                 s.units_per_mps);
     if (std::abs(fit.wheel[0].gain - fit.wheel[1].gain) > 0.05 * (fit.wheel[0].gain + fit.wheel[1].gain) / 2)
       std::printf("warning: the wheels' gains differ by more than 5%%; the description has one constant for both\n");
-    write_file_or_throw(o->out, desktop::with_motor_fit(read_file_or_throw(o->config), fit, o->samples));
-    config::RobotDescription check;
-    if (!config::load_robot(o->out, check, cerr)) throw CommandError("the description written does not load: " + cerr.message);
+    write_checked_or_throw(o->out, desktop::with_motor_fit(read_file_or_throw(o->config), fit, o->samples),
+                           [](const std::string& file, std::string& why) {
+                             config::RobotDescription check;
+                             config::ConfigError e;
+                             return config::load_robot(file, check, e) || (why = e.message, false);
+                           });
     std::printf("wrote %s\n", o->out.c_str());
   });
 }

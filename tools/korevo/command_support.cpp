@@ -48,4 +48,18 @@ void write_file_or_throw(const std::string& path, const std::string& text) {
   if (!evolve::write_file_atomically(path, text, err)) throw CommandError(err);
 }
 
+void write_checked_or_throw(const std::string& path, const std::string& text,
+                            const std::function<bool(const std::string& file, std::string& why)>& check) {
+  const std::string draft = path + ".draft";
+  write_file_or_throw(draft, text);
+  std::string why;
+  if (!check(draft, why)) {
+    std::filesystem::remove(draft);
+    throw CommandError(path + ": not written, the result does not load: " + why);
+  }
+  std::error_code ec;
+  std::filesystem::rename(draft, path, ec);
+  if (ec) throw CommandError(path + ": " + ec.message());
+}
+
 }  // namespace korevo::cli

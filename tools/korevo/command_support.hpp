@@ -3,6 +3,7 @@
 // robot description, a program, a file or a telemetry ring, make the output
 // folder, write a file atomically. Each throws CommandError with a message
 // that names the file.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,5 +21,9 @@ void read_telemetry_or_throw(const std::string& path, controller::TelemetryHeade
 void make_folder_or_throw(const std::string& dir);
 // Temporary file, fsync, rename: a reader never sees half a file.
 void write_file_or_throw(const std::string& path, const std::string& text);
+// The same, renamed only once `check` accepts the temporary file (it says
+// why not otherwise): a file that would not load never replaces one.
+void write_checked_or_throw(const std::string& path, const std::string& text,
+                            const std::function<bool(const std::string& file, std::string& why)>& check);
 
 }  // namespace korevo::cli

@@ -133,10 +133,12 @@ void add_hil_command(CLI::App& app) {
       CostProfile prior;
       const desktop::ProfileFit fit = fit_profile_or_throw(
           desktop::hil_timing_samples(r, robot.camera.width, robot.camera.height), setup.profile_path, prior);
-      write_file_or_throw(o->fit, measured_profile_text(fit, "korevo hil (" + o->program + ")", r.robot.robot,
-                                                        long{robot.camera.width} * robot.camera.height));
-      std::printf("wrote %s: %d samples, median residual %.1f%% (only the entries this program uses are refitted)\n",
-                  o->fit.c_str(), fit.samples, 100 * fit.median_residual);
+      write_checked_or_throw(o->fit,
+                             measured_profile_text(fit, "korevo hil (" + o->program + ")", r.robot.robot,
+                                                   long{robot.camera.width} * robot.camera.height),
+                             loads_as_profile);
+      std::printf("wrote %s: %s; only the entries this program uses are refitted\n", o->fit.c_str(),
+                  fit_summary(fit).c_str());
     }
     if (!r.completed) throw CommandError("hil: " + r.error);
     if (identical != n) throw CommandError("hil: outputs differ between the robot and this machine");

@@ -15,5 +15,9 @@ desktop::ProfileFit fit_profile_or_throw(const calibration::TimingSamples& sampl
 // the comparison with the prior as comments.
 std::string measured_profile_text(const desktop::ProfileFit& fit, const std::string& source,
                                   const std::string& machine, long pixels);
+// One line: samples, residuals, outliers, and whether the prior was scaled.
+std::string fit_summary(const desktop::ProfileFit& fit);
+// For write_checked_or_throw: does `file` load as a cost profile?
+bool loads_as_profile(const std::string& file, std::string& why);
 
 }  // namespace korevo::cli

@@ -66,8 +66,12 @@ void add_replay_command(CLI::App& app) {
     for (std::size_t i = 0; i < recs.size(); ++i) {
       const controller::TelemetryRecord& r = recs[i];
       if (i > 0) {
-        const double dl = (r.odometry_left - recs[i - 1].odometry_left) / robot.counts_per_m;
-        const double dr = (r.odometry_right - recs[i - 1].odometry_right) / robot.counts_per_m;
+        // Register differences that survive the 32-bit counters wrapping.
+        auto delta = [](std::int32_t now, std::int32_t before) {
+          return static_cast<std::int32_t>(static_cast<std::uint32_t>(now) - static_cast<std::uint32_t>(before));
+        };
+        const double dl = delta(r.odometry_left, recs[i - 1].odometry_left) / robot.counts_per_m;
+        const double dr = delta(r.odometry_right, recs[i - 1].odometry_right) / robot.counts_per_m;
         const double dh = (dr - dl) / robot.wheelbase_m, ds = (dl + dr) / 2;
         x += ds * std::cos(heading + dh / 2);
         y += ds * std::sin(heading + dh / 2);

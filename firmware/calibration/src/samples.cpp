@@ -232,6 +232,8 @@ bool parse_motor_samples(std::string_view text, MotorSamples& out, std::string& 
       for (int k = 1; k < 5; ++k)
         if (!to_int(f[k + 1], INT32_MIN, INT32_MAX, v[k])) return fail(err, n, "step: field " + std::to_string(k + 2) + " is not a 32-bit integer");
       if (v[0] <= last_t) return fail(err, n, "step: times must increase");
+      if (last_t >= 0 && v[0] - last_t > 1'000'000) return fail(err, n, "step: more than 1 s after the previous step");
+      if (v[0] > 600'000'000) return fail(err, n, "step: more than 10 minutes into the run");
       last_t = v[0];
       out.samples.push_back({v[0], static_cast<std::int32_t>(v[1]), static_cast<std::int32_t>(v[2]),
                              static_cast<std::int32_t>(v[3]), static_cast<std::int32_t>(v[4])});

@@ -10,6 +10,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 
 namespace korevo::hil {
@@ -114,6 +115,7 @@ bool Connection::send(const std::vector<std::uint8_t>& bytes, std::string& err) 
 
 Received Connection::read_exact(std::uint8_t* p, std::size_t n, std::int64_t deadline_ms, std::string& err) {
   std::size_t done = 0;
+  bool extended = false;  // a message under way gets 5 s more once
   while (done < n) {
     const ssize_t r = ::recv(fd_, p + done, n - done, 0);
     if (r > 0) {
@@ -126,12 +128,19 @@ Received Connection::read_exact(std::uint8_t* p, std::size_t n, std::int64_t dea
     const std::int64_t left = deadline_ms - now_ms();
     pollfd q{fd_, POLLIN, 0};
     const int ready = left > 0 ? ::poll(&q, 1, static_cast<int>(left)) : 0;
+    if (ready == 0 && done > 0 && !extended) {
+      deadline_ms = now_ms() + 5000;
+      extended = true;
+      continue;
+    }
     if (ready == 0) {
       if (done == 0) return err = "nothing received within the deadline", Received::Timeout;
       return err = "a message broke off (" + std::to_string(done) + " of " + std::to_string(n) + " bytes)",
              Received::Malformed;
     }
     if (ready < 0 && errno != EINTR) return err = errno_text("poll"), Received::Closed;
+    // A signal with nothing read yet: back to the caller, who may be stopping.
+    if (ready < 0 && done == 0) return err = "interrupted", Received::Timeout;
   }
   return Received::Ok;
 }
@@ -144,7 +153,6 @@ Received Connection::receive(Message& out, int timeout_ms, std::string& err) {
   if (r != Received::Ok) return r;
   Header h;
   if (!decode_header(head, h, err)) return Received::Malformed;
-  // A message under way gets at least 5 s more to arrive whole.
   r = read_exact(buffer_.data(), h.length, std::max(deadline, now_ms() + 5000), err);
   if (r == Received::Timeout) return err = "a message broke off after its header", Received::Malformed;
   if (r != Received::Ok) return r;

@@ -1,5 +1,6 @@
 #include "korevo/hil/protocol.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace korevo::hil {

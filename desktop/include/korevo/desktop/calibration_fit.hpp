@@ -2,7 +2,8 @@
 // Fitting the robot's measurements into the twin's models (docs/calibration.md):
 //   fit_profile: timing samples -> a measured cost profile, by least squares
 //     on the samples' cost tallies (Eigen), relative errors, Huber-weighted
-//     so that a sample a scheduler interrupted does not pull the fit;
+//     so that a sample a scheduler interrupted does not pull the fit, and
+//     non-negative;
 //   fit_motors: motor samples -> the motor model's gain, lag, acceleration and
 //     latency, by simulating the desktop's own MotorModel against the
 //     position registers (Nelder-Mead).
@@ -28,8 +29,14 @@ struct ProfileFit {
   bool motor_measured = false;
   double motor_us = 0, prior_motor_us = 0;
   int samples = 0, outliers = 0;  // outliers: weight below 0.5 at the end
+  int skipped = 0;               // samples shorter than 20 clock ticks, not used
   double median_residual = 0, max_residual = 0;  // |relative|, over the timing samples
-  int clamped = 0;               // coefficients fitted negative and set to 0
+  int clamped = 0;               // coefficients fitted negative, fixed at 0 and the rest refitted
+  // False when the samples cannot tell the coefficients apart (a HIL run:
+  // every frame charges the same entries). The prior is then scaled: every
+  // program entry by scale_program, the read-out by scale_readout.
+  bool separable = true;
+  double scale_program = 1, scale_readout = 1;
 };
 
 // `prior`: the profile to compare with and to keep where nothing was

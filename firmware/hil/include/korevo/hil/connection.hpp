@@ -44,7 +44,9 @@ class Connection {
   // connection broke (no SIGPIPE).
   bool send(const std::vector<std::uint8_t>& bytes, std::string& err);
   // One message; a Frame's pixels point into this connection's buffer and
-  // stay valid until the next receive.
+  // stay valid until the next receive. Timeout: nothing arrived within
+  // timeout_ms, or a signal came before anything did. A message once begun
+  // gets 5 s more to arrive whole; one that does not is Malformed.
   Received receive(Message& out, int timeout_ms, std::string& err);
   void close();
 

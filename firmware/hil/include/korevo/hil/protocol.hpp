@@ -29,9 +29,10 @@ inline constexpr std::size_t kHeaderBytes = 12;
 inline constexpr std::size_t kMaxProgramBytes = 64 * 1024;
 inline constexpr std::size_t kMaxTextBytes = 1024;
 inline constexpr std::uint16_t kMaxRepeats = 1000;
-// The largest payload of any message: a Hello with the longest program.
-inline constexpr std::size_t kMaxPayloadBytes = 12 + kMaxProgramBytes;
-static_assert(8 + std::size_t{kMaxPixels} <= kMaxPayloadBytes);
+// The largest payload of any message: a Hello with the longest program, or
+// a Frame of the largest image.
+inline constexpr std::size_t kMaxPayloadBytes =
+    12 + kMaxProgramBytes > 8 + std::size_t{kMaxPixels} ? 12 + kMaxProgramBytes : 8 + std::size_t{kMaxPixels};
 
 enum class Type : std::uint16_t { Hello = 1, Ready = 2, Frame = 3, Answer = 4, Bye = 5, Error = 6 };
 const char* type_name(Type t);
