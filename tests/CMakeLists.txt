@@ -68,6 +68,8 @@ target_compile_definitions(test_runs PRIVATE KOREVO_SOURCE_DIR="${PROJECT_SOURCE
 korevo_test(test_camera_agreement desktop/test_camera_agreement.cpp)
 target_link_libraries(test_camera_agreement PRIVATE korevo_desktop)
 target_link_libraries(test_world PRIVATE korevo_desktop)
+korevo_test(test_frame_comparison desktop/test_frame_comparison.cpp)
+target_link_libraries(test_frame_comparison PRIVATE korevo_desktop OpenCV::core OpenCV::imgproc)
 korevo_test(test_image_file desktop/test_image_file.cpp)
 target_link_libraries(test_image_file PRIVATE korevo_desktop)
 korevo_test(test_config config/test_config.cpp)

@@ -64,6 +64,22 @@ trap - EXIT
 if $emulator "$robot" hil --listen robot.local:7070 --config "$config" 2> "$work/addr.txt"; then exit 1; fi
 grep -q "not a numeric IPv4 address" "$work/addr.txt"
 
+# Camera: "captured" frames (here the OSMesa camera's views of a world of
+# another seed) set beside the planar camera's views; the two cameras
+# agree, so the suggestions are the current settings within a few levels.
+mkdir -p "$work/frames"
+k=0
+for pose in 0,-1.3,20 0.5,0,90 -1,0.5,0 1,1,200; do
+  k=$((k + 1))
+  "$korevo" render --seed 4 --camera osmesa --background black --pose "$pose" --config "$config" \
+    --out "$work/frames/frame-00$k.pgm" > /dev/null
+done
+"$korevo" compare-frames "$work/frames" --frames 8 --config "$config" --out "$work/compare" > "$work/compare.txt"
+grep -q "^  floor_gray = " "$work/compare.txt" && grep -q "^floor gray (median)" "$work/compare.txt"
+[ -s "$work/compare/side-by-side.png" ]
+if "$korevo" compare-frames "$work/sim" --config "$config" 2> "$work/noframes.txt"; then exit 1; fi
+grep -q "no .pgm frames" "$work/noframes.txt"
+
 # Replay: a circle driven by a synthetic robot, beside the twin.
 "$telemetry_tool" "$work/circle.bin" 20000 0.105
 "$korevo" replay "$work/circle.bin" --program "$src/examples/go-straight.kvp" --config "$config" \
