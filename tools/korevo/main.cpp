@@ -1,5 +1,6 @@
-// korevo: the desktop side of korevo (evaluation, and later simulation and
-// evolution) in one command with subcommands.
+// korevo: the desktop side of korevo (evaluation, simulation, evolution,
+// calibration against the robot, hardware in the loop) in one command with
+// subcommands.
 #include <cstdio>
 
 #include "commands.hpp"
