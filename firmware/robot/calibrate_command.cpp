@@ -1,10 +1,12 @@
 // korevo-robot calibrate and hil: the measurements behind the twin's models
 // (docs/calibration.md).
+#include <fcntl.h>
 #include <sys/utsname.h>
+#include <unistd.h>
 #include <time.h>
 
+#include <cerrno>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <string>
 
@@ -28,14 +30,25 @@ std::vector<std::pair<std::string, std::string>> machine_meta(const config::Robo
           {"profile", setup.profile_path}};
 }
 
+// Temporary file, fsync, rename: a samples file is whole or absent, even if
+// the robot's power goes.
 bool write_text(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f.flush()) return false;
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return false;
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    done += static_cast<std::size_t>(n);
   }
-  return std::rename(tmp.c_str(), path.c_str()) == 0;
+  const bool ok = done == text.size() && ::fsync(fd) == 0;
+  if (::close(fd) != 0 || !ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    return false;
+  }
+  return true;
 }
 
 std::uint32_t clock_resolution_ns() {
@@ -69,6 +82,11 @@ int calibrate_command(int argc, char** argv) {
     return std::fputs("korevo-robot calibrate: --motors does not go with --no-motors or --quick\n", stderr), 2;
   config::RobotSetup setup;
   if (!load("calibrate", a, setup)) return 2;
+  // Can the samples be written? Asked before a run that would be lost; an
+  // existing file is left as it is until the new one replaces it.
+  if (!write_text(a.out + ".probe", ""))
+    return std::fprintf(stderr, "korevo-robot calibrate: %s: cannot write there\n", a.out.c_str()), 2;
+  std::remove((a.out + ".probe").c_str());
   install_stop_handlers();
   const hal::KoreMotorSettings ms = motor_settings(setup.robot);
   hal::KoreMotors motors(hal::linux_syscalls(), ms);
