@@ -1,7 +1,10 @@
 #include "korevo/evolve/evolver.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <unordered_map>
 
 #include "korevo/core/program_text.hpp"
 
@@ -75,7 +78,53 @@ int report_failures(const std::vector<Program>& programs, const std::vector<Eval
   return n;
 }
 
+// Two programs are the same tree with the same constants and masks.
+bool same_program(const Program& a, const Program& b) {
+  if (a.count != b.count || a.mask_count != b.mask_count) return false;
+  for (int i = 0; i < a.count; ++i)
+    if (a.nodes[i].sig != b.nodes[i].sig || a.nodes[i].size != b.nodes[i].size || a.nodes[i].value != b.nodes[i].value)
+      return false;
+  for (int m = 0; m < a.mask_count; ++m)
+    if (a.masks[m].side != b.masks[m].side ||
+        std::memcmp(a.masks[m].coef, b.masks[m].coef, static_cast<std::size_t>(a.masks[m].side) * a.masks[m].side) != 0)
+      return false;
+  return true;
+}
+
+std::uint64_t program_hash(const Program& p) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the nodes
+  auto mix = [&](std::uint64_t v) { h = (h ^ v) * 1099511628211ull; };
+  for (int i = 0; i < p.count; ++i)
+    mix(p.nodes[i].sig), mix(p.nodes[i].size), mix(static_cast<std::uint32_t>(p.nodes[i].value));
+  mix(p.mask_count);
+  return h;
+}
+
 }  // namespace
+
+void Evolver::evaluate_distinct(const std::vector<const Program*>& batch, int generation,
+                                std::vector<Evaluation>& out) {
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> seen;  // hash -> indices into `distinct`
+  std::vector<const Program*> distinct;
+  std::vector<std::size_t> which(batch.size());
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    std::vector<std::size_t>& same_hash = seen[program_hash(*batch[i])];
+    auto it = std::find_if(same_hash.begin(), same_hash.end(),
+                           [&](std::size_t d) { return same_program(*distinct[d], *batch[i]); });
+    if (it != same_hash.end()) {
+      which[i] = *it;
+    } else {
+      which[i] = distinct.size();
+      same_hash.push_back(distinct.size());
+      distinct.push_back(batch[i]);
+    }
+  }
+  std::vector<Evaluation> evaluated;
+  evaluator_.evaluate(distinct, generation, evaluated);
+  out.resize(batch.size());
+  for (std::size_t i = 0; i < batch.size(); ++i) out[i] = evaluated[which[i]];
+  last_distinct_ = static_cast<long>(distinct.size());
+}
 
 void Evolver::initialise(EvolutionState& s) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -88,7 +137,7 @@ void Evolver::initialise(EvolutionState& s) {
   std::vector<const Program*> batch;
   for (const Program& p : programs) batch.push_back(&p);
   std::vector<Evaluation> evals;
-  evaluator_.evaluate(batch, 0, evals);
+  evaluate_distinct(batch, 0, evals);
   const int failures = report_failures(programs, evals, 0, on_failure);
   keep_best(programs, evals, config_.population, s);
   s.generation = 0;
@@ -114,7 +163,7 @@ void Evolver::next_generation(EvolutionState& s) {
   std::vector<const Program*> batch;
   for (std::size_t i = first; i < programs.size(); ++i) batch.push_back(&programs[i]);
   std::vector<Evaluation> fresh;
-  evaluator_.evaluate(batch, g, fresh);
+  evaluate_distinct(batch, g, fresh);
   std::vector<Evaluation> evals(programs.size());
   for (std::size_t i = 0; i < first; ++i) evals[i] = Evaluation{s.fitness[i], s.visited[i], {}};
   for (std::size_t i = first; i < programs.size(); ++i) evals[i] = fresh[i - first];

@@ -38,7 +38,7 @@ std::string duration(double s) {
 // A progress bar on a terminal, a plain log line otherwise. The time left is
 // estimated from the evaluations done in this session.
 void progress(const evolve::EvolutionState& s, const evolve::EvolutionConfig& c, double elapsed_s,
-              long evaluations_this_session) {
+              long evaluations_this_session, long distinct) {
   const evolve::GenerationStats& g = s.stats.back();
   const long per_generation = c.children() + (c.reevaluate_parents ? c.population : 0);
   const double left = evaluations_this_session > 0 ? elapsed_s / static_cast<double>(evaluations_this_session) *
@@ -53,9 +53,9 @@ void progress(const evolve::EvolutionState& s, const evolve::EvolutionConfig& c,
     if (s.generation == c.generations) std::printf("\n");
   } else {
     std::printf("generation %d/%d: best %.4f (visited %.4f), mean %.4f, sd %.4f, depth %.1f, size %.1f, %s, %ld "
-                "evaluations in %.1f s, %s left\n",
+                "evaluations (%ld distinct programs) in %.1f s, %s left\n",
                 s.generation, c.generations, g.best, g.best_visited, g.mean, g.sd, g.mean_depth, g.mean_size,
-                g.stage.c_str(), g.evaluations, g.wall_s, duration(left).c_str());
+                g.stage.c_str(), g.evaluations, distinct, g.wall_s, duration(left).c_str());
   }
   std::fflush(stdout);
 }
@@ -161,7 +161,7 @@ void add_evolve_command(CLI::App& app) {
       output.write_generation(state);
       if (!evolve::save_checkpoint(out, state, meta, err)) throw CommandError(err);
       progress(state, cfg, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-               state.evaluations - evaluations_before);
+               state.evaluations - evaluations_before, evolver.last_distinct());
     };
     if (!resuming) {
       evolver.initialise(state);

@@ -46,12 +46,19 @@ class Evolver {
   // Called for each individual that could not be evaluated.
   std::function<void(int generation, const std::string& program, const std::string& reason)> on_failure;
 
+  // Distinct programs the last generation evaluated (identical ones share
+  // one evaluation: it depends on nothing but the program and the
+  // generation's lines and starts).
+  long last_distinct() const { return last_distinct_; }
+
  private:
+  void evaluate_distinct(const std::vector<const Program*>& batch, int generation, std::vector<Evaluation>& out);
   GenerationStats summarise(const EvolutionState& s, int generation, long evaluations, int failures,
                             double wall_s) const;
 
   const EvolutionConfig& config_;
   Evaluator& evaluator_;
+  long last_distinct_ = 0;
 };
 
 }  // namespace korevo::evolve
