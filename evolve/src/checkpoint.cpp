@@ -1,15 +1,10 @@
 #include "korevo/evolve/checkpoint.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "korevo/config/file_write.hpp"
 #include "korevo/config/provenance.hpp"
 #include "korevo/core/program_text.hpp"
 
@@ -54,38 +49,6 @@ GenerationStats stats_from(const json& j) {
 
 }  // namespace
 
-bool write_file_atomically(const std::string& path, const std::string& text, std::string& err) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return fail(err, tmp + ": " + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      return fail(err, tmp + ": " + why);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  const bool synced = ::fsync(fd) == 0;
-  const int sync_errno = errno;
-  if (::close(fd) != 0 || !synced) {
-    const std::string why = std::strerror(synced ? errno : sync_errno);
-    std::remove(tmp.c_str());
-    return fail(err, tmp + ": " + why);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) return fail(err, path + ": " + std::strerror(errno));
-  const std::string dir = std::filesystem::path(path).parent_path().string();
-  const int dfd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {  // the rename itself reaches the disk
-    ::fsync(dfd);
-    ::close(dfd);
-  }
-  return true;
-}
-
 bool save_checkpoint(const std::string& dir, const EvolutionState& s, const CheckpointMeta& meta, std::string& err) {
   json body;
   body["format"] = kFormat;
@@ -109,7 +72,7 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
   const std::string text = body.dump();
   json whole = body;
   whole["checksum"] = config::hash_hex(text);
-  return write_file_atomically(dir + "/" + kCheckpointFile, whole.dump(1) + "\n", err);
+  return config::write_file_atomically(dir + "/" + kCheckpointFile, whole.dump(1) + "\n", err);
 }
 
 bool load_checkpoint(const std::string& path, EvolutionState& s, CheckpointMeta& meta, std::string& err) {

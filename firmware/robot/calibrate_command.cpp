@@ -1,11 +1,8 @@
 // korevo-robot calibrate and hil: the measurements behind the twin's models
 // (docs/calibration.md).
-#include <fcntl.h>
 #include <sys/utsname.h>
-#include <unistd.h>
 #include <time.h>
 
-#include <cerrno>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -14,6 +11,7 @@
 #include "command_args.hpp"
 #include "commands.hpp"
 #include "hil_server.hpp"
+#include "korevo/config/file_write.hpp"
 #include "korevo/hil/connection.hpp"
 #include "robot_run.hpp"
 
@@ -30,25 +28,10 @@ std::vector<std::pair<std::string, std::string>> machine_meta(const config::Robo
           {"profile", setup.profile_path}};
 }
 
-// Temporary file, fsync, rename: a samples file is whole or absent, even if
-// the robot's power goes.
+// Whole or absent, even if the robot's power goes.
 bool write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return false;
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    done += static_cast<std::size_t>(n);
-  }
-  const bool ok = done == text.size() && ::fsync(fd) == 0;
-  if (::close(fd) != 0 || !ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return false;
-  }
-  return true;
+  std::string err;
+  return config::write_file_atomically(path, text, err);
 }
 
 std::uint32_t clock_resolution_ns() {

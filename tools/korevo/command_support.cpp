@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "korevo/config/file_write.hpp"
 #include "korevo/core/program_text.hpp"
-#include "korevo/evolve/checkpoint.hpp"
 
 namespace korevo::cli {
 
@@ -45,7 +45,7 @@ void make_folder_or_throw(const std::string& dir) {
 
 void write_file_or_throw(const std::string& path, const std::string& text) {
   std::string err;
-  if (!evolve::write_file_atomically(path, text, err)) throw CommandError(err);
+  if (!config::write_file_atomically(path, text, err)) throw CommandError(err);
 }
 
 void write_checked_or_throw(const std::string& path, const std::string& text,

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "commands.hpp"
+#include "korevo/config/file_write.hpp"
 #include "korevo/config/provenance.hpp"
 #include "korevo/core/program_text.hpp"
 #include "korevo/desktop/cameras.hpp"
@@ -49,7 +50,7 @@ void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
   std::string err;
   char name[64];
   std::snprintf(name, sizeof name, "/best/gen-%03d.kvp", s.generation);
-  if (!evolve::write_file_atomically(dir_ + name, program_file(s, s.generation), err)) throw CommandError(err);
+  if (!config::write_file_atomically(dir_ + name, program_file(s, s.generation), err)) throw CommandError(err);
   std::string csv =
       "generation,stage,best,mean,sd,best_visited,mean_depth,max_depth,mean_size,max_size,evaluations,failures,"
       "wall_s\n";
@@ -60,12 +61,12 @@ void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
                   g.max_size, g.evaluations, g.failures, g.wall_s);
     csv += line;
   }
-  if (!evolve::write_file_atomically(dir_ + "/stats.csv", csv, err)) throw CommandError(err);
+  if (!config::write_file_atomically(dir_ + "/stats.csv", csv, err)) throw CommandError(err);
 }
 
 void EvolveOutput::write_final(const evolve::EvolutionState& s) {
   std::string err;
-  if (!evolve::write_file_atomically(dir_ + "/best.kvp", program_file(s, s.generation), err)) throw CommandError(err);
+  if (!config::write_file_atomically(dir_ + "/best.kvp", program_file(s, s.generation), err)) throw CommandError(err);
   // Figure 5: fitness, depth and size against generation, by gnuplot.
   const std::string script = dir_ + "/plots.gp";
   {

@@ -29,8 +29,4 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& state, const 
                      std::string& err);
 bool load_checkpoint(const std::string& path, EvolutionState& state, CheckpointMeta& meta, std::string& err);
 
-// Writes `text` to `path` atomically (temporary file, fsync, rename, fsync
-// of the folder).
-bool write_file_atomically(const std::string& path, const std::string& text, std::string& err);
-
 }  // namespace korevo::evolve
