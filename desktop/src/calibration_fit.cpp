@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "korevo/desktop/motor_model.hpp"
+#include "korevo/hal/motors.hpp"
 
 namespace korevo::desktop {
 namespace {
@@ -245,11 +246,6 @@ std::string profile_comparison(const ProfileFit& fit, long pixels) {
 
 namespace {
 
-// A register difference that survives the 32-bit counter wrapping.
-std::int32_t counts_delta(std::int32_t now, std::int32_t before) {
-  return static_cast<std::int32_t>(static_cast<std::uint32_t>(now) - static_cast<std::uint32_t>(before));
-}
-
 // Mean squared difference between the simulated and the measured positions
 // (m, from the first sample) of one wheel, under parameters
 // p = {gain, log lag, log acceleration, latency}.
@@ -352,7 +348,7 @@ bool fit_motors(const calibration::MotorSamples& ms, double max_speed, MotorFit&
     auto set_point = [&](std::size_t k) { return wheel ? s[k].right_q16 : s[k].left_q16; };
     std::vector<double> measured_m(s.size(), 0.0);
     for (std::size_t k = 1; k < s.size(); ++k)
-      measured_m[k] = measured_m[k - 1] + counts_delta(counts(k), counts(k - 1)) / ms.counts_per_m;
+      measured_m[k] = measured_m[k - 1] + hal::counts_delta(counts(k), counts(k - 1)) / ms.counts_per_m;
     // The gain first, from the settled part of each hold (0.4 s after the
     // set point changed): least squares of measured on commanded speed.
     double sxy = 0, sxx = 0;

@@ -1,9 +1,8 @@
 // korevo fit-profile and fit-motors: the robot's calibration samples
 // (korevo-robot calibrate) fitted into a measured cost profile and a robot
 // description with the motors' measured parameters (docs/calibration.md).
+#include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <memory>
 #include <sstream>
 

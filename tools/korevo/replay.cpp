@@ -17,6 +17,7 @@
 #include "korevo/core/program_text.hpp"
 #include "korevo/desktop/cameras.hpp"
 #include "korevo/desktop/run.hpp"
+#include "korevo/hal/motors.hpp"
 #include "plot.hpp"
 
 namespace korevo::cli {
@@ -66,12 +67,8 @@ void add_replay_command(CLI::App& app) {
     for (std::size_t i = 0; i < recs.size(); ++i) {
       const controller::TelemetryRecord& r = recs[i];
       if (i > 0) {
-        // Register differences that survive the 32-bit counters wrapping.
-        auto delta = [](std::int32_t now, std::int32_t before) {
-          return static_cast<std::int32_t>(static_cast<std::uint32_t>(now) - static_cast<std::uint32_t>(before));
-        };
-        const double dl = delta(r.odometry_left, recs[i - 1].odometry_left) / robot.counts_per_m;
-        const double dr = delta(r.odometry_right, recs[i - 1].odometry_right) / robot.counts_per_m;
+        const double dl = hal::counts_delta(r.odometry_left, recs[i - 1].odometry_left) / robot.counts_per_m;
+        const double dr = hal::counts_delta(r.odometry_right, recs[i - 1].odometry_right) / robot.counts_per_m;
         const double dh = (dr - dl) / robot.wheelbase_m, ds = (dl + dr) / 2;
         x += ds * std::cos(heading + dh / 2);
         y += ds * std::sin(heading + dh / 2);

@@ -10,6 +10,12 @@ struct Odometry {
   std::int64_t time_us = 0;          // when they were read
 };
 
+// The change of a position register between two reads, correct across the
+// 32-bit counter wrapping (and free of signed overflow).
+inline std::int32_t counts_delta(std::int32_t now, std::int32_t before) {
+  return static_cast<std::int32_t>(static_cast<std::uint32_t>(now) - static_cast<std::uint32_t>(before));
+}
+
 class Motors {
  public:
   virtual ~Motors() = default;
