@@ -87,11 +87,7 @@ grep -q "no .pgm frames" "$work/noframes.txt"
 [ "$(wc -l < "$work/replay/robot.csv")" -eq 301 ]
 [ -s "$work/replay/twin.csv" ] && [ -s "$work/replay/replay.png" ]
 # 299 steps of 1/30 s at 1 rad/s: the odometry's heading turned 9.97 rad from the start.
-python3 - "$work/replay/robot.csv" <<'PY'
-import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
-turned = float(rows[-1]["heading_rad"]) - float(rows[0]["heading_rad"])
-assert abs(turned - 299 / 30) < 0.02, turned
-PY
+awk -F, 'NR == 2 { first = $4 } END { d = $4 - first - 299 / 30; if (d < -0.02 || d > 0.02) { print "turned " $4 - first; exit 1 } }' \
+  "$work/replay/robot.csv"
 grep -q "the commands part at" "$work/replay.txt"
 echo "calibration: profile fitted, 3 HIL runs bit-identical, replay written"
