@@ -8,12 +8,21 @@
 
 namespace korevo::desktop {
 
+std::uint64_t domain_seed(LineDomain domain, std::uint64_t seed) {
+  constexpr std::uint64_t kLow = ~(std::uint64_t{3} << 62);
+  return (Rng::derive(seed, 0xD0A1, static_cast<std::uint64_t>(domain)).next() & kLow) |
+         (static_cast<std::uint64_t>(domain) << 62);
+}
+
+LineDomain seed_domain(std::uint64_t seed) { return static_cast<LineDomain>(seed >> 62); }
+
 Scenario make_scenario(std::uint64_t seed, int run, const WorldConfig& config) {
   const std::uint64_t run_seed = Rng::derive(seed, static_cast<std::uint64_t>(run)).next();
-  World world = generate_world(Rng::derive(run_seed, 1).next(), config);
-  LineIndex index(world);
   Rng start_rng = Rng::derive(run_seed, 2);
-  return Scenario{run_seed, std::move(world), std::move(index), random_start(start_rng)};
+  const Pose start = random_start(start_rng, config);
+  World world = generate_world(Rng::derive(run_seed, 1).next(), config, start);
+  LineIndex index(world);
+  return Scenario{run_seed, std::move(world), std::move(index), start};
 }
 
 hal::SimulatedCameraTiming camera_timing(const RobotModel& robot) {

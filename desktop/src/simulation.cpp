@@ -21,10 +21,11 @@ double gaussian(Rng& rng) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
 }
 
-Pose random_start(Rng& rng) {
+Pose random_start(Rng& rng, const WorldConfig& world) {
   Pose p;
-  p.x = std::clamp(0.3 * gaussian(rng), -0.75, 0.75);
-  p.y = std::clamp(0.3 * gaussian(rng), -0.75, 0.75);
+  const double sd = world.start_sd_m, clamp = world.start_clamp_m;
+  p.x = std::clamp(sd * gaussian(rng), -clamp, clamp);
+  p.y = std::clamp(sd * gaussian(rng), -clamp, clamp);
   p.heading = -M_PI + 2 * M_PI * rng.unit();
   return p;
 }
@@ -137,13 +138,12 @@ void Simulation::capture(std::uint32_t sequence) {
 void Simulation::render(std::uint32_t sequence, std::uint8_t* yuv) {
   camera_.render_yuv420(captured_[sequence % kCaptureHistory], view_, yuv);
   ++stats_.frames_used;
-  const NoiseConfig& n = config_.noise;
-  if (!n.enabled || n.camera_noise_sd <= 0) return;
+  if (!config_.noise.enabled || view_.camera_noise_sd <= 0) return;
   // Triangular noise from two uniform bytes: a + b - 255 has sd 255 / sqrt(6).
   // The frame's own stream, so a frame's noise does not depend on which
   // frames the program skipped.
   Rng rng = Rng::derive(camera_rng_.state()[0], kCameraStream, sequence);
-  const int scale_q8 = static_cast<int>(std::lround(n.camera_noise_sd / (255.0 / std::sqrt(6.0)) * 256));
+  const int scale_q8 = static_cast<int>(std::lround(view_.camera_noise_sd / (255.0 / std::sqrt(6.0)) * 256));
   const int pixels = robot_.camera.width * robot_.camera.height;
   for (int i = 0; i < pixels; i += 4) {
     std::uint64_t bits = rng.next();

@@ -4,13 +4,15 @@
 #include <cmath>
 
 #include "korevo/core/random.hpp"
+#include "korevo/desktop/simulation.hpp"
 
 namespace korevo::desktop {
 namespace {
 
 double uniform(Rng& rng, double lo, double hi) { return lo + (hi - lo) * rng.unit(); }
 
-NurbsCurve random_line(Rng& rng, const WorldConfig& c) {
+// The search scenario: a line on a ring around the centre.
+NurbsCurve ring_line(Rng& rng, const WorldConfig& c) {
   // Control points on a noisy arc around the centre: a start angle, a sweep,
   // and for each point a radius, all uniform in their ranges.
   const double start = uniform(rng, 0.0, 2 * M_PI);
@@ -27,11 +29,45 @@ NurbsCurve random_line(Rng& rng, const WorldConfig& c) {
   return NurbsCurve::clamped_uniform(std::move(control), std::move(weights), 3);
 }
 
+// The paper scenario: the line begins at the robot's start and walks
+// through the centre region. Its first direction is the robot's heading, give
+// or take start_heading_sd_deg; each later control point turns the walk by
+// up to turn_max_deg, and beyond region_m from the centre the walk turns back
+// towards it, so that the line stays "around the center region" (section 3).
+NurbsCurve walk_line(Rng& rng, const WorldConfig& c, const Pose& start) {
+  const double offset_angle = uniform(rng, 0.0, 2 * M_PI), offset = uniform(rng, 0.0, c.line_start_offset_m);
+  Vec2 p(start.x + offset * std::cos(offset_angle), start.y + offset * std::sin(offset_angle));
+  double heading = start.heading + c.line_start_heading_sd_deg * M_PI / 180 * gaussian(rng);
+  const double turn_max = c.line_turn_max_deg * M_PI / 180;
+  std::vector<Vec2> control{p};
+  std::vector<double> weights{uniform(rng, c.line_weight_min, c.line_weight_max)};
+  for (int i = 1; i < c.line_control_points; ++i) {
+    const double step = uniform(rng, c.line_step_min_m, c.line_step_max_m);
+    if (i > 1) heading += uniform(rng, -turn_max, turn_max);
+    Vec2 next = p + step * Vec2(std::cos(heading), std::sin(heading));
+    const double to_centre = std::atan2(-p.y(), -p.x());
+    if (next.norm() > c.line_region_m) {
+      // Turn towards the centre by as much as the walk may turn.
+      heading += std::clamp(std::remainder(to_centre - heading, 2 * M_PI), -turn_max, turn_max);
+      next = p + step * Vec2(std::cos(heading), std::sin(heading));
+    }
+    if (next.cwiseAbs().maxCoeff() > c.floor_size_m / 2 - 0.15) {
+      // Never off the floor: straight for the centre, at most as far as it.
+      heading = to_centre;
+      next = p + std::min(step, p.norm()) * Vec2(std::cos(heading), std::sin(heading));
+    }
+    p = next;
+    control.push_back(p);
+    weights.push_back(uniform(rng, c.line_weight_min, c.line_weight_max));
+  }
+  return NurbsCurve::clamped_uniform(std::move(control), std::move(weights), 3);
+}
+
 }  // namespace
 
-World generate_world(std::uint64_t seed, const WorldConfig& c) {
+World generate_world(std::uint64_t seed, const WorldConfig& c, const Pose& start) {
   Rng rng(seed);
-  World w{random_line(rng, c), {}, {}, {}, c, seed};
+  World w{c.scenario == ScenarioKind::Paper ? walk_line(rng, c, start) : ring_line(rng, c), {}, {}, {}, c, seed};
   const double length = w.line.length();
   for (int k = 0; k <= c.segments; ++k) w.segment_u.push_back(w.line.parameter_at(length * k / c.segments));
   for (int k = 0; k < c.segments; ++k)

@@ -59,6 +59,7 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
   body["profile"] = meta.profile;
   body["robot_hash"] = meta.robot_hash;
   body["profile_hash"] = meta.profile_hash;
+  body["world_hash"] = meta.world_hash;
   body["generation"] = s.generation;
   body["evaluations"] = s.evaluations;
   json pop = json::array();
@@ -99,6 +100,7 @@ bool load_checkpoint(const std::string& path, EvolutionState& s, CheckpointMeta&
     m.profile = body.at("profile").get<std::string>();
     m.robot_hash = body.at("robot_hash").get<std::string>();
     m.profile_hash = body.at("profile_hash").get<std::string>();
+    m.world_hash = body.value("world_hash", std::string());  // empty: a run from before world files
     m.korevo_version = body.at("korevo").get<std::string>();
     r.generation = body.at("generation").get<int>();
     r.evaluations = body.at("evaluations").get<long>();

@@ -14,9 +14,11 @@ constexpr std::uint64_t kScenarioStream = 0x5CE7A410;
 GenerationWork make_generation_work(const EvolutionConfig& c, const desktop::RobotModel& robot, int generation) {
   GenerationWork w;
   w.generation = generation;
-  const std::uint64_t seed = Rng::derive(c.seed, kScenarioStream, static_cast<std::uint64_t>(generation)).next();
-  for (int k = 0; k < c.runs; ++k) w.scenarios.push_back(desktop::make_scenario(seed, k));
-  w.view = stage_view(c, generation, w.scenarios.front().world.config);
+  const std::uint64_t seed = desktop::domain_seed(
+      desktop::LineDomain::Training,
+      Rng::derive(c.seed, kScenarioStream, static_cast<std::uint64_t>(generation)).next());
+  for (int k = 0; k < c.runs; ++k) w.scenarios.push_back(desktop::make_scenario(seed, k, c.world));
+  w.view = stage_view(c, generation);
   if (c.camera == "planar")
     for (const desktop::Scenario& s : w.scenarios)
       w.shared_cameras.push_back(desktop::make_view_camera("planar", s.world, robot.camera));

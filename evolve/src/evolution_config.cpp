@@ -15,16 +15,13 @@ int EvolutionConfig::children() const {
   return std::max(1, static_cast<int>(std::lround(c)));
 }
 
-const char* stage_name(const EvolutionConfig& c, int g) {
-  if (g < c.black_background_from) return g >= c.fog_from ? "gray+fog" : "gray";
-  return g >= c.fog_from ? "black+fog" : "black";
+desktop::Stage stage_of(const EvolutionConfig& c, int g) {
+  if (g < c.black_background_from) return desktop::Stage::Gray;
+  return g >= c.fog_from ? desktop::Stage::BlackFog : desktop::Stage::Black;
 }
 
-desktop::ViewSettings stage_view(const EvolutionConfig& c, int g, const desktop::WorldConfig& world) {
-  desktop::ViewSettings v;
-  v.background_gray = g < c.black_background_from ? world.background_gray_medium : world.background_gray_black;
-  v.fog = g >= c.fog_from;
-  return v;
+desktop::ViewSettings stage_view(const EvolutionConfig& c, int g) {
+  return desktop::stage_view(c.world, stage_of(c, g));
 }
 
 namespace {
@@ -129,27 +126,34 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("enabled", n.enabled);
     s.get("motor_gain_run_sd", n.motor_gain_run_sd);
     s.get("motor_gain_step_sd", n.motor_gain_step_sd);
-    s.get("camera_noise_sd", n.camera_noise_sd);
     s.get("pose_jitter_m", n.pose_jitter_m);
     s.get("heading_jitter_deg", n.heading_jitter_deg);
-    range(s, n.motor_gain_run_sd >= 0 && n.motor_gain_step_sd >= 0 && n.camera_noise_sd >= 0 &&
+    range(s, n.motor_gain_run_sd >= 0 && n.motor_gain_step_sd >= 0 &&
                  n.pose_jitter_m >= 0 && n.heading_jitter_deg >= 0,
           "noise: deviations must not be negative");
   });
   section("stages", [&](Table& s) {
     s.get("black_background_from", c.black_background_from);
     s.get("fog_from", c.fog_from);
-    range(s, c.black_background_from >= 0 && c.fog_from >= 0, "stages: generations must not be negative");
+    range(s, c.black_background_from >= 0 && c.fog_from >= c.black_background_from,
+          "stages: 0 <= black_background_from <= fog_from is required (the paper's gray, black, black + fog)");
   });
+  section("world", [&](Table& s) { s.get("file", c.world_file); });
   section("robot", [&](Table& s) {
     s.get("description", c.robot);
     s.get("profile", c.profile);
   });
   c.robot = config::resolve_path(name, c.robot);
   c.profile = config::resolve_path(name, c.profile);
+  if (!c.world_file.empty()) c.world_file = config::resolve_path(name, c.world_file);
   if (!t.ok()) return false;
   t.finish();
-  return t.ok();
+  if (!t.ok()) return false;
+  if (!c.world_file.empty() && !desktop::load_world(c.world_file, c.world, err)) {
+    err.message = name + ": world.file: " + err.message;
+    return false;
+  }
+  return true;
 }
 
 bool load_evolution_config(const std::string& path, EvolutionConfig& out, ConfigError& err) {

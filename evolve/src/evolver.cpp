@@ -25,7 +25,7 @@ GenerationStats Evolver::summarise(const EvolutionState& s, int generation, long
                                    double wall_s) const {
   GenerationStats g;
   g.generation = generation;
-  g.stage = stage_name(config_, generation);
+  g.stage = desktop::stage_name(stage_of(config_, generation));
   const double n = static_cast<double>(s.population.size());
   double sum = 0, sum2 = 0, depth = 0, size = 0;
   for (std::size_t i = 0; i < s.population.size(); ++i) {

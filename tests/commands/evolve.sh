@@ -24,7 +24,7 @@ for f in stats.csv best.kvp best/gen-000.kvp best/gen-003.kvp checkpoint.json pa
   [ -s "$work/one/$f" ] || { echo "missing $f"; exit 1; }
 done
 [ "$(wc -l < "$work/one/stats.csv")" -eq 5 ] || { echo "stats.csv: expected 4 generations"; exit 1; }
-grep -q "^; korevo-provenance config=[0-9a-f]* robot=[0-9a-f]* profile=[0-9a-f]* seed=7 generation=3$" "$work/one/best.kvp"
+grep -q "^; korevo-provenance config=[0-9a-f]* robot=[0-9a-f]* profile=[0-9a-f]* world=[0-9a-f]* seed=7 generation=3$" "$work/one/best.kvp"
 cut -d, -f2 "$work/one/stats.csv" | tr '\n' ' ' | grep -q "stage gray black black+fog black+fog" \
   || { echo "stages do not switch as configured"; cat "$work/one/stats.csv"; exit 1; }
 # The best program loads in the evaluator as it is, and says when the robot

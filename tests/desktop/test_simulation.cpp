@@ -217,7 +217,9 @@ TEST(Noise, CameraNoiseIsPerFrameAndBounded) {
   FlatCamera camera;
   SimulationConfig c;
   c.noise.enabled = true;
-  Simulation sim(index, camera, RobotModel{}, {}, c, Pose{}, 9);
+  ViewSettings view;
+  view.camera_noise_sd = 2.0;
+  Simulation sim(index, camera, RobotModel{}, view, c, Pose{}, 9);
   const std::size_t bytes = yuv420_bytes(160, 120, 160);
   std::vector<std::uint8_t> f0(bytes), f1(bytes), f0_again(bytes);
   sim.capture(0);
@@ -229,7 +231,7 @@ TEST(Noise, CameraNoiseIsPerFrameAndBounded) {
   EXPECT_NE(f0, f1);
   double sum2 = 0;
   for (int i = 0; i < 160 * 120; ++i) sum2 += (f0[i] - 128.0) * (f0[i] - 128.0);
-  EXPECT_NEAR(std::sqrt(sum2 / (160 * 120)), c.noise.camera_noise_sd, 0.3);
+  EXPECT_NEAR(std::sqrt(sum2 / (160 * 120)), view.camera_noise_sd, 0.3);
 }
 
 }  // namespace

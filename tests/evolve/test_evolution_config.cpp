@@ -44,15 +44,16 @@ TEST(EvolutionConfig, PaperConfigurationIsTableOne) {
 TEST(EvolutionConfig, StagesSwitchAtFifteenAndThirty) {
   const EvolutionConfig c;
   const desktop::WorldConfig w;
-  EXPECT_STREQ(stage_name(c, 0), "gray");
-  EXPECT_STREQ(stage_name(c, 14), "gray");
-  EXPECT_STREQ(stage_name(c, 15), "black");
-  EXPECT_STREQ(stage_name(c, 29), "black");
-  EXPECT_STREQ(stage_name(c, 30), "black+fog");
-  EXPECT_EQ(stage_view(c, 14, w).background_gray, w.background_gray_medium);
-  EXPECT_EQ(stage_view(c, 15, w).background_gray, w.background_gray_black);
-  EXPECT_FALSE(stage_view(c, 29, w).fog);
-  EXPECT_TRUE(stage_view(c, 30, w).fog);
+  EXPECT_STREQ(desktop::stage_name(stage_of(c, 0)), "gray");
+  EXPECT_STREQ(desktop::stage_name(stage_of(c, 14)), "gray");
+  EXPECT_STREQ(desktop::stage_name(stage_of(c, 15)), "black");
+  EXPECT_STREQ(desktop::stage_name(stage_of(c, 29)), "black");
+  EXPECT_STREQ(desktop::stage_name(stage_of(c, 30)), "black+fog");
+  EXPECT_EQ(stage_view(c, 14).background_gray, w.background_gray_medium);
+  EXPECT_EQ(stage_view(c, 15).background_gray, w.background_gray_black);
+  EXPECT_FALSE(stage_view(c, 29).fog);
+  EXPECT_TRUE(stage_view(c, 30).fog);
+  EXPECT_EQ(stage_view(c, 30).fog_end_m, w.fog_end_m);
 }
 
 TEST(EvolutionConfig, ChildrenCountIsAParameter) {

@@ -1,11 +1,14 @@
 #include "command_support.hpp"
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "commands.hpp"
 #include "korevo/config/file_write.hpp"
+#include "korevo/config/provenance.hpp"
 #include "korevo/core/program_text.hpp"
 
 namespace korevo::cli {
@@ -60,6 +63,47 @@ void write_checked_or_throw(const std::string& path, const std::string& text,
   std::error_code ec;
   std::filesystem::rename(draft, path, ec);
   if (ec) throw CommandError(path + ": " + ec.message());
+}
+
+void WorldOptions::declare(CLI::App* cmd, const char* default_background) {
+  background = default_background;
+  cmd->add_option("--world", file, "world file (configs/worlds/*.toml: floor, spots, line, scenario, fog, camera "
+                                   "noise; default: the built-in paper world)");
+  cmd->add_option("--scenario", scenario, "paper (the line begins at the robot) or search (the line lies on a ring "
+                                          "around the robot's start); default: the world file's")
+      ->check(CLI::IsMember({"paper", "search"}));
+  cmd->add_option("--background", background, "outside the floor: gray (first stage) or black")
+      ->check(CLI::IsMember({"gray", "black"}))->capture_default_str();
+  cmd->add_flag("--fog", fog, "linear fog towards the background with depth (the last stage; needs --background black "
+                              "to be the paper's)");
+}
+
+desktop::WorldConfig WorldOptions::load() const {
+  desktop::WorldConfig world;
+  config::ConfigError err;
+  if (!file.empty() && !desktop::load_world(file, world, err)) throw CommandError(err.message);
+  if (!scenario.empty()) desktop::parse_scenario(scenario, world.scenario);
+  return world;
+}
+
+void warn_world_provenance(const std::string& program_path, const desktop::WorldConfig& world) {
+  std::ifstream f(program_path, std::ios::binary);
+  std::string head(4096, '\0');
+  f.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, f.gcount())));
+  const config::Provenance p = config::read_provenance(head);
+  const std::string here = desktop::world_hash(world);
+  if (!p.world.empty() && p.world != here)
+    std::fprintf(stderr, "warning: %s was evolved in another world (hash %s; this one is %s)\n",
+                 program_path.c_str(), p.world.c_str(), here.c_str());
+}
+
+desktop::Stage WorldOptions::stage() const {
+  if (background == "gray") {
+    if (fog) throw CommandError("--fog with --background gray is no stage of the paper's: use --background black --fog");
+    return desktop::Stage::Gray;
+  }
+  return fog ? desktop::Stage::BlackFog : desktop::Stage::Black;
 }
 
 }  // namespace korevo::cli

@@ -3,6 +3,7 @@
 // robot description, a program, a file or a telemetry ring, make the output
 // folder, write a file atomically. Each throws CommandError with a message
 // that names the file.
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "korevo/config/config.hpp"
 #include "korevo/controller/telemetry.hpp"
 #include "korevo/core/program.hpp"
+#include "korevo/desktop/world.hpp"
 
 namespace korevo::cli {
 
@@ -25,5 +27,22 @@ void write_file_or_throw(const std::string& path, const std::string& text);
 // why not otherwise): a file that would not load never replaces one.
 void write_checked_or_throw(const std::string& path, const std::string& text,
                             const std::function<bool(const std::string& file, std::string& why)>& check);
+
+// The world options every command that builds a world declares: the world
+// file, the scenario and the stage. The file wins over the built-in
+// defaults (configs/worlds/paper.toml), an option over the file.
+struct WorldOptions {
+  std::string file;                  // empty: the built-in defaults
+  std::string scenario;              // empty: the file's
+  std::string background = "gray";   // gray (first stage) or black
+  bool fog = false;
+  void declare(CLI::App* cmd, const char* default_background = "gray");
+  desktop::WorldConfig load() const;  // throws CommandError naming the file and key
+  desktop::Stage stage() const;
+};
+
+// Warns on stderr when the program's provenance names another world than
+// `world` (a program evolved in one world, run in another).
+void warn_world_provenance(const std::string& program_path, const desktop::WorldConfig& world);
 
 }  // namespace korevo::cli

@@ -19,7 +19,8 @@ namespace korevo::cli {
 
 void add_compare_frames_command(CLI::App& app) {
   struct Options {
-    std::string dir, config = config::kDefaultRobotPath, out = "compare-frames-out", background = "black";
+    std::string dir, config = config::kDefaultRobotPath, out = "compare-frames-out";
+    WorldOptions world;
     std::uint64_t seed = 1;
     int frames = 20;
   };
@@ -31,8 +32,7 @@ void add_compare_frames_command(CLI::App& app) {
   cmd->add_option("--frames", o->frames, "frames to render, looking along a seeded line")->check(CLI::Range(1, 1000))
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the rendered line and views")->capture_default_str();
-  cmd->add_option("--background", o->background, "outside the floor: gray or black")
-      ->check(CLI::IsMember({"gray", "black"}))->capture_default_str();
+  o->world.declare(cmd, "black");
   cmd->add_option("--config", o->config, "robot description (camera geometry)")->capture_default_str();
   cmd->add_option("--out", o->out, "folder for side-by-side.png (robot frames left, rendered right)")
       ->capture_default_str();
@@ -54,10 +54,8 @@ void add_compare_frames_command(CLI::App& app) {
       if (g.width < 3 || g.height < 3) throw CommandError(n + ": smaller than 3x3");
       captured.push_back(std::move(g));
     }
-    const desktop::Scenario sn = desktop::make_scenario(o->seed, 0);
-    desktop::ViewSettings view;
-    view.background_gray =
-        o->background == "black" ? sn.world.config.background_gray_black : sn.world.config.background_gray_medium;
+    const desktop::Scenario sn = desktop::make_scenario(o->seed, 0, o->world.load());
+    const desktop::ViewSettings view = desktop::stage_view(sn.world.config, o->world.stage());
     auto camera = desktop::make_view_camera("planar", sn.world, robot.camera);
     const std::vector<desktop::GrayImage> rendered =
         desktop::render_line_views(sn.world, *camera, view, o->frames, o->seed);
@@ -73,12 +71,12 @@ void add_compare_frames_command(CLI::App& app) {
     std::printf("%-26s %10.2f %10.2f\n", "noise sd (gray levels)", a.noise, b.noise);
     std::printf("%-26s %10.3f %10.3f\n", "edge sharpness (/px)", a.sharpness, b.sharpness);
     const desktop::WorldConfig& wc = sn.world.config;
-    std::printf("\nsuggested world settings (desktop::WorldConfig, desktop::NoiseConfig):\n");
-    std::printf("  floor_gray = %d            (now %d)\n", c.floor_gray, wc.floor_gray);
-    std::printf("  spot_gray_min, max = %d, %d  (now %d, %d)\n", c.spot_gray_min, c.spot_gray_max, wc.spot_gray_min,
-                wc.spot_gray_max);
-    std::printf("  line_gray = %d             (now %d)\n", c.line_gray, wc.line_gray);
-    std::printf("  camera_noise_sd = %.1f       (the twin's frames carry %.1f without noise)\n", c.camera_noise_sd,
+    std::printf("\nsuggested world settings (the world file's keys):\n");
+    std::printf("  floor.gray = %d            (now %d)\n", c.floor_gray, wc.floor_gray);
+    std::printf("  spots.gray_min, gray_max = %d, %d  (now %d, %d)\n", c.spot_gray_min, c.spot_gray_max,
+                wc.spot_gray_min, wc.spot_gray_max);
+    std::printf("  line.gray = %d             (now %d)\n", c.line_gray, wc.line_gray);
+    std::printf("  camera.noise_sd = %.1f       (the twin's frames carry %.1f without noise)\n", c.camera_noise_sd,
                 b.noise);
     if (c.blur_sigma > 0)
       std::printf("  blur: a Gaussian of sigma %.2f px matches the robot's edges (the twin renders without blur)\n",

@@ -121,6 +121,11 @@ void add_evolve_command(CLI::App& app) {
     if (resuming && (robot_hash != meta.robot_hash || profile_hash != meta.profile_hash))
       throw CommandError("evolve --resume: " + cfg.robot + " or " + setup.profile_path +
                          " changed since the run started (their hashes differ from the checkpoint's)");
+    const std::string world_hash = desktop::world_hash(cfg.world);
+    if (resuming && world_hash != meta.world_hash)
+      throw CommandError("evolve --resume: the world (" + (cfg.world_file.empty() ? "built-in" : cfg.world_file) +
+                         ", hash " + world_hash + ") is not the one the run started in (hash " + meta.world_hash + ")");
+    meta.world_hash = world_hash;
     meta.seed = cfg.seed;
     meta.profile = cfg.profile;
     meta.robot_hash = robot_hash;

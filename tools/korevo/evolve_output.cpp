@@ -35,6 +35,7 @@ std::string EvolveOutput::program_file(const evolve::EvolutionState& s, int gene
   p.config = config::hash_hex(meta_.config_text);
   p.robot = meta_.robot_hash;
   p.profile = meta_.profile_hash;
+  p.world = meta_.world_hash;
   p.seed = config_.seed;
   p.generation = generation;
   char fit[160];
@@ -96,7 +97,9 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s) {
   const evolve::GenerationWork last = evolve::make_generation_work(config_, robot, s.generation);
   std::printf("the best individual on unseen lines:");
   for (int k = 0; k < 3; ++k) {
-    const desktop::Scenario sn = desktop::make_scenario(Rng::derive(config_.seed, 0x0A5EE9).next(), k);
+    const desktop::Scenario sn = desktop::make_scenario(
+        desktop::domain_seed(desktop::LineDomain::Validation, Rng::derive(config_.seed, 0x0A5EE9).next()), k,
+        config_.world);
     auto camera = desktop::make_view_camera(config_.camera, sn.world, robot.camera);
     desktop::SimulationConfig sc = config_.simulation;
     sc.record_trajectory = true;

@@ -32,12 +32,11 @@ double percentile(std::vector<double> v, double q) {
 
 void add_hil_command(CLI::App& app) {
   struct Options {
-    std::string robot, program, camera = "planar", background = "black", config = config::kDefaultRobotPath, profile,
-                                out = "hil-out", fit;
+    std::string robot, program, camera = "planar", config = config::kDefaultRobotPath, profile, out = "hil-out", fit;
+    WorldOptions world;
     std::uint64_t seed = 1;
     double seconds = 20;
     int repeats = 1, timeout_ms = 10'000;
-    bool fog = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -49,9 +48,7 @@ void add_hil_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "seed of the line and the start (run 1 of korevo simulate's)")->capture_default_str();
   cmd->add_option("--camera", o->camera, "renderer: planar or osmesa")->check(CLI::IsMember({"planar", "osmesa"}))
       ->capture_default_str();
-  cmd->add_option("--background", o->background, "outside the floor: gray or black")
-      ->check(CLI::IsMember({"gray", "black"}))->capture_default_str();
-  cmd->add_flag("--fog", o->fog, "linear fog towards the background with depth");
+  o->world.declare(cmd, "black");
   cmd->add_option("--repeats", o->repeats, "evaluations the robot times per frame (a coarse robot clock)")
       ->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--timeout-ms", o->timeout_ms, "longest wait for each answer")->check(CLI::Range(100, 600000))
@@ -64,17 +61,16 @@ void add_hil_command(CLI::App& app) {
     const config::RobotSetup setup = load_setup_or_throw(o->config, o->profile);
     Program program;
     load_program_or_throw(o->program, program);
+    warn_world_provenance(o->program, o->world.load());
     hil::Endpoint at;
     std::string err;
     if (!hil::parse_endpoint(o->robot, at, err)) throw CommandError("--robot: " + err);
     make_folder_or_throw(o->out);
 
     const desktop::RobotModel robot = desktop::robot_model(setup.robot);
-    const desktop::Scenario sn = desktop::make_scenario(o->seed, 0);
-    desktop::ViewSettings view;
-    view.background_gray =
-        o->background == "black" ? sn.world.config.background_gray_black : sn.world.config.background_gray_medium;
-    view.fog = o->fog;
+    const desktop::WorldConfig world = o->world.load();
+    const desktop::Scenario sn = desktop::make_scenario(o->seed, 0, world);
+    const desktop::ViewSettings view = desktop::stage_view(world, o->world.stage());
     std::unique_ptr<desktop::ViewCamera> camera = desktop::make_view_camera(o->camera, sn.world, robot.camera);
     desktop::SimulationConfig sc;
     sc.seconds = o->seconds;

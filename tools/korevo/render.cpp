@@ -5,6 +5,7 @@
 #include <fstream>
 #include <memory>
 
+#include "command_support.hpp"
 #include "commands.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/core/yuv420.hpp"
@@ -15,9 +16,9 @@ namespace korevo::cli {
 
 void add_render_command(CLI::App& app) {
   struct Options {
-    std::string pose, camera = "planar", background = "gray", config = config::kDefaultRobotPath, out;
+    std::string pose, camera = "planar", config = config::kDefaultRobotPath, out;
     std::uint64_t seed = 1;
-    bool fog = false;
+    WorldOptions world;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("render", "Render the robot camera's view at a pose in a seeded world; writes "
@@ -27,9 +28,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "world seed")->capture_default_str();
   cmd->add_option("--camera", o->camera, "renderer: planar (ray-plane, fast) or osmesa (rasterised with OSMesa)")
       ->check(CLI::IsMember({"planar", "osmesa"}))->capture_default_str();
-  cmd->add_option("--background", o->background, "outside the floor: gray (first stage) or black")
-      ->check(CLI::IsMember({"gray", "black"}))->capture_default_str();
-  cmd->add_flag("--fog", o->fog, "linear fog towards the background with depth");
+  o->world.declare(cmd);
   cmd->add_option("--config", o->config, "robot description (camera geometry)")->capture_default_str();
   cmd->add_option("--out", o->out, "output: .png or .pgm (Y plane), or .yuv (YUV420 frame)")->required();
   cmd->callback([o] {
@@ -43,7 +42,8 @@ void add_render_command(CLI::App& app) {
     config::RobotDescription robot;
     config::ConfigError cerr;
     if (!config::load_robot(o->config, robot, cerr)) throw CommandError(cerr.message);
-    const desktop::World world = desktop::generate_world(o->seed);
+    const desktop::WorldConfig settings = o->world.load();
+    const desktop::World world = desktop::generate_world(o->seed, settings, pose);
     const config::CameraDescription& cd = robot.camera;
     const desktop::CameraGeometry geometry{cd.width, cd.height, cd.height_m, cd.tilt_deg, cd.hfov_deg, 0.0};
     std::unique_ptr<desktop::ViewCamera> camera;
@@ -52,10 +52,7 @@ void add_render_command(CLI::App& app) {
     } catch (const std::exception& e) {
       throw CommandError(std::string("render: ") + e.what());
     }
-    desktop::ViewSettings view;
-    view.background_gray = o->background == "black" ? world.config.background_gray_black
-                                                     : world.config.background_gray_medium;
-    view.fog = o->fog;
+    const desktop::ViewSettings view = desktop::stage_view(settings, o->world.stage());
     std::vector<std::uint8_t> frame(yuv420_bytes(cd.width, cd.height, cd.width));
     camera->render_yuv420(pose, view, frame.data());
     if (o->out.size() > 4 && o->out.compare(o->out.size() - 4, 4, ".yuv") == 0) {

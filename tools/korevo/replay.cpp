@@ -31,8 +31,8 @@ struct Series {
 
 void add_replay_command(CLI::App& app) {
   struct Options {
-    std::string telemetry, program, config = config::kDefaultRobotPath, profile, out = "replay-out",
-                                    background = "black";
+    std::string telemetry, program, config = config::kDefaultRobotPath, profile, out = "replay-out";
+    WorldOptions world;
     std::uint64_t seed = 1;
   };
   auto o = std::make_shared<Options>();
@@ -43,8 +43,7 @@ void add_replay_command(CLI::App& app) {
   cmd->add_option("--program", o->program, "the program the robot ran: simulate it too");
   cmd->add_option("--seed", o->seed, "seed of the simulated line and start (the robot's start is placed there)")
       ->capture_default_str();
-  cmd->add_option("--background", o->background, "outside the floor: gray or black")
-      ->check(CLI::IsMember({"gray", "black"}))->capture_default_str();
+  o->world.declare(cmd, "black");
   cmd->add_option("--config", o->config, "robot description")->capture_default_str();
   cmd->add_option("--profile", o->profile, "cost profile of the prediction (default: the robot description's)");
   cmd->add_option("--out", o->out, "folder for robot.csv, twin.csv, replay.gp and replay.png")->capture_default_str();
@@ -57,7 +56,8 @@ void add_replay_command(CLI::App& app) {
     make_folder_or_throw(o->out);
 
     const desktop::RobotModel robot = desktop::robot_model(setup.robot);
-    const desktop::Scenario sn = desktop::make_scenario(o->seed, 0);
+    const desktop::WorldConfig world = o->world.load();
+    const desktop::Scenario sn = desktop::make_scenario(o->seed, 0, world);
     const desktop::Pose start = o->program.empty() ? desktop::Pose{} : sn.start;
     const CostProfile& cost = setup.profile;
     const std::int64_t pixels = std::int64_t{robot.camera.width} * robot.camera.height;
@@ -108,9 +108,7 @@ void add_replay_command(CLI::App& app) {
     if (!o->program.empty()) {
       Program program;
       load_program_or_throw(o->program, program);
-      desktop::ViewSettings view;
-      view.background_gray =
-          o->background == "black" ? sn.world.config.background_gray_black : sn.world.config.background_gray_medium;
+      const desktop::ViewSettings view = desktop::stage_view(world, o->world.stage());
       auto camera = desktop::make_view_camera("planar", sn.world, robot.camera);
       desktop::SimulationConfig sc;
       sc.seconds = std::max(span, 0.1);

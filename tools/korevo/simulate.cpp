@@ -57,12 +57,12 @@ void write_csv(const std::string& path, const std::vector<desktop::TrajectoryPoi
 
 void add_simulate_command(CLI::App& app) {
   struct Options {
-    std::string program, camera = "planar", background = "gray", config = config::kDefaultRobotPath, profile,
-                                                   out = "simulate-out";
+    std::string program, camera = "planar", config = config::kDefaultRobotPath, profile, out = "simulate-out";
+    WorldOptions world;
     std::uint64_t seed = 1;
     int runs = 3;
     double seconds = 20;
-    bool fog = false, noise = false, video = false, food = false;
+    bool noise = false, video = false, food = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -76,9 +76,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--seconds", o->seconds, "test time of a run")->check(CLI::Range(0.1, 3600.0))->capture_default_str();
   cmd->add_option("--camera", o->camera, "renderer: planar (ray-plane, fast) or osmesa (rasterised with OSMesa)")
       ->check(CLI::IsMember({"planar", "osmesa"}))->capture_default_str();
-  cmd->add_option("--background", o->background, "outside the floor: gray (first stage) or black")
-      ->check(CLI::IsMember({"gray", "black"}))->capture_default_str();
-  cmd->add_flag("--fog", o->fog, "linear fog towards the background with depth");
+  o->world.declare(cmd);
   cmd->add_flag("--noise", o->noise, "Jakobi's noise envelope: motor gains, camera noise, pose jitter");
   cmd->add_flag("--food", o->food, "the food variant: each newly visited segment adds 0.1 s to the run");
   cmd->add_option("--config", o->config, "robot description")->capture_default_str();
@@ -88,8 +86,11 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_flag("--video", o->video, "also write the camera frames the program saw, run-K-camera.avi (MJPG)");
   cmd->callback([o] {
     const config::RobotSetup setup = load_setup_or_throw(o->config, o->profile);
+    const desktop::WorldConfig world = o->world.load();
+    const desktop::Stage stage = o->world.stage();
     Program program;
     load_program_or_throw(o->program, program);
+    warn_world_provenance(o->program, world);
     make_folder_or_throw(o->out);
 
     const desktop::RobotModel robot = desktop::robot_model(setup.robot);
@@ -99,18 +100,16 @@ void add_simulate_command(CLI::App& app) {
     sc.noise.enabled = o->noise;
     sc.food_seconds_per_segment = o->food ? 0.1 : 0.0;
     auto interpreter = std::make_unique<Interpreter>(setup.profile);
-    std::printf("program %s, %d runs of %.1f s, camera %s, background %s%s%s, profile %s\n", o->program.c_str(),
-                o->runs, o->seconds, o->camera.c_str(), o->background.c_str(), o->fog ? ", fog" : "",
-                o->noise ? ", noise" : "", setup.profile_path.c_str());
+    std::printf("program %s, %d runs of %.1f s, %s scenario, camera %s, background %s%s%s, profile %s, world %s\n",
+                o->program.c_str(), o->runs, o->seconds, desktop::scenario_name(world.scenario), o->camera.c_str(),
+                o->world.background.c_str(), o->world.fog ? ", fog" : "", o->noise ? ", noise" : "",
+                setup.profile_path.c_str(), desktop::world_hash(world).c_str());
     std::printf("%4s %8s %8s %8s %7s %7s %8s %8s %7s\n", "run", "line_m", "fitness", "oracle", "ratio", "frames",
                 "path_m", "near_s", "collin");
     double sum = 0, sum_oracle = 0, sum_near = 0, sum_collinear = 0;
     for (int k = 0; k < o->runs; ++k) {
-      const desktop::Scenario sn = desktop::make_scenario(o->seed, k);
-      desktop::ViewSettings view;
-      view.background_gray = o->background == "black" ? sn.world.config.background_gray_black
-                                                       : sn.world.config.background_gray_medium;
-      view.fog = o->fog;
+      const desktop::Scenario sn = desktop::make_scenario(o->seed, k, world);
+      const desktop::ViewSettings view = desktop::stage_view(world, stage);
       std::unique_ptr<desktop::ViewCamera> camera = desktop::make_view_camera(o->camera, sn.world, robot.camera);
       std::unique_ptr<RecordingCamera> recorder;
       desktop::ViewCamera* cam = camera.get();

@@ -28,6 +28,7 @@ bool file_hash(const std::string& path, std::string& hex) {
 
 std::string format_provenance(const Provenance& p) {
   return "korevo-provenance config=" + p.config + " robot=" + p.robot + " profile=" + p.profile +
+         (p.world.empty() ? "" : " world=" + p.world) +
          " seed=" + std::to_string(p.seed) + " generation=" + std::to_string(p.generation);
 }
 
@@ -48,6 +49,7 @@ Provenance read_provenance(std::string_view text) {
         if (key == "config") p.config = value;
         else if (key == "robot") p.robot = value;
         else if (key == "profile") p.profile = value;
+        else if (key == "world") p.world = value;
         else if (key == "seed") p.seed = std::strtoull(value.c_str(), nullptr, 10);
         else if (key == "generation") p.generation = std::atoi(value.c_str());
       }

@@ -24,6 +24,15 @@ struct Scenario {
 };
 Scenario make_scenario(std::uint64_t seed, int run, const WorldConfig& world = {});
 
+// Which lines a seed may draw: evolution's training lines, the validation
+// lines that pick a run's best, and the assessment lines that judge it. A
+// domain's seeds carry the domain in their top two bits, so no seed of one
+// domain is a seed of another: lines used to assess are never lines evolved
+// on, by construction.
+enum class LineDomain : std::uint8_t { Training = 0, Validation = 1, Assessment = 2 };
+std::uint64_t domain_seed(LineDomain domain, std::uint64_t seed);
+LineDomain seed_domain(std::uint64_t seed);
+
 // The simulated board's camera timing for a robot: its image size, frame
 // rate and latency.
 hal::SimulatedCameraTiming camera_timing(const RobotModel& robot);

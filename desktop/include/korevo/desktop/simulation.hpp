@@ -24,7 +24,7 @@ struct NoiseConfig {
   bool enabled = false;
   double motor_gain_run_sd = 0.05;   // per run and wheel: the wheel's gain is 1 + N(0, sd)
   double motor_gain_step_sd = 0.02;  // per physics step and wheel, on top
-  double camera_noise_sd = 2.0;      // gray levels per pixel (triangular distribution)
+  // camera noise: the world's (ViewSettings::camera_noise_sd), triangular
   double pose_jitter_m = 0.002;      // per frame: the camera's position, sd on each axis
   double heading_jitter_deg = 0.5;   // per frame: the camera's heading, sd
 };
@@ -116,9 +116,10 @@ class Simulation final : public hal::SimulatedWorld {
   std::vector<TrajectoryPoint> trajectory_;
 };
 
-// A start "mostly around the centre" (section 3.2): each coordinate normal
-// with sd 0.3 m, clamped to [-0.75, 0.75] m, and a uniform heading.
-Pose random_start(Rng& rng);
+// A start "mostly around the centre" (section 4): each coordinate normal
+// with the world's start.sd_m (0.3 m), clamped to start.clamp_m (0.75 m), and
+// a uniform heading.
+Pose random_start(Rng& rng, const WorldConfig& world);
 
 // A normal deviate (Box-Muller; one per call).
 double gaussian(Rng& rng);

@@ -19,11 +19,14 @@ struct Pose {
   double x = 0, y = 0, heading = 0;  // metres, radians (0 = east, counter-clockwise)
 };
 
+// What one stage of the world looks like to the camera; stage_view
+// (world.hpp) builds it from the world's settings.
 struct ViewSettings {
   int background_gray = 128;   // WorldConfig::background_gray_medium or _black
   bool fog = false;
   double fog_start_m = 0.2;    // depth where the fog begins (no blending nearer)
   double fog_end_m = 2.5;      // depth where only the background remains
+  double camera_noise_sd = 0;  // gray levels a pixel, added when the noise envelope is on
 };
 
 class ViewCamera {

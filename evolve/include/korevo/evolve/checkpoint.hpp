@@ -1,7 +1,7 @@
 #pragma once
 // The checkpoint written after every generation: the population with its
 // fitness, the statistics so far, the configuration's text and the hashes of
-// the robot description and cost profile. Random streams derive from the
+// the robot description, the cost profile and the world. Random streams derive from the
 // seed, the generation and the slot, so no generator state needs saving.
 // Written atomically (a temporary file, fsync, rename, fsync of the folder),
 // so a run killed at any moment leaves the previous checkpoint or the new
@@ -21,7 +21,7 @@ struct CheckpointMeta {
   std::string config_name;   // where it was read from
   std::uint64_t seed = 0;    // the run's seed and cost profile (the configuration's, or the command line's)
   std::string profile;
-  std::string robot_hash, profile_hash;
+  std::string robot_hash, profile_hash, world_hash;
   std::string korevo_version;
 };
 

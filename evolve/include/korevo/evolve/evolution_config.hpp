@@ -37,7 +37,10 @@ struct EvolutionConfig {
   FitnessWeights fitness;
   // [stages] the paper's incremental realism
   int black_background_from = 15;    // medium gray background before this generation, black from it
-  int fog_from = 30;                 // linear fog from this generation
+  int fog_from = 30;                 // linear fog from this generation (not before the black background)
+  // [world]
+  std::string world_file;            // world file (configs/worlds/*.toml); empty: the built-in paper world
+  desktop::WorldConfig world;        // read from world_file
   // [robot]
   std::string robot = config::kDefaultRobotPath;  // robot description
   std::string profile;               // cost profile; empty: the robot description's
@@ -51,8 +54,8 @@ bool load_evolution_config(const std::string& path, EvolutionConfig& out, config
 bool parse_evolution_config(const std::string& text, const std::string& source_name, EvolutionConfig& out,
                             config::ConfigError& err);
 
-// The visual stage of a generation: "gray", "black" or "black+fog".
-const char* stage_name(const EvolutionConfig& c, int generation);
-desktop::ViewSettings stage_view(const EvolutionConfig& c, int generation, const desktop::WorldConfig& world);
+// The visual stage of a generation, and what the camera sees in it.
+desktop::Stage stage_of(const EvolutionConfig& c, int generation);
+desktop::ViewSettings stage_view(const EvolutionConfig& c, int generation);
 
 }  // namespace korevo::evolve

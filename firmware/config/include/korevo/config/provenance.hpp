@@ -1,9 +1,10 @@
 #pragma once
 // Where an evolved program comes from, in its file's header: hashes of the
 // evolution configuration, the robot description and the cost profile it was
-// evolved with, its seed and generation. The robot program compares the
-// hashes with the files it runs with and warns when they differ.
-//   ; korevo-provenance config=<hex> robot=<hex> profile=<hex> seed=<n> generation=<g>
+// evolved with, the world's settings (desktop::world_hash), its seed and
+// generation. The robot program compares the hashes with the files it runs
+// with and warns when they differ; the desktop commands compare the world.
+//   ; korevo-provenance config=<hex> robot=<hex> profile=<hex> world=<hex> seed=<n> generation=<g>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -19,7 +20,7 @@ bool file_hash(const std::string& path, std::string& hex);
 
 struct Provenance {
   bool present = false;
-  std::string config, robot, profile;  // hashes
+  std::string config, robot, profile, world;  // hashes
   std::uint64_t seed = 0;
   int generation = 0;
 };

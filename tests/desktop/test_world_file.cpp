@@ -1,0 +1,128 @@
+// World files: the committed worlds load, the paper world is the built-in
+// default, the text is canonical (same settings, same hash), bad input is
+// refused naming the key; the two scenarios place the line as documented;
+// the line domains cannot share a seed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "korevo/desktop/run.hpp"
+#include "korevo/desktop/world.hpp"
+
+namespace korevo::desktop {
+namespace {
+
+const std::string kSource = KOREVO_SOURCE_DIR;
+
+WorldConfig load_ok(const std::string& path) {
+  WorldConfig c;
+  config::ConfigError err;
+  EXPECT_TRUE(load_world(path, c, err)) << err.message;
+  return c;
+}
+
+std::string refusal(const std::string& text) {
+  WorldConfig c;
+  config::ConfigError err;
+  EXPECT_FALSE(parse_world(text, "w.toml", c, err)) << text;
+  return err.message;
+}
+
+TEST(WorldFile, PaperWorldIsTheBuiltInDefault) {
+  const WorldConfig paper = load_ok(kSource + "/configs/worlds/paper.toml");
+  EXPECT_EQ(world_hash(paper), world_hash(WorldConfig{}));
+  EXPECT_EQ(format_world(paper), format_world(WorldConfig{}));
+}
+
+TEST(WorldFile, SearchWorldDiffersOnlyInItsScenario) {
+  WorldConfig search = load_ok(kSource + "/configs/worlds/search.toml");
+  EXPECT_EQ(search.scenario, ScenarioKind::Search);
+  EXPECT_NE(world_hash(search), world_hash(WorldConfig{}));
+  search.scenario = ScenarioKind::Paper;
+  EXPECT_EQ(world_hash(search), world_hash(WorldConfig{}));
+}
+
+TEST(WorldFile, CanonicalTextRoundTrips) {
+  WorldConfig c;
+  c.scenario = ScenarioKind::Search;
+  c.fog_end_m = 3.75;
+  c.spot_count = 12;
+  c.camera_noise_sd = 0.1;
+  WorldConfig back;
+  config::ConfigError err;
+  ASSERT_TRUE(parse_world(format_world(c), "canonical", back, err)) << err.message;
+  EXPECT_EQ(format_world(back), format_world(c));
+  EXPECT_EQ(back.fog_end_m, 3.75);
+  // A key left out keeps its default; comments and order do not matter.
+  ASSERT_TRUE(parse_world("format = \"korevo-world 1\"\n[fog]\nend_m = 3.75 # later\n", "short", back, err))
+      << err.message;
+  EXPECT_EQ(back.fog_end_m, 3.75);
+  EXPECT_EQ(back.floor_gray, WorldConfig{}.floor_gray);
+}
+
+TEST(WorldFile, BadInputIsRefusedNamingTheKey) {
+  const std::string head = "format = \"korevo-world 1\"\n";
+  EXPECT_NE(refusal(head + "[fog]\nstart_m = 3.0\nend_m = 2.0\n").find("fog"), std::string::npos);
+  EXPECT_NE(refusal(head + "[floor]\ngray = 300\n").find("floor.gray"), std::string::npos);
+  EXPECT_NE(refusal(head + "[line]\nwidht_m = 0.02\n").find("line.widht_m: unknown key"), std::string::npos);
+  EXPECT_NE(refusal(head + "[line.paper]\nturn_max_deg = \"45\"\n").find("line.paper.turn_max_deg: expected a number"),
+            std::string::npos);
+  EXPECT_NE(refusal(head + "scenario = \"ring\"\n").find("scenario"), std::string::npos);
+  EXPECT_NE(refusal("format = \"korevo-evolution 1\"\n").find("expected 'korevo-world 1'"), std::string::npos);
+  EXPECT_NE(refusal(head + "[fog\n").find("w.toml:"), std::string::npos);
+  EXPECT_NE(refusal(head + "[start]\nclamp_m = 3.0\n").find("start.clamp_m"), std::string::npos);
+  // The error names the file, line and column.
+  EXPECT_EQ(refusal(head + "\n[floor]\ngray = -1\n").rfind("w.toml:3:", 0), 0u);
+}
+
+TEST(Scenario, PaperLinesBeginAtTheRobotAndStayOnTheFloor) {
+  const WorldConfig c;
+  for (int k = 0; k < 40; ++k) {
+    const Scenario sn = make_scenario(5, k, c);
+    const Vec2 first = sn.world.polyline.front();
+    EXPECT_LE((first - Vec2(sn.start.x, sn.start.y)).norm(), c.line_start_offset_m + 1e-9) << k;
+    const Vec2 ahead = sn.world.polyline[40] - first;  // 5 segments in: the line's first direction
+    const double against = std::remainder(std::atan2(ahead.y(), ahead.x()) - sn.start.heading, 2 * M_PI);
+    EXPECT_LT(std::abs(against), 60 * M_PI / 180) << k;  // 10 degrees sd
+    for (const Vec2& p : sn.world.polyline) ASSERT_LT(p.cwiseAbs().maxCoeff(), c.floor_size_m / 2) << k;
+  }
+}
+
+TEST(Scenario, SearchLinesLieOnARingAwayFromTheStart) {
+  WorldConfig c;
+  c.scenario = ScenarioKind::Search;
+  int near_start = 0;
+  for (int k = 0; k < 40; ++k) {
+    const Scenario sn = make_scenario(5, k, c);
+    double nearest = 1e9;
+    for (const Vec2& p : sn.world.polyline) nearest = std::min(nearest, (p - Vec2(sn.start.x, sn.start.y)).norm());
+    near_start += nearest < 0.1;
+  }
+  EXPECT_LE(near_start, 2);
+}
+
+TEST(Scenario, DomainsNeverShareASeed) {
+  for (std::uint64_t s = 0; s < 1000; ++s) {
+    const std::uint64_t t = domain_seed(LineDomain::Training, s), v = domain_seed(LineDomain::Validation, s),
+                        a = domain_seed(LineDomain::Assessment, s);
+    ASSERT_EQ(seed_domain(t), LineDomain::Training);
+    ASSERT_EQ(seed_domain(v), LineDomain::Validation);
+    ASSERT_EQ(seed_domain(a), LineDomain::Assessment);
+  }
+  EXPECT_NE(domain_seed(LineDomain::Assessment, 1), domain_seed(LineDomain::Assessment, 2));
+}
+
+TEST(Stage, ViewsFollowTheWorld) {
+  WorldConfig c;
+  c.fog_end_m = 4.0;
+  c.background_gray_medium = 100;
+  EXPECT_EQ(stage_view(c, Stage::Gray).background_gray, 100);
+  EXPECT_FALSE(stage_view(c, Stage::Gray).fog);
+  EXPECT_EQ(stage_view(c, Stage::Black).background_gray, c.background_gray_black);
+  EXPECT_TRUE(stage_view(c, Stage::BlackFog).fog);
+  EXPECT_EQ(stage_view(c, Stage::BlackFog).fog_end_m, 4.0);
+  EXPECT_STREQ(stage_name(Stage::BlackFog), "black+fog");
+}
+
+}  // namespace
+}  // namespace korevo::desktop
