@@ -10,7 +10,7 @@ endif()
 find_package(CLI11 CONFIG REQUIRED)
 find_package(OpenCVModules REQUIRED COMPONENTS videoio imgproc imgcodecs)
 add_executable(korevo korevo/main.cpp korevo/eval.cpp korevo/generate.cpp korevo/arena.cpp korevo/render.cpp
-  korevo/simulate.cpp korevo/evolve.cpp korevo/evolve_output.cpp korevo/telemetry.cpp korevo/calibrate.cpp korevo/hil.cpp
+  korevo/simulate.cpp korevo/assess.cpp korevo/evolve.cpp korevo/evolve_output.cpp korevo/telemetry.cpp korevo/calibrate.cpp korevo/hil.cpp
   korevo/replay.cpp korevo/compare_frames.cpp korevo/plot.cpp korevo/command_support.cpp)
 target_compile_definitions(korevo PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(korevo PRIVATE korevo_core korevo_config korevo_desktop korevo_evolve korevo_controller CLI11::CLI11

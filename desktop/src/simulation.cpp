@@ -69,9 +69,10 @@ Simulation::Simulation(const LineIndex& index, ViewCamera& camera, const RobotMo
       visited_(static_cast<std::size_t>(index.segments()), false) {
   stats_.segments = index.segments();
   const NoiseConfig& n = config.noise;
+  gain_left_ = gain_right_ = config.motor_gain;
   if (n.enabled) {
-    gain_left_ = 1 + n.motor_gain_run_sd * gaussian(motor_rng_);
-    gain_right_ = 1 + n.motor_gain_run_sd * gaussian(motor_rng_);
+    gain_left_ *= 1 + n.motor_gain_run_sd * gaussian(motor_rng_);
+    gain_right_ *= 1 + n.motor_gain_run_sd * gaussian(motor_rng_);
   }
   if (config.record_trajectory)
     trajectory_.reserve(static_cast<std::size_t>(max_end_ns_ / std::max<std::int64_t>(step_ns_, 1)) + 2);

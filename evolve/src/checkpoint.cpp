@@ -63,9 +63,12 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
   body["generation"] = s.generation;
   body["evaluations"] = s.evaluations;
   json pop = json::array();
-  for (std::size_t i = 0; i < s.population.size(); ++i)
-    pop.push_back({{"program", format_expression(s.population[i])}, {"fitness", s.fitness[i]},
-                   {"visited", s.visited[i]}});
+  for (std::size_t i = 0; i < s.population.size(); ++i) {
+    json ind = {{"program", format_expression(s.population[i])}, {"fitness", s.fitness[i]},
+                {"visited", s.visited[i]}};
+    if (i < s.cases.size() && !s.cases[i].empty()) ind["cases"] = s.cases[i];
+    pop.push_back(ind);
+  }
   body["population"] = pop;
   json stats = json::array();
   for (const GenerationStats& g : s.stats) stats.push_back(stats_json(g));
@@ -113,6 +116,7 @@ bool load_checkpoint(const std::string& path, EvolutionState& s, CheckpointMeta&
       r.population.push_back(p);
       r.fitness.push_back(ind.at("fitness").get<double>());
       r.visited.push_back(ind.at("visited").get<double>());
+      r.cases.push_back(ind.contains("cases") ? ind.at("cases").get<std::vector<double>>() : std::vector<double>{});
       ++k;
     }
     for (const json& g : body.at("stats")) r.stats.push_back(stats_from(g));

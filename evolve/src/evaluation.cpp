@@ -1,5 +1,6 @@
 #include "korevo/evolve/evaluation.hpp"
 
+#include <algorithm>
 #include <exception>
 #include <thread>
 
@@ -9,19 +10,36 @@ namespace korevo::evolve {
 
 namespace {
 constexpr std::uint64_t kScenarioStream = 0x5CE7A410;
+constexpr double kMinOracle = 0.05;  // an oracle share over a line the oracle hardly scores on means nothing
 }
 
-GenerationWork make_generation_work(const EvolutionConfig& c, const desktop::RobotModel& robot, int generation) {
+int line_epoch(const EvolutionConfig& c, int generation) { return generation / std::max(1, c.lines_every); }
+
+GenerationWork make_generation_work(const EvolutionConfig& c, const config::RobotSetup& setup, int generation) {
+  const desktop::RobotModel robot = desktop::robot_model(setup.robot);
   GenerationWork w;
   w.generation = generation;
-  const std::uint64_t seed = desktop::domain_seed(
-      desktop::LineDomain::Training,
-      Rng::derive(c.seed, kScenarioStream, static_cast<std::uint64_t>(generation)).next());
-  for (int k = 0; k < c.runs; ++k) w.scenarios.push_back(desktop::make_scenario(seed, k, c.world));
-  w.view = stage_view(c, generation);
+  const bool validation = generation < 0;
+  const int stage_generation = validation ? -1 - generation : generation;
+  const std::uint64_t seed =
+      validation ? desktop::domain_seed(desktop::LineDomain::Validation, c.seed)
+                 : desktop::domain_seed(desktop::LineDomain::Training,
+                                        Rng::derive(c.seed, kScenarioStream,
+                                                    static_cast<std::uint64_t>(line_epoch(c, generation)))
+                                            .next());
+  const int runs = validation ? c.validation_lines : c.runs;
+  for (int k = 0; k < runs; ++k) w.scenarios.push_back(desktop::make_scenario(seed, k, c.world));
+  w.view = stage_view(c, stage_generation);
   if (c.camera == "planar")
     for (const desktop::Scenario& s : w.scenarios)
       w.shared_cameras.push_back(desktop::make_view_camera("planar", s.world, robot.camera));
+  if (c.fitness.oracle_share) {
+    const DriveLimits limits = setup.robot.drive_limits();
+    for (const desktop::Scenario& s : w.scenarios) {
+      auto camera = desktop::make_view_camera("planar", s.world, robot.camera);
+      w.oracle.push_back(desktop::oracle_fitness(s, *camera, robot, w.view, c.simulation, limits).fitness);
+    }
+  }
   return w;
 }
 
@@ -46,13 +64,18 @@ Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) 
     }
     const FitnessWeights& w = config_.fitness;
     double sum = 0, visited = 0;
+    e.cases.reserve(work.scenarios.size());
     for (std::size_t k = 0; k < work.scenarios.size(); ++k) {
       const desktop::Scenario& s = work.scenarios[k];
       desktop::ViewCamera& camera = work.shared_cameras.empty() ? *own_cameras_[k] : *work.shared_cameras[k];
       desktop::Simulation sim(s.index, camera, robot_, work.view, config_.simulation, s.start, s.seed);
       const desktop::RunResult r = desktop::run_program(sim, program, *interpreter_, robot_, limits_);
       const double near = r.seconds > 0 ? r.time_near_s / r.seconds : 0;
-      sum += w.visited * r.fitness + w.near * near + w.collinearity * r.collinearity * near;
+      double score = w.visited * r.fitness + w.near * near + w.collinearity * r.collinearity * near;
+      // A share of what the line allows: a hard line weighs as much as an easy one.
+      if (!work.oracle.empty()) score /= std::max(work.oracle[k], kMinOracle);
+      e.cases.push_back(score);
+      sum += score;
       visited += r.fitness;
     }
     const double n = static_cast<double>(work.scenarios.size());
@@ -75,8 +98,7 @@ std::string ThreadEvaluator::describe() const { return std::to_string(workers_.s
 
 void ThreadEvaluator::evaluate(const std::vector<const Program*>& programs, int generation,
                                std::vector<Evaluation>& out) {
-  const desktop::RobotModel robot = desktop::robot_model(setup_.robot);
-  const GenerationWork work = make_generation_work(config_, robot, generation);
+  const GenerationWork work = make_generation_work(config_, setup_, generation);
   out.assign(programs.size(), Evaluation{});
   std::atomic<std::size_t> next{0};
   auto run = [&](Worker& w) {

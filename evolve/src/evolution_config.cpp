@@ -59,6 +59,10 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("generations", c.generations);
     s.get("oversize_ratio", c.oversize_ratio);
     s.get("ratio_counts_parents", c.ratio_counts_parents);
+    std::string survival = c.survival == Survival::Lexicase ? "lexicase" : "decimate";
+    s.get("survival", survival);
+    range(s, survival == "decimate" || survival == "lexicase", "evolution.survival: must be \"decimate\" or \"lexicase\"");
+    c.survival = survival == "lexicase" ? Survival::Lexicase : Survival::Decimate;
     range(s, c.population >= 2 && c.population <= 100000, "evolution.population: must be in [2, 100000]");
     range(s, c.generations >= 0 && c.generations <= 100000, "evolution.generations: must be in [0, 100000]");
     range(s, c.oversize_ratio >= 1.01 && c.oversize_ratio <= 100, "evolution.oversize_ratio: must be in [1.01, 100]");
@@ -67,6 +71,12 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("min_depth", c.generator.min_depth);
     s.get("max_depth", c.generator.max_depth);
     s.get("unit_constant_share", c.generator.unit_constant_share);
+    s.get("gain_share", c.generator.gain_share);
+    s.get("gain_min", c.generator.gain_min);
+    s.get("gain_max", c.generator.gain_max);
+    range(s, c.generator.gain_share >= 0 && c.generator.gain_share <= 1, "initialisation.gain_share: must be in [0, 1]");
+    range(s, c.generator.gain_min > 0 && c.generator.gain_min <= c.generator.gain_max && c.generator.gain_max <= 1000,
+          "initialisation: 0 < gain_min <= gain_max <= 1000 is required");
     range(s, c.generator.min_depth >= 2 && c.generator.min_depth <= c.generator.max_depth &&
                  c.generator.max_depth <= kMaxDepth,
           "initialisation: 2 <= min_depth <= max_depth <= 17 is required");
@@ -84,6 +94,13 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("internal_point_share", b.operators.internal_point_share);
     s.get("mutation_max_depth", b.operators.mutation_max_depth);
     s.get("max_depth", b.operators.max_depth);
+    s.get("branch_first", b.operators.branch_first);
+    s.get("lexicographic_parsimony", b.lexicographic_parsimony);
+    std::string parents = b.parent_selection == ParentSelection::Lexicase ? "lexicase" : "tournament";
+    s.get("parent_selection", parents);
+    range(s, parents == "tournament" || parents == "lexicase",
+          "operators.parent_selection: must be \"tournament\" or \"lexicase\"");
+    b.parent_selection = parents == "lexicase" ? ParentSelection::Lexicase : ParentSelection::Tournament;
     const double w[] = {b.crossover, b.standard_mutation, b.shrink_mutation, b.swap_mutation, b.ephemeral_mutation};
     double sum = 0;
     bool nonneg = true;
@@ -106,6 +123,13 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("food_seconds_per_segment", sim.food_seconds_per_segment);
     s.get("max_seconds", sim.max_seconds);
     s.get("reevaluate_parents", c.reevaluate_parents);
+    s.get("lines_every", c.lines_every);
+    s.get("validation_lines", c.validation_lines);
+    s.get("validation_candidates", c.validation_candidates);
+    range(s, c.lines_every >= 1 && c.lines_every <= 100000, "evaluation.lines_every: must be in [1, 100000]");
+    range(s, c.validation_lines >= 0 && c.validation_lines <= 1000, "evaluation.validation_lines: must be in [0, 1000]");
+    range(s, c.validation_candidates >= 1 && c.validation_candidates <= 100000,
+          "evaluation.validation_candidates: must be in [1, 100000]");
     s.get("camera", c.camera);
     range(s, c.runs >= 1 && c.runs <= 1000, "evaluation.runs: must be in [1, 1000]");
     range(s, sim.seconds > 0 && sim.seconds <= 3600, "evaluation.seconds: must be in (0, 3600]");
@@ -120,6 +144,10 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("visited", c.fitness.visited);
     s.get("near", c.fitness.near);
     s.get("collinearity", c.fitness.collinearity);
+    s.get("oracle_share", c.fitness.oracle_share);
+    range(s, c.fitness.visited >= 0 && c.fitness.visited <= 1000 && c.fitness.near >= 0 && c.fitness.near <= 1000 &&
+                 c.fitness.collinearity >= 0 && c.fitness.collinearity <= 1000,
+          "fitness: weights must be in [0, 1000]");
   });
   section("noise", [&](Table& s) {
     desktop::NoiseConfig& n = c.simulation.noise;

@@ -11,7 +11,7 @@
 namespace korevo::evolve {
 namespace {
 
-constexpr std::uint64_t kInitStream = 0x1417, kBreedStream = 0xB4EED;
+constexpr std::uint64_t kInitStream = 0x1417, kBreedStream = 0xB4EED, kSurviveStream = 0x5A7E;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -52,18 +52,43 @@ GenerationStats Evolver::summarise(const EvolutionState& s, int generation, long
 
 namespace {
 
-// Keeps the best `keep` of the candidates, best first.
-void keep_best(std::vector<Program>& programs, std::vector<Evaluation>& evals, int keep, EvolutionState& s) {
+// Keeps `keep` of the candidates, best first: the best by fitness
+// (decimation), or the best and then lexicase's choice (rng used only then).
+void keep_best(const EvolutionConfig& config, Rng& rng, std::vector<Program>& programs,
+               std::vector<Evaluation>& evals, int keep, EvolutionState& s) {
   std::vector<double> f(evals.size());
-  for (std::size_t i = 0; i < evals.size(); ++i) f[i] = evals[i].fitness;
-  const std::vector<int> order = decimate(f, keep);
+  std::vector<int> sizes(evals.size());
+  for (std::size_t i = 0; i < evals.size(); ++i) f[i] = evals[i].fitness, sizes[i] = programs[i].count;
+  const std::vector<int>* parsimony = config.breeding.lexicographic_parsimony ? &sizes : nullptr;
+  std::vector<int> order = decimate(f, keep, parsimony);
+  if (config.survival == Survival::Lexicase && static_cast<int>(evals.size()) > keep && keep > 1) {
+    std::vector<std::vector<double>> scores(evals.size());
+    for (std::size_t i = 0; i < evals.size(); ++i) scores[i] = evals[i].cases;
+    const LexicaseCases cases = lexicase_cases(std::move(scores));
+    const std::vector<int> ranked = decimate(f, static_cast<int>(evals.size()), parsimony);
+    std::vector<int> chosen{ranked.front()}, pool(ranked.begin() + 1, ranked.end());
+    std::sort(pool.begin(), pool.end());
+    while (static_cast<int>(chosen.size()) < keep && !pool.empty()) {
+      const int pick = lexicase_select(rng, cases, pool);
+      chosen.push_back(pick);
+      pool.erase(std::find(pool.begin(), pool.end(), pick));
+    }
+    // Best first, as decimation leaves them.
+    std::vector<double> fc;
+    std::vector<int> sc;
+    for (int i : chosen) fc.push_back(f[static_cast<std::size_t>(i)]), sc.push_back(sizes[static_cast<std::size_t>(i)]);
+    order.clear();
+    for (int k : decimate(fc, keep, parsimony ? &sc : nullptr)) order.push_back(chosen[static_cast<std::size_t>(k)]);
+  }
   s.population.clear();
   s.fitness.clear();
   s.visited.clear();
+  s.cases.clear();
   for (int i : order) {
     s.population.push_back(programs[static_cast<std::size_t>(i)]);
     s.fitness.push_back(evals[static_cast<std::size_t>(i)].fitness);
     s.visited.push_back(evals[static_cast<std::size_t>(i)].visited);
+    s.cases.push_back(evals[static_cast<std::size_t>(i)].cases);
   }
 }
 
@@ -139,7 +164,8 @@ void Evolver::initialise(EvolutionState& s) {
   std::vector<Evaluation> evals;
   evaluate_distinct(batch, 0, evals);
   const int failures = report_failures(programs, evals, 0, on_failure);
-  keep_best(programs, evals, config_.population, s);
+  Rng survive = Rng::derive(config_.seed, kSurviveStream, 0);
+  keep_best(config_, survive, programs, evals, config_.population, s);
   s.generation = 0;
   s.evaluations = static_cast<long>(batch.size());
   s.stats.clear();
@@ -153,27 +179,50 @@ void Evolver::next_generation(EvolutionState& s) {
   const int n_children = config_.children();
   std::vector<Program> programs(s.population);
   programs.resize(s.population.size() + static_cast<std::size_t>(n_children));
+  LexicaseCases cases;
+  if (config_.breeding.parent_selection == ParentSelection::Lexicase) cases = lexicase_cases(s.cases);
   for (int k = 0; k < n_children; ++k) {
     Rng rng = Rng::derive(config_.seed, kBreedStream, static_cast<std::uint64_t>(g), static_cast<std::uint64_t>(k));
-    breed(rng, config_.breeding, s.population, s.fitness, programs[s.population.size() + static_cast<std::size_t>(k)]);
+    breed(rng, config_.breeding, s.population, s.fitness, programs[s.population.size() + static_cast<std::size_t>(k)],
+          &cases);
   }
   // Evaluate on this generation's lines: the children, and the parents again
-  // unless their old scores are kept.
-  const std::size_t first = config_.reevaluate_parents ? 0 : s.population.size();
+  // unless their old scores are kept. Parents that meet the same lines in the
+  // same stage as last generation would score the same (an evaluation is a
+  // function of the program and the lines): they are not evaluated again.
+  const bool same_lines = line_epoch(config_, g) == line_epoch(config_, g - 1) && stage_of(config_, g) == stage_of(config_, g - 1);
+  const std::size_t first = config_.reevaluate_parents && !same_lines ? 0 : s.population.size();
   std::vector<const Program*> batch;
   for (std::size_t i = first; i < programs.size(); ++i) batch.push_back(&programs[i]);
   std::vector<Evaluation> fresh;
   evaluate_distinct(batch, g, fresh);
   std::vector<Evaluation> evals(programs.size());
-  for (std::size_t i = 0; i < first; ++i) evals[i] = Evaluation{s.fitness[i], s.visited[i], {}};
+  for (std::size_t i = 0; i < first; ++i)
+    evals[i] = Evaluation{s.fitness[i], s.visited[i], i < s.cases.size() ? s.cases[i] : std::vector<double>{}, {}};
   for (std::size_t i = first; i < programs.size(); ++i) evals[i] = fresh[i - first];
   std::vector<Program> evaluated(programs.begin() + static_cast<std::ptrdiff_t>(first), programs.end());
   const int failures = report_failures(evaluated, fresh, g, on_failure);
   // Decimation.
-  keep_best(programs, evals, config_.population, s);
+  Rng survive = Rng::derive(config_.seed, kSurviveStream, static_cast<std::uint64_t>(g));
+  keep_best(config_, survive, programs, evals, config_.population, s);
   s.generation = g;
   s.evaluations += static_cast<long>(batch.size());
   s.stats.push_back(summarise(s, g, static_cast<long>(batch.size()), failures, seconds_since(t0)));
+}
+
+int Evolver::pick_best(const EvolutionState& s, double* score) {
+  if (score) *score = -1;
+  if (config_.validation_lines <= 0 || s.population.empty()) return 0;
+  const int n = std::min<int>(config_.validation_candidates, static_cast<int>(s.population.size()));
+  std::vector<const Program*> batch;
+  for (int i = 0; i < n; ++i) batch.push_back(&s.population[static_cast<std::size_t>(i)]);
+  std::vector<Evaluation> evals;
+  evaluator_.evaluate(batch, validation_generation(s.generation), evals);
+  int best = 0;
+  for (int i = 1; i < n; ++i)
+    if (evals[static_cast<std::size_t>(i)].fitness > evals[static_cast<std::size_t>(best)].fitness) best = i;
+  if (score) *score = evals[static_cast<std::size_t>(best)].fitness;
+  return best;
 }
 
 }  // namespace korevo::evolve

@@ -1,5 +1,7 @@
 #include "korevo/evolve/generator.hpp"
 
+#include <cmath>
+
 namespace korevo::evolve {
 namespace {
 
@@ -66,6 +68,11 @@ bool grow(Rng& rng, const GeneratorConfig& cfg, Type type, int depth, bool full,
 }  // namespace
 
 Fixed random_constant(Rng& rng, const GeneratorConfig& cfg) {
+  if (cfg.gain_share > 0 && rng.chance(cfg.gain_share)) {
+    const double lo = std::log10(cfg.gain_min), hi = std::log10(cfg.gain_max);
+    const double gain = std::pow(10.0, lo + (hi - lo) * rng.unit());
+    return static_cast<Fixed>(std::lround((rng.chance(0.5) ? gain : -gain) * 65536.0));
+  }
   if (rng.chance(cfg.unit_constant_share)) return static_cast<Fixed>(rng.between(-kOne, kOne));
   return fixed_from_int(static_cast<std::int32_t>(rng.between(0, 255)));
 }

@@ -18,7 +18,8 @@ enum Tag : int { kTask = 1, kResult = 2, kStop = 3 };
 constexpr int kMaxMessage = 1 << 20;  // a program's text is far smaller (kMaxProgramFileBytes)
 
 // Task: generation (int32), index (int32), the program's expression.
-// Result: index (int32), fitness and visited (two doubles), the failure text.
+// Result: index (int32), fitness and visited (two doubles), the number of
+// cases (int32) and each case (doubles), the failure text.
 std::vector<char> task_message(int generation, int index, const Program& p) {
   const std::string text = format_expression(p);
   std::vector<char> m(8 + text.size());
@@ -56,14 +57,21 @@ class MpiEvaluator final : public Evaluator {
       int n = 0;
       MPI_Get_count(&st, MPI_CHAR, &n);
       --pending;
-      int index = -1;
-      if (n >= 20) std::memcpy(&index, buf.data(), 4);
-      if (index < 0 || static_cast<std::size_t>(index) >= out.size())
+      int index = -1, cases = -1;
+      if (n >= 24) {
+        std::memcpy(&index, buf.data(), 4);
+        std::memcpy(&cases, buf.data() + 20, 4);
+      }
+      if (index < 0 || static_cast<std::size_t>(index) >= out.size() || cases < 0 || cases > 100000 ||
+          24 + 8 * static_cast<std::int64_t>(cases) > n)
         throw std::runtime_error("MPI: malformed result from rank " + std::to_string(st.MPI_SOURCE));
       Evaluation& e = out[static_cast<std::size_t>(index)];
       std::memcpy(&e.fitness, buf.data() + 4, 8);
       std::memcpy(&e.visited, buf.data() + 12, 8);
-      e.failure.assign(buf.data() + 20, static_cast<std::size_t>(n - 20));
+      e.cases.resize(static_cast<std::size_t>(cases));
+      if (cases > 0) std::memcpy(e.cases.data(), buf.data() + 24, 8 * static_cast<std::size_t>(cases));
+      const std::size_t text_at = 24 + 8 * static_cast<std::size_t>(cases);
+      e.failure.assign(buf.data() + text_at, static_cast<std::size_t>(n) - text_at);
       if (next < programs.size()) send(st.MPI_SOURCE);
     }
   }
@@ -93,7 +101,6 @@ std::unique_ptr<Evaluator> make_mpi_evaluator(const EvolutionConfig&, const conf
 
 void serve_mpi_evaluations(const EvolutionConfig& config, const config::RobotSetup& setup, MpiSession&) {
   Worker worker(config, setup);
-  const desktop::RobotModel robot = desktop::robot_model(setup.robot);
   std::unique_ptr<GenerationWork> work;
   std::vector<char> buf(kMaxMessage);
   for (;;) {
@@ -115,15 +122,19 @@ void serve_mpi_evaluations(const EvolutionConfig& config, const config::RobotSet
         e.failure = "MPI: the program does not parse: " + le.message;
       } else {
         if (!work || work->generation != generation)
-          work = std::make_unique<GenerationWork>(make_generation_work(config, robot, generation));
+          work = std::make_unique<GenerationWork>(make_generation_work(config, setup, generation));
         e = worker.evaluate(p, *work);
       }
     }
-    std::vector<char> m(20 + e.failure.size());
+    const int cases = static_cast<int>(e.cases.size());
+    const std::size_t text_at = 24 + 8 * e.cases.size();
+    std::vector<char> m(text_at + e.failure.size());
     std::memcpy(m.data(), &index, 4);
     std::memcpy(m.data() + 4, &e.fitness, 8);
     std::memcpy(m.data() + 12, &e.visited, 8);
-    std::memcpy(m.data() + 20, e.failure.data(), e.failure.size());
+    std::memcpy(m.data() + 20, &cases, 4);
+    if (cases > 0) std::memcpy(m.data() + 24, e.cases.data(), 8 * e.cases.size());
+    std::memcpy(m.data() + text_at, e.failure.data(), e.failure.size());
     MPI_Send(m.data(), static_cast<int>(m.size()), MPI_CHAR, 0, kResult, MPI_COMM_WORLD);
   }
 }

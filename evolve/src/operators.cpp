@@ -31,6 +31,21 @@ int pick_point(Rng& rng, const Program& p, double internal_share, Ok ok) {
   return pick(rng, p, 1, ok);
 }
 
+// The nodes an operator may pick: all but the root, or with branch_first one
+// of ROOT's two branches. `which` names it (0 omega, 1 V) so that crossover
+// can take the same branch of its second parent.
+struct Span {
+  int first, end;
+  bool has(int i) const { return i >= first && i < end; }
+};
+Span whole(const Program& p) { return {1, p.count}; }
+Span branch(const Program& p, int which) {
+  const int omega_end = 1 + p.nodes[1].size;
+  return which == 0 ? Span{1, omega_end} : Span{omega_end, p.count};
+}
+int draw_branch(Rng& rng, const OperatorConfig& cfg) { return cfg.branch_first ? static_cast<int>(rng.below(2)) : -1; }
+Span span_of(const Program& p, int which) { return which < 0 ? whole(p) : branch(p, which); }
+
 }  // namespace
 
 void tree_facts(const Program& p, TreeFacts& out) {
@@ -102,13 +117,16 @@ bool crossover(Rng& rng, const OperatorConfig& cfg, const Program& a, const Prog
            a.count - a.nodes[i].size + b.nodes[j].size <= kMaxNodes &&
            b.count - b.nodes[j].size + a.nodes[i].size <= kMaxNodes;
   };
+  const int which = draw_branch(rng, cfg);
+  const Span sa = span_of(a, which), sb = span_of(b, which);
   const int i = pick_point(rng, a, cfg.internal_point_share, [&](int ii) {
-    for (int j = 1; j < b.count; ++j)
+    if (!sa.has(ii)) return false;
+    for (int j = sb.first; j < sb.end; ++j)
       if (fits(ii, j)) return true;
     return false;
   });
   if (i < 0) return false;
-  const int j = pick_point(rng, b, cfg.internal_point_share, [&](int jj) { return fits(i, jj); });
+  const int j = pick_point(rng, b, cfg.internal_point_share, [&](int jj) { return sb.has(jj) && fits(i, jj); });
   if (j < 0) return false;
   return splice(a, i, b, j, child_a) && splice(b, j, a, i, child_b);
 }
@@ -117,7 +135,8 @@ bool standard_mutation(Rng& rng, const OperatorConfig& cfg, const Program& p, Pr
   static thread_local TreeFacts f;
   static thread_local Program fresh;
   tree_facts(p, f);
-  const int i = pick(rng, p, 1, [&](int k) { return f.depth[k] <= cfg.max_depth; });
+  const Span span = span_of(p, draw_branch(rng, cfg));
+  const int i = pick(rng, p, 1, [&](int k) { return span.has(k) && f.depth[k] <= cfg.max_depth; });
   if (i < 0) return false;
   const int depth = std::min(cfg.mutation_max_depth, cfg.max_depth - f.depth[i] + 1);
   fresh.count = 0;
@@ -126,7 +145,8 @@ bool standard_mutation(Rng& rng, const OperatorConfig& cfg, const Program& p, Pr
   return splice(p, i, fresh, 0, out);
 }
 
-bool shrink_mutation(Rng& rng, const OperatorConfig&, const Program& p, Program& out) {
+bool shrink_mutation(Rng& rng, const OperatorConfig& cfg, const Program& p, Program& out) {
+  const Span span = span_of(p, draw_branch(rng, cfg));
   auto same_type_children = [&](int i, int* children) {
     int n = 0, c = i + 1;
     for (int k = 0; k < p.signature(i).arity; ++k, c += p.nodes[c].size)
@@ -134,7 +154,8 @@ bool shrink_mutation(Rng& rng, const OperatorConfig&, const Program& p, Program&
     return n;
   };
   int children[kMaxArity];
-  const int i = pick(rng, p, 1, [&](int k) { return !is_leaf(p, k) && same_type_children(k, children) > 0; });
+  const int i =
+      pick(rng, p, 1, [&](int k) { return span.has(k) && !is_leaf(p, k) && same_type_children(k, children) > 0; });
   if (i < 0) return false;
   const int n = same_type_children(i, children);
   return splice(p, i, p, children[rng.below(static_cast<std::uint32_t>(n))], out);
@@ -155,9 +176,10 @@ int alternatives(int sig, int* out) {
 }
 }  // namespace
 
-bool swap_mutation(Rng& rng, const OperatorConfig&, const Program& p, Program& out) {
+bool swap_mutation(Rng& rng, const OperatorConfig& cfg, const Program& p, Program& out) {
   int options[kSignatureCount];
-  const int i = pick(rng, p, 1, [&](int k) { return alternatives(p.nodes[k].sig, options) > 0; });
+  const Span span = span_of(p, draw_branch(rng, cfg));
+  const int i = pick(rng, p, 1, [&](int k) { return span.has(k) && alternatives(p.nodes[k].sig, options) > 0; });
   if (i < 0) return false;
   const int n = alternatives(p.nodes[i].sig, options);
   out = p;
@@ -166,7 +188,9 @@ bool swap_mutation(Rng& rng, const OperatorConfig&, const Program& p, Program& o
 }
 
 bool ephemeral_mutation(Rng& rng, const OperatorConfig& cfg, const Program& p, Program& out) {
-  const int i = pick(rng, p, 1, [&](int k) { return p.op(k) == Op::Constant || p.op(k) == Op::MaskConstant; });
+  const Span span = span_of(p, draw_branch(rng, cfg));
+  const int i =
+      pick(rng, p, 1, [&](int k) { return span.has(k) && (p.op(k) == Op::Constant || p.op(k) == Op::MaskConstant); });
   if (i < 0) return false;
   out = p;
   if (p.op(i) == Op::Constant)

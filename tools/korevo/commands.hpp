@@ -23,5 +23,6 @@ void add_fit_motors_command(CLI::App& app);
 void add_hil_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
 void add_compare_frames_command(CLI::App& app);
+void add_assess_command(CLI::App& app);
 
 }  // namespace korevo::cli

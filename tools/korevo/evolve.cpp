@@ -67,7 +67,7 @@ void add_evolve_command(CLI::App& app) {
     std::string config = "configs/paper.toml", out = "evolve-out", resume, profile;
     int generations = -1, workers = 0;
     std::uint64_t seed = 0;
-    bool seed_given = false, mpi = false;
+    bool seed_given = false, mpi = false, no_assess = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -82,6 +82,8 @@ void add_evolve_command(CLI::App& app) {
       ->each([o](const std::string&) { o->seed_given = true; });
   cmd->add_option("--workers", o->workers, "evaluation threads (0: all cores)")->capture_default_str();
   cmd->add_option("--profile", o->profile, "cost profile (default: the configuration's, else the robot's)");
+  cmd->add_flag("--no-assess", o->no_assess, "skip the assessment of the run's best on held-out lines at the end "
+                                             "(korevo assess, without the transfer column; about half a minute)");
   cmd->add_option("--resume", o->resume, "continue the run whose checkpoint is in this folder (its configuration "
                                          "is the one the run started with)");
   cmd->add_flag("--mpi", o->mpi, std::string("evaluate on MPI ranks: rank 0 breeds, the others evaluate (start with "
@@ -176,7 +178,9 @@ void add_evolve_command(CLI::App& app) {
       evolver.next_generation(state);
       after_generation();
     }
-    output.write_final(state);
+    double validation = -1;
+    const int best = evolver.pick_best(state, &validation);
+    output.write_final(state, best, validation, !o->no_assess);
   });
 }
 

@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "korevo/config/file_write.hpp"
 #include "korevo/config/provenance.hpp"
+#include "korevo/desktop/assessment.hpp"
 #include "korevo/core/program_text.hpp"
 #include "korevo/desktop/cameras.hpp"
 #include "korevo/desktop/run.hpp"
@@ -30,7 +31,9 @@ void EvolveOutput::log_failure(int generation, const std::string& program, const
   f << "generation " << generation << ": " << reason << ": " << program << "\n";
 }
 
-std::string EvolveOutput::program_file(const evolve::EvolutionState& s, int generation) const {
+std::string EvolveOutput::program_file(const evolve::EvolutionState& s, int generation, int index,
+                                       double validation) const {
+  const std::size_t i = static_cast<std::size_t>(index);
   config::Provenance p;
   p.config = config::hash_hex(meta_.config_text);
   p.robot = meta_.robot_hash;
@@ -38,13 +41,17 @@ std::string EvolveOutput::program_file(const evolve::EvolutionState& s, int gene
   p.world = meta_.world_hash;
   p.seed = config_.seed;
   p.generation = generation;
-  char fit[160];
-  std::snprintf(fit, sizeof fit, "fitness %.4f (visited %.4f), mean over %d runs of generation %d's lines",
-                s.fitness.front(), s.visited.front(), config_.runs, generation);
+  char fit[240];
+  int at = std::snprintf(fit, sizeof fit, "fitness %.4f (visited %.4f), mean over %d runs of generation %d's lines",
+                         s.fitness[i], s.visited[i], config_.runs, generation);
+  if (validation >= 0)
+    std::snprintf(fit + at, sizeof fit - static_cast<std::size_t>(at),
+                  "; validation fitness %.4f on %d validation lines (picked among the best %d)", validation,
+                  config_.validation_lines, config_.validation_candidates);
   const std::string comments = "evolved by korevo " + meta_.korevo_version + " from " + meta_.config_name + ", " +
                                config_.robot + ", " + setup_.profile_path + "\n" + fit + "\n" +
                                config::format_provenance(p);
-  return format_program(s.population.front(), comments);
+  return format_program(s.population[i], comments);
 }
 
 void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
@@ -65,9 +72,14 @@ void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
   if (!config::write_file_atomically(dir_ + "/stats.csv", csv, err)) throw CommandError(err);
 }
 
-void EvolveOutput::write_final(const evolve::EvolutionState& s) {
+void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double validation, bool assess) {
   std::string err;
-  if (!config::write_file_atomically(dir_ + "/best.kvp", program_file(s, s.generation), err)) throw CommandError(err);
+  const Program& best_program = s.population[static_cast<std::size_t>(best)];
+  if (!config::write_file_atomically(dir_ + "/best.kvp", program_file(s, s.generation, best, validation), err))
+    throw CommandError(err);
+  if (validation >= 0)
+    std::printf("the run's best: individual %d of the last generation, validation fitness %.3f on %d lines\n", best,
+                validation, config_.validation_lines);
   // Figure 5: fitness, depth and size against generation, by gnuplot.
   const std::string script = dir_ + "/plots.gp";
   {
@@ -94,7 +106,7 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s) {
   fs::create_directories(dir_ + "/paths");
   const desktop::RobotModel robot = desktop::robot_model(setup_.robot);
   auto interpreter = std::make_unique<Interpreter>(setup_.profile);
-  const evolve::GenerationWork last = evolve::make_generation_work(config_, robot, s.generation);
+  const evolve::GenerationWork last = evolve::make_generation_work(config_, setup_, s.generation);
   std::printf("the best individual on unseen lines:");
   for (int k = 0; k < 3; ++k) {
     const desktop::Scenario sn = desktop::make_scenario(
@@ -105,14 +117,25 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s) {
     sc.record_trajectory = true;
     desktop::Simulation sim(sn.index, *camera, robot, last.view, sc, sn.start, sn.seed);
     const desktop::RunResult r =
-        desktop::run_program(sim, s.population.front(), *interpreter, robot, setup_.robot.drive_limits());
+        desktop::run_program(sim, best_program, *interpreter, robot, setup_.robot.drive_limits());
     std::printf(" %.3f", r.fitness);
     if (!desktop::save_top_view(dir_ + "/paths/line-" + std::to_string(k + 1) + ".png", sn.world, sim.visited(),
                                 sim.trajectory(), sn.start, 100, err))
       throw CommandError(err);
   }
-  std::printf("\nwrote %s: stats.csv, best.kvp, best/gen-NNN.kvp, evolution.png, paths/line-K.png, checkpoint.json\n",
-              dir_.c_str());
+  std::printf("\n");
+  if (assess) {
+    // Held-out lines in every stage of both scenarios: what a user gets.
+    desktop::AssessmentConfig ac;
+    ac.transfer = false;
+    const desktop::Assessment a =
+        desktop::assess(best_program, setup_.profile, robot, setup_.robot.drive_limits(), config_.world, ac);
+    const std::string text = "program best.kvp, world " + meta_.world_hash + "\n" + desktop::format_assessment(a, ac);
+    std::fputs(text.c_str(), stdout);
+    if (!config::write_file_atomically(dir_ + "/assessment.txt", text, err)) throw CommandError(err);
+  }
+  std::printf("wrote %s: stats.csv, best.kvp, best/gen-NNN.kvp, evolution.png, paths/line-K.png, %scheckpoint.json\n",
+              dir_.c_str(), assess ? "assessment.txt, " : "");
 }
 
 }  // namespace korevo::cli

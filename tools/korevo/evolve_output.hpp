@@ -3,7 +3,7 @@
 // generation (best/gen-NNN.kvp) and of the run (best.kvp), each with its
 // provenance; failures.log; at the end the plots (gnuplot) and the paths of
 // the best individual on unseen lines (paths/line-K.png), like figures 5
-// and 6 of the paper.
+// and 6 of the paper, and its assessment on held-out lines (assessment.txt).
 #include <string>
 
 #include "korevo/config/config.hpp"
@@ -18,10 +18,13 @@ class EvolveOutput {
 
   void log_failure(int generation, const std::string& program, const std::string& reason);
   void write_generation(const evolve::EvolutionState& state);
-  void write_final(const evolve::EvolutionState& state);
+  // `best` indexes the run's best in the population (Evolver::pick_best),
+  // `validation` its validation fitness (< 0: none).
+  void write_final(const evolve::EvolutionState& state, int best, double validation, bool assess);
 
  private:
-  std::string program_file(const evolve::EvolutionState& state, int generation) const;
+  std::string program_file(const evolve::EvolutionState& state, int generation, int index = 0,
+                           double validation = -1) const;
 
   std::string dir_;
   const evolve::EvolutionConfig& config_;

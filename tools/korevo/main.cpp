@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   korevo::cli::add_hil_command(app);
   korevo::cli::add_replay_command(app);
   korevo::cli::add_compare_frames_command(app);
+  korevo::cli::add_assess_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -38,6 +38,9 @@ struct SimulationConfig {
   double food_seconds_per_segment = 0.0;
   double max_seconds = 120.0;
   NoiseConfig noise;
+  // Both wheels run at this multiple of their set point: a miscalibrated
+  // units_per_mps, as the assessment's transfer column tries.
+  double motor_gain = 1.0;
   bool record_trajectory = false;    // keep the pose at every physics step
 };
 

@@ -16,20 +16,27 @@
 
 namespace korevo::evolve {
 
-// The generation's lines, starts and view, and the planar cameras over them
-// (read-only, shared by every worker).
+// The generation's lines, starts and view, the oracle's fitness on each line
+// when the fitness is a share of it, and the planar cameras over them
+// (read-only, shared by every worker). A negative generation -1 - g names
+// the validation lines met in generation g's stage (LineDomain::Validation).
 struct GenerationWork {
   int generation = 0;
   std::vector<desktop::Scenario> scenarios;
+  std::vector<double> oracle;  // per scenario; empty unless fitness.oracle_share
   std::vector<std::unique_ptr<desktop::ViewCamera>> shared_cameras;  // planar only; OSMesa cameras are per worker
   desktop::ViewSettings view;
 };
-GenerationWork make_generation_work(const EvolutionConfig& config, const desktop::RobotModel& robot, int generation);
+GenerationWork make_generation_work(const EvolutionConfig& config, const config::RobotSetup& setup, int generation);
+inline int validation_generation(int g) { return -1 - g; }
+// The lines a generation meets change every `lines_every` generations.
+int line_epoch(const EvolutionConfig& config, int generation);
 
 struct Evaluation {
-  double fitness = 0;     // the weighted fitness terms, mean over the runs
-  double visited = 0;     // phi, mean over the runs (the paper's fitness)
-  std::string failure;    // why the individual could not be evaluated (it then has fitness 0)
+  double fitness = 0;          // the weighted fitness terms, mean over the runs
+  double visited = 0;          // phi, mean over the runs (the paper's fitness)
+  std::vector<double> cases;   // each run's score (the terms of the fitness), for lexicase selection
+  std::string failure;         // why the individual could not be evaluated (it then has fitness 0)
 };
 
 // One worker's own interpreter and cameras.

@@ -16,7 +16,13 @@ struct FitnessWeights {
   double visited = 1.0;       // phi: the fraction of the line's segments visited (the paper's)
   double near = 0.0;          // the fraction of the run spent within the visit distance of the line
   double collinearity = 0.0;  // mean |cos| of heading against the line while near it, times the near fraction
+  // Each run's score divided by the oracle's fitness on its line (its share
+  // of what the line allows), so that a short or hard line counts as much as
+  // an easy one. False: the paper's plain mean.
+  bool oracle_share = false;
 };
+
+enum class Survival : std::uint8_t { Decimate, Lexicase };
 
 struct EvolutionConfig {
   // [evolution]
@@ -25,6 +31,11 @@ struct EvolutionConfig {
   int generations = 50;              // generations after generation 0
   double oversize_ratio = 7.0;       // the oversize operator's ratio
   bool ratio_counts_parents = true;  // true: ratio x N individuals in all, (ratio - 1) N children (Open BEAGLE >= 3.0.2); false: ratio x N children
+  // Who survives: "decimate" keeps the N best by fitness (the paper's);
+  // "lexicase" keeps the best, then draws the other N - 1 from parents and
+  // children by epsilon-lexicase without replacement, so that no single
+  // strategy fills the population.
+  Survival survival = Survival::Decimate;
   // [initialisation]
   GeneratorConfig generator;         // ramped half-and-half depths 2..5
   // [operators]
@@ -32,6 +43,9 @@ struct EvolutionConfig {
   // [evaluation]
   int runs = 3;                      // q: runs per individual, each on its own line and start
   bool reevaluate_parents = true;    // parents meet the generation's new lines too (the paper tests every individual every generation)
+  int lines_every = 1;               // new training lines every this many generations (1: the paper's, new each generation)
+  int validation_lines = 0;          // > 0: the run's best is the one of validation_candidates best on this many validation lines
+  int validation_candidates = 10;
   std::string camera = "planar";     // planar or osmesa
   desktop::SimulationConfig simulation;  // test time 20 s, physics step, visit distance, food, noise
   FitnessWeights fitness;

@@ -30,6 +30,7 @@ struct EvolutionState {
   int generation = -1;                 // the last generation completed
   std::vector<Program> population;     // sorted best first
   std::vector<double> fitness, visited;
+  std::vector<std::vector<double>> cases;  // each individual's run scores (lexicase selection)
   std::vector<GenerationStats> stats;  // one per completed generation
   long evaluations = 0;                // in all
 };
@@ -42,6 +43,12 @@ class Evolver {
   void initialise(EvolutionState& state);
   // Breeds, evaluates and decimates the next generation.
   void next_generation(EvolutionState& state);
+
+  // The run's best: with validation_lines, the best of the population's
+  // validation_candidates on the validation lines (never trained on) in the
+  // last generation's stage; else the population's first. `score` is its
+  // mean validation fitness (-1 without validation).
+  int pick_best(const EvolutionState& state, double* score = nullptr);
 
   // Called for each individual that could not be evaluated.
   std::function<void(int generation, const std::string& program, const std::string& reason)> on_failure;

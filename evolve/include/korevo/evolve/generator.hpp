@@ -14,6 +14,12 @@ struct GeneratorConfig {
   int min_depth = 2;              // ramped half-and-half: depth drawn in [min_depth, max_depth]
   int max_depth = 5;
   double unit_constant_share = 0.5;  // ephemeral scalars: share drawn in [-1, 1]; the rest are gray levels 0..255
+  // Of the ephemeral scalars, this share first (before the two kinds above)
+  // is a gain: a random sign times 10^u, u uniform in [log10 gain_min,
+  // log10 gain_max], so that 0.05 and 5 are as likely as 0.5 (a steering
+  // gain of -4 is out of reach of [-1, 1]). 0: off (the paper).
+  double gain_share = 0.0;
+  double gain_min = 0.01, gain_max = 30.0;
 };
 
 // Appends a random subtree of type `type` to p (prefix order), at most `depth`

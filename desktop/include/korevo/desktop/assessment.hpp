@@ -1,0 +1,64 @@
+#pragma once
+// Assessing a program as its user would meet it: its share of the oracle on
+// lines that evolution never draws (LineDomain::Assessment), in every stage
+// (gray, black, black + fog) of each scenario; a transfer column with what
+// the real robot changes (the noise envelope, the OSMesa camera, slower
+// wheels, a later frame); and a behavioural probe of whether omega answers
+// the line at all, which no syntactic check can tell ((MUL 0 (CoGH IMAGE))
+// reads the image and never steers).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "korevo/core/cost_profile.hpp"
+#include "korevo/core/kinematics.hpp"
+#include "korevo/core/program.hpp"
+#include "korevo/desktop/simulation.hpp"
+#include "korevo/desktop/world.hpp"
+
+namespace korevo::desktop {
+
+struct AssessmentConfig {
+  std::uint64_t seed = 1;       // of the assessment lines (LineDomain::Assessment: disjoint from evolution's)
+  int lines = 30;               // lines per scenario; each line is met in every stage
+  double seconds = 20.0;        // test time of a run
+  std::vector<ScenarioKind> scenarios{ScenarioKind::Paper, ScenarioKind::Search};
+  bool transfer = true;         // the transfer column (slower: the OSMesa camera)
+  double transfer_motor_gain = 0.9;       // wheels 10% slower than commanded
+  double transfer_extra_latency_s = 0.033;  // one frame later
+  int threads = 0;              // 0: all cores
+  // The behavioural probe: poses on `probe_lines` lines, `probe_points` along
+  // each, the robot `probe_offset_m` to either side of the line, heading
+  // along it; omega must differ by `probe_min_response` rad/s between the
+  // line on its left and the line on its right.
+  int probe_lines = 10, probe_points = 10;
+  double probe_offset_m = 0.04, probe_min_response = 0.1;
+};
+
+struct StageResult {
+  ScenarioKind scenario;
+  Stage stage;
+  double fitness = 0, oracle = 0;   // means over the lines
+  double transfer_fitness = -1;     // < 0: not measured
+  double share() const { return oracle > 0 ? fitness / oracle : 0; }
+  double transfer_share() const { return oracle > 0 && transfer_fitness >= 0 ? transfer_fitness / oracle : -1; }
+};
+
+struct Assessment {
+  std::vector<StageResult> stages;  // scenario-major, stages in order gray, black, black+fog
+  // omega with the line on the robot's left minus omega with it on the
+  // right, rad/s, in the final stage (black + fog): a follower turns
+  // towards the line (> 0).
+  double omega_response = 0;
+  bool omega_responds = false;
+  int lines = 0;
+  std::uint64_t seed = 0;
+};
+
+Assessment assess(const Program& program, const CostProfile& profile, const RobotModel& robot,
+                  const DriveLimits& limits, const WorldConfig& world, const AssessmentConfig& config);
+
+// The assessment as a table for people (and the file beside best.kvp).
+std::string format_assessment(const Assessment& a, const AssessmentConfig& config);
+
+}  // namespace korevo::desktop

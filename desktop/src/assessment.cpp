@@ -1,0 +1,172 @@
+#include "korevo/desktop/assessment.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include "korevo/core/interpreter.hpp"
+#include "korevo/core/yuv420.hpp"
+#include "korevo/desktop/cameras.hpp"
+#include "korevo/desktop/run.hpp"
+
+namespace korevo::desktop {
+namespace {
+
+constexpr int kStageCount = 3;
+
+struct LineResult {
+  double oracle = 0;
+  double fitness[kStageCount] = {0, 0, 0};
+  double transfer[kStageCount] = {-1, -1, -1};
+};
+
+// Omega with the line on the left minus omega with it on the right, over
+// poses beside the line, heading along it.
+double probe_response(const Program& program, Interpreter& interp, const Scenario& sn, const RobotModel& robot,
+                      const ViewSettings& view, const AssessmentConfig& c) {
+  std::unique_ptr<ViewCamera> camera = make_view_camera("planar", sn.world, robot.camera);
+  const CameraGeometry& g = robot.camera;
+  std::vector<std::uint8_t> frame(yuv420_bytes(g.width, g.height, g.width));
+  const std::vector<Vec2>& line = sn.world.polyline;
+  double left = 0, right = 0;
+  int n = 0;
+  for (int k = 0; k < c.probe_points; ++k) {
+    const std::size_t i = static_cast<std::size_t>((k + 0.5) / c.probe_points * static_cast<double>(line.size() - 2));
+    const Vec2 t = (line[i + 1] - line[i]).normalized(), normal(-t.y(), t.x());  // normal: the line's left
+    for (const int side : {1, -1}) {
+      // side +1: the robot on the line's left, so the line is on its right.
+      const Vec2 at = line[i] + side * c.probe_offset_m * normal;
+      const Pose pose{at.x(), at.y(), std::atan2(t.y(), t.x())};
+      camera->render_yuv420(pose, view, frame.data());
+      interp.set_image(frame.data(), g.width, g.height, g.width);
+      const double omega = interp.run(program).omega / 65536.0;
+      (side > 0 ? right : left) += omega;
+    }
+    ++n;
+  }
+  return n > 0 ? (left - right) / n : 0;
+}
+
+}  // namespace
+
+Assessment assess(const Program& program, const CostProfile& profile, const RobotModel& robot,
+                  const DriveLimits& limits, const WorldConfig& world, const AssessmentConfig& c) {
+  struct Item {
+    std::size_t scenario;
+    int line;
+  };
+  std::vector<Item> items;
+  for (std::size_t s = 0; s < c.scenarios.size(); ++s)
+    for (int k = 0; k < c.lines; ++k) items.push_back({s, k});
+  std::vector<LineResult> results(items.size());
+  const std::uint64_t seed = domain_seed(LineDomain::Assessment, c.seed);
+  SimulationConfig clean;
+  clean.seconds = c.seconds;
+  clean.max_seconds = std::max(clean.max_seconds, c.seconds);
+  SimulationConfig transfer = clean;
+  transfer.noise.enabled = true;
+  transfer.motor_gain = c.transfer_motor_gain;
+  RobotModel late = robot;
+  late.camera_latency_s += c.transfer_extra_latency_s;
+
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    auto interp = std::make_unique<Interpreter>(profile);
+    for (std::size_t i = next++; i < items.size(); i = next++) {
+      WorldConfig w = world;
+      w.scenario = c.scenarios[items[i].scenario];
+      const Scenario sn = make_scenario(seed, items[i].line, w);
+      std::unique_ptr<ViewCamera> planar = make_view_camera("planar", sn.world, robot.camera);
+      LineResult& r = results[i];
+      r.oracle = oracle_fitness(sn, *planar, robot, stage_view(w, Stage::Gray), clean, limits).fitness;
+      for (int s = 0; s < kStageCount; ++s) {
+        const ViewSettings view = stage_view(w, kStages[s]);
+        Simulation sim(sn.index, *planar, robot, view, clean, sn.start, sn.seed);
+        r.fitness[s] = run_program(sim, program, *interp, robot, limits).fitness;
+      }
+      if (c.transfer) {
+        std::unique_ptr<ViewCamera> gl = make_view_camera("osmesa", sn.world, robot.camera);
+        for (int s = 0; s < kStageCount; ++s) {
+          const ViewSettings view = stage_view(w, kStages[s]);
+          Simulation sim(sn.index, *gl, late, view, transfer, sn.start, sn.seed);
+          r.transfer[s] = run_program(sim, program, *interp, late, limits).fitness;
+        }
+      }
+    }
+  };
+  int threads = c.threads > 0 ? c.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, items.size())));
+  if (threads <= 1) {
+    work();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+    for (std::thread& t : pool) t.join();
+  }
+
+  Assessment a;
+  a.lines = c.lines;
+  a.seed = c.seed;
+  for (std::size_t s = 0; s < c.scenarios.size(); ++s)
+    for (int st = 0; st < kStageCount; ++st) {
+      StageResult sr{c.scenarios[s], kStages[st]};
+      double transfer_sum = 0;
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        if (items[i].scenario != s) continue;
+        sr.fitness += results[i].fitness[st] / c.lines;
+        sr.oracle += results[i].oracle / c.lines;
+        transfer_sum += results[i].transfer[st] / c.lines;
+      }
+      if (c.transfer) sr.transfer_fitness = transfer_sum;
+      a.stages.push_back(sr);
+    }
+
+  // The probe, on the paper scenario's lines (the line in view), final stage.
+  WorldConfig w = world;
+  w.scenario = ScenarioKind::Paper;
+  auto interp = std::make_unique<Interpreter>(profile);
+  double response = 0;
+  for (int k = 0; k < c.probe_lines; ++k)
+    response += probe_response(program, *interp, make_scenario(seed, k, w), robot, stage_view(w, Stage::BlackFog), c);
+  a.omega_response = c.probe_lines > 0 ? response / c.probe_lines : 0;
+  a.omega_responds = a.omega_response >= c.probe_min_response;
+  return a;
+}
+
+std::string format_assessment(const Assessment& a, const AssessmentConfig& c) {
+  std::string out;
+  char b[256];
+  std::snprintf(b, sizeof b, "assessment: %d lines a scenario from assessment seed %llu (never drawn by evolution), "
+                             "%.0f s runs\n",
+                a.lines, static_cast<unsigned long long>(a.seed), c.seconds);
+  out += b;
+  std::snprintf(b, sizeof b, "%-8s %-10s %8s %8s %7s %9s\n", "scenario", "stage", "fitness", "oracle", "share",
+                c.transfer ? "transfer" : "");
+  out += b;
+  for (const StageResult& s : a.stages) {
+    if (c.transfer)
+      std::snprintf(b, sizeof b, "%-8s %-10s %8.3f %8.3f %6.1f%% %8.1f%%\n", scenario_name(s.scenario),
+                    stage_name(s.stage), s.fitness, s.oracle, 100 * s.share(), 100 * s.transfer_share());
+    else
+      std::snprintf(b, sizeof b, "%-8s %-10s %8.3f %8.3f %6.1f%%\n", scenario_name(s.scenario), stage_name(s.stage),
+                    s.fitness, s.oracle, 100 * s.share());
+    out += b;
+  }
+  if (c.transfer) {
+    std::snprintf(b, sizeof b, "transfer: noise envelope on, OSMesa camera, wheels at %.0f%% of their set point, "
+                               "camera %.0f ms later\n",
+                  100 * c.transfer_motor_gain, 1000 * c.transfer_extra_latency_s);
+    out += b;
+  }
+  std::snprintf(b, sizeof b, "omega response to the line: %+.3f rad/s (line on the left minus on the right; %s)\n",
+                a.omega_response,
+                a.omega_responds ? "omega follows the line"
+                                 : "FLAG: omega does not respond to the line");
+  out += b;
+  return out;
+}
+
+}  // namespace korevo::desktop
