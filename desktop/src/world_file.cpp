@@ -105,18 +105,8 @@ std::string world_hash(const WorldConfig& c) { return config::hash_hex(format_wo
 
 bool parse_world(const std::string& text, const std::string& name, WorldConfig& out, config::ConfigError& err) {
   using config::Table;
-  if (text.size() > (1u << 20)) {
-    err.message = name + ": larger than 1 MiB; not a world file";
-    return false;
-  }
-  toml::parse_result r = toml::parse(text, name);
-  if (!r) {
-    const auto& e = r.error();
-    err.message = name + ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column) +
-                  ": " + std::string(e.description());
-    return false;
-  }
-  const toml::table& root = r.table();
+  toml::table root;
+  if (!config::parse_text(text, name, root, err)) return false;
   WorldConfig c;
   Table t(name, root, "", err);
   if (!config::check_format(t, kFormat, err, name)) return false;
@@ -233,15 +223,8 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
 }
 
 bool load_world(const std::string& path, WorldConfig& out, config::ConfigError& err) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    err.message = path + ": cannot open";
-    return false;
-  }
-  std::string text(1u << 20 | 1, '\0');
-  f.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(f.gcount()));
-  return parse_world(text, path, out, err);
+  std::string text;
+  return config::read_config_text(path, text, err) && parse_world(text, path, out, err);
 }
 
 }  // namespace korevo::desktop

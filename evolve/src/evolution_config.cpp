@@ -34,14 +34,8 @@ bool range(Table& t, bool ok, const std::string& what) {
 }  // namespace
 
 bool parse_evolution_config(const std::string& text, const std::string& name, EvolutionConfig& c, ConfigError& err) {
-  toml::parse_result r = toml::parse(text, name);
-  if (!r) {
-    const auto& e = r.error();
-    err.message = name + ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column) +
-                  ": " + std::string(e.description());
-    return false;
-  }
-  const toml::table root = std::move(r).table();
+  toml::table root;
+  if (!config::parse_text(text, name, root, err)) return false;
   Table t(name, root, "", err);
   if (!config::check_format(t, "korevo-evolution 1", err, name)) return false;
   auto section = [&](const char* key, auto&& read) {
@@ -185,14 +179,8 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
 }
 
 bool load_evolution_config(const std::string& path, EvolutionConfig& out, ConfigError& err) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    err.message = path + ": cannot open";
-    return false;
-  }
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_evolution_config(ss.str(), path, out, err);
+  std::string text;
+  return config::read_config_text(path, text, err) && parse_evolution_config(text, path, out, err);
 }
 
 }  // namespace korevo::evolve

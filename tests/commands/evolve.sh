@@ -35,12 +35,15 @@ sed 's/^wheelbase_m = 0.105/wheelbase_m = 0.106/; s|^profile = "|profile = "'"$s
 "$korevo" eval "$work/one/best.kvp" --image examples/line.pgm --config "$work/other.toml" > /dev/null 2> "$work/warn.txt"
 grep -q "is not the robot description this program was evolved with" "$work/warn.txt"
 
-"$korevo" evolve --config $config --out "$work/two" --workers 2 > /dev/null
+grep -q "^paper    black+fog" "$work/one/assessment.txt" && grep -q "^search   gray" "$work/one/assessment.txt" \
+  && grep -q "omega response to the line" "$work/one/assessment.txt" || { echo "no assessment"; exit 1; }
+
+"$korevo" evolve --config $config --out "$work/two" --workers 2 --no-assess > /dev/null
 same "$work/one" "$work/two"
 echo "1 thread = 2 threads"
 
 if [ -n "$mpirun" ]; then
-  "$mpirun" --allow-run-as-root --oversubscribe -np 3 "$korevo" evolve --mpi --config $config --out "$work/mpi" \
+  "$mpirun" --allow-run-as-root --oversubscribe -np 3 "$korevo" evolve --mpi --no-assess --config $config --out "$work/mpi" \
     > "$work/mpi.txt"
   grep -q "2 MPI evaluating ranks" "$work/mpi.txt"
   same "$work/one" "$work/mpi"
@@ -48,7 +51,7 @@ if [ -n "$mpirun" ]; then
 fi
 
 # Kill with SIGKILL once the first checkpoint is there, then resume.
-"$korevo" evolve --config $config --out "$work/killed" --workers 1 > "$work/killed.txt" &
+"$korevo" evolve --config $config --out "$work/killed" --workers 1 --no-assess > "$work/killed.txt" &
 pid=$!
 for _ in $(seq 1 600); do
   [ -s "$work/killed/checkpoint.json" ] && break
@@ -57,14 +60,14 @@ done
 kill -9 $pid 2> /dev/null || true
 wait $pid 2> /dev/null || true
 grep -q '"generation": 3' "$work/killed/checkpoint.json" && echo "note: the run had finished before the kill"
-"$korevo" evolve --resume "$work/killed" > "$work/resumed.txt"
+"$korevo" evolve --resume "$work/killed" --no-assess > "$work/resumed.txt"
 grep -q "resuming after generation" "$work/resumed.txt"
 same "$work/one" "$work/killed"
 echo "killed and resumed = uninterrupted"
 
 # A finished run resumed with more generations goes on.
 cp -r "$work/one" "$work/longer"
-"$korevo" evolve --resume "$work/longer" --generations 4 > /dev/null
+"$korevo" evolve --resume "$work/longer" --generations 4 --no-assess > /dev/null
 grep -q '"generation": 4' "$work/longer/checkpoint.json"
 
 # A damaged checkpoint is refused whole, with a message.
@@ -84,4 +87,34 @@ grep -q "cannot change" "$work/seed.txt"
 printf 'format = "korevo-evolution 1"\n[evolution]\npopulaton = 3\n' > "$work/bad.toml"
 if "$korevo" evolve --config "$work/bad.toml" --out "$work/bad" 2> "$work/bad.txt"; then echo "bad config accepted"; exit 1; fi
 grep -q "bad.toml:3:13: evolution.populaton: unknown key" "$work/bad.txt" || { cat "$work/bad.txt"; exit 1; }
+
+# The improved settings (lexicase parents and survivors, branch-first
+# variation, oracle shares, lines kept, validation): still a function of the
+# configuration, however the work is spread.
+sed -e 's/^\[evaluation\]/[evaluation]\nlines_every = 2\nvalidation_lines = 2\nvalidation_candidates = 3/' \
+    -e 's/^\[evolution\]/[evolution]\nsurvival = "lexicase"/' \
+    -e 's|^description = "../../configs/korebot.toml".*|description = "'"$src"'/configs/korebot.toml"|' $config > "$work/improved.toml"
+cat >> "$work/improved.toml" <<EOF
+[operators]
+branch_first = true
+parent_selection = "lexicase"
+lexicographic_parsimony = true
+[initialisation]
+gain_share = 0.3
+[fitness]
+oracle_share = true
+[world]
+file = "$work/world.toml"
+EOF
+cp configs/worlds/paper.toml "$work/world.toml"
+"$korevo" evolve --config "$work/improved.toml" --out "$work/imp1" --workers 1 --no-assess > "$work/imp1.txt"
+grep -q "validation fitness" "$work/imp1/best.kvp" || { echo "no validation"; cat "$work/imp1/best.kvp"; exit 1; }
+"$korevo" evolve --config "$work/improved.toml" --out "$work/imp2" --workers 2 --no-assess > /dev/null
+same "$work/imp1" "$work/imp2"
+grep -q '"cases"' "$work/imp1/checkpoint.json"
+echo "improved settings: 1 thread = 2 threads"
+# A run is not resumed in another world.
+sed -i 's/^gray = 200/gray = 190/' "$work/world.toml"
+if "$korevo" evolve --resume "$work/imp1" --generations 4 2> "$work/world.txt"; then echo "resumed in another world"; exit 1; fi
+grep -q "is not the one the run started in" "$work/world.txt" || { cat "$work/world.txt"; exit 1; }
 echo "evolve: ok"

@@ -10,6 +10,7 @@
 #include "korevo/config/config.hpp"
 #include "korevo/controller/controller.hpp"
 #include "korevo/core/program_text.hpp"
+#include "korevo/desktop/assessment.hpp"
 #include "korevo/desktop/planar_camera.hpp"
 #include "korevo/desktop/run.hpp"
 #include "korevo/hal/simulated_board.hpp"
@@ -83,23 +84,47 @@ TEST(Runs, ThreadsGiveTheSameRunsAsOneThread) {
   for (int k = 0; k < 4; ++k) EXPECT_TRUE(identical(serial[k], parallel[k])) << "run " << k;
 }
 
-TEST(Runs, ReferenceControllerReachesEightyPercentOfTheOracle) {
+TEST(Runs, ReferenceControllerReachesEightyPercentOfTheOracleInEveryStage) {
   const Fixture& s = fixture();
-  double sum = 0, sum_oracle = 0;
-  for (int k = 0; k < 30; ++k) {
-    const Scenario sn = make_scenario(1, k);
-    PlanarCamera camera(sn.world, s.model.camera);
-    Simulation sim(sn.index, camera, s.model, {}, {}, sn.start, sn.seed);
-    auto interp = std::make_unique<Interpreter>(s.robot.profile);
-    const double f = run_program(sim, s.reference, *interp, s.model, s.robot.robot.drive_limits()).fitness;
-    sum += f;
-    std::printf("run %d: %.3f\n", k + 1, f);
-    sum_oracle += oracle_fitness(sn, camera, s.model, {}, {}, s.robot.robot.drive_limits()).fitness;
+  AssessmentConfig c;
+  c.seed = 3;  // held out: the reference was tuned on assessment seed 900
+  c.lines = 12;
+  c.scenarios = {ScenarioKind::Paper};
+  c.transfer = false;
+  c.probe_lines = 3;
+  const Assessment a = assess(s.reference, s.robot.profile, s.model, s.robot.robot.drive_limits(), WorldConfig{}, c);
+  std::printf("%s", format_assessment(a, c).c_str());
+  ASSERT_EQ(a.stages.size(), 3u);
+  for (const StageResult& r : a.stages) {
+    EXPECT_GT(r.oracle, 0.9) << stage_name(r.stage);  // the line begins at the robot: the oracle visits most of it
+    EXPECT_GE(r.share(), 0.8) << stage_name(r.stage);
   }
-  std::printf("30 seeded lines: reference mean fitness %.3f, oracle %.3f (%.1f%%)\n", sum / 30, sum_oracle / 30,
-              100 * sum / sum_oracle);
-  EXPECT_GT(sum_oracle / 30, 0.5);  // the oracle follows the line
-  EXPECT_GE(sum, 0.8 * sum_oracle);
+  EXPECT_TRUE(a.omega_responds);
+  EXPECT_GT(a.omega_response, 1.0);
+}
+
+TEST(Runs, GoingStraightScoresAsFigureSevensAndIsFlagged) {
+  const Fixture& s = fixture();
+  Program straight, blind;
+  LoadError err;
+  ASSERT_TRUE(parse_expression("(ROOT 0 0.3)", straight, err));
+  ASSERT_TRUE(parse_expression("(ROOT (MUL 0 (CoGH IMAGE)) (ADD 0.2 (MUL 0.1 (CoGH IMAGE))))", blind, err));
+  AssessmentConfig c;
+  c.seed = 4;
+  c.lines = 30;
+  c.scenarios = {ScenarioKind::Paper};
+  c.transfer = false;
+  c.probe_lines = 3;
+  const Assessment a = assess(straight, s.robot.profile, s.model, s.robot.robot.drive_limits(), WorldConfig{}, c);
+  // The paper scenario is calibrated on figure 7: going straight scores
+  // between 0.15 and 0.45 (the paper's scored 0.40 on its three lines).
+  EXPECT_GE(a.stages[0].fitness, 0.15);
+  EXPECT_LE(a.stages[0].fitness, 0.45);
+  EXPECT_FALSE(a.omega_responds);
+  EXPECT_EQ(a.omega_response, 0.0);
+  c.lines = 2;
+  // A program that reads the image but never steers by it is flagged too.
+  EXPECT_FALSE(assess(blind, s.robot.profile, s.model, s.robot.robot.drive_limits(), WorldConfig{}, c).omega_responds);
 }
 
 TEST(Runs, ASimulatedStepAllocatesNothing) {

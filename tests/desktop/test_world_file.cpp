@@ -75,6 +75,23 @@ TEST(WorldFile, BadInputIsRefusedNamingTheKey) {
   EXPECT_EQ(refusal(head + "\n[floor]\ngray = -1\n").rfind("w.toml:3:", 0), 0u);
 }
 
+TEST(WorldFile, DeeplyNestedKeysAreRefusedBeforeParsing) {
+  // toml++ recurses once a level: 300,000 levels overflowed its stack.
+  std::string deep = "format = \"korevo-world 1\"\n";
+  for (int k = 0; k < 300000; ++k) deep += "a.";
+  deep += "a = 1\n";
+  EXPECT_NE(refusal(deep).find("w.toml:2: keys nested deeper than 32 levels"), std::string::npos);
+  std::string header = "format = \"korevo-world 1\"\n[";
+  for (int k = 0; k < 20000; ++k) header += "a.";
+  EXPECT_NE(refusal(header + "a]\n").find("nested deeper"), std::string::npos);
+  // Dots in strings and comments are not keys.
+  WorldConfig c;
+  config::ConfigError err;
+  EXPECT_TRUE(parse_world("format = \"korevo-world 1\" # " + std::string(100, '.') + "\n", "w.toml", c, err))
+      << err.message;
+  EXPECT_NE(refusal(std::string(2u << 20, ' ')).find("larger than 1 MiB"), std::string::npos);
+}
+
 TEST(Scenario, PaperLinesBeginAtTheRobotAndStayOnTheFloor) {
   const WorldConfig c;
   for (int k = 0; k < 40; ++k) {

@@ -105,20 +105,73 @@ class Table {
   bool ok_ = true;
 };
 
-inline bool parse_file(const std::string& path, toml::table& out, ConfigError& err) {
-  if (!std::ifstream(path)) {
-    err.message = path + ": cannot open";
+// What korevo's configuration files may be before toml++ sees them: toml++
+// limits the nesting of arrays and inline tables but not of dotted keys and
+// table headers, and 300,000 levels of `a.a.a` overflow its stack.
+inline constexpr std::size_t kMaxConfigBytes = 1u << 20;
+inline constexpr int kMaxKeyDots = 32;
+
+// Refuses text over kMaxConfigBytes or with a line whose key path (outside
+// strings and comments) has more than kMaxKeyDots dots.
+inline bool check_toml_limits(const std::string& text, const std::string& name, ConfigError& err) {
+  if (text.size() > kMaxConfigBytes) {
+    err.message = name + ": larger than 1 MiB; not a korevo configuration";
     return false;
   }
-  toml::parse_result r = toml::parse_file(path);
+  int line = 1, dots = 0;
+  char quote = 0;
+  bool comment = false;
+  for (const char c : text) {
+    if (c == '\n') {
+      line++, dots = 0, quote = 0, comment = false;
+      continue;
+    }
+    if (comment) continue;
+    if (quote) {
+      if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '"' || c == '\'') quote = c;
+    else if (c == '#') comment = true;
+    else if (c == '.' && ++dots > kMaxKeyDots) {
+      err.message = name + ":" + std::to_string(line) + ": keys nested deeper than " + std::to_string(kMaxKeyDots) +
+                    " levels; not a korevo configuration";
+      return false;
+    }
+  }
+  return true;
+}
+
+// Parses TOML text after check_toml_limits; errors carry name:line:column.
+inline bool parse_text(const std::string& text, const std::string& name, toml::table& out, ConfigError& err) {
+  if (!check_toml_limits(text, name, err)) return false;
+  toml::parse_result r = toml::parse(text, name);
   if (!r) {
     const auto& e = r.error();
-    err.message = path + ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column) +
+    err.message = name + ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column) +
                   ": " + std::string(e.description());
     return false;
   }
   out = std::move(r).table();
   return true;
+}
+
+// Reads at most kMaxConfigBytes + 1 bytes of a file (parse_text refuses more).
+inline bool read_config_text(const std::string& path, std::string& text, ConfigError& err) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) {
+    err.message = path + ": cannot open";
+    return false;
+  }
+  text.assign(kMaxConfigBytes + 1, '\0');
+  f.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(f.gcount()));
+  return true;
+}
+
+inline bool parse_file(const std::string& path, toml::table& out, ConfigError& err) {
+  std::string text;
+  return read_config_text(path, text, err) && parse_text(text, path, out, err);
 }
 
 inline bool check_format(Table& t, const char* expected, ConfigError& err, const std::string& path) {
