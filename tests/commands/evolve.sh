@@ -18,7 +18,7 @@ same() {
   fi
 }
 
-"$korevo" evolve --config $config --out "$work/one" --workers 1 > "$work/one.txt"
+"$korevo" evolve --config $config --out "$work/one" --workers 1 --assess-lines 3 > "$work/one.txt"
 cat "$work/one.txt"
 for f in stats.csv best.kvp best/gen-000.kvp best/gen-003.kvp checkpoint.json paths/line-1.png evolution.png; do
   [ -s "$work/one/$f" ] || { echo "missing $f"; exit 1; }

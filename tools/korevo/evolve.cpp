@@ -68,6 +68,7 @@ void add_evolve_command(CLI::App& app) {
     int generations = -1, workers = 0;
     std::uint64_t seed = 0;
     bool seed_given = false, mpi = false, no_assess = false;
+    int assess_lines = 30;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -84,6 +85,8 @@ void add_evolve_command(CLI::App& app) {
   cmd->add_option("--profile", o->profile, "cost profile (default: the configuration's, else the robot's)");
   cmd->add_flag("--no-assess", o->no_assess, "skip the assessment of the run's best on held-out lines at the end "
                                              "(korevo assess, without the transfer column; about half a minute)");
+  cmd->add_option("--assess-lines", o->assess_lines, "held-out lines a scenario for that assessment")
+      ->check(CLI::Range(1, 10000))->capture_default_str();
   cmd->add_option("--resume", o->resume, "continue the run whose checkpoint is in this folder (its configuration "
                                          "is the one the run started with)");
   cmd->add_flag("--mpi", o->mpi, std::string("evaluate on MPI ranks: rank 0 breeds, the others evaluate (start with "
@@ -180,7 +183,7 @@ void add_evolve_command(CLI::App& app) {
     }
     double validation = -1;
     const int best = evolver.pick_best(state, &validation);
-    output.write_final(state, best, validation, !o->no_assess);
+    output.write_final(state, best, validation, o->no_assess ? 0 : o->assess_lines);
   });
 }
 

@@ -72,7 +72,8 @@ void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
   if (!config::write_file_atomically(dir_ + "/stats.csv", csv, err)) throw CommandError(err);
 }
 
-void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double validation, bool assess) {
+void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double validation, int assess_lines) {
+  const bool assess = assess_lines > 0;
   std::string err;
   const Program& best_program = s.population[static_cast<std::size_t>(best)];
   if (!config::write_file_atomically(dir_ + "/best.kvp", program_file(s, s.generation, best, validation), err))
@@ -128,6 +129,7 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
     // Held-out lines in every stage of both scenarios: what a user gets.
     desktop::AssessmentConfig ac;
     ac.transfer = false;
+    ac.lines = assess_lines;
     const desktop::Assessment a =
         desktop::assess(best_program, setup_.profile, robot, setup_.robot.drive_limits(), config_.world, ac);
     const std::string text = "program best.kvp, world " + meta_.world_hash + "\n" + desktop::format_assessment(a, ac);

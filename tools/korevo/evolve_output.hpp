@@ -19,8 +19,9 @@ class EvolveOutput {
   void log_failure(int generation, const std::string& program, const std::string& reason);
   void write_generation(const evolve::EvolutionState& state);
   // `best` indexes the run's best in the population (Evolver::pick_best),
-  // `validation` its validation fitness (< 0: none).
-  void write_final(const evolve::EvolutionState& state, int best, double validation, bool assess);
+  // `validation` its validation fitness (< 0: none); `assess_lines` > 0:
+  // assess it on that many held-out lines a scenario.
+  void write_final(const evolve::EvolutionState& state, int best, double validation, int assess_lines);
 
  private:
   std::string program_file(const evolve::EvolutionState& state, int generation, int index = 0,
