@@ -18,11 +18,20 @@ namespace {
 using namespace korevo;
 using namespace korevo::desktop;
 
+// The pinned workload (issue 12): the world and the reference controller of
+// 2026-12-15 (commit fed8a27, the search scenario), so that this binary and
+// the baseline's run the same 20 s (scripts/bench-baseline.sh).
+WorldConfig pinned_world() {
+  WorldConfig w;
+  w.scenario = ScenarioKind::Search;
+  return w;
+}
+
 struct Bench {
   config::RobotSetup setup;
   RobotModel robot;
   Program reference;
-  Scenario scenario = make_scenario(1, 0);
+  Scenario scenario = make_scenario(1, 0, pinned_world());
 };
 
 const Bench& bench() {
@@ -33,7 +42,7 @@ const Bench& bench() {
     if (!config::load_setup(root + "/configs/korebot.toml", "", out.setup, err)) throw std::runtime_error(err.message);
     out.robot = robot_model(out.setup.robot);
     LoadError lerr;
-    if (!load_program_file(root + "/examples/reference-line-follower.kvp", out.reference, lerr))
+    if (!load_program_file(root + "/bench/workload/reference-line-follower-2026-12-15.kvp", out.reference, lerr))
       throw std::runtime_error(lerr.message);
     return out;
   }();
@@ -97,7 +106,7 @@ void BM_scenario_setup(benchmark::State& st) {
   const Bench& b = bench();
   int k = 0;
   for (auto _ : st) {
-    const Scenario sn = make_scenario(7, k++);
+    const Scenario sn = make_scenario(7, k++, pinned_world());
     PlanarCamera camera(sn.world, b.robot.camera);
     benchmark::DoNotOptimize(&camera);
   }

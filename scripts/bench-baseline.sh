@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Builds the speed baseline (commit fed8a27, 2026-12-15: the last commit
+# before the speed work of issue 12 and the world changes of issue 11) beside
+# this tree, runs the benchmarks both binaries share on the same pinned
+# workload (the search world, the reference controller of that day) in one
+# run, alternating, and prints the medians and their ratios.
+# usage: scripts/bench-baseline.sh [REPETITIONS]   (default 5)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+baseline=fed8a27
+reps=${1:-5}
+jobs=$(nproc 2>/dev/null || echo 2)
+
+git cat-file -e "$baseline^{commit}" 2>/dev/null || { echo "bench-baseline: commit $baseline is not in this clone"; exit 1; }
+tree=$root/build/baseline-src
+if [ ! -d "$tree" ]; then git worktree add --detach "$tree" "$baseline" > /dev/null; fi
+cmake -S "$tree" -B "$root/build/baseline" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O3 -g -DNDEBUG" > /dev/null
+cmake --build "$root/build/baseline" --target korevo-bench -j "$jobs" > /dev/null
+cmake --preset host > /dev/null
+cmake --build --preset host --target korevo-bench -j "$jobs" > /dev/null
+
+# The benchmarks of the pinned workload that exist in both binaries.
+filter='run20s/reference|run20s/oracle-physics-only|scenario/setup'
+out=$root/build/bench-baseline
+mkdir -p "$out"
+for binary in baseline host; do
+  "$root/build/$binary/bench/korevo-bench" --benchmark_filter="$filter" --benchmark_repetitions="$reps" \
+    --benchmark_report_aggregates_only=true --benchmark_format=csv > "$out/$binary.csv" 2> /dev/null
+done
+echo "benchmark, baseline median, new median, speed-up (median real time; this machine, one run)"
+awk -F, '
+  FNR == 1 { next }
+  $1 ~ /_median"?$/ { name = $1; gsub(/"/, "", name); sub(/_median$/, "", name)
+                       if (FILENAME ~ /baseline/) b[name] = $3; else n[name] = $3; unit[name] = $5 }
+  END { for (k in b) if (k in n) printf "%s, %.3f %s, %.3f %s, %.2fx\n", k, b[k], unit[k], n[k], unit[k], b[k] / n[k] }
+' "$out/baseline.csv" "$out/host.csv" | sort
+# The late-generation benchmark of issue 12 is not written yet: say so
+# rather than print a ratio that was not measured.
+echo "late generation: not measured (no late-generation benchmark in either binary yet)"
