@@ -60,6 +60,7 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
   body["robot_hash"] = meta.robot_hash;
   body["profile_hash"] = meta.profile_hash;
   body["world_hash"] = meta.world_hash;
+  body["generations"] = meta.generations;
   body["generation"] = s.generation;
   body["evaluations"] = s.evaluations;
   json pop = json::array();
@@ -99,11 +100,13 @@ bool load_checkpoint(const std::string& path, EvolutionState& s, CheckpointMeta&
     CheckpointMeta m;
     m.config_text = body.at("config").get<std::string>();
     m.config_name = body.at("config_name").get<std::string>();
+    if (!body.at("seed").is_number_unsigned()) return fail(err, path + ": seed: not a non-negative integer");
     m.seed = body.at("seed").get<std::uint64_t>();
     m.profile = body.at("profile").get<std::string>();
     m.robot_hash = body.at("robot_hash").get<std::string>();
     m.profile_hash = body.at("profile_hash").get<std::string>();
     m.world_hash = body.value("world_hash", std::string());  // empty: a run from before world files
+    m.generations = body.value("generations", -1);
     m.korevo_version = body.at("korevo").get<std::string>();
     r.generation = body.at("generation").get<int>();
     r.evaluations = body.at("evaluations").get<long>();

@@ -70,6 +70,20 @@ cp -r "$work/one" "$work/longer"
 "$korevo" evolve --resume "$work/longer" --generations 4 --no-assess > /dev/null
 grep -q '"generation": 4' "$work/longer/checkpoint.json"
 
+# A run started shorter than its configuration and resumed without
+# --generations keeps the length it was started with.
+"$korevo" evolve --config $config --out "$work/short" --generations 1 --workers 1 --no-assess > /dev/null
+"$korevo" evolve --resume "$work/short" --no-assess > /dev/null
+[ "$(wc -l < "$work/short/stats.csv")" -eq 3 ] || { echo "a resumed run did not keep its length"; exit 1; }
+
+# One run a folder: a run started on a folder whose lock another process
+# holds (here flock(1)) is refused at once.
+mkdir -p "$work/held"
+if flock "$work/held/.lock" "$korevo" evolve --config $config --out "$work/held" --no-assess 2> "$work/held.txt" > /dev/null
+then echo "two runs in one folder"; exit 1; fi
+grep -q "in use by another korevo evolve" "$work/held.txt" || { cat "$work/held.txt"; exit 1; }
+[ ! -e "$work/held/checkpoint.json" ] || { echo "the refused run wrote a checkpoint"; exit 1; }
+
 # A damaged checkpoint is refused whole, with a message.
 cp -r "$work/one" "$work/damaged"
 sed -i '0,/"fitness": 0/s//"fitness": 1/' "$work/damaged/checkpoint.json"

@@ -75,7 +75,12 @@ TEST(Config, RefusesBadRobotDescriptions) {
   expect_refused("format = \"korevo-robot 1\"\n[drive\n", ":2:");
   expect_refused(robot_text("max_wheel_speed_mps = 0.4\n"), ":7:");  // duplicate key: a TOML error at its line
   expect_refused(robot_text("", "[camera]\ntilt_deg = 95.0\n"), "tilt_deg in [0, 90)");
-  expect_refused(robot_text("", "[motors]\nunits_per_mps = -1.0\n"), "units_per_mps");
+  expect_refused(robot_text("", "[motors]\nunits_per_mps = -1.0\n"), "motors.units_per_mps: must be in (0, 1e7]");
+  // A typo must not become the largest set point the register holds.
+  expect_refused(robot_text("", "[motors]\nunits_per_mps = 1e300\n"), "motors.units_per_mps: must be in (0, 1e7]");
+  expect_refused(robot_text("", "[motors]\nleft_address = 0x0C\n"), "motors.right_address: the same I2C address");
+  expect_refused(robot_text("", "[motors]\n\npid_kd = 70000\n"), ":9:");  // the failing key's own line
+  expect_refused(robot_text("", "[motors]\nprofile_acceleration = 256\n"), "motors.profile_acceleration: must be in");
   expect_refused(robot_text("length_m = -0.1\n"), "length_m and width_m must be positive");
   expect_refused("format = \"korevo-robot 1\"\n[drive]\nwheelbase_m = 0.1\n", "drive.max_wheel_speed_mps: missing");
   RobotDescription r;

@@ -150,5 +150,29 @@ TEST(Telemetry, RingWrapsAndReadsBackInOrder) {
   EXPECT_EQ(err, "not a korevo telemetry file");
 }
 
+// What no robot run writes is refused before any reader subtracts or
+// divides it (random records overflowed replay's and telemetry's sums).
+TEST(Telemetry, ImpossibleClockRatesAndTimesAreRefused) {
+  auto file_with = [](std::int32_t cpu_hz, std::int64_t start, std::int64_t end) {
+    std::string file(telemetry_bytes(2), '\0');
+    TelemetryRing ring(file.data(), 2, cpu_hz);
+    TelemetryRecord r{};
+    r.start_us = start;
+    r.end_us = end;
+    ring.append(r);
+    return file;
+  };
+  TelemetryHeader h;
+  std::vector<TelemetryRecord> recs;
+  std::string err;
+  EXPECT_TRUE(read_telemetry(file_with(400'000'000, 10, 20), h, recs, err)) << err;
+  EXPECT_FALSE(read_telemetry(file_with(0, 10, 20), h, recs, err));
+  EXPECT_NE(err.find("clock rate 0 Hz"), std::string::npos);
+  EXPECT_FALSE(read_telemetry(file_with(-5, 10, 20), h, recs, err));
+  EXPECT_FALSE(read_telemetry(file_with(400'000'000, 20, 10), h, recs, err));
+  EXPECT_NE(err.find("record 0"), std::string::npos);
+  EXPECT_FALSE(read_telemetry(file_with(400'000'000, INT64_MIN, INT64_MAX), h, recs, err));
+}
+
 }  // namespace
 }  // namespace korevo::controller

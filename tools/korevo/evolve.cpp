@@ -3,7 +3,12 @@
 // cores or on a cluster through MPI, with a checkpoint after every
 // generation; writes statistics, plots and programs the robot loads as they
 // are (docs/evolution.md).
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <chrono>
 #include <cmath>
@@ -60,6 +65,21 @@ void progress(const evolve::EvolutionState& s, const evolve::EvolutionConfig& c,
   std::fflush(stdout);
 }
 
+// One run a folder: an exclusive lock on DIR/.lock for the life of the
+// process (released by the kernel however the process ends). Taking it
+// also proves the folder writable before a generation is computed.
+void lock_run_folder(const std::string& dir) {
+  const std::string path = dir + "/.lock";
+  const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+  if (fd < 0) throw CommandError(path + ": " + std::strerror(errno) + " (the run's folder must be writable)");
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    ::close(fd);
+    if (e == EWOULDBLOCK) throw CommandError(dir + " is in use by another korevo evolve: one run a folder");
+    throw CommandError(path + ": " + std::strerror(e));
+  }
+}
+
 }  // namespace
 
 void add_evolve_command(CLI::App& app) {
@@ -110,6 +130,7 @@ void add_evolve_command(CLI::App& app) {
         throw CommandError("evolve --resume: --seed and --profile are the run's own; they cannot change");
       cfg.seed = meta.seed;  // the command line's overrides when the run started
       cfg.profile = meta.profile;
+      if (meta.generations >= 0) cfg.generations = meta.generations;  // and its length
     } else {
       meta.config_text = read_file_or_throw(o->config);
       meta.config_name = o->config;
@@ -118,6 +139,7 @@ void add_evolve_command(CLI::App& app) {
       if (!o->profile.empty()) cfg.profile = o->profile;
     }
     if (o->generations >= 0) cfg.generations = o->generations;
+    meta.generations = cfg.generations;
     config::RobotSetup setup;
     if (!config::load_setup(cfg.robot, cfg.profile, setup, cerr)) throw CommandError(cerr.message);
     std::string robot_hash, profile_hash;
@@ -151,9 +173,10 @@ void add_evolve_command(CLI::App& app) {
       std::error_code ec;
       fs::create_directories(out, ec);
       if (ec) throw CommandError(out + ": " + ec.message());
-      if (fs::exists(out + "/" + evolve::kCheckpointFile))
-        throw CommandError(out + " holds a run already: continue it with --resume " + out + " or choose another --out");
     }
+    lock_run_folder(out);  // held until the process ends
+    if (!resuming && fs::exists(out + "/" + evolve::kCheckpointFile))
+      throw CommandError(out + " holds a run already: continue it with --resume " + out + " or choose another --out");
     EvolveOutput output(out, cfg, meta, setup);
     evolve::Evolver evolver(cfg, *evaluator);
     evolver.on_failure = [&output](int g, const std::string& program, const std::string& reason) {

@@ -102,20 +102,30 @@ bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) 
     s.get("current_limit", mot.current_limit);
     s.get("profile_max_speed", mot.profile_max_speed);
     s.get("profile_acceleration", mot.profile_acceleration);
+    // Each value bounded by what the KoreMotor and the robot can do: a typo
+    // (units_per_mps = 1e300) must not become the largest set point.
+    s.check("units_per_mps", mot.units_per_mps > 0 && mot.units_per_mps <= 1e7, "must be in (0, 1e7]");
+    s.check("counts_per_m", mot.counts_per_m > 0 && mot.counts_per_m <= 1e8, "must be in (0, 1e8]");
+    s.check("lag_s", mot.lag_s >= 0 && mot.lag_s <= 2, "must be in [0, 2]");
+    s.check("acceleration_mps2", mot.acceleration_mps2 > 0 && mot.acceleration_mps2 <= 100, "must be in (0, 100]");
+    s.check("command_latency_ms", mot.command_latency_ms >= 0 && mot.command_latency_ms <= 1000,
+            "must be in [0, 1000]");
+    for (const auto& [key, value] : {std::pair{"pid_kp", mot.pid_kp}, {"pid_kd", mot.pid_kd}, {"pid_ki", mot.pid_ki}})
+      s.check(key, value >= 0 && value <= 65535, "must be in [0, 65535] (a 16-bit register)");
+    s.check("sample_time", mot.sample_time > 0 && mot.sample_time <= 65535, "must be in [1, 65535] (a 16-bit register)");
+    s.check("current_limit", mot.current_limit > 0 && mot.current_limit <= 65535, "must be in [1, 65535]");
+    s.check("profile_max_speed", mot.profile_max_speed > 0 && mot.profile_max_speed <= 255,
+            "must be in [1, 255] (an 8-bit register)");
+    s.check("profile_acceleration", mot.profile_acceleration > 0 && mot.profile_acceleration <= 255,
+            "must be in [1, 255] (an 8-bit register)");
+    for (const char* key : {"left_address", "right_address"}) {
+      const int a = std::string(key) == "left_address" ? mot.left_address : mot.right_address;
+      s.check(key, a >= 0x03 && a <= 0x77 && a != 0x20,
+              std::to_string(a) + " is not a 7-bit device address (0x20 is the PXA255's core-voltage DAC)");
+    }
+    s.check("right_address", mot.right_address != mot.left_address, "the same I2C address as left_address");
     s.finish();
     if (!s.ok()) return false;
-    if (mot.units_per_mps <= 0 || mot.counts_per_m <= 0 || mot.lag_s < 0 || mot.acceleration_mps2 <= 0 || mot.command_latency_ms < 0 ||
-        mot.pid_kp < 0 || mot.pid_kd < 0 || mot.pid_ki < 0 || mot.pid_kp > 65535 || mot.pid_kd > 65535 ||
-        mot.pid_ki > 65535 || mot.sample_time > 65535 || mot.profile_max_speed > 255 ||
-        mot.profile_acceleration > 255 || mot.sample_time <= 0 || mot.current_limit <= 0 ||
-        mot.profile_max_speed <= 0 || mot.profile_acceleration <= 0)
-      return err.message = path + ": motors: units_per_mps, counts_per_m, acceleration_mps2, sample_time, current_limit and the "
-                                  "profile must be positive; lag_s, command_latency_ms and the PID gains not negative; the PID gains and sample_time fit 16 bits and the profile 8 (the motor's registers)",
-             false;
-    for (int a : {mot.left_address, mot.right_address})
-      if (a < 0x03 || a > 0x77 || a == 0x20)
-        return err.message = path + ": motors: I2C address " + std::to_string(a) +
-                             " is not a 7-bit device address (0x20 is the PXA255's core-voltage DAC)", false;
   }
   t.finish();
   return t.ok();

@@ -84,6 +84,14 @@ class Table {
       if (!seen_.count(std::string(k.str()))) fail(v.source(), name(std::string(k.str()).c_str()) + ": unknown key");
   }
 
+  // A check on a key already read: when `ok` is false, fails at the key's
+  // line with its path ("motors.units_per_mps: must be in (0, 1e7]").
+  void check(const char* key, bool ok, const std::string& what) {
+    if (ok || !ok_) return;
+    const toml::node* n = t_.get(key);
+    fail(n ? n->source() : t_.source(), name(key) + ": " + what);
+  }
+
   // A nested table failed: this one fails too, keeping the nested message.
   void absorb(const Table& nested) {
     if (!nested.ok()) ok_ = false;

@@ -73,7 +73,8 @@ class TelemetryRing {
 
 // Reads a telemetry file's bytes: the records in the order they were
 // written (the last `capacity` of them). False with `err` for anything that
-// is not a complete telemetry file.
+// is not a complete telemetry file, or whose clock rate or times no robot
+// run can have written (readers subtract and divide them without checks).
 inline bool read_telemetry(const std::string& bytes, TelemetryHeader& header, std::vector<TelemetryRecord>& out,
                            std::string& err) {
   if (bytes.size() < sizeof(TelemetryHeader)) return err = "too short for a telemetry header", false;
@@ -82,11 +83,18 @@ inline bool read_telemetry(const std::string& bytes, TelemetryHeader& header, st
   if (header.record_size != sizeof(TelemetryRecord)) return err = "record size " + std::to_string(header.record_size) + ", expected 64", false;
   if (header.capacity == 0 || bytes.size() < telemetry_bytes(header.capacity))
     return err = "truncated: the header promises " + std::to_string(header.capacity) + " records", false;
+  if (header.cpu_hz <= 0) return err = "clock rate " + std::to_string(header.cpu_hz) + " Hz: not a robot's", false;
   const std::uint64_t n = header.written < header.capacity ? header.written : header.capacity;
   out.clear();
+  // Microsecond times of a monotonic clock: non-negative, under 2^52 (142
+  // years), each step ending after it starts.
+  constexpr std::int64_t kMaxUs = std::int64_t{1} << 52;
   for (std::uint64_t k = header.written - n; k < header.written; ++k) {
     TelemetryRecord r;
     std::memcpy(&r, bytes.data() + sizeof(TelemetryHeader) + (k % header.capacity) * sizeof(TelemetryRecord), sizeof r);
+    if (r.start_us < 0 || r.start_us > kMaxUs || r.end_us < r.start_us || r.end_us > kMaxUs || r.capture_us < 0 ||
+        r.capture_us > kMaxUs || r.program_cycles < 0 || r.program_cycles > kMaxUs)
+      return err = "record " + std::to_string(out.size()) + ": times or cycles no robot run can have written", false;
     out.push_back(r);
   }
   return true;
