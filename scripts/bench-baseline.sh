@@ -2,14 +2,15 @@
 # Builds the speed baseline (commit fed8a27, 2026-12-15: the last commit
 # before the speed work of issue 12 and the world changes of issue 11) beside
 # this tree, runs the benchmarks both binaries share on the same pinned
-# workload (the search world, the reference controller of that day) in one
-# run, alternating, and prints the medians and their ratios.
-# usage: scripts/bench-baseline.sh [REPETITIONS]   (default 5)
+# workload (the search world, the reference controller of that day), one
+# binary after the other in one run, and prints the medians and their ratios.
+# usage: scripts/bench-baseline.sh [REPETITIONS]   (default 5, at least 2)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 baseline=fed8a27
 reps=${1:-5}
+[ "$reps" -ge 2 ] || reps=2  # medians need at least two repetitions
 jobs=$(nproc 2>/dev/null || echo 2)
 
 git cat-file -e "$baseline^{commit}" 2>/dev/null || { echo "bench-baseline: commit $baseline is not in this clone"; exit 1; }
@@ -33,8 +34,11 @@ echo "benchmark, baseline median, new median, speed-up (median real time; this m
 awk -F, '
   FNR == 1 { next }
   $1 ~ /_median"?$/ { name = $1; gsub(/"/, "", name); sub(/_median$/, "", name)
-                       if (FILENAME ~ /baseline/) b[name] = $3; else n[name] = $3; unit[name] = $5 }
-  END { for (k in b) if (k in n) printf "%s, %.3f %s, %.3f %s, %.2fx\n", k, b[k], unit[k], n[k], unit[k], b[k] / n[k] }
+                       if (FNR == NR) { b[name] = $3; bf[name] = $11 } else { n[name] = $3; nf[name] = $11 }
+                       unit[name] = $5 }
+  END { for (k in b) if (k in n) {
+          same = (bf[k] == nf[k]) ? "" : "  (frames a run differ: " bf[k] " against " nf[k] ": not the same workload)"
+          printf "%s, %.3f %s, %.3f %s, %.2fx%s\n", k, b[k], unit[k], n[k], unit[k], b[k] / n[k], same } }
 ' "$out/baseline.csv" "$out/host.csv" | sort
 # The late-generation benchmark of issue 12 is not written yet: say so
 # rather than print a ratio that was not measured.

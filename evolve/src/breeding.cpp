@@ -59,8 +59,11 @@ Variation draw_variation(Rng& rng, const BreedingConfig& c) {
 LexicaseCases lexicase_cases(std::vector<std::vector<double>> scores) {
   LexicaseCases c;
   c.scores = std::move(scores);
-  std::size_t runs = c.scores.empty() ? 0 : c.scores.front().size();
-  for (const auto& s : c.scores) runs = std::min(runs, s.size());
+  // An individual that could not be evaluated has no run scores: it scored 0
+  // on every run.
+  std::size_t runs = 0;
+  for (const auto& s : c.scores) runs = std::max(runs, s.size());
+  for (auto& s : c.scores) s.resize(runs, 0.0);
   for (std::size_t k = 0; k < runs; ++k) {
     std::vector<double> column;
     for (const auto& s : c.scores) column.push_back(s[k]);

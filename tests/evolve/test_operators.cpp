@@ -182,5 +182,48 @@ TEST(Selection, DecimationKeepsTheBestWithStableTies) {
   EXPECT_EQ(decimate(f, 10).size(), 6u);
 }
 
+TEST(Selection, LexicographicParsimonyBreaksTiesBySize) {
+  const std::vector<double> f = {0.5, 0.9, 0.9, 0.1};
+  const std::vector<int> sizes = {3, 40, 12, 5};
+  EXPECT_EQ(decimate(f, 2, &sizes), (std::vector<int>{2, 1}));
+  EXPECT_EQ(decimate(f, 2), (std::vector<int>{1, 2}));  // without sizes: the lower index
+}
+
+// Epsilon-lexicase picks the specialists of each run, never the individuals
+// that are best on none; an individual without run scores (it could not be
+// evaluated) counts as 0 on every run.
+TEST(Selection, LexicaseSelectsTheSpecialistsOfEachRun) {
+  std::vector<std::vector<double>> scores(10, std::vector<double>{0.0, 0.0});
+  scores[3] = {1.0, 0.0};
+  scores[7] = {0.0, 1.0};
+  scores[9].clear();
+  const LexicaseCases c = lexicase_cases(scores);
+  ASSERT_EQ(c.epsilon.size(), 2u);
+  EXPECT_EQ(c.epsilon[0], 0.0);  // most score 0: the median absolute deviation is 0
+  EXPECT_EQ(c.scores[9], (std::vector<double>{0.0, 0.0}));
+  std::vector<int> pool(10);
+  for (int i = 0; i < 10; ++i) pool[i] = i;
+  int picked[10] = {};
+  for (int k = 0; k < 2000; ++k) {
+    Rng rng = Rng::derive(5, static_cast<std::uint64_t>(k));
+    ++picked[lexicase_select(rng, c, pool)];
+  }
+  EXPECT_EQ(picked[3] + picked[7], 2000);
+  EXPECT_NEAR(picked[3], 1000, 120);
+  // Within epsilon of the best: with a spread-out population, near-best
+  // individuals survive a case too.
+  std::vector<std::vector<double>> spread;
+  for (int i = 0; i < 9; ++i) spread.push_back({0.1 * i});
+  spread.push_back({0.79});
+  const LexicaseCases d = lexicase_cases(spread);
+  EXPECT_GT(d.epsilon[0], 0.0);
+  bool near_best = false;
+  for (int k = 0; k < 200; ++k) {
+    Rng rng = Rng::derive(6, static_cast<std::uint64_t>(k));
+    near_best = near_best || lexicase_select(rng, d, pool) == 9;
+  }
+  EXPECT_TRUE(near_best);
+}
+
 }  // namespace
 }  // namespace korevo::evolve
