@@ -11,6 +11,7 @@
 #include "korevo/core/yuv420.hpp"
 #include "korevo/desktop/image_file.hpp"
 #include "korevo/desktop/cameras.hpp"
+#include "korevo/desktop/run.hpp"
 
 namespace korevo::cli {
 
@@ -25,7 +26,8 @@ void add_render_command(CLI::App& app) {
                                                "the Y plane the program sees (PNG, PGM) or the whole YUV420 frame (.yuv)");
   cmd->add_option("--pose", o->pose, "X,Y,HEADING: metres from the floor's centre, heading in degrees "
                                      "counter-clockwise from east")->required();
-  cmd->add_option("--seed", o->seed, "world seed")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "world seed (the world of korevo arena --seed and of korevo simulate --seed's "
+                                     "first run)")->capture_default_str();
   cmd->add_option("--camera", o->camera, "renderer: planar (ray-plane, fast) or osmesa (rasterised with OSMesa)")
       ->check(CLI::IsMember({"planar", "osmesa"}))->capture_default_str();
   o->world.declare(cmd);
@@ -43,7 +45,8 @@ void add_render_command(CLI::App& app) {
     config::ConfigError cerr;
     if (!config::load_robot(o->config, robot, cerr)) throw CommandError(cerr.message);
     const desktop::WorldConfig settings = o->world.load();
-    const desktop::World world = desktop::generate_world(o->seed, settings, pose);
+    // The world of `korevo arena --seed S` and of `korevo simulate --seed S`'s first run.
+    const desktop::World world = desktop::make_scenario(o->seed, 0, settings).world;
     const config::CameraDescription& cd = robot.camera;
     const desktop::CameraGeometry geometry{cd.width, cd.height, cd.height_m, cd.tilt_deg, cd.hfov_deg, 0.0};
     std::unique_ptr<desktop::ViewCamera> camera;
