@@ -59,5 +59,26 @@ target_link_libraries(korevo-robot PRIVATE korevo_core korevo_config korevo_robo
 add_library(korevo_calibration STATIC calibration/src/plan.cpp calibration/src/samples.cpp)
 target_include_directories(korevo_calibration PUBLIC calibration/include)
 target_link_libraries(korevo_calibration PUBLIC korevo_core)
-add_library(korevo_hil STATIC hil/src/connection.cpp)
-target_link_libraries(korevo_hil PUBLIC korevo_hil_protocol)
+# The shared key that authenticates HIL messages: libsodium, Debian's. The
+# robot links its armel static library, unpacked by scripts/install-deps.sh
+# (no armel runtime is installed: the robot program is static).
+if(CMAKE_CROSSCOMPILING)
+  set(KOREVO_ARMEL_ROOT /opt/korevo/armel CACHE PATH
+    "Debian armel packages unpacked for static linking (scripts/install-deps.sh)")
+  find_library(KOREVO_SODIUM_LIBRARY NAMES libsodium.a PATHS ${KOREVO_ARMEL_ROOT}/usr/lib/arm-linux-gnueabi
+    NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)
+  find_path(KOREVO_SODIUM_INCLUDE sodium.h PATHS ${KOREVO_ARMEL_ROOT}/usr/include NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)
+  if(NOT KOREVO_SODIUM_LIBRARY OR NOT KOREVO_SODIUM_INCLUDE)
+    message(FATAL_ERROR "libsodium for armel not found under ${KOREVO_ARMEL_ROOT}: run scripts/install-deps.sh")
+  endif()
+  add_library(korevo_sodium STATIC IMPORTED)
+  set_target_properties(korevo_sodium PROPERTIES IMPORTED_LOCATION ${KOREVO_SODIUM_LIBRARY})
+  target_include_directories(korevo_sodium SYSTEM INTERFACE ${KOREVO_SODIUM_INCLUDE})
+else()
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+  add_library(korevo_sodium INTERFACE)
+  target_link_libraries(korevo_sodium INTERFACE PkgConfig::SODIUM)
+endif()
+add_library(korevo_hil STATIC hil/src/connection.cpp hil/src/message_auth.cpp)
+target_link_libraries(korevo_hil PUBLIC korevo_hil_protocol PRIVATE korevo_sodium)

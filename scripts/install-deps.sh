@@ -20,7 +20,33 @@ packages=(
   libcli11-dev
   # desktop geometry (the simulated world)
   libeigen3-dev libosmesa6-dev libopencv-videoio-dev nlohmann-json3-dev gnuplot-nox openmpi-bin libopenmpi-dev libv4l-dev
+  # HIL message authentication (the host's side; the robot's is below)
+  libsodium-dev
 )
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+
+# The robot program links libsodium statically: Debian's armel package is
+# downloaded and unpacked under $armel_root, not installed, so no armel
+# runtime (whose libc6 would have to match the host's to the revision) is
+# needed. CMake finds it there (KOREVO_ARMEL_ROOT).
+armel_root=/opt/korevo/armel
+armel_packages=(libsodium-dev)
+if [ ! -f "$armel_root/usr/lib/arm-linux-gnueabi/libsodium.a" ]; then
+  echo "install-deps: unpacking ${armel_packages[*]} (armel) into $armel_root"
+  if ! dpkg --print-foreign-architectures | grep -qx armel; then
+    $SUDO dpkg --add-architecture armel
+  fi
+  $SUDO apt-get update -qq
+  download=$(mktemp -d)
+  chmod 777 "$download"  # apt's sandbox user writes the download
+  (cd "$download" && apt-get download -qq "${armel_packages[@]/%/:armel}")
+  $SUDO mkdir -p "$armel_root"
+  for deb in "$download"/*.deb; do $SUDO dpkg-deb -x "$deb" "$armel_root"; done
+  rm -rf "$download"
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -34,9 +60,6 @@ if [ ${#missing[@]} -eq 0 ]; then
   exit 0
 fi
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

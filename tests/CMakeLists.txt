@@ -38,6 +38,8 @@ target_link_libraries(test_robot_run PRIVATE korevo_robot_run)
 target_compile_definitions(test_robot_run PRIVATE KOREVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 korevo_test(test_hil_protocol hil/test_protocol.cpp)
 target_link_libraries(test_hil_protocol PRIVATE korevo_hil_protocol)
+korevo_test(test_hil_auth hil/test_message_auth.cpp)
+target_link_libraries(test_hil_auth PRIVATE korevo_hil)
 korevo_test(test_simulated_board controller/test_simulated_board.cpp core/test_support.cpp core/test_images.cpp)
 target_link_libraries(test_simulated_board PRIVATE korevo_controller korevo_hal_sim)
 

@@ -22,7 +22,10 @@ bool expect(hil::Connection& c, hil::Type type, int timeout_ms, hil::Message& m,
     return false;
   }
   if (m.type == hil::Type::Error) {
-    r.error = "the robot refused: " + m.error;
+    // On a keyed session an untagged Error is shown as such: anyone on the
+    // way could have sent it (it can only end the run).
+    r.error = std::string(c.auth() && !m.authenticated ? "the robot (unauthenticated) refused: " : "the robot refused: ") +
+              m.error;
     return false;
   }
   if (m.type != type) {
@@ -39,13 +42,15 @@ HilReport run_hil(hil::Connection& c, Simulation& sim, const Program& program, I
   HilReport r;
   std::vector<std::uint8_t> out;
   std::string err;
-  hil::encode_hello({static_cast<std::uint16_t>(robot.camera.width), static_cast<std::uint16_t>(robot.camera.height),
-                     static_cast<std::uint16_t>(o.repeats), format_expression(program)},
-                    out);
+  hil::Hello hello{static_cast<std::uint16_t>(robot.camera.width), static_cast<std::uint16_t>(robot.camera.height),
+                   static_cast<std::uint16_t>(o.repeats), format_expression(program), {}};
+  if (c.auth()) hello.nonce = c.auth()->own_nonce();
+  hil::encode_hello(hello, out);
   hil::Message m;
   if (!c.send(out, err)) return r.error = "sending Hello: " + err, r;
   if (!expect(c, hil::Type::Ready, o.answer_timeout_ms, m, r)) return r;
   r.robot = m.ready;
+  if (c.auth()) c.auth()->set_peer_nonce(m.ready.nonce);
 
   hal::SimulatedBoard board(sim, camera_timing(robot));
   const CostProfile& cost = interp.profile();
@@ -80,12 +85,18 @@ HilReport run_hil(hil::Connection& c, Simulation& sim, const Program& program, I
       r.error = "the answer to frame " + std::to_string(f.sequence) + " is for frame " + std::to_string(a.sequence);
       return r;
     }
+    if (a.status == hil::AnswerStatus::OverBudget) {
+      r.error = "frame " + std::to_string(f.sequence) + " took the robot more than its frame budget of " +
+                std::to_string(r.robot.frame_budget_ms) + " ms (korevo-robot hil --frame-budget-ms); it was abandoned";
+      return r;
+    }
+    const bool ok = a.status == hil::AnswerStatus::Ok;
     s.omega_q16 = a.omega_q16;
     s.v_q16 = a.v_q16;
     s.readout_ns = a.readout_ns;
     s.program_ns = a.program_ns;
     s.measured_us = static_cast<double>(a.readout_ns + a.program_ns) / 1000.0;
-    s.identical = (a.ok != 0) == e.ok && a.omega_q16 == e.omega && a.v_q16 == e.v;
+    s.identical = ok == e.ok && a.omega_q16 == e.omega && a.v_q16 == e.v;
     s.cycles_equal = a.cycles == e.cycles;
     r.steps.push_back(s);
 
@@ -93,7 +104,7 @@ HilReport run_hil(hil::Connection& c, Simulation& sim, const Program& program, I
     const std::int64_t measured_cycles =
         static_cast<std::int64_t>(static_cast<double>(a.readout_ns + a.program_ns) * cost.cpu_hz / 1e9);
     board.elapse(measured_cycles + cost.loop_overhead_cycles, cost.cpu_hz);
-    const DriveCommand cmd = a.ok ? drive_command(a.omega_q16, a.v_q16, limits) : DriveCommand{};
+    const DriveCommand cmd = ok ? drive_command(a.omega_q16, a.v_q16, limits) : DriveCommand{};
     board.set_wheel_speeds(cmd.left, cmd.right);
     board.elapse(std::int64_t{cost.motor_command_us} * cost.cpu_hz / 1'000'000, cost.cpu_hz);
   }

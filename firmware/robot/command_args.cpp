@@ -38,6 +38,23 @@ bool parse(const char* cmd, int argc, char** argv, Args& a) {
       a.no_motors = true;
     } else if (s == "--quick") {
       a.quick = true;
+    } else if (s == "--key") {
+      if (!value(a.key)) return false;
+    } else if (s == "--idle-timeout" || s == "--session-limit" || s == "--frame-budget-ms") {
+      // Whole numbers from 1 up to a day (in their unit), digits only.
+      if (!value(v)) return false;
+      long x = 0;
+      bool digits = !v.empty() && v.size() <= 9;
+      for (const char c : v) digits = digits && c >= '0' && c <= '9', x = x * 10 + (c - '0');
+      const long most = s == "--frame-budget-ms" ? 86'400'000L : 86'400L;
+      if (!digits || x < 1 || x > most) {
+        std::fprintf(stderr, "korevo-robot %s: %s: '%s' is not a whole number from 1 to %ld\n", cmd, s.c_str(),
+                     v.c_str(), most);
+        return false;
+      }
+      if (s == "--idle-timeout") a.idle_timeout_s = static_cast<int>(x);
+      else if (s == "--session-limit") a.session_limit_s = static_cast<int>(x);
+      else a.frame_budget_ms = static_cast<int>(x);
     } else if (s == "--seconds" || s == "--frames" || s == "--sessions") {
       if (!value(v)) return false;
       char* end = nullptr;

@@ -1,9 +1,16 @@
 #include "hil_server.hpp"
 
+#include <pthread.h>
+#include <signal.h>
 #include <time.h>
 
 #include <algorithm>
+#include <chrono>
+#include <condition_variable>
 #include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
 #include <vector>
 
 #include "korevo/core/program_text.hpp"
@@ -18,15 +25,21 @@ std::uint64_t now_ns() {
   return static_cast<std::uint64_t>(t.tv_sec) * 1'000'000'000u + static_cast<std::uint64_t>(t.tv_nsec);
 }
 
-HilSessionReport refuse(hil::Connection& c, HilSessionReport r, const std::string& why) {
+void send_error(hil::Connection& c, const std::string& why) {
   std::vector<std::uint8_t> out;
   hil::encode_error(why, out);
   std::string ignored;
   c.send(out, ignored);
   c.close();
+}
+
+HilSessionReport refuse(hil::Connection& c, HilSessionReport r, const std::string& why) {
+  send_error(c, why);
   r.ended_by = why;
   return r;
 }
+
+std::string seconds_text(int ms) { return std::to_string(ms / 1000) + " s"; }
 
 }  // namespace
 
@@ -34,6 +47,7 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
   HilSessionReport r;
   hil::Message m;
   std::string err;
+  const std::uint64_t session_end = now_ns() + std::uint64_t(o.session_limit_ms) * 1'000'000u;
   // Waits in slices of 500 ms, so that a stop signal ends the wait.
   auto receive = [&](int timeout_ms) {
     for (int waited = 0;; waited += 500) {
@@ -47,20 +61,30 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
   if (got != hil::Received::Ok) return refuse(c, r, "expected Hello: " + err);
   if (m.type != hil::Type::Hello) return refuse(c, r, std::string("expected Hello, got ") + hil::type_name(m.type));
   const hil::Hello hello = m.hello;
+  if (c.auth()) c.auth()->set_peer_nonce(hello.nonce);
   auto program = std::make_unique<Program>();
   LoadError le;
   if (!parse_expression(hello.program, *program, le)) return refuse(c, r, "program: " + le.to_string("Hello"));
 
   std::vector<std::uint8_t> out;
-  hil::encode_ready({interp.profile().cpu_hz, o.clock_resolution_ns, o.robot_text}, out);
+  hil::Ready ready{interp.profile().cpu_hz, o.clock_resolution_ns, o.robot_text,
+                   static_cast<std::uint32_t>(o.frame_budget_ms), {}};
+  if (c.auth()) ready.nonce = c.auth()->own_nonce();
+  hil::encode_ready(ready, out);
   if (!c.send(out, err)) return r.ended_by = "connection lost: " + err, r;
 
   bool first = true;
   std::uint32_t last = 0;
   while (!stop_requested()) {
-    got = receive(o.idle_timeout_ms);
+    const std::uint64_t now = now_ns();
+    if (now >= session_end) return refuse(c, r, "the session's time limit (" + seconds_text(o.session_limit_ms) +
+                                                    ") is reached; start another");
+    const int left_ms = static_cast<int>(std::min<std::uint64_t>((session_end - now) / 1'000'000u + 1,
+                                                                 std::uint64_t(o.idle_timeout_ms)));
+    got = receive(left_ms);
     if (stop_requested()) break;
-    if (got == hil::Received::Timeout) return refuse(c, r, "no frame for " + std::to_string(o.idle_timeout_ms / 1000) + " s");
+    if (got == hil::Received::Timeout && left_ms < o.idle_timeout_ms) continue;  // the session's end: above
+    if (got == hil::Received::Timeout) return refuse(c, r, "no frame for " + seconds_text(o.idle_timeout_ms));
     if (got == hil::Received::Closed)
       return r.ended_by = "connection lost after " + std::to_string(r.frames) + " frames: " + err, r;
     if (got == hil::Received::Malformed) return refuse(c, r, "malformed message: " + err);
@@ -88,7 +112,9 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
     a.sequence = f.sequence;
     EvalResult e;
     std::uint64_t readout = 0, evaluation = 0;
-    for (int k = 0; k < hello.repeats; ++k) {
+    int done = 0;
+    start_frame_budget(o.frame_budget_ms);
+    for (; done < hello.repeats && !*interrupt_flag(); ++done) {
       const std::uint64_t t0 = now_ns();
       interp.set_image(f.gray, f.width, f.height, f.width);
       const std::uint64_t t1 = now_ns();
@@ -97,18 +123,93 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
       readout += t1 - t0;
       evaluation += t2 - t1;
     }
-    a.ok = e.ok ? 1 : 0;
-    a.omega_q16 = e.omega;
-    a.v_q16 = e.v;
-    a.cycles = e.cycles;
-    a.readout_ns = readout / hello.repeats;
-    a.program_ns = evaluation / hello.repeats;
+    const bool over = end_frame_budget();
+    if (stop_requested()) break;
+    if (over) {
+      // What was spent before it was abandoned, over the repeats begun.
+      a.status = hil::AnswerStatus::OverBudget;
+      const std::uint64_t begun = static_cast<std::uint64_t>(std::max(done, 1));
+      a.readout_ns = readout / begun;
+      a.program_ns = evaluation / begun;
+      ++r.over_budget;
+    } else {
+      a.status = e.ok ? hil::AnswerStatus::Ok : hil::AnswerStatus::Failed;
+      a.omega_q16 = e.omega;
+      a.v_q16 = e.v;
+      a.cycles = e.cycles;
+      a.readout_ns = readout / hello.repeats;
+      a.program_ns = evaluation / hello.repeats;
+    }
     out.clear();
     hil::encode_answer(a, out);
     if (!c.send(out, err)) return r.ended_by = "connection lost: " + err, r;
     ++r.frames;
   }
   return refuse(c, r, "the robot was stopped (signal)");
+}
+
+void run_hil_server(hil::Listener& listener, Interpreter& interp, const HilServerOptions& o, int max_sessions,
+                    std::FILE* log) {
+  interp.set_interrupt(interrupt_flag());
+  std::mutex mu;
+  std::condition_variable handed;
+  std::optional<hil::Connection> pending;
+  bool busy = false, done = false;
+  // The doorman: takes every connection at once, hands one to the session
+  // loop when it is free, and refuses the others while a session runs, so a
+  // second client learns at once instead of waiting in the backlog.
+  std::thread doorman([&] {
+    sigset_t alarm;
+    sigemptyset(&alarm);
+    sigaddset(&alarm, SIGALRM);
+    pthread_sigmask(SIG_BLOCK, &alarm, nullptr);  // the frame budget interrupts the evaluating thread
+    for (;;) {
+      {
+        const std::lock_guard<std::mutex> lock(mu);
+        if (done) return;
+      }
+      std::string err;
+      hil::Connection c = listener.accept(100, err);
+      if (!c.is_open()) {
+        if (!err.empty()) std::fprintf(log, "korevo-robot hil: %s\n", err.c_str());
+        continue;
+      }
+      std::unique_lock<std::mutex> lock(mu);
+      if (busy || pending) {
+        lock.unlock();
+        send_error(c, "busy: the robot is serving another HIL session; try again when it ends");
+        std::fprintf(log, "korevo-robot hil: refused a second client (busy)\n");
+        continue;
+      }
+      pending = std::move(c);
+      handed.notify_one();
+    }
+  });
+  int sessions = 0;
+  while (!stop_requested() && (max_sessions == 0 || sessions < max_sessions)) {
+    std::unique_lock<std::mutex> lock(mu);
+    handed.wait_for(lock, std::chrono::milliseconds(500), [&] { return pending.has_value(); });
+    if (!pending) continue;
+    hil::Connection c = std::move(*pending);
+    pending.reset();
+    busy = true;
+    lock.unlock();
+    if (o.key) c.use_key(*o.key, hil::Role::Robot);
+    ++sessions;
+    const HilSessionReport r = serve_hil_session(c, interp, o);
+    std::fprintf(log, "korevo-robot hil: session %d: %llu frames (%llu over budget), ended by %s\n", sessions,
+                 static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.over_budget),
+                 r.ended_by.c_str());
+    std::fflush(log);
+    lock.lock();
+    busy = false;
+  }
+  {
+    const std::lock_guard<std::mutex> lock(mu);
+    done = true;
+    if (pending) send_error(*pending, "the robot's HIL server is stopping");
+  }
+  doorman.join();
 }
 
 }  // namespace korevo::robot

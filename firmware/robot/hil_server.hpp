@@ -3,6 +3,10 @@
 // (protocol in korevo/hil/protocol.hpp). It evaluates the desktop's program
 // on every frame the desktop sends, times the read-out and the evaluation
 // with CLOCK_MONOTONIC, and answers. The motors are never opened.
+//
+// What a peer on the network can do (docs/calibration.md, "Trust"): make
+// the robot compute, one session at a time, within the limits below; never
+// move it. With a shared key only its holders can do even that.
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -14,20 +18,33 @@
 namespace korevo::robot {
 
 struct HilServerOptions {
-  int hello_timeout_ms = 10'000;   // from connecting to the Hello
-  int idle_timeout_ms = 30'000;    // between frames
-  std::string robot_text;          // what Ready says the robot is
+  int hello_timeout_ms = 10'000;        // from connecting to the Hello
+  int idle_timeout_ms = 30'000;         // between frames (--idle-timeout)
+  int session_limit_ms = 3'600'000;     // a session's whole length (--session-limit)
+  int frame_budget_ms = 60'000;         // a frame's evaluations, all repeats (--frame-budget-ms)
+  const hil::SharedKey* key = nullptr;  // --key: every message tagged and checked
+  std::string robot_text;               // what Ready says the robot is
   std::uint32_t clock_resolution_ns = 0;
 };
 
 struct HilSessionReport {
   bool completed = false;  // ended by the desktop's Bye
   std::uint64_t frames = 0;
+  std::uint64_t over_budget = 0;  // frames answered as over the budget
   std::string ended_by;    // "Bye", or what went wrong
 };
 
-// One session on an accepted connection; returns when it ends, having told
-// the desktop why (an Error message) unless the connection was lost.
+// One session on an accepted connection (keyed already when options.key is
+// set); returns when it ends, having told the desktop why (an Error message)
+// unless the connection was lost. The stop handlers must be installed: a
+// stop signal ends the session within one matrix operation, even mid-frame.
 HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interpreter, const HilServerOptions& options);
+
+// Serves sessions on `listener`, one at a time, until a stop signal or
+// `max_sessions` sessions (0: no limit). A client that connects while a
+// session runs is refused at once with an Error saying the robot is busy.
+// Each session's report goes to `log` as one line.
+void run_hil_server(hil::Listener& listener, Interpreter& interpreter, const HilServerOptions& options,
+                    int max_sessions, std::FILE* log);
 
 }  // namespace korevo::robot

@@ -7,6 +7,7 @@
 // to a ring in a file mapped shared, which survives a crash of the loop.
 // Nothing allocates inside the loop once it has started.
 #include <cstdint>
+#include <csignal>
 #include <cstdio>
 #include <string>
 
@@ -50,6 +51,13 @@ hal::KoreMotorSettings motor_settings(const config::RobotDescription& robot);
 // with arm_fatal_motor_stop (bus -1: none) with raw ioctls, then kills.
 bool stop_requested();
 void request_stop(int signal);
+// For Interpreter::set_interrupt: set by a stop signal and by an expired
+// frame budget. start_frame_budget arms SIGALRM after `ms` (the handlers
+// must be installed) and clears an old expiry; end_frame_budget disarms it
+// and says whether it expired.
+const volatile std::sig_atomic_t* interrupt_flag();
+void start_frame_budget(int ms);
+bool end_frame_budget();
 void install_stop_handlers();
 void arm_fatal_motor_stop(int bus_fd, int left_address, int right_address);
 

@@ -63,6 +63,33 @@ trap - EXIT
 # shellcheck disable=SC2086
 if $emulator "$robot" hil --listen robot.local:7070 --config "$config" 2> "$work/addr.txt"; then exit 1; fi
 grep -q "not a numeric IPv4 address" "$work/addr.txt"
+# shellcheck disable=SC2086
+if $emulator "$robot" hil --listen 0.0.0.0:7070 --config "$config" 2> "$work/addr.txt"; then exit 1; fi
+grep -q "would listen on every interface" "$work/addr.txt"
+
+# With a shared key (this build's libsodium): a keyed run is whole and
+# bit-identical; a desktop without the key is refused before any frame.
+od -An -N32 -tx1 /dev/urandom | tr -d ' \n' > "$work/hil.key"
+chmod 600 "$work/hil.key"
+# shellcheck disable=SC2086
+$emulator "$robot" hil --listen 127.0.0.1:0 --sessions 2 --key "$work/hil.key" --config "$config" \
+  > "$work/robot-key.txt" 2> "$work/robot-key-log.txt" &
+server=$!
+trap 'kill $server 2> /dev/null || true' EXIT
+for _ in $(seq 100); do grep -q "listening on" "$work/robot-key.txt" 2> /dev/null && break; sleep 0.1; done
+port=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$work/robot-key.txt")
+[ -n "$port" ] || { echo "the keyed robot program did not listen"; cat "$work/robot-key-log.txt"; exit 1; }
+if "$korevo" hil --robot "127.0.0.1:$port" "$src/tests/commands/programs/p1.kvp" --seconds 1 --config "$config" \
+     --out "$work/hil-nokey" > /dev/null 2> "$work/nokey.txt"; then
+  echo "a desktop without the key was served"; exit 1
+fi
+grep -q "requires the shared key" "$work/nokey.txt" || { cat "$work/nokey.txt"; exit 1; }
+"$korevo" hil --robot "127.0.0.1:$port" "$src/tests/commands/programs/p1.kvp" --seconds 2 --config "$config" \
+  --key "$work/hil.key" --out "$work/hil-key" > "$work/hil-key.txt"
+frames=$(sed -n 's/^frames \([0-9]*\),.*/\1/p' "$work/hil-key.txt")
+grep -q "^outputs: $frames of $frames bit-identical" "$work/hil-key.txt" || { cat "$work/hil-key.txt"; exit 1; }
+wait $server
+trap - EXIT
 
 # Camera: "captured" frames (here the OSMesa camera's views of a world of
 # another seed) set beside the planar camera's views; the two cameras

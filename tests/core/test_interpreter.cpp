@@ -39,6 +39,27 @@ TEST_F(InterpreterTest, RootReturnsItsTwoScalars) {
   EXPECT_EQ(r.v, -kOne / 4);
 }
 
+TEST_F(InterpreterTest, AnInterruptAbandonsTheEvaluationAndClearedChangesNothing) {
+  const std::string e = "(ROOT (MMEAN (MEDIAN (ADD IMAGE 3) 0.9)) (CoGH IMAGE))";
+  const EvalResult plain = run(e);
+  volatile std::sig_atomic_t flag = 0;
+  interp->set_interrupt(&flag);
+  const EvalResult watched = run(e);
+  EXPECT_TRUE(watched.ok);
+  EXPECT_FALSE(watched.interrupted);
+  EXPECT_EQ(watched.omega, plain.omega);
+  EXPECT_EQ(watched.cycles, plain.cycles);
+  flag = 1;
+  const EvalResult stopped = run(e);
+  EXPECT_FALSE(stopped.ok);
+  EXPECT_TRUE(stopped.interrupted);
+  EXPECT_EQ(stopped.omega, 0);
+  EXPECT_LT(stopped.cycles, plain.cycles);  // no kernel was charged
+  flag = 0;
+  EXPECT_EQ(run(e).omega, plain.omega);  // the next evaluation is whole again
+  interp->set_interrupt(nullptr);
+}
+
 TEST_F(InterpreterTest, ScalarArithmetic) {
   EXPECT_EQ(omega("(ADD 1.5 2)"), 3 * kOne + kOne / 2);
   EXPECT_EQ(omega("(SUB 1 3)"), -2 * kOne);

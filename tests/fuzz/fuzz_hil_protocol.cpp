@@ -28,6 +28,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case Type::Bye: encode_bye(again); break;
     case Type::Error: return 0;  // control characters are replaced on decoding
   }
-  if (again != bytes) std::abort();
+  // A tagged message encodes back to its bytes without the flag and the tag.
+  std::vector<std::uint8_t> untagged = bytes;
+  if (untagged[7] & kFlagTagged) {
+    untagged[7] &= static_cast<std::uint8_t>(~kFlagTagged);
+    untagged.resize(untagged.size() - kTagBytes);
+  }
+  if (again != untagged) std::abort();
   return 0;
 }

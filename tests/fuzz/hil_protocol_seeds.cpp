@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   encode_ready({400000000, 1, "korevo-robot 0.1 Linux armv5tel"}, b), save("ready", b), b.clear();
   std::vector<std::uint8_t> gray(16 * 12, 128);
   encode_frame(7, 16, 12, gray.data(), 16, b), save("frame", b), b.clear();
-  encode_answer({7, 1, 65536, -3000, 123456, 1000, 250000}, b), save("answer", b), b.clear();
+  encode_answer({7, AnswerStatus::Ok, 65536, -3000, 123456, 1000, 250000}, b), save("answer", b), b.clear();
   encode_bye(b), save("bye", b), b.clear();
   encode_error("program: 1:2: unknown primitive", b), save("error", b);
   return 0;

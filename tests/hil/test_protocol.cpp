@@ -24,17 +24,22 @@ std::string refusal(const std::vector<std::uint8_t>& b) {
 
 TEST(HilProtocol, EveryMessageRoundTrips) {
   std::vector<std::uint8_t> b;
-  encode_hello({160, 120, 3, "(ROOT (CoGH IMAGE) 0.1)"}, b);
+  Nonce nonce{};
+  for (std::size_t i = 0; i < nonce.size(); ++i) nonce[i] = static_cast<std::uint8_t>(200 + i);
+  encode_hello({160, 120, 3, "(ROOT (CoGH IMAGE) 0.1)", nonce}, b);
   Message m = decode_ok(b);
   ASSERT_EQ(m.type, Type::Hello);
+  EXPECT_EQ(m.hello.nonce, nonce);
   EXPECT_EQ(m.hello.width, 160);
   EXPECT_EQ(m.hello.repeats, 3);
   EXPECT_EQ(m.hello.program, "(ROOT (CoGH IMAGE) 0.1)");
 
   b.clear();
-  encode_ready({400'000'000, 10'000'000, "korevo-robot on armv5tel"}, b);
+  encode_ready({400'000'000, 10'000'000, "korevo-robot on armv5tel", 1500, nonce}, b);
   m = decode_ok(b);
   ASSERT_EQ(m.type, Type::Ready);
+  EXPECT_EQ(m.ready.frame_budget_ms, 1500u);
+  EXPECT_EQ(m.ready.nonce, nonce);
   EXPECT_EQ(m.ready.cpu_hz, 400'000'000);
   EXPECT_EQ(m.ready.clock_resolution_ns, 10'000'000u);
   EXPECT_EQ(m.ready.robot, "korevo-robot on armv5tel");
@@ -52,9 +57,10 @@ TEST(HilProtocol, EveryMessageRoundTrips) {
   EXPECT_EQ(m.frame.gray[8], 10);
 
   b.clear();
-  encode_answer({7, 1, -65536 * 3, 19661, 123456789, 1000, 250'000}, b);
+  encode_answer({7, AnswerStatus::OverBudget, -65536 * 3, 19661, 123456789, 1000, 250'000}, b);
   m = decode_ok(b);
   ASSERT_EQ(m.type, Type::Answer);
+  EXPECT_EQ(m.answer.status, AnswerStatus::OverBudget);
   EXPECT_EQ(m.answer.omega_q16, -65536 * 3);
   EXPECT_EQ(m.answer.v_q16, 19661);
   EXPECT_EQ(m.answer.cycles, 123456789);
@@ -78,8 +84,14 @@ TEST(HilProtocol, MalformedMessagesAreRefused) {
     return b;
   };
   EXPECT_NE(refusal(with(0, 'X')).find("magic"), std::string::npos);
-  EXPECT_NE(refusal(with(4, 2)).find("version 2"), std::string::npos);
+  EXPECT_NE(refusal(with(4, 1)).find("version 1, this side speaks 2"), std::string::npos);
   EXPECT_NE(refusal(with(6, 9)).find("unknown message type 9"), std::string::npos);
+  EXPECT_NE(refusal(with(7, 2)).find("unknown flags 2"), std::string::npos);
+  // A tagged message must bring its tag (the codec carries it; Connection checks it).
+  EXPECT_NE(refusal(with(7, kFlagTagged)).find("disagrees"), std::string::npos);
+  auto tagged = with(7, kFlagTagged);
+  tagged.resize(tagged.size() + kTagBytes, 0xab);
+  EXPECT_EQ(decode_ok(tagged).hello.program, "(ROOT 0 0)");
   EXPECT_NE(refusal(with(11, 1)).find("bytes (allowed"), std::string::npos);  // length 16 MB
   EXPECT_NE(refusal(with(12, 0)).find("Hello: image 0x12"), std::string::npos);
   EXPECT_NE(refusal(with(16, 0)).find("repeats 0"), std::string::npos);
@@ -107,8 +119,12 @@ TEST(HilProtocol, MalformedMessagesAreRefused) {
   bye.push_back(0);
   EXPECT_NE(refusal(bye).find("Bye of 1 bytes"), std::string::npos);
   std::vector<std::uint8_t> answer;
-  encode_answer({1, 2, 0, 0, 0, 0, 0}, answer);
-  EXPECT_NE(refusal(answer).find("flags"), std::string::npos);
+  encode_answer({1, AnswerStatus::Ok, 0, 0, 0, 0, 0}, answer);
+  answer[kHeaderBytes + 4] = 3;  // no such status
+  EXPECT_NE(refusal(answer).find("bad status"), std::string::npos);
+  std::vector<std::uint8_t> ready;
+  encode_ready({400'000'000, 1, "r", 0, {}}, ready);
+  EXPECT_NE(refusal(ready).find("frame budget of 0 ms"), std::string::npos);
 }
 
 }  // namespace

@@ -4,8 +4,12 @@
 // session with a reason, on both sides.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <chrono>
 #include <csignal>
+#include <cstdio>
+#include <fstream>
 #include <memory>
 #include <thread>
 
@@ -64,10 +68,40 @@ struct HilTest : ::testing::Test {
     EXPECT_EQ(c.receive(m, 5000, e), hil::Received::Ok) << e;
     return m;
   }
-  void hello(hil::Connection& c, const std::string& program = "(ROOT (CoGH IMAGE) 0.1)") {
+  void hello(hil::Connection& c, const std::string& program = "(ROOT (CoGH IMAGE) 0.1)", int repeats = 1,
+             int w = 16, int h = 12) {
     std::vector<std::uint8_t> b;
-    hil::encode_hello({16, 12, 1, program}, b);
+    hil::Hello hm{static_cast<std::uint16_t>(w), static_cast<std::uint16_t>(h), static_cast<std::uint16_t>(repeats),
+                  program, {}};
+    if (c.auth()) hm.nonce = c.auth()->own_nonce();
+    hil::encode_hello(hm, b);
     send(c, b);
+  }
+  // The whole server (the doorman included), for `sessions` sessions.
+  void run_server(robot::HilServerOptions o, int sessions) {
+    server = std::thread([this, o, sessions] {
+      auto interp = std::make_unique<Interpreter>(setup.profile);
+      robot::run_hil_server(listener, *interp, o, sessions, stderr);
+    });
+  }
+  // A closed-loop run of the reference controller for `seconds` of robot time.
+  desktop::HilReport closed_loop(hil::Connection& c, double seconds = 1) {
+    const desktop::RobotModel robot = desktop::robot_model(setup.robot);
+    const desktop::Scenario sn = desktop::make_scenario(3, 0);
+    auto camera = desktop::make_view_camera("planar", sn.world, robot.camera);
+    desktop::SimulationConfig sc;
+    sc.seconds = seconds;
+    desktop::Simulation sim(sn.index, *camera, robot, desktop::ViewSettings{}, sc, sn.start, sn.seed);
+    Program program;
+    LoadError le;
+    EXPECT_TRUE(load_program_file(std::string(KOREVO_SOURCE_DIR) + "/examples/reference-line-follower.kvp", program, le));
+    auto interp = std::make_unique<Interpreter>(setup.profile);
+    return desktop::run_hil(c, sim, program, *interp, robot, setup.robot.drive_limits(), {});
+  }
+  static hil::SharedKey key_of(std::uint8_t fill) {
+    hil::SharedKey k;
+    k.bytes.fill(fill);
+    return k;
   }
   static void frame(hil::Connection& c, std::uint32_t seq, int w = 16, int h = 12) {
     std::vector<std::uint8_t> gray(static_cast<std::size_t>(w) * h), b;
@@ -114,7 +148,7 @@ TEST_F(HilTest, AMalformedMessageMidRunIsRefusedAndTheSessionEnds) {
   EXPECT_EQ(receive(c).type, hil::Type::Ready);
   frame(c, 1);
   EXPECT_EQ(receive(c).type, hil::Type::Answer);
-  send(c, {'K', 'V', 'H', 'L', 1, 0, 3, 0, 0xFF, 0xFF, 0xFF, 0x7F});  // a Frame of 2 GB
+  send(c, {'K', 'V', 'H', 'L', 2, 0, 3, 0, 0xFF, 0xFF, 0xFF, 0x7F});  // a Frame of 2 GB
   const hil::Message m = receive(c);
   ASSERT_EQ(m.type, hil::Type::Error);
   EXPECT_NE(m.error.find("malformed message: Frame of"), std::string::npos) << m.error;
@@ -202,7 +236,7 @@ TEST_F(HilTest, ALostRobotEndsTheDesktopsRunWithAReason) {
     hil::Message m;
     c.receive(m, 5000, e);
     std::vector<std::uint8_t> b;
-    hil::encode_ready({400'000'000, 1, "dying robot"}, b);
+    hil::encode_ready({400'000'000, 1, "dying robot", 60'000, {}}, b);
     c.send(b, e);
     c.receive(m, 5000, e);  // the first frame, never answered
   });
@@ -222,6 +256,181 @@ TEST_F(HilTest, ALostRobotEndsTheDesktopsRunWithAReason) {
   EXPECT_FALSE(r.completed);
   EXPECT_NE(r.error.find("waiting for Answer"), std::string::npos) << r.error;
   EXPECT_TRUE(r.steps.empty());
+}
+
+// Chained 7x7 medians: slow enough a frame, with many repeats, to be stopped
+// or abandoned mid-frame.
+const char* const kSlowProgram =
+    "(ROOT (MMEAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN IMAGE 0.9) 0.9) 0.9) 0.9)) 0)";
+
+TEST_F(HilTest, ASecondClientIsToldAtOnceThatTheRobotIsBusy) {
+  run_server({}, 1);
+  hil::Connection first = connect();
+  hello(first);
+  ASSERT_EQ(receive(first).type, hil::Type::Ready);
+  const auto t0 = std::chrono::steady_clock::now();
+  hil::Connection second = connect();
+  const hil::Message m = receive(second);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(1));
+  ASSERT_EQ(m.type, hil::Type::Error);
+  EXPECT_NE(m.error.find("busy"), std::string::npos) << m.error;
+  // The first session goes on undisturbed.
+  frame(first, 1);
+  EXPECT_EQ(receive(first).type, hil::Type::Answer);
+  std::vector<std::uint8_t> b;
+  hil::encode_bye(b);
+  send(first, b);
+  EXPECT_EQ(receive(first).type, hil::Type::Bye);
+}
+
+TEST_F(HilTest, ASessionEndsAtItsTimeLimitHoweverOftenFramesCome) {
+  robot::HilServerOptions o;
+  o.session_limit_ms = 1200;
+  serve(o);
+  hil::Connection c = connect();
+  hello(c);
+  receive(c);
+  const auto t0 = std::chrono::steady_clock::now();
+  hil::Message m;
+  for (std::uint32_t k = 1; k < 100; ++k) {
+    frame(c, k);
+    m = receive(c);
+    if (m.type != hil::Type::Answer) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(m.type, hil::Type::Error);
+  EXPECT_NE(m.error.find("time limit (1 s)"), std::string::npos) << m.error;
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
+}
+
+TEST_F(HilTest, AFrameOverItsBudgetIsAbandonedAndAnsweredAsSuch) {
+  robot::install_stop_handlers();  // the budget's alarm handler
+  robot::HilServerOptions o;
+  o.frame_budget_ms = 100;
+  serve(o);
+  hil::Connection c = connect();
+  hello(c, kSlowProgram, 1000, 160, 120);
+  EXPECT_EQ(receive(c).ready.frame_budget_ms, 100u);
+  const auto t0 = std::chrono::steady_clock::now();
+  frame(c, 1, 160, 120);
+  const hil::Message m = receive(c);
+  const auto took = std::chrono::steady_clock::now() - t0;
+  ASSERT_EQ(m.type, hil::Type::Answer);
+  EXPECT_EQ(m.answer.status, hil::AnswerStatus::OverBudget);
+  EXPECT_EQ(m.answer.omega_q16, 0);
+  EXPECT_LT(took, std::chrono::seconds(2));
+  // The session goes on: the next frame is abandoned the same way.
+  frame(c, 2, 160, 120);
+  EXPECT_EQ(receive(c).answer.status, hil::AnswerStatus::OverBudget);
+  std::vector<std::uint8_t> b;
+  hil::encode_bye(b);
+  send(c, b);
+  server.join();
+  EXPECT_TRUE(served.completed);
+  EXPECT_EQ(served.over_budget, 2u);
+}
+
+TEST_F(HilTest, AStopSignalMidFrameAndMidRepeatEndsTheSessionWithinHalfASecond) {
+  robot::install_stop_handlers();
+  serve();
+  hil::Connection c = connect();
+  hello(c, kSlowProgram, 1000, 160, 120);  // seconds of work, a minute on the ARM
+  receive(c);
+  frame(c, 1, 160, 120);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto t0 = std::chrono::steady_clock::now();
+  robot::request_stop(SIGTERM);
+  const hil::Message m = receive(c);
+  const auto took = std::chrono::steady_clock::now() - t0;
+  server.join();
+  robot::install_stop_handlers();  // clears the flag for the other tests
+  ASSERT_EQ(m.type, hil::Type::Error);
+  EXPECT_NE(m.error.find("stopped"), std::string::npos) << m.error;
+  EXPECT_LT(took, std::chrono::milliseconds(500));
+}
+
+TEST_F(HilTest, WithASharedKeyAWholeRunIsAuthenticatedAndAgrees) {
+  robot::HilServerOptions o;
+  const hil::SharedKey key = key_of(7);
+  o.key = &key;
+  run_server(o, 1);
+  hil::Connection c = connect();
+  c.use_key(key, hil::Role::Desktop);
+  const desktop::HilReport r = closed_loop(c);
+  ASSERT_TRUE(r.completed) << r.error;
+  ASSERT_GE(r.steps.size(), 5u);
+  for (const desktop::HilStep& s : r.steps) EXPECT_TRUE(s.identical);
+}
+
+TEST_F(HilTest, AClientWithoutTheKeyOrWithAnotherIsRefused) {
+  robot::HilServerOptions o;
+  const hil::SharedKey key = key_of(7), other = key_of(8);
+  o.key = &key;
+  run_server(o, 2);
+  {
+    hil::Connection c = connect();  // no key
+    const desktop::HilReport r = closed_loop(c);
+    EXPECT_FALSE(r.completed);
+    EXPECT_NE(r.error.find("unauthenticated Hello: this side requires the shared key"), std::string::npos) << r.error;
+    EXPECT_TRUE(r.steps.empty());
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the first session's end
+  hil::Connection c = connect();
+  c.use_key(other, hil::Role::Desktop);
+  const desktop::HilReport r = closed_loop(c);
+  EXPECT_FALSE(r.completed);
+  EXPECT_NE(r.error.find("(unauthenticated) refused"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("does not verify"), std::string::npos) << r.error;
+}
+
+TEST_F(HilTest, ARobotWithoutAKeyTellsAKeyedDesktopWhy) {
+  run_server({}, 1);
+  hil::Connection c = connect();
+  c.use_key(key_of(7), hil::Role::Desktop);
+  const desktop::HilReport r = closed_loop(c);
+  EXPECT_FALSE(r.completed);
+  EXPECT_NE(r.error.find("give this side the same key"), std::string::npos) << r.error;
+}
+
+TEST(HilKeyFile, OnlyAPrivateFileOf64HexDigitsIsAKey) {
+  const std::string path = ::testing::TempDir() + "/korevo-hil.key";
+  auto write = [&](const std::string& text, mode_t mode) {
+    std::remove(path.c_str());
+    std::ofstream(path) << text;
+    chmod(path.c_str(), mode);
+  };
+  hil::SharedKey k;
+  std::string err;
+  write(std::string(64, 'a') + "\n", 0600);
+  ASSERT_TRUE(hil::load_shared_key(path, k, err)) << err;
+  EXPECT_EQ(k.bytes[0], 0xaa);
+  write(std::string(64, 'a'), 0644);
+  EXPECT_FALSE(hil::load_shared_key(path, k, err));
+  EXPECT_NE(err.find("read by others (mode 0644): chmod 600"), std::string::npos) << err;
+  write(std::string(63, 'a'), 0600);
+  EXPECT_FALSE(hil::load_shared_key(path, k, err));
+  EXPECT_NE(err.find("64 hexadecimal digits"), std::string::npos) << err;
+  write(std::string(63, 'a') + "g", 0600);
+  EXPECT_FALSE(hil::load_shared_key(path, k, err));
+  EXPECT_FALSE(hil::load_shared_key(path + ".missing", k, err));
+  EXPECT_NE(err.find("cannot open the key"), std::string::npos) << err;
+  std::remove(path.c_str());
+}
+
+TEST(HilListen, OnlyOneUnicastAddressMayBeListenedOn) {
+  hil::Endpoint e;
+  std::string err;
+  for (const char* bad : {"0.0.0.0:17072", "255.255.255.255:17072", "224.0.0.1:17072", "240.0.0.1:17072"}) {
+    ASSERT_TRUE(hil::parse_endpoint(bad, e, err)) << bad;
+    hil::Listener l;
+    EXPECT_FALSE(l.open(e, err)) << bad;
+    EXPECT_FALSE(err.empty());
+  }
+  for (const char* bad : {"127.0.0.1:+17072", "127.0.0.1: 17073", "127.0.0.1:-0", "127.0.0.1:65536",
+                          "127.0.0.1:0x10", "127.0.0.1:", "127.0.0.1:000017072"})
+    EXPECT_FALSE(hil::parse_endpoint(bad, e, err)) << bad;
+  ASSERT_TRUE(hil::parse_endpoint("127.0.0.1:0", e, err));
+  EXPECT_TRUE(hil::is_listenable(e.address, err)) << err;
 }
 
 }  // namespace

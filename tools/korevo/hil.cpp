@@ -32,7 +32,7 @@ double percentile(std::vector<double> v, double q) {
 
 void add_hil_command(CLI::App& app) {
   struct Options {
-    std::string robot, program, camera = "planar", config = config::kDefaultRobotPath, profile, out = "hil-out", fit;
+    std::string robot, program, camera = "planar", config = config::kDefaultRobotPath, profile, out = "hil-out", fit, key;
     WorldOptions world;
     std::uint64_t seed = 1;
     double seconds = 20;
@@ -56,6 +56,8 @@ void add_hil_command(CLI::App& app) {
   cmd->add_option("--config", o->config, "robot description")->capture_default_str();
   cmd->add_option("--profile", o->profile, "cost profile of the prediction (default: the robot description's)");
   cmd->add_option("--out", o->out, "folder for hil.csv (one line a frame)")->capture_default_str();
+  cmd->add_option("--key", o->key,
+                  "shared key file of the robot's --key (64 hex digits, mode 0600): every message authenticated");
   cmd->add_option("--fit-profile", o->fit, "refit the cost profile from the run's measurements and write it here");
   cmd->callback([o] {
     const config::RobotSetup setup = load_setup_or_throw(o->config, o->profile);
@@ -65,6 +67,8 @@ void add_hil_command(CLI::App& app) {
     hil::Endpoint at;
     std::string err;
     if (!hil::parse_endpoint(o->robot, at, err)) throw CommandError("--robot: " + err);
+    hil::SharedKey key;
+    if (!o->key.empty() && !hil::load_shared_key(o->key, key, err)) throw CommandError("--key " + err);
     make_folder_or_throw(o->out);
 
     const desktop::RobotModel robot = desktop::robot_model(setup.robot);
@@ -79,6 +83,7 @@ void add_hil_command(CLI::App& app) {
 
     hil::Connection link = hil::Connection::connect(at, 5000, err);
     if (!link.is_open()) throw CommandError(err);
+    if (!o->key.empty()) link.use_key(key, hil::Role::Desktop);
     desktop::HilOptions ho;
     ho.repeats = o->repeats;
     ho.answer_timeout_ms = o->timeout_ms;

@@ -67,6 +67,7 @@ EvalResult Interpreter::run(const Program& p, CostTally* tally) {
   if (tally_) tally_->clear();
   free_slots_ = kAllSlots;
   exhausted_ = false;
+  interrupted_ = false;
   EvalResult r;
   if (image_w_ == 0 || p.count < 3) {
     r.ok = false;
@@ -77,7 +78,8 @@ EvalResult Interpreter::run(const Program& p, CostTally* tally) {
   r.v = eval(p, c2).scalar;
   charge(cost_entry(p.nodes[0].sig), 0);
   r.cycles = cycles_;
-  r.ok = !exhausted_;
+  r.interrupted = interrupted_;
+  r.ok = !exhausted_ && !interrupted_;
   if (!r.ok) r.omega = r.v = 0;
   return r;
 }
@@ -142,6 +144,16 @@ Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Si
   for (int k = 0, c = i + 1; k < sig.arity; ++k, c += p.nodes[c].size) arg[k] = eval(p, c);
 
   Value out;
+  if (interrupt_ && *interrupt_) {
+    // Abandoned: the rest of the program runs on the image itself, with no
+    // kernel computed and nothing charged, and the result is discarded.
+    interrupted_ = true;
+    for (int k = 0; k < sig.arity; ++k) release(arg[k]);
+    out.data = image_;
+    out.w = static_cast<std::int16_t>(image_w_);
+    out.h = static_cast<std::int16_t>(image_h_);
+    return out;
+  }
   Elem* dst = acquire(out.slot);
   out.data = dst;
   int side = 3;

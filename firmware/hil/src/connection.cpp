@@ -3,7 +3,9 @@
 #include <arpa/inet.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <ifaddrs.h>
 #include <netinet/in.h>
+#include <net/if.h>
 #include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -41,11 +43,34 @@ bool parse_endpoint(std::string_view text, Endpoint& out, std::string& err) {
   in_addr a{};
   if (inet_pton(AF_INET, host.c_str(), &a) != 1)
     return err = "'" + host + "' is not a numeric IPv4 address (such as 192.168.1.20)", false;
-  char* end = nullptr;
-  const long p = std::strtol(port.c_str(), &end, 10);
-  if (port.empty() || *end || p < 0 || p > 65535) return err = "'" + port + "' is not a port (0 to 65535)", false;
+  // Decimal digits only: no sign, space or base prefix (strtol would take them).
+  long p = 0;
+  bool digits = !port.empty() && port.size() <= 5;
+  for (const char c : port) digits = digits && c >= '0' && c <= '9', p = p * 10 + (c - '0');
+  if (!digits || p > 65535) return err = "'" + port + "' is not a port (decimal digits, 0 to 65535)", false;
   out.address = ntohl(a.s_addr);
   out.port = static_cast<std::uint16_t>(p);
+  return true;
+}
+
+bool is_listenable(std::uint32_t address, std::string& err) {
+  const Endpoint e{address, 0};
+  const std::string name = to_string(e).substr(0, to_string(e).rfind(':'));
+  if (address == 0)
+    return err = "0.0.0.0 would listen on every interface; name this robot's address on the lab network", false;
+  if (address == 0xffffffffu) return err = name + " is the broadcast address", false;
+  if ((address >> 28) == 0xe) return err = name + " is a multicast address", false;
+  if ((address >> 28) == 0xf) return err = name + " is a reserved address", false;
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) == 0) {
+    bool broadcast = false;
+    for (const ifaddrs* i = list; i; i = i->ifa_next)
+      if (i->ifa_addr && i->ifa_addr->sa_family == AF_INET && (i->ifa_flags & IFF_BROADCAST) && i->ifa_broadaddr &&
+          ntohl(reinterpret_cast<const sockaddr_in*>(i->ifa_broadaddr)->sin_addr.s_addr) == address)
+        broadcast = true;
+    freeifaddrs(list);
+    if (broadcast) return err = name + " is the broadcast address of one of this machine's networks", false;
+  }
   return true;
 }
 
@@ -59,12 +84,16 @@ std::string to_string(const Endpoint& e) {
 
 Connection::Connection(int fd) : fd_(fd) { buffer_.resize(kMaxPayloadBytes); }
 Connection::~Connection() { close(); }
-Connection::Connection(Connection&& o) noexcept : fd_(o.fd_), buffer_(std::move(o.buffer_)) { o.fd_ = -1; }
+Connection::Connection(Connection&& o) noexcept
+    : fd_(o.fd_), buffer_(std::move(o.buffer_)), auth_(std::move(o.auth_)) {
+  o.fd_ = -1;
+}
 Connection& Connection::operator=(Connection&& o) noexcept {
   if (this != &o) {
     close();
     fd_ = o.fd_, o.fd_ = -1;
     buffer_ = std::move(o.buffer_);
+    auth_ = std::move(o.auth_);
   }
   return *this;
 }
@@ -95,7 +124,18 @@ Connection Connection::connect(const Endpoint& to, int timeout_ms, std::string& 
   return c;
 }
 
-bool Connection::send(const std::vector<std::uint8_t>& bytes, std::string& err) {
+bool Connection::send(const std::vector<std::uint8_t>& message, std::string& err) {
+  std::vector<std::uint8_t> tagged;
+  const std::vector<std::uint8_t>* out = &message;
+  if (auth_ && auth_->can_send() && message.size() >= kHeaderBytes) {
+    tagged = message;
+    tagged[7] |= kFlagTagged;
+    tagged.resize(message.size() + kTagBytes);
+    auth_->tag(tagged.data(), tagged.data() + kHeaderBytes, message.size() - kHeaderBytes,
+               tagged.data() + message.size());
+    out = &tagged;
+  }
+  const std::vector<std::uint8_t>& bytes = *out;
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::send(fd_, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL);
@@ -153,9 +193,24 @@ Received Connection::receive(Message& out, int timeout_ms, std::string& err) {
   if (r != Received::Ok) return r;
   Header h;
   if (!decode_header(head, h, err)) return Received::Malformed;
-  r = read_exact(buffer_.data(), h.length, std::max(deadline, now_ms() + 5000), err);
+  std::uint8_t tag[kTagBytes];
+  const std::int64_t rest = std::max(deadline, now_ms() + 5000);
+  r = read_exact(buffer_.data(), h.length, rest, err);
+  if (r == Received::Ok && h.tagged) r = read_exact(tag, kTagBytes, rest, err);
   if (r == Received::Timeout) return err = "a message broke off after its header", Received::Malformed;
   if (r != Received::Ok) return r;
+  if (h.tagged && !auth_)
+    return err = "the peer authenticates its messages (it was given --key): give this side the same key",
+           Received::Malformed;
+  if (auth_ && !h.tagged && h.type != Type::Error)
+    return err = std::string("an unauthenticated ") + type_name(h.type) +
+                 ": this side requires the shared key (--key), and the peer sent none",
+           Received::Malformed;
+  if (auth_ && h.tagged && !auth_->verify(head, buffer_.data(), h.length, tag))
+    return err = std::string("a ") + type_name(h.type) +
+                 " whose tag does not verify (another key, or altered, replayed or reordered on the way)",
+           Received::Malformed;
+  out.authenticated = auth_ && h.tagged;
   return decode_payload(h, buffer_.data(), out, err) ? Received::Ok : Received::Malformed;
 }
 
@@ -164,6 +219,7 @@ Listener::~Listener() {
 }
 
 bool Listener::open(const Endpoint& at, std::string& err) {
+  if (!is_listenable(at.address, err)) return false;
   fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (fd_ < 0) return err = errno_text("socket"), false;
   const int one = 1;
@@ -171,7 +227,7 @@ bool Listener::open(const Endpoint& at, std::string& err) {
   sockaddr_in a = socket_address(at);
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0)
     return err = errno_text(("bind " + to_string(at)).c_str()), false;
-  if (::listen(fd_, 1) != 0) return err = errno_text("listen"), false;
+  if (::listen(fd_, 4) != 0) return err = errno_text("listen"), false;
   socklen_t len = sizeof a;
   getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
   port_ = ntohs(a.sin_port);

@@ -43,7 +43,8 @@ struct Reader {
 std::size_t begin(Writer& w, Type type) {
   w.bytes(kMagic, 4);
   w.u16(kVersion);
-  w.u16(static_cast<std::uint16_t>(type));
+  w.u8(static_cast<std::uint8_t>(type));
+  w.u8(0);  // flags: Connection sets kFlagTagged when it appends a tag
   const std::size_t at = w.out.size();
   w.u32(0);
   return at;
@@ -78,17 +79,19 @@ bool decode_header(const std::uint8_t* bytes, Header& out, std::string& err) {
   if (std::memcmp(bytes, kMagic, 4) != 0) return fail(err, "not a korevo HIL message (bad magic)");
   Reader r{bytes + 4};
   out.version = r.u16();
-  const std::uint16_t type = r.u16();
+  const std::uint8_t type = r.u8(), flags = r.u8();
   out.length = r.u32();
   if (out.version != kVersion)
     return fail(err, "protocol version " + std::to_string(out.version) + ", this side speaks " +
                          std::to_string(kVersion));
   if (type < 1 || type > 6) return fail(err, "unknown message type " + std::to_string(type));
+  if (flags & ~kFlagTagged) return fail(err, "unknown flags " + std::to_string(flags));
   out.type = static_cast<Type>(type);
+  out.tagged = (flags & kFlagTagged) != 0;
   std::size_t lo = 0, hi = 0;
   switch (out.type) {
-    case Type::Hello: lo = 12, hi = 12 + kMaxProgramBytes; break;
-    case Type::Ready: lo = 12, hi = 12 + kMaxTextBytes; break;
+    case Type::Hello: lo = 28, hi = 28 + kMaxProgramBytes; break;
+    case Type::Ready: lo = 32, hi = 32 + kMaxTextBytes; break;
     case Type::Frame: lo = 9, hi = 8 + std::size_t{kMaxPixels}; break;
     case Type::Answer: lo = hi = kAnswerBytes; break;
     case Type::Bye: lo = hi = 0; break;
@@ -109,6 +112,7 @@ bool decode_payload(const Header& h, const std::uint8_t* payload, Message& out, 
       Hello& m = out.hello;
       m.width = r.u16(), m.height = r.u16(), m.repeats = r.u16();
       const std::uint16_t reserved = r.u16();
+      for (std::uint8_t& b : m.nonce) b = r.u8();
       const std::uint32_t n = r.u32();
       if (reserved != 0) return fail(err, "Hello: reserved field not 0");
       if (m.width < 1 || m.width > kMaxWidth || m.height < 1 || m.height > kMaxHeight)
@@ -117,7 +121,7 @@ bool decode_payload(const Header& h, const std::uint8_t* payload, Message& out, 
       if (m.repeats < 1 || m.repeats > kMaxRepeats)
         return fail(err, "Hello: repeats " + std::to_string(m.repeats) + " outside 1 to " +
                              std::to_string(kMaxRepeats));
-      if (std::size_t{n} + 12 != h.length) return fail(err, "Hello: program length disagrees with the message's");
+      if (std::size_t{n} + 28 != h.length) return fail(err, "Hello: program length disagrees with the message's");
       if (has_nul(r.p, n)) return fail(err, "Hello: program text holds a NUL byte");
       m.program.assign(reinterpret_cast<const char*>(r.p), n);
       return true;
@@ -126,10 +130,13 @@ bool decode_payload(const Header& h, const std::uint8_t* payload, Message& out, 
       Ready& m = out.ready;
       m.cpu_hz = static_cast<std::int32_t>(r.u32());
       m.clock_resolution_ns = r.u32();
+      m.frame_budget_ms = r.u32();
+      for (std::uint8_t& b : m.nonce) b = r.u8();
       const std::uint16_t n = r.u16(), reserved = r.u16();
       if (reserved != 0) return fail(err, "Ready: reserved field not 0");
       if (m.cpu_hz < 1'000'000) return fail(err, "Ready: cpu_hz " + std::to_string(m.cpu_hz) + " below 1 MHz");
-      if (std::size_t{n} + 12 != h.length) return fail(err, "Ready: text length disagrees with the message's");
+      if (m.frame_budget_ms < 1) return fail(err, "Ready: a frame budget of 0 ms");
+      if (std::size_t{n} + 32 != h.length) return fail(err, "Ready: text length disagrees with the message's");
       if (has_nul(r.p, n)) return fail(err, "Ready: text holds a NUL byte");
       m.robot.assign(reinterpret_cast<const char*>(r.p), n);
       return true;
@@ -149,14 +156,15 @@ bool decode_payload(const Header& h, const std::uint8_t* payload, Message& out, 
     case Type::Answer: {
       Answer& m = out.answer;
       m.sequence = r.u32();
-      m.ok = r.u8();
+      const std::uint8_t status = r.u8();
       const std::uint8_t pad[3] = {r.u8(), r.u8(), r.u8()};
       m.omega_q16 = static_cast<std::int32_t>(r.u32());
       m.v_q16 = static_cast<std::int32_t>(r.u32());
       m.cycles = static_cast<std::int64_t>(r.u64());
       m.readout_ns = r.u64();
       m.program_ns = r.u64();
-      if (m.ok > 1 || pad[0] || pad[1] || pad[2]) return fail(err, "Answer: bad flags");
+      if (status > 2 || pad[0] || pad[1] || pad[2]) return fail(err, "Answer: bad status or padding");
+      m.status = static_cast<AnswerStatus>(status);
       if (m.cycles < 0 || m.readout_ns > (std::uint64_t{1} << 40) || m.program_ns > (std::uint64_t{1} << 40))
         return fail(err, "Answer: cycles or times out of range");
       return true;
@@ -179,7 +187,8 @@ bool decode_message(const std::uint8_t* data, std::size_t n, Message& out, std::
   if (n < kHeaderBytes) return fail(err, "shorter than a header");
   Header h;
   if (!decode_header(data, h, err)) return false;
-  if (n - kHeaderBytes != h.length) return fail(err, "length field disagrees with the bytes received");
+  if (n - kHeaderBytes != h.length + (h.tagged ? kTagBytes : 0))
+    return fail(err, "length field disagrees with the bytes received");
   return decode_payload(h, data + kHeaderBytes, out, err);
 }
 
@@ -187,6 +196,7 @@ void encode_hello(const Hello& m, std::vector<std::uint8_t>& out) {
   Writer w{out};
   const std::size_t at = begin(w, Type::Hello);
   w.u16(m.width), w.u16(m.height), w.u16(m.repeats), w.u16(0);
+  w.bytes(m.nonce.data(), m.nonce.size());
   w.u32(static_cast<std::uint32_t>(m.program.size()));
   w.bytes(m.program.data(), m.program.size());
   finish(w, at);
@@ -196,7 +206,8 @@ void encode_ready(const Ready& m, std::vector<std::uint8_t>& out) {
   Writer w{out};
   const std::size_t at = begin(w, Type::Ready);
   const std::size_t n = std::min(m.robot.size(), kMaxTextBytes);
-  w.u32(static_cast<std::uint32_t>(m.cpu_hz)), w.u32(m.clock_resolution_ns);
+  w.u32(static_cast<std::uint32_t>(m.cpu_hz)), w.u32(m.clock_resolution_ns), w.u32(m.frame_budget_ms);
+  w.bytes(m.nonce.data(), m.nonce.size());
   w.u16(static_cast<std::uint16_t>(n)), w.u16(0);
   w.bytes(m.robot.data(), n);
   finish(w, at);
@@ -214,7 +225,7 @@ void encode_frame(std::uint32_t sequence, int width, int height, const std::uint
 void encode_answer(const Answer& m, std::vector<std::uint8_t>& out) {
   Writer w{out};
   const std::size_t at = begin(w, Type::Answer);
-  w.u32(m.sequence), w.u8(m.ok), w.u8(0), w.u8(0), w.u8(0);
+  w.u32(m.sequence), w.u8(static_cast<std::uint8_t>(m.status)), w.u8(0), w.u8(0), w.u8(0);
   w.u32(static_cast<std::uint32_t>(m.omega_q16)), w.u32(static_cast<std::uint32_t>(m.v_q16));
   w.u64(static_cast<std::uint64_t>(m.cycles)), w.u64(m.readout_ns), w.u64(m.program_ns);
   finish(w, at);

@@ -5,6 +5,7 @@
 // most kMaxDepth deep. An Interpreter is big (see storage_bytes()): create one
 // per thread, once, on the heap or in static storage.
 #include <cstddef>
+#include <csignal>
 #include <cstdint>
 
 #include "korevo/core/cost_profile.hpp"
@@ -18,7 +19,8 @@ struct EvalResult {
   Fixed omega = 0;          // ROOT's first argument, rad/s (Q16.16), unclamped
   Fixed v = 0;              // ROOT's second argument, m/s (Q16.16), unclamped
   std::int64_t cycles = 0;  // XScale cycles of the executed primitives
-  bool ok = true;           // false: no image yet, or limits broken (outputs are 0)
+  bool ok = true;           // false: no image yet, limits broken or interrupted (outputs are 0)
+  bool interrupted = false; // abandoned because the interrupt flag was set
 };
 
 class Interpreter {
@@ -40,6 +42,11 @@ class Interpreter {
   // Evaluates p, which must have passed check_program. With `tally`, also
   // counts what each cost entry was charged for (calibration fits on it).
   EvalResult run(const Program& p, CostTally* tally = nullptr);
+
+  // A flag (set by a signal handler: a stop, a time budget) checked before
+  // every matrix operation; once it is non-zero the evaluation is abandoned
+  // (ok false, interrupted true). Null, the default: never checked.
+  void set_interrupt(const volatile std::sig_atomic_t* flag) { interrupt_ = flag; }
 
   const CostProfile& profile() const { return profile_; }
   static constexpr std::size_t storage_bytes();
@@ -67,6 +74,8 @@ class Interpreter {
   CostTally* tally_ = nullptr;
   std::uint32_t free_slots_ = 0;
   bool exhausted_ = false;
+  bool interrupted_ = false;
+  const volatile std::sig_atomic_t* interrupt_ = nullptr;
   int image_w_ = 0, image_h_ = 0;
   Elem image_[kMaxPixels];
   Elem slots_[kMatrixSlots][kMaxPixels];

@@ -5,10 +5,12 @@
 // payload. Addresses are numeric IPv4, so the statically linked robot
 // program needs no name service.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "korevo/hil/message_auth.hpp"
 #include "korevo/hil/protocol.hpp"
 
 namespace korevo::hil {
@@ -17,8 +19,13 @@ struct Endpoint {
   std::uint32_t address = 0;  // host byte order
   std::uint16_t port = 0;
 };
-// "A.B.C.D:PORT"; false with `err` naming what is wrong.
+// "A.B.C.D:PORT" (the port in decimal digits, 0 to 65535); false with `err`
+// naming what is wrong.
 bool parse_endpoint(std::string_view text, Endpoint& out, std::string& err);
+// Whether a server may listen on `address`: one unicast address, not the
+// wildcard 0.0.0.0, a broadcast (limited, or of one of this machine's
+// interfaces), multicast or reserved one. False with `err` saying why.
+bool is_listenable(std::uint32_t address, std::string& err);
 std::string to_string(const Endpoint& e);
 
 enum class Received : std::uint8_t {
@@ -40,13 +47,20 @@ class Connection {
 
   static Connection connect(const Endpoint& to, int timeout_ms, std::string& err);
   bool is_open() const { return fd_ >= 0; }
-  // The whole of `bytes` (one or more encoded messages); false if the
-  // connection broke (no SIGPIPE).
-  bool send(const std::vector<std::uint8_t>& bytes, std::string& err);
+  // From now on every message sent is tagged, and every message received
+  // must carry a good tag (message_auth.hpp) or be an untagged Error, which
+  // is delivered with `authenticated` false.
+  void use_key(const SharedKey& key, Role role) { auth_ = std::make_unique<MessageAuth>(key, role); }
+  MessageAuth* auth() { return auth_.get(); }
+  // One encoded message, whole (tagged on a keyed connection once this side
+  // can tag); false if the connection broke (no SIGPIPE).
+  bool send(const std::vector<std::uint8_t>& message, std::string& err);
   // One message; a Frame's pixels point into this connection's buffer and
   // stay valid until the next receive. Timeout: nothing arrived within
   // timeout_ms, or a signal came before anything did. A message once begun
-  // gets 5 s more to arrive whole; one that does not is Malformed.
+  // gets 5 s more to arrive whole; one that does not is Malformed, as is a
+  // bad tag, a tag on a connection without a key, or an untagged message
+  // other than Error on a connection with one.
   Received receive(Message& out, int timeout_ms, std::string& err);
   void close();
 
@@ -56,10 +70,11 @@ class Connection {
 
   int fd_ = -1;
   std::vector<std::uint8_t> buffer_;
+  std::unique_ptr<MessageAuth> auth_;
 };
 
-// A listening socket bound to exactly the address given (port 0: any free
-// port, see port()).
+// A listening socket bound to exactly the address given, which must pass
+// is_listenable (port 0: any free port, see port()).
 class Listener {
  public:
   Listener() = default;
