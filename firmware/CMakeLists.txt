@@ -32,7 +32,7 @@ if(CMAKE_CROSSCOMPILING)
   set(KOREVO_TOMLPP_INCLUDE ${_tomlpp_dir})
 endif()
 add_library(korevo_config STATIC config/src/config.cpp config/src/eval_session.cpp config/src/provenance.cpp
-  config/src/file_write.cpp)
+  config/src/file_write.cpp config/src/file_read.cpp)
 target_include_directories(korevo_config PUBLIC config/include)
 target_include_directories(korevo_config SYSTEM PUBLIC ${KOREVO_TOMLPP_INCLUDE})
 target_link_libraries(korevo_config PUBLIC korevo_core)

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "korevo/config/file_read.hpp"
 #include "korevo/config/file_write.hpp"
 #include "korevo/config/provenance.hpp"
 #include "korevo/core/program_text.hpp"
@@ -81,12 +82,8 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
 }
 
 bool load_checkpoint(const std::string& path, EvolutionState& s, CheckpointMeta& meta, std::string& err) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return fail(err, path + ": cannot open");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  const std::string text = ss.str();
-  if (text.size() > kMaxCheckpointBytes) return fail(err, path + ": larger than 1 GiB, not a checkpoint");
+  std::string text;
+  if (!config::read_file_bounded(path, kMaxCheckpointBytes, "a checkpoint", text, err)) return false;
   json whole = json::parse(text, nullptr, false);
   if (whole.is_discarded() || !whole.is_object()) return fail(err, path + ": not valid JSON (damaged or truncated)");
   try {

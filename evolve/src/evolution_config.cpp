@@ -1,9 +1,14 @@
 #include "korevo/evolve/evolution_config.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "korevo/config/toml_table.hpp"
+#include "korevo/core/interpreter.hpp"
+#include "korevo/core/program.hpp"
 
 namespace korevo::evolve {
 
@@ -13,6 +18,20 @@ using config::Table;
 int EvolutionConfig::children() const {
   const double c = (ratio_counts_parents ? oversize_ratio - 1 : oversize_ratio) * population;
   return std::max(1, static_cast<int>(std::lround(c)));
+}
+
+std::uint64_t estimated_memory_bytes(const EvolutionConfig& c, int workers) {
+  const std::uint64_t programs = std::uint64_t(c.population) + std::uint64_t(c.children());
+  const std::uint64_t per_program = 3 * sizeof(Program)                      // kept, bred, copies
+                                    + 256 + 16 * std::uint64_t(c.runs)       // the evaluation and its cases
+                                    + 12 * std::uint64_t(kMaxNodes);         // its checkpoint text, at most
+  const std::uint64_t per_worker = Interpreter::storage_bytes() + (std::uint64_t{16} << 20);  // cameras, world
+  return (std::uint64_t{128} << 20) + programs * per_program + std::uint64_t(std::max(workers, 1)) * per_worker;
+}
+
+std::uint64_t physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && size > 0 ? std::uint64_t(pages) * std::uint64_t(size) : 0;
 }
 
 desktop::Stage stage_of(const EvolutionConfig& c, int g) {

@@ -1,5 +1,6 @@
 // korevo-robot calibrate and hil: the measurements behind the twin's models
 // (docs/calibration.md).
+#include <sys/stat.h>
 #include <sys/utsname.h>
 #include <time.h>
 
@@ -29,9 +30,29 @@ std::vector<std::pair<std::string, std::string>> machine_meta(const config::Robo
 }
 
 // Whole or absent, even if the robot's power goes.
-bool write_text(const std::string& path, const std::string& text) {
+// The output, before any work: not a folder, and its folder writable.
+bool check_output(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    return std::fprintf(stderr, "korevo-robot calibrate: --out %s is a folder; name a file in it\n", path.c_str()),
+           false;
   std::string err;
-  return config::write_file_atomically(path, text, err);
+  if (!config::write_file_atomically(path + ".probe", "", err))
+    return std::fprintf(stderr, "korevo-robot calibrate: --out %s: cannot write there (%s)\n", path.c_str(),
+                        err.c_str()),
+           false;
+  std::remove((path + ".probe").c_str());
+  return true;
+}
+
+// The samples, written whole; if that fails after all (a full disk), they
+// go to standard output rather than being lost.
+int write_samples(const std::string& path, const std::string& text) {
+  std::string err;
+  if (config::write_file_atomically(path, text, err)) return std::printf("wrote %s\n", path.c_str()), 0;
+  std::fprintf(stderr, "korevo-robot calibrate: %s; the samples follow on standard output\n", err.c_str());
+  std::fputs(text.c_str(), stdout);
+  return 1;
 }
 
 std::uint32_t clock_resolution_ns() {
@@ -67,9 +88,7 @@ int calibrate_command(int argc, char** argv) {
   if (!load("calibrate", a, setup)) return 2;
   // Can the samples be written? Asked before a run that would be lost; an
   // existing file is left as it is until the new one replaces it.
-  if (!write_text(a.out + ".probe", ""))
-    return std::fprintf(stderr, "korevo-robot calibrate: %s: cannot write there\n", a.out.c_str()), 2;
-  std::remove((a.out + ".probe").c_str());
+  if (!check_output(a.out)) return 2;
   install_stop_handlers();
   const hal::KoreMotorSettings ms = motor_settings(setup.robot);
   hal::KoreMotors motors(hal::linux_syscalls(), ms);
@@ -102,9 +121,7 @@ int calibrate_command(int argc, char** argv) {
     std::fprintf(stderr, "korevo-robot calibrate: %zu timing samples; clock resolution %lld ns\n", s.samples.size(),
                  static_cast<long long>(s.clock_resolution_ns));
   }
-  if (!write_text(a.out, text)) return std::fprintf(stderr, "korevo-robot calibrate: %s: cannot write\n", a.out.c_str()), 1;
-  std::printf("wrote %s\n", a.out.c_str());
-  return 0;
+  return write_samples(a.out, text);
 }
 
 const char* const kHilUsage =

@@ -14,6 +14,12 @@ config="$src/configs/korebot.toml"
 # shellcheck disable=SC2086
 $emulator "$robot" calibrate --quick --no-motors --config "$config" --out "$work/timing.samples" 2> "$work/calibrate.txt"
 head -1 "$work/timing.samples" | grep -qx "korevo-timing-samples 1"
+# An output that cannot be written is refused before the work, not after it.
+# shellcheck disable=SC2086
+if $emulator "$robot" calibrate --quick --no-motors --config "$config" --out "$work" 2> "$work/out-dir.txt"; then
+  echo "calibrate accepted a folder as its output"; exit 1
+fi
+grep -q "is a folder; name a file in it" "$work/out-dir.txt" || { cat "$work/out-dir.txt"; exit 1; }
 [ "$(grep -c "^sample	program" "$work/timing.samples")" -ge 100 ] || { echo "too few program samples"; exit 1; }
 "$korevo" fit-profile "$work/timing.samples" --config "$config" --out "$work/measured.toml" > "$work/fit.txt"
 grep -q '^kind = "measured"' "$work/measured.toml"

@@ -127,6 +127,20 @@ grep -q "validation fitness" "$work/imp1/best.kvp" || { echo "no validation"; ca
 same "$work/imp1" "$work/imp2"
 grep -q '"cases"' "$work/imp1/checkpoint.json"
 echo "improved settings: 1 thread = 2 threads"
+# A checkpoint copied in from another run is refused, not mixed with this
+# folder's files.
+cp "$work/one/checkpoint.json" "$work/one-checkpoint.json"
+cp "$work/imp1/checkpoint.json" "$work/one/checkpoint.json"
+if "$korevo" evolve --resume "$work/one" --generations 4 --no-assess 2> "$work/foreign.txt"; then
+  echo "resumed a copied-in checkpoint"; exit 1
+fi
+grep -q "was it copied from another run" "$work/foreign.txt" || { cat "$work/foreign.txt"; exit 1; }
+cp "$work/one-checkpoint.json" "$work/one/checkpoint.json"
+# A population that cannot fit in memory is refused before anything is allocated.
+sed -e 's/^population = .*/population = 100000/' -e 's/^oversize_ratio = .*/oversize_ratio = 100/' \
+  "$work/improved.toml" > "$work/huge.toml"
+if "$korevo" evolve --config "$work/huge.toml" --out "$work/huge" 2> "$work/huge.txt"; then echo "huge run accepted"; exit 1; fi
+grep -q "needs about [0-9]* MiB, more than this machine's" "$work/huge.txt" || { cat "$work/huge.txt"; exit 1; }
 # A run is not resumed in another world.
 sed -i 's/^gray = 200/gray = 190/' "$work/world.toml"
 if "$korevo" evolve --resume "$work/imp1" --generations 4 2> "$work/world.txt"; then echo "resumed in another world"; exit 1; fi

@@ -8,6 +8,7 @@
 
 #include "command_support.hpp"
 #include "commands.hpp"
+#include "korevo/config/file_read.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/desktop/calibration_fit.hpp"
 #include "measured_profile.hpp"
@@ -76,7 +77,7 @@ void add_fit_profile_command(CLI::App& app) {
   cmd->callback([o] {
     calibration::TimingSamples s;
     std::string err;
-    if (!calibration::parse_timing_samples(read_file_or_throw(o->samples), s, err)) throw CommandError(o->samples + ":" + err);
+    if (!calibration::parse_timing_samples(read_file_or_throw(o->samples, std::size_t{64} << 20, "a samples file"), s, err)) throw CommandError(o->samples + ":" + err);
     const config::RobotSetup setup = load_setup_or_throw(o->config, o->prior);
     CostProfile prior;
     const desktop::ProfileFit fit = fit_profile_or_throw(s, setup.profile_path, prior);
@@ -107,7 +108,7 @@ void add_fit_motors_command(CLI::App& app) {
   cmd->callback([o] {
     calibration::MotorSamples s;
     std::string err;
-    if (!calibration::parse_motor_samples(read_file_or_throw(o->samples), s, err)) throw CommandError(o->samples + ":" + err);
+    if (!calibration::parse_motor_samples(read_file_or_throw(o->samples, std::size_t{64} << 20, "a samples file"), s, err)) throw CommandError(o->samples + ":" + err);
     config::RobotDescription robot;
     config::ConfigError cerr;
     if (!config::load_robot(o->config, robot, cerr)) throw CommandError(cerr.message);
@@ -122,7 +123,7 @@ void add_fit_motors_command(CLI::App& app) {
                 s.units_per_mps);
     if (std::abs(fit.wheel[0].gain - fit.wheel[1].gain) > 0.05 * (fit.wheel[0].gain + fit.wheel[1].gain) / 2)
       std::printf("warning: the wheels' gains differ by more than 5%%; the description has one constant for both\n");
-    write_checked_or_throw(o->out, desktop::with_motor_fit(read_file_or_throw(o->config), fit, o->samples),
+    write_checked_or_throw(o->out, desktop::with_motor_fit(read_file_or_throw(o->config, config::kMaxConfigBytes, "a robot description"), fit, o->samples),
                            [](const std::string& file, std::string& why) {
                              config::RobotDescription check;
                              config::ConfigError e;

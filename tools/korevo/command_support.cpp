@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "korevo/config/file_read.hpp"
 #include "korevo/config/file_write.hpp"
 #include "korevo/config/provenance.hpp"
 #include "korevo/core/program_text.hpp"
@@ -25,19 +26,16 @@ void load_program_or_throw(const std::string& path, Program& out) {
   if (!load_program_file(path, out, err)) throw CommandError(err.to_string(path));
 }
 
-std::string read_file_or_throw(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw CommandError(path + ": cannot open");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) throw CommandError(path + ": cannot read");
-  return ss.str();
+std::string read_file_or_throw(const std::string& path, std::size_t max_bytes, const char* what) {
+  std::string text, err;
+  if (!config::read_file_bounded(path, max_bytes, what, text, err)) throw CommandError(err);
+  return text;
 }
 
 void read_telemetry_or_throw(const std::string& path, controller::TelemetryHeader& header,
                              std::vector<controller::TelemetryRecord>& records) {
   std::string err;
-  if (!controller::read_telemetry(read_file_or_throw(path), header, records, err)) throw CommandError(path + ": " + err);
+  if (!controller::read_telemetry(read_file_or_throw(path, std::size_t{1} << 30, "a telemetry file"), header, records, err)) throw CommandError(path + ": " + err);
 }
 
 void make_folder_or_throw(const std::string& dir) {

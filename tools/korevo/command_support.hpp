@@ -17,7 +17,8 @@ namespace korevo::cli {
 
 config::RobotSetup load_setup_or_throw(const std::string& robot_path, const std::string& profile_override);
 void load_program_or_throw(const std::string& path, Program& out);
-std::string read_file_or_throw(const std::string& path);
+// The whole file, of at most max_bytes (the limit for `what`).
+std::string read_file_or_throw(const std::string& path, std::size_t max_bytes, const char* what);
 void read_telemetry_or_throw(const std::string& path, controller::TelemetryHeader& header,
                              std::vector<controller::TelemetryRecord>& records);
 void make_folder_or_throw(const std::string& dir);

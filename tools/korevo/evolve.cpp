@@ -17,12 +17,16 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "command_support.hpp"
 #include "commands.hpp"
 #include "evolve_output.hpp"
+#include "korevo/config/file_read.hpp"
+#include "korevo/config/file_write.hpp"
 #include "korevo/config/provenance.hpp"
 #include "korevo/core/program_text.hpp"
+#include "korevo/core/text_excerpt.hpp"
 #include "korevo/evolve/checkpoint.hpp"
 #include "korevo/evolve/evolver.hpp"
 #include "korevo/evolve/mpi_evaluator.hpp"
@@ -80,6 +84,35 @@ void lock_run_folder(const std::string& dir) {
   }
 }
 
+// A run's identity: what makes its files its own (the configuration as
+// read, the seed, the robot, profile and world). Kept in DIR/run-identity
+// beside the checkpoint, so that a checkpoint copied in from another run is
+// refused instead of mixing both runs' files.
+constexpr const char* kRunIdentityFile = "run-identity";
+
+std::string run_identity(const evolve::CheckpointMeta& m) {
+  return config::hash_hex(m.config_text + "\nseed " + std::to_string(m.seed) + "\nrobot " + m.robot_hash +
+                          "\nprofile " + m.profile_hash + "\nworld " + m.world_hash);
+}
+
+void check_run_identity(const std::string& dir, const evolve::CheckpointMeta& meta, bool resuming) {
+  const std::string path = dir + "/" + kRunIdentityFile, id = run_identity(meta);
+  std::string text, err;
+  if (resuming && config::read_file_bounded(path, 4096, "a run identity", text, err)) {
+    const std::string line = text.substr(0, text.find('\n'));
+    if (line != "korevo-run " + id)
+      throw CommandError("evolve --resume: " + dir + "/" + evolve::kCheckpointFile + " is not of the run whose files " +
+                         "are in " + dir + " (" + path + " says '" + text_excerpt(line) + "', the checkpoint's run is " +
+                         id + "): was it copied from another run?");
+    return;
+  }
+  // A new run, or one from before run identities: this checkpoint's.
+  if (!config::write_file_atomically(path, "korevo-run " + id + "\nconfig " + meta.config_name + "\nseed " +
+                                               std::to_string(meta.seed) + "\n",
+                                     err))
+    throw CommandError(err);
+}
+
 }  // namespace
 
 void add_evolve_command(CLI::App& app) {
@@ -132,7 +165,7 @@ void add_evolve_command(CLI::App& app) {
       cfg.profile = meta.profile;
       if (meta.generations >= 0) cfg.generations = meta.generations;  // and its length
     } else {
-      meta.config_text = read_file_or_throw(o->config);
+      meta.config_text = read_file_or_throw(o->config, config::kMaxConfigBytes, "a configuration");
       meta.config_name = o->config;
       if (!evolve::parse_evolution_config(meta.config_text, o->config, cfg, cerr)) throw CommandError(cerr.message);
       if (o->seed_given) cfg.seed = o->seed;
@@ -159,6 +192,15 @@ void add_evolve_command(CLI::App& app) {
     meta.profile_hash = profile_hash;
     meta.korevo_version = KOREVO_VERSION;
 
+    // Refused before anything is allocated, rather than dying of bad_alloc.
+    const int threads = o->workers > 0 ? o->workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const std::uint64_t need = evolve::estimated_memory_bytes(cfg, o->mpi ? 1 : threads),
+                        have = evolve::physical_memory_bytes();
+    if (have > 0 && need > have / 10 * 9)
+      throw CommandError("evolve: population " + std::to_string(cfg.population) + " with " +
+                         std::to_string(cfg.children()) + " children a generation needs about " +
+                         std::to_string(need >> 20) + " MiB, more than this machine's " + std::to_string(have >> 20) +
+                         " MiB allow (docs/evolution.md, \"Memory\")");
     std::unique_ptr<evolve::Evaluator> evaluator;
     if (o->mpi) {
       evaluator = evolve::make_mpi_evaluator(cfg, setup, mpi);
@@ -177,6 +219,7 @@ void add_evolve_command(CLI::App& app) {
     lock_run_folder(out);  // held until the process ends
     if (!resuming && fs::exists(out + "/" + evolve::kCheckpointFile))
       throw CommandError(out + " holds a run already: continue it with --resume " + out + " or choose another --out");
+    check_run_identity(out, meta, resuming);
     EvolveOutput output(out, cfg, meta, setup);
     evolve::Evolver evolver(cfg, *evaluator);
     evolver.on_failure = [&output](int g, const std::string& program, const std::string& reason) {

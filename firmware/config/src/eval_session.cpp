@@ -1,14 +1,21 @@
 #include "korevo/config/eval_session.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <memory>
 
+#include "korevo/config/file_read.hpp"
 #include "korevo/config/provenance.hpp"
 #include "korevo/core/eval_report.hpp"
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/program_text.hpp"
 
 namespace korevo::config {
+
+namespace {
+// A program list's size: ten thousand programs of the deepest kind fit many times.
+constexpr std::size_t kMaxProgramListBytes = std::size_t{64} << 20;
+}  // namespace
 
 bool run_eval(const RobotSetup& setup, const EvalRequest& req, std::FILE* out, std::string& err) {
   if (req.frames.empty() || req.frames.size() != req.frame_names.size()) return err = "no image to evaluate on", false;
@@ -42,16 +49,19 @@ bool run_eval(const RobotSetup& setup, const EvalRequest& req, std::FILE* out, s
     return true;
   }
 
-  std::ifstream list(req.list_path);
-  if (!list) return err = req.list_path + ": cannot open", false;
-  std::string line;
+  std::string text;
+  if (!read_file_bounded(req.list_path, kMaxProgramListBytes, "a program list", text, err)) return false;
   int index = 0, line_no = 0;
-  while (std::getline(list, line)) {
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    const std::string_view line(text.data() + at, end - at);
+    at = end + 1;
     ++line_no;
     if (is_list_filler(line)) continue;
     LoadError le;
     if (!parse_expression(line, *program, le)) {
       le.line = line_no;
+      le.column = std::max(le.column, 1);  // a whole-line problem points at its start
       return err = le.to_string(req.list_path), false;
     }
     for (std::size_t k = 0; k < req.frames.size(); ++k) {
@@ -60,8 +70,6 @@ bool run_eval(const RobotSetup& setup, const EvalRequest& req, std::FILE* out, s
     }
     ++index;
   }
-  if (list.bad()) return err = req.list_path + ": read error", false;
-  if (line_no == 0 && !list.eof()) return err = req.list_path + ": not a readable file", false;
   return true;
 }
 

@@ -1,5 +1,7 @@
 #include "korevo/config/provenance.hpp"
 
+#include "korevo/config/file_read.hpp"
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -18,11 +20,9 @@ std::string hash_hex(std::string_view bytes) {
 }
 
 bool file_hash(const std::string& path, std::string& hex) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return false;
-  std::stringstream ss;
-  ss << f.rdbuf();
-  hex = hash_hex(ss.str());
+  std::string text, err;
+  if (!read_file_bounded(path, std::size_t{64} << 20, "a file whose hash is kept", text, err)) return false;
+  hex = hash_hex(text);
   return true;
 }
 

@@ -1,4 +1,5 @@
 #include "korevo/core/program_text.hpp"
+#include "korevo/core/text_excerpt.hpp"
 
 #include <cstdio>
 #include <cstring>
@@ -150,7 +151,7 @@ class Parser {
       const std::string_view text = word();
       Fixed v;
       if (!parse_fixed(text, v))
-        return fail_at(at, "bad number '" + std::string(text) +
+        return fail_at(at, "bad number '" + text_excerpt(text) +
                                "' (a decimal in [-32768, 32767.99998] with at most 12 decimals)");
       const int i = add_node(at);
       if (i < 0) return false;
@@ -160,7 +161,7 @@ class Parser {
       return true;
     }
     const std::string_view name = word();
-    if (name.empty()) return fail(std::string("unexpected character '") + c + "'");
+    if (name.empty()) return fail("unexpected character '" + text_excerpt(std::string_view(&c, 1)) + "'");
     if (name == "IMAGE") {
       const int i = add_node(at);
       if (i < 0) return false;
@@ -181,7 +182,7 @@ class Parser {
   }
 
   static std::string unknown_name(std::string_view name) {
-    std::string msg = "unknown primitive '" + std::string(name) + "'";
+    std::string msg = "unknown primitive '" + text_excerpt(name) + "'";
     for (int k = 0; k < kOpCount; ++k)
       if (same_ignoring_case(name, kOpNames[k])) return msg + " (did you mean " + kOpNames[k] + "?)";
     return msg;
@@ -231,14 +232,14 @@ class Parser {
       if (s_[pos_] == ']') break;
       const std::size_t num_at = pos_;
       const std::string_view text = word();
-      if (text.empty()) return fail(std::string("unexpected character '") + s_[pos_] + "' in a mask");
+      if (text.empty()) return fail("unexpected character '" + text_excerpt(s_.substr(pos_, 1)) + "' in a mask");
       int v = 0;
       bool neg = false;
       std::size_t k = 0;
       if (k < text.size() && (text[k] == '-' || text[k] == '+')) neg = text[k++] == '-';
-      if (k == text.size() || text.size() - k > 3) return fail_at(num_at, "bad mask coefficient '" + std::string(text) + "'");
+      if (k == text.size() || text.size() - k > 3) return fail_at(num_at, "bad mask coefficient '" + text_excerpt(text) + "'");
       for (; k < text.size(); ++k) {
-        if (text[k] < '0' || text[k] > '9') return fail_at(num_at, "bad mask coefficient '" + std::string(text) + "'");
+        if (text[k] < '0' || text[k] > '9') return fail_at(num_at, "bad mask coefficient '" + text_excerpt(text) + "'");
         v = v * 10 + (text[k] - '0');
       }
       if (neg) v = -v;
@@ -389,11 +390,8 @@ bool load_program_file(const std::string& path, Program& out, LoadError& err) {
 }
 
 bool is_list_filler(std::string_view line) {
-  for (char c : line) {
-    if (c == ';') return true;
-    if (!is_space(c)) return false;
-  }
-  return true;
+  // program-format.md: empty, or ';' first; whitespace before either is an error.
+  return line.empty() || line == "\r" || line[0] == ';';
 }
 
 std::string format_expression(const Program& p) {

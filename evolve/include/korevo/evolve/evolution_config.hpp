@@ -70,6 +70,15 @@ bool parse_evolution_config(const std::string& text, const std::string& source_n
 
 // The visual stage of a generation, and what the camera sees in it.
 desktop::Stage stage_of(const EvolutionConfig& c, int generation);
+
+// What a run of `c` with `workers` evaluation threads holds in memory at
+// its peak, from above: the programs of the population and the children
+// (fixed-size, kMaxNodes nodes each) with their copies while breeding and
+// sorting, their evaluations, the checkpoint's text, and every worker's
+// interpreter and cameras.
+std::uint64_t estimated_memory_bytes(const EvolutionConfig& c, int workers);
+// The machine's physical memory in bytes (0 when unknown).
+std::uint64_t physical_memory_bytes();
 desktop::ViewSettings stage_view(const EvolutionConfig& c, int generation);
 
 }  // namespace korevo::evolve

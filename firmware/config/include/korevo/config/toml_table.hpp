@@ -14,6 +14,8 @@
 #include <toml++/toml.h>
 
 #include "korevo/config/config.hpp"
+#include "korevo/config/file_read.hpp"
+#include "korevo/core/text_excerpt.hpp"
 
 namespace korevo::config {
 
@@ -81,7 +83,7 @@ class Table {
 
   void finish() {
     for (auto&& [k, v] : t_)
-      if (!seen_.count(std::string(k.str()))) fail(v.source(), name(std::string(k.str()).c_str()) + ": unknown key");
+      if (!seen_.count(std::string(k.str()))) fail(v.source(), name(text_excerpt(k.str()).c_str()) + ": unknown key");
   }
 
   // A check on a key already read: when `ok` is false, fails at the key's
@@ -116,7 +118,6 @@ class Table {
 // What korevo's configuration files may be before toml++ sees them: toml++
 // limits the nesting of arrays and inline tables but not of dotted keys and
 // table headers, and 300,000 levels of `a.a.a` overflow its stack.
-inline constexpr std::size_t kMaxConfigBytes = 1u << 20;
 inline constexpr int kMaxKeyDots = 32;
 
 // Refuses text over kMaxConfigBytes or with a line whose key path (outside
@@ -157,24 +158,15 @@ inline bool parse_text(const std::string& text, const std::string& name, toml::t
   if (!r) {
     const auto& e = r.error();
     err.message = name + ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column) +
-                  ": " + std::string(e.description());
+                  ": " + text_excerpt(e.description(), 200);
     return false;
   }
   out = std::move(r).table();
   return true;
 }
 
-// Reads at most kMaxConfigBytes + 1 bytes of a file (parse_text refuses more).
 inline bool read_config_text(const std::string& path, std::string& text, ConfigError& err) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    err.message = path + ": cannot open";
-    return false;
-  }
-  text.assign(kMaxConfigBytes + 1, '\0');
-  f.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(f.gcount()));
-  return true;
+  return read_file_bounded(path, kMaxConfigBytes, "a configuration file", text, err.message);
 }
 
 inline bool parse_file(const std::string& path, toml::table& out, ConfigError& err) {
@@ -187,7 +179,7 @@ inline bool check_format(Table& t, const char* expected, ConfigError& err, const
   t.get("format", format, true);
   if (!t.ok()) return false;
   if (format != expected) {
-    err.message = path + ": format is '" + format + "', expected '" + expected + "'";
+    err.message = path + ": format is '" + text_excerpt(format) + "', expected '" + expected + "'";
     return false;
   }
   return true;

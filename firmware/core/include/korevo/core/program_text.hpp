@@ -34,7 +34,8 @@ bool parse_expression(std::string_view text, Program& out, LoadError& err);
 // Reads and parses a file, refusing files over kMaxProgramFileBytes.
 bool load_program_file(const std::string& path, Program& out, LoadError& err);
 
-// A program list's line that holds no program: blank, or a ';' comment.
+// A program list's line that holds no program: empty, or a ';' comment from
+// its first character (a line of whitespace is an error).
 bool is_list_filler(std::string_view line);
 
 // The expression alone, on one line.

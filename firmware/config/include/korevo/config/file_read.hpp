@@ -1,0 +1,19 @@
+#pragma once
+// Whole files of a bounded size: at most `max_bytes` + 1 bytes are ever
+// read, so /dev/zero, a FIFO that never ends or a huge file is refused, not
+// read until memory runs out. Used for checkpoints, telemetry, program lists,
+// samples, images and the files whose hashes go into provenance.
+#include <cstddef>
+#include <string>
+
+namespace korevo::config {
+
+// The most a configuration file (TOML: robot, profile, evolution, world) may hold.
+inline constexpr std::size_t kMaxConfigBytes = 1u << 20;
+
+// False with `err` naming the file and the reason ("larger than N MiB, the
+// limit for WHAT", "cannot open: ...").
+bool read_file_bounded(const std::string& path, std::size_t max_bytes, const char* what, std::string& out,
+                       std::string& err);
+
+}  // namespace korevo::config

@@ -1,0 +1,36 @@
+#include "korevo/config/file_read.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+namespace korevo::config {
+
+bool read_file_bounded(const std::string& path, std::size_t max_bytes, const char* what, std::string& out,
+                       std::string& err) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return err = path + ": cannot open: " + std::strerror(errno), false;
+  out.clear();
+  char chunk[1 << 16];
+  bool over = false;
+  while (!over) {
+    const std::size_t n = std::fread(chunk, 1, sizeof chunk, f);
+    if (n == 0) break;
+    over = out.size() + n > max_bytes;
+    out.append(chunk, over ? max_bytes + 1 - out.size() : n);
+  }
+  const bool failed = std::ferror(f) != 0;
+  const int read_errno = errno;
+  std::fclose(f);
+  if (failed) return err = path + ": cannot read: " + std::strerror(read_errno), false;
+  if (over) {
+    const std::size_t mib = max_bytes >> 20;
+    err = path + ": larger than " +
+          (mib > 0 ? std::to_string(mib) + " MiB" : std::to_string(max_bytes) + " bytes") + ", the limit for " + what;
+    out.clear();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace korevo::config

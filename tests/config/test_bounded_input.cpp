@@ -1,0 +1,102 @@
+// Readers bounded before they parse, and messages that quote at most a short,
+// escaped excerpt: /dev/zero, a huge file, a PNG claiming 20000x20000
+// pixels, a 1 MB identifier, control characters and broken UTF-8.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "korevo/config/eval_session.hpp"
+#include "korevo/config/file_read.hpp"
+#include "korevo/core/program_text.hpp"
+#include "korevo/core/text_excerpt.hpp"
+#include "korevo/desktop/image_file.hpp"
+
+namespace korevo {
+namespace {
+
+std::string temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+TEST(TextExcerpt, KeepsPrintableTextAndEscapesTheRest) {
+  EXPECT_EQ(text_excerpt("FOO"), "FOO");
+  EXPECT_EQ(text_excerpt(std::string("a\0b", 3)), "a\\x00b");
+  EXPECT_EQ(text_excerpt("\x1b[31mred"), "\\x1b[31mred");
+  EXPECT_EQ(text_excerpt("caf\xc3\xa9"), "caf\xc3\xa9");  // well-formed UTF-8 stays
+  EXPECT_EQ(text_excerpt("bad\xc3(x"), "bad\\xc3(x");     // a broken sequence does not
+  EXPECT_EQ(text_excerpt("\xff\xfe"), "\\xff\\xfe");
+  const std::string long_name(1 << 20, 'A');
+  const std::string e = text_excerpt(long_name);
+  EXPECT_EQ(e, std::string(40, 'A') + "... (1048576 bytes)");
+}
+
+TEST(TextExcerpt, AMegabyteIdentifierCostsOneShortLine) {
+  Program p;
+  LoadError err;
+  ASSERT_FALSE(parse_expression("(ROOT (" + std::string(1000000, 'X') + " 1) 2)", p, err));
+  EXPECT_LT(err.message.size(), 120u) << err.message.substr(0, 200);
+  EXPECT_NE(err.message.find("unknown primitive 'XXXX"), std::string::npos);
+  EXPECT_NE(err.message.find("(1000000 bytes)"), std::string::npos);
+  ASSERT_FALSE(parse_expression("(ROOT (CoGH IMAGE) \x1b]0;owned\x07)", p, err));
+  EXPECT_EQ(err.message.find('\x1b'), std::string::npos) << err.message;
+  EXPECT_NE(err.message.find("\\x1b"), std::string::npos) << err.message;
+}
+
+TEST(BoundedRead, DevZeroAndFilesOverTheLimitAreRefusedNotRead) {
+  std::string text, err;
+  ASSERT_FALSE(config::read_file_bounded("/dev/zero", 1 << 20, "a test file", text, err));
+  EXPECT_NE(err.find("/dev/zero: larger than 1 MiB, the limit for a test file"), std::string::npos) << err;
+  EXPECT_TRUE(text.empty());
+  const std::string path = temp("bounded.txt", std::string(1000, 'x'));
+  EXPECT_TRUE(config::read_file_bounded(path, 1000, "a test file", text, err)) << err;
+  EXPECT_EQ(text.size(), 1000u);
+  EXPECT_FALSE(config::read_file_bounded(path, 999, "a test file", text, err));
+  EXPECT_NE(err.find("larger than 999 bytes"), std::string::npos) << err;
+  EXPECT_FALSE(config::read_file_bounded(path + ".missing", 10, "a test file", text, err));
+  EXPECT_NE(err.find("cannot open: No such file"), std::string::npos) << err;
+}
+
+TEST(BoundedRead, AProgramListIsReadAsProgramFormatSays) {
+  config::RobotSetup setup;
+  config::ConfigError ce;
+  ASSERT_TRUE(config::load_setup(std::string(KOREVO_SOURCE_DIR) + "/configs/korebot.toml", "", setup, ce)) << ce.message;
+  config::EvalRequest req;
+  GrayImage g;
+  g.width = 8, g.height = 6;
+  g.pixels.assign(48, 100);
+  req.frames = {g};
+  req.frame_names = {"frame"};
+  std::FILE* sink = std::fopen("/dev/null", "w");
+  std::string err;
+  req.list_path = temp("list.txt", "; comment\n\n(ROOT 1 2)\n   \n");
+  EXPECT_FALSE(config::run_eval(setup, req, sink, err));
+  EXPECT_NE(err.find("list.txt:4:4: no program expression"), std::string::npos) << err;  // whitespace only: an error
+  req.list_path = temp("list.txt", "; comment\n\n(ROOT 1 2)\n(ROOT (CoGH IMAGE) 0)\n");
+  EXPECT_TRUE(config::run_eval(setup, req, sink, err)) << err;
+  req.list_path = "/dev/zero";
+  EXPECT_FALSE(config::run_eval(setup, req, sink, err));
+  EXPECT_NE(err.find("larger than"), std::string::npos) << err;
+  std::fclose(sink);
+}
+
+TEST(BoundedRead, APngIsSizedFromItsHeaderBeforeDecoding) {
+  // A PNG signature and an IHDR claiming 20000x20000, and nothing else.
+  std::string png("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR", 16);
+  for (const std::uint32_t v : {20000u, 20000u})
+    for (int k = 3; k >= 0; --k) png += static_cast<char>(v >> (8 * k));
+  png += std::string("\x08\0\0\0\0", 5);
+  GrayImage g;
+  std::string err;
+  EXPECT_FALSE(desktop::load_gray_image(temp("huge.png", png), 160, 120, g, err));
+  EXPECT_NE(err.find("a PNG of 20000x20000 pixels (at most 4096x4096)"), std::string::npos) << err;
+  EXPECT_FALSE(desktop::load_gray_image(temp("not.png", "GIF89a..."), 160, 120, g, err));
+  EXPECT_NE(err.find("not a PNG"), std::string::npos) << err;
+  ASSERT_TRUE(desktop::load_gray_image(std::string(KOREVO_SOURCE_DIR) + "/examples/line.pgm", 160, 120, g, err)) << err;
+}
+
+}  // namespace
+}  // namespace korevo
