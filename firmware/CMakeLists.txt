@@ -16,10 +16,6 @@ add_library(korevo_hil_protocol STATIC hil/src/protocol.cpp)
 target_include_directories(korevo_hil_protocol PUBLIC hil/include)
 target_link_libraries(korevo_hil_protocol PUBLIC korevo_core)
 
-if(KOREVO_FUZZ)
-  return()
-endif()
-
 # The configuration reader (robot description, cost profile), shared by the
 # robot program and the desktop: toml++ from Debian, header-only.
 find_path(KOREVO_TOMLPP_INCLUDE toml++/toml.h PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
@@ -36,6 +32,10 @@ add_library(korevo_config STATIC config/src/config.cpp config/src/eval_session.c
 target_include_directories(korevo_config PUBLIC config/include)
 target_include_directories(korevo_config SYSTEM PUBLIC ${KOREVO_TOMLPP_INCLUDE})
 target_link_libraries(korevo_config PUBLIC korevo_core)
+
+if(KOREVO_FUZZ)  # the fuzz targets need the core, the HIL codec and the configuration reader
+  return()
+endif()
 
 # The controller loop shared by the robot and the simulation: core + HAL.
 add_library(korevo_controller STATIC controller/src/controller.cpp)

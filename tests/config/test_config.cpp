@@ -7,6 +7,7 @@
 #include <string>
 
 #include "korevo/config/config.hpp"
+#include "korevo/config/toml_table.hpp"
 
 namespace korevo::config {
 namespace {
@@ -17,6 +18,22 @@ std::string write_temp(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + name;
   std::ofstream(path) << text;
   return path;
+}
+
+TEST(Config, NonAsciiOutsideStringsAndCommentsIsRefusedBeforeTomlSeesIt) {
+  auto refusal = [](const std::string& text) {
+    config::ConfigError err;
+    return config::check_toml_limits(text, "c.toml", err) ? std::string() : err.message;
+  };
+  // What the fuzz target found: toml++ 3.3 reaches __builtin_unreachable on these.
+  EXPECT_EQ(refusal("a = 1\nb = 2875(\xc8\xb8\n"), "c.toml:2:10: a non-ASCII character outside a string or comment");
+  EXPECT_NE(refusal("x = 0.bbbD'_\"DD\xc5\xbb" "DD\n"), "");  // a quote inside a bare token opens no string
+  EXPECT_NE(refusal("k\xc3\xa9 = 1\n"), "");
+  // Inside strings of every kind, and in comments, it is TOML's and ours.
+  for (const char* ok : {"a = \"caf\xc3\xa9\"\n", "a = 'caf\xc3\xa9'\n", "# caf\xc3\xa9\n", "a = 1 # caf\xc3\xa9\n",
+                         "a = \"\"\"\ncaf\xc3\xa9 \"\" .\n\"\"\"\n", "a = '''\ncaf\xc3\xa9\n'''\n",
+                         "a = \"\\\" caf\xc3\xa9\"\n", "a = [\"caf\xc3\xa9\", 'x']\n", "\"caf\xc3\xa9\" = 1\n"})
+    EXPECT_EQ(refusal(ok), "") << ok;
 }
 
 TEST(Config, TheShippedRobotAndProfileLoad) {

@@ -4,7 +4,8 @@ add_executable(fuzz_program_loader fuzz_program_loader.cpp)
 target_link_libraries(fuzz_program_loader PRIVATE korevo_core)
 target_link_options(fuzz_program_loader PRIVATE -fsanitize=fuzzer,address,undefined)
 
-set(KOREVO_FUZZ_SECONDS 60 CACHE STRING "How long ctest runs each fuzz target")
+# Four targets share two minutes, so that the test command stays near its budget.
+set(KOREVO_FUZZ_SECONDS 30 CACHE STRING "How long ctest runs each fuzz target")
 set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 add_test(NAME fuzz_program_loader
          COMMAND bash -c "mkdir -p '${corpus}' && cp '${PROJECT_SOURCE_DIR}'/examples/*.kvp '${PROJECT_SOURCE_DIR}'/tests/commands/programs/*.kvp '${corpus}/' && \
@@ -23,3 +24,26 @@ add_test(NAME fuzz_hil_protocol
          COMMAND bash -c "mkdir -p '${hil_corpus}' && $<TARGET_FILE:hil_protocol_seeds> '${hil_corpus}' && \
 $<TARGET_FILE:fuzz_hil_protocol> -max_total_time=${KOREVO_FUZZ_SECONDS} -max_len=70000 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 '${hil_corpus}'")
 set_tests_properties(fuzz_hil_protocol PROPERTIES TIMEOUT 600)
+
+# The configuration reader's two formats, seeded with the committed robot
+# description, the profiles and the world files.
+add_executable(fuzz_config fuzz_config.cpp)
+target_link_libraries(fuzz_config PRIVATE korevo_config)
+target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)
+set(config_corpus ${CMAKE_CURRENT_BINARY_DIR}/config-corpus)
+add_test(NAME fuzz_config
+         COMMAND bash -c "mkdir -p '${config_corpus}' && cp '${PROJECT_SOURCE_DIR}'/configs/*.toml '${PROJECT_SOURCE_DIR}'/profiles/*.toml '${config_corpus}/' && \
+$<TARGET_FILE:fuzz_config> -max_total_time=${KOREVO_FUZZ_SECONDS} -max_len=16384 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 '${config_corpus}'")
+set_tests_properties(fuzz_config PROPERTIES TIMEOUT 600)
+
+# Telemetry files, seeded with two rings as the robot writes them.
+add_executable(fuzz_telemetry fuzz_telemetry.cpp)
+target_include_directories(fuzz_telemetry PRIVATE ${PROJECT_SOURCE_DIR}/firmware/controller/include)
+target_link_options(fuzz_telemetry PRIVATE -fsanitize=fuzzer,address,undefined)
+add_executable(telemetry_seeds telemetry_seeds.cpp)
+target_include_directories(telemetry_seeds PRIVATE ${PROJECT_SOURCE_DIR}/firmware/controller/include)
+set(telemetry_corpus ${CMAKE_CURRENT_BINARY_DIR}/telemetry-corpus)
+add_test(NAME fuzz_telemetry
+         COMMAND bash -c "mkdir -p '${telemetry_corpus}' && $<TARGET_FILE:telemetry_seeds> '${telemetry_corpus}' && \
+$<TARGET_FILE:fuzz_telemetry> -max_total_time=${KOREVO_FUZZ_SECONDS} -max_len=4096 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 '${telemetry_corpus}'")
+set_tests_properties(fuzz_telemetry PROPERTIES TIMEOUT 600)

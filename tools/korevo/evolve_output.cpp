@@ -63,10 +63,14 @@ void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
       "generation,stage,best,mean,sd,best_visited,mean_depth,max_depth,mean_size,max_size,evaluations,failures,"
       "wall_s\n";
   for (const evolve::GenerationStats& g : s.stats) {
-    char line[320];
-    std::snprintf(line, sizeof line, "%d,%s,%.6f,%.6f,%.6f,%.6f,%.3f,%d,%.3f,%d,%ld,%d,%.3f\n", g.generation,
-                  g.stage.c_str(), g.best, g.mean, g.sd, g.best_visited, g.mean_depth, g.max_depth, g.mean_size,
-                  g.max_size, g.evaluations, g.failures, g.wall_s);
+    // Sized by a first pass, so that no row is ever cut.
+    auto row = [&](char* out, std::size_t n) {
+      return std::snprintf(out, n, "%d,%s,%.6f,%.6f,%.6f,%.6f,%.3f,%d,%.3f,%d,%ld,%d,%.3f\n", g.generation,
+                           g.stage.c_str(), g.best, g.mean, g.sd, g.best_visited, g.mean_depth, g.max_depth,
+                           g.mean_size, g.max_size, g.evaluations, g.failures, g.wall_s);
+    };
+    std::string line(static_cast<std::size_t>(row(nullptr, 0)) + 1, '\0');
+    line.resize(static_cast<std::size_t>(row(line.data(), line.size())));
     csv += line;
   }
   if (!config::write_file_atomically(dir_ + "/stats.csv", csv, err)) throw CommandError(err);

@@ -27,9 +27,9 @@ DriveLimits RobotDescription::drive_limits() const {
           to_fixed(max_wheel_speed_mps)};
 }
 
-bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) {
+bool parse_robot(const std::string& text, const std::string& path, RobotDescription& r, ConfigError& err) {
   toml::table root;
-  if (!parse_file(path, root, err)) return false;
+  if (!parse_text(text, path, root, err)) return false;
   Table t(path, root, "", err);
   if (!check_format(t, "korevo-robot 1", err, path)) return false;
   t.get("name", r.name);
@@ -131,6 +131,11 @@ bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) 
   return t.ok();
 }
 
+bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) {
+  std::string text;
+  return read_config_text(path, text, err) && parse_robot(text, path, r, err);
+}
+
 std::string resolve_path(const std::string& from_file, const std::string& name) {
   if (name.empty() || name[0] == '/') return name;
   // Relative names are resolved against the folder above configs/ (the
@@ -146,9 +151,9 @@ std::string profile_path(const std::string& robot_path, const RobotDescription& 
   return resolve_path(robot_path, robot.profile);
 }
 
-bool load_profile(const std::string& path, CostProfile& p, ProfileInfo& info, ConfigError& err) {
+bool parse_profile(const std::string& text, const std::string& path, CostProfile& p, ProfileInfo& info, ConfigError& err) {
   toml::table root;
-  if (!parse_file(path, root, err)) return false;
+  if (!parse_text(text, path, root, err)) return false;
   Table t(path, root, "", err);
   if (!check_format(t, "korevo-cost-profile 1", err, path)) return false;
   t.get("kind", info.kind, true);
@@ -199,6 +204,11 @@ bool load_profile(const std::string& path, CostProfile& p, ProfileInfo& info, Co
   }
   t.finish();
   return t.ok();
+}
+
+bool load_profile(const std::string& path, CostProfile& p, ProfileInfo& info, ConfigError& err) {
+  std::string text;
+  return read_config_text(path, text, err) && parse_profile(text, path, p, info, err);
 }
 
 std::string format_profile(const CostProfile& p, const ProfileInfo& info) {

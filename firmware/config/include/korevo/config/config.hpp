@@ -60,6 +60,8 @@ struct RobotDescription {
 };
 
 bool load_robot(const std::string& path, RobotDescription& out, ConfigError& err);
+// The same from text already read (`name` for messages; the fuzz target's entry).
+bool parse_robot(const std::string& text, const std::string& name, RobotDescription& out, ConfigError& err);
 // The profile a description names. A relative name is resolved against the
 // project's root when the description sits in a configs/ folder (so
 // configs/korebot.toml names profiles/...), else against its own folder.
@@ -74,6 +76,8 @@ struct ProfileInfo {
   std::string description;
 };
 bool load_profile(const std::string& path, CostProfile& out, ProfileInfo& info, ConfigError& err);
+bool parse_profile(const std::string& text, const std::string& name, CostProfile& out, ProfileInfo& info,
+                   ConfigError& err);
 // TOML text of a profile, in the format load_profile reads. per-pixel costs are
 // written in cycles (the file) and held in 1/256 cycles (CostTerm).
 std::string format_profile(const CostProfile& p, const ProfileInfo& info);

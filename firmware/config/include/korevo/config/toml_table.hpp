@@ -120,33 +120,74 @@ class Table {
 // table headers, and 300,000 levels of `a.a.a` overflow its stack.
 inline constexpr int kMaxKeyDots = 32;
 
-// Refuses text over kMaxConfigBytes or with a line whose key path (outside
-// strings and comments) has more than kMaxKeyDots dots.
+// Refuses, before toml++ sees it: text over kMaxConfigBytes; a line whose
+// key path (outside strings and comments) has more than kMaxKeyDots dots;
+// and a non-ASCII byte outside strings and comments, which TOML 1.0 never
+// allows there and on which Debian's toml++ 3.3 reaches a
+// __builtin_unreachable (undefined behaviour, found by
+// tests/fuzz/fuzz_config.cpp). Strings and comments are told conservatively,
+// so that no text toml++ reads as a bare token counts as one: a quote opens
+// a string only where a value or a key begins (after '=', '[', '{', ',',
+// '.' or at a line's start), a '#' a comment only after a space, a quote or
+// a bracket, or at a line's start.
 inline bool check_toml_limits(const std::string& text, const std::string& name, ConfigError& err) {
   if (text.size() > kMaxConfigBytes) {
     err.message = name + ": larger than 1 MiB; not a korevo configuration";
     return false;
   }
-  int line = 1, dots = 0;
-  char quote = 0;
-  bool comment = false;
-  for (const char c : text) {
+  enum class In { Text, Comment, Basic, Literal, MultiBasic, MultiLiteral } in = In::Text;
+  int line = 1, column = 0, dots = 0;
+  char last = 0;         // the last character outside strings on this line that is not a space (0: none yet)
+  char previous = '\n';  // the character just before, spaces included
+  auto at = [&](std::size_t i, const char* three) { return text.compare(i, 3, three) == 0; };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    ++column;
     if (c == '\n') {
-      line++, dots = 0, quote = 0, comment = false;
+      ++line, column = 0, previous = '\n';
+      if (in != In::MultiBasic && in != In::MultiLiteral) in = In::Text, dots = 0, last = 0;
       continue;
     }
-    if (comment) continue;
-    if (quote) {
-      if (c == quote) quote = 0;
-      continue;
+    switch (in) {
+      case In::Comment: break;
+      case In::Basic:
+        if (c == '\\') ++i, ++column;
+        else if (c == '"') in = In::Text, last = '"';
+        break;
+      case In::Literal:
+        if (c == '\'') in = In::Text, last = '\'';
+        break;
+      case In::MultiBasic:
+        if (c == '\\') ++i, ++column;
+        else if (at(i, "\"\"\"")) in = In::Text, i += 2, column += 2, last = '"';
+        break;
+      case In::MultiLiteral:
+        if (at(i, "'''")) in = In::Text, i += 2, column += 2, last = '\'';
+        break;
+      case In::Text: {
+        const bool value_starts = last == 0 || last == '=' || last == '[' || last == '{' || last == ',' || last == '.';
+        const bool after_token = previous == ' ' || previous == '\t' || previous == '\n' || last == '"' ||
+                                 last == '\'' || last == ']' || last == '}';
+        if (c == '#' && after_token) {
+          in = In::Comment;
+        } else if (c == '"' && value_starts) {
+          in = at(i, "\"\"\"") ? (i += 2, column += 2, In::MultiBasic) : In::Basic;
+        } else if (c == '\'' && value_starts) {
+          in = at(i, "'''") ? (i += 2, column += 2, In::MultiLiteral) : In::Literal;
+        } else if (c == '.' && ++dots > kMaxKeyDots) {
+          err.message = name + ":" + std::to_string(line) + ": keys nested deeper than " +
+                        std::to_string(kMaxKeyDots) + " levels; not a korevo configuration";
+          return false;
+        } else if (static_cast<unsigned char>(c) >= 0x80) {
+          err.message = name + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                        ": a non-ASCII character outside a string or comment";
+          return false;
+        }
+        if (c != ' ' && c != '\t' && in == In::Text) last = c;
+        break;
+      }
     }
-    if (c == '"' || c == '\'') quote = c;
-    else if (c == '#') comment = true;
-    else if (c == '.' && ++dots > kMaxKeyDots) {
-      err.message = name + ":" + std::to_string(line) + ": keys nested deeper than " + std::to_string(kMaxKeyDots) +
-                    " levels; not a korevo configuration";
-      return false;
-    }
+    previous = c;
   }
   return true;
 }
@@ -167,11 +208,6 @@ inline bool parse_text(const std::string& text, const std::string& name, toml::t
 
 inline bool read_config_text(const std::string& path, std::string& text, ConfigError& err) {
   return read_file_bounded(path, kMaxConfigBytes, "a configuration file", text, err.message);
-}
-
-inline bool parse_file(const std::string& path, toml::table& out, ConfigError& err) {
-  std::string text;
-  return read_config_text(path, text, err) && parse_text(text, path, out, err);
 }
 
 inline bool check_format(Table& t, const char* expected, ConfigError& err, const std::string& path) {
