@@ -49,8 +49,15 @@ TEST(TextExcerpt, AMegabyteIdentifierCostsOneShortLine) {
 TEST(BoundedRead, DevZeroAndFilesOverTheLimitAreRefusedNotRead) {
   std::string text, err;
   ASSERT_FALSE(config::read_file_bounded("/dev/zero", 1 << 20, "a test file", text, err));
-  EXPECT_NE(err.find("/dev/zero: larger than 1 MiB, the limit for a test file"), std::string::npos) << err;
+  EXPECT_NE(err.find("/dev/zero: a device, not a test file"), std::string::npos) << err;
   EXPECT_TRUE(text.empty());
+  // A pipe that never ends is read up to the bound, then refused.
+  std::FILE* endless = popen("yes", "r");
+  ASSERT_NE(endless, nullptr);
+  const std::string pipe = "/proc/self/fd/" + std::to_string(fileno(endless));
+  ASSERT_FALSE(config::read_file_bounded(pipe, 1 << 20, "a test file", text, err));
+  EXPECT_NE(err.find("larger than 1 MiB, the limit for a test file"), std::string::npos) << err;
+  pclose(endless);
   const std::string path = temp("bounded.txt", std::string(1000, 'x'));
   EXPECT_TRUE(config::read_file_bounded(path, 1000, "a test file", text, err)) << err;
   EXPECT_EQ(text.size(), 1000u);
@@ -79,7 +86,7 @@ TEST(BoundedRead, AProgramListIsReadAsProgramFormatSays) {
   EXPECT_TRUE(config::run_eval(setup, req, sink, err)) << err;
   req.list_path = "/dev/zero";
   EXPECT_FALSE(config::run_eval(setup, req, sink, err));
-  EXPECT_NE(err.find("larger than"), std::string::npos) << err;
+  EXPECT_NE(err.find("a device, not a program list"), std::string::npos) << err;
   std::fclose(sink);
 }
 

@@ -35,7 +35,7 @@ std::string read_file_or_throw(const std::string& path, std::size_t max_bytes, c
 void read_telemetry_or_throw(const std::string& path, controller::TelemetryHeader& header,
                              std::vector<controller::TelemetryRecord>& records) {
   std::string err;
-  if (!controller::read_telemetry(read_file_or_throw(path, std::size_t{1} << 30, "a telemetry file"), header, records, err)) throw CommandError(path + ": " + err);
+  if (!controller::read_telemetry(read_file_or_throw(path, std::size_t{256} << 20, "a telemetry file"), header, records, err)) throw CommandError(path + ": " + err);
 }
 
 void make_folder_or_throw(const std::string& dir) {

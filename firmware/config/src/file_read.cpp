@@ -1,5 +1,7 @@
 #include "korevo/config/file_read.hpp"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -10,6 +12,13 @@ bool read_file_bounded(const std::string& path, std::size_t max_bytes, const cha
                        std::string& err) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return err = path + ": cannot open: " + std::strerror(errno), false;
+  // A device (/dev/zero, /dev/urandom, a disk) is never one of korevo's
+  // files; pipes are, and are read up to the bound.
+  struct stat st {};
+  if (::fstat(::fileno(f), &st) == 0 && (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode))) {
+    std::fclose(f);
+    return err = path + ": a device, not " + what, false;
+  }
   out.clear();
   char chunk[1 << 16];
   bool over = false;
