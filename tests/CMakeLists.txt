@@ -15,6 +15,11 @@ include(GoogleTest)
 function(korevo_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE korevo_core ${KOREVO_GTEST_MAIN})
+  # The code under test is built as it ships (-O3 on the host); the tests'
+  # own code, GoogleTest's macros mostly, at -O1, which halves its build.
+  if(CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   # Discovery at build time would run ARM binaries; list tests when ctest runs.
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -13,6 +13,10 @@ add_executable(korevo korevo/main.cpp korevo/eval.cpp korevo/generate.cpp korevo
   korevo/simulate.cpp korevo/assess.cpp korevo/evolve.cpp korevo/evolve_output.cpp korevo/telemetry.cpp korevo/calibrate.cpp korevo/hil.cpp
   korevo/replay.cpp korevo/compare_frames.cpp korevo/plot.cpp korevo/command_support.cpp)
 target_compile_definitions(korevo PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
+# The commands parse options and print; their work is in the libraries, which
+# stay optimised. CLI11 2.1 is header-only and costs 16 s a file to compile
+# at -O3 -g, 8 s without optimisation: the command layer builds unoptimised.
+target_compile_options(korevo PRIVATE -O0)
 target_link_libraries(korevo PRIVATE korevo_core korevo_config korevo_desktop korevo_evolve korevo_controller CLI11::CLI11
   OpenCV::core OpenCV::videoio OpenCV::imgproc OpenCV::imgcodecs)
 
