@@ -1,5 +1,7 @@
 #include "korevo/evolve/checkpoint.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -51,6 +53,19 @@ GenerationStats stats_from(const json& j) {
 }  // namespace
 
 bool save_checkpoint(const std::string& dir, const EvolutionState& s, const CheckpointMeta& meta, std::string& err) {
+  // A non-finite number would be stored as null and make every later resume
+  // fail: refused here, with the last checkpoint left as it was.
+  auto finite = [](double v) { return std::isfinite(v); };
+  for (std::size_t i = 0; i < s.population.size(); ++i)
+    if (!finite(s.fitness[i]) || !finite(s.visited[i]) ||
+        (i < s.cases.size() && !std::all_of(s.cases[i].begin(), s.cases[i].end(), finite)))
+      return fail(err, "generation " + std::to_string(s.generation) + ": individual " + std::to_string(i) +
+                           " has a non-finite fitness; the checkpoint of generation " +
+                           std::to_string(s.generation - 1) + " is kept");
+  for (const GenerationStats& g : s.stats)
+    if (!finite(g.best) || !finite(g.mean) || !finite(g.sd) || !finite(g.best_visited) || !finite(g.mean_depth) ||
+        !finite(g.mean_size) || !finite(g.wall_s))
+      return fail(err, "generation " + std::to_string(g.generation) + ": non-finite statistics; the last checkpoint is kept");
   json body;
   body["format"] = kFormat;
   body["korevo"] = meta.korevo_version;
@@ -78,12 +93,24 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
   const std::string text = body.dump();
   json whole = body;
   whole["checksum"] = config::hash_hex(text);
-  return config::write_file_atomically(dir + "/" + kCheckpointFile, whole.dump(1) + "\n", err);
+  const std::string file = whole.dump(1) + "\n";
+  // Read back before it replaces the last one: what cannot be resumed from
+  // is never written.
+  EvolutionState again;
+  CheckpointMeta again_meta;
+  if (!parse_checkpoint(file, dir + "/" + kCheckpointFile, again, again_meta, err))
+    return fail(err, "the new checkpoint would not read back (" + err + "); the last one is kept");
+  return config::write_file_atomically(dir + "/" + kCheckpointFile, file, err);
 }
 
 bool load_checkpoint(const std::string& path, EvolutionState& s, CheckpointMeta& meta, std::string& err) {
   std::string text;
-  if (!config::read_file_bounded(path, kMaxCheckpointBytes, "a checkpoint", text, err)) return false;
+  return config::read_file_bounded(path, kMaxCheckpointBytes, "a checkpoint", text, err) &&
+         parse_checkpoint(text, path, s, meta, err);
+}
+
+bool parse_checkpoint(const std::string& text, const std::string& path, EvolutionState& s, CheckpointMeta& meta,
+                      std::string& err) {
   json whole = json::parse(text, nullptr, false);
   if (whole.is_discarded() || !whole.is_object()) return fail(err, path + ": not valid JSON (damaged or truncated)");
   try {

@@ -3,10 +3,14 @@
 // best.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+#include <limits>
 #include <set>
 #include <string>
 
 #include "korevo/core/program_text.hpp"
+#include "korevo/evolve/checkpoint.hpp"
 #include "korevo/evolve/evolution_config.hpp"
 #include "korevo/evolve/evolver.hpp"
 
@@ -57,6 +61,61 @@ TEST(Evolver, IdenticalProgramsAreEvaluatedOnceAndShareTheirScore) {
     }
   }
   EXPECT_GT(duplicates, 0) << "breeding makes some clones (failed operations pass the parent on)";
+}
+
+}  // namespace
+}  // namespace korevo::evolve
+
+namespace korevo::evolve {
+namespace {
+
+// A checkpoint that could not be resumed from is never written: a
+// non-finite fitness is refused, and the last checkpoint stays as it was.
+TEST(Checkpoint, ANonFiniteFitnessIsRefusedAndTheLastCheckpointKept) {
+  const std::string dir = ::testing::TempDir() + "/korevo-checkpoint-test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  EvolutionState s;
+  Program p;
+  LoadError le;
+  ASSERT_TRUE(parse_expression("(ROOT (CoGH IMAGE) 0.1)", p, le));
+  s.generation = 0;
+  s.population = {p, p};
+  s.fitness = {0.5, 0.25};
+  s.visited = {0.5, 0.25};
+  s.cases = {{0.5}, {0.25}};
+  GenerationStats g;
+  g.stage = "gray";
+  s.stats = {g};
+  CheckpointMeta meta;
+  meta.config_text = "format = \"korevo-evolution 1\"\n";
+  meta.config_name = "c.toml";
+  std::string err;
+  ASSERT_TRUE(save_checkpoint(dir, s, meta, err)) << err;
+  EvolutionState back;
+  CheckpointMeta back_meta;
+  ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, back, back_meta, err)) << err;
+  EXPECT_EQ(back.fitness, s.fitness);
+
+  EvolutionState bad = s;
+  bad.generation = 1;
+  bad.stats.push_back(g);
+  bad.fitness[1] = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(save_checkpoint(dir, bad, meta, err));
+  EXPECT_NE(err.find("individual 1 has a non-finite fitness"), std::string::npos) << err;
+  bad.fitness[1] = 0.25;
+  bad.cases[0][0] = std::nan("");
+  EXPECT_FALSE(save_checkpoint(dir, bad, meta, err));
+  ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, back, back_meta, err)) << err;
+  EXPECT_EQ(back.generation, 0);  // the first one, untouched
+  // What the reader would refuse is not written either.
+  EvolutionState inconsistent = s;
+  inconsistent.generation = 3;
+  EXPECT_FALSE(save_checkpoint(dir, inconsistent, meta, err));
+  EXPECT_NE(err.find("would not read back"), std::string::npos) << err;
+  ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, back, back_meta, err)) << err;
+  EXPECT_EQ(back.generation, 0);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
