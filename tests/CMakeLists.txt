@@ -128,6 +128,12 @@ add_test(NAME evolve_command
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/evolve.sh $<TARGET_FILE:korevo> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/evolve "${KOREVO_MPIRUN}")
 set_tests_properties(evolve_command PROPERTIES TIMEOUT 900)
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  # Under the sanitizers, what is checked is memory and arithmetic: the
+  # repeats that show results do not depend on the thread count are the
+  # optimised build's (they triple the run's time here).
+  set_tests_properties(evolve_command PROPERTIES ENVIRONMENT KOREVO_SKIP_REPEATS=1)
+endif()
 
 # The twin: the same programs give the same outputs on the host and on the ARM
 # build under qemu-arm (1000 random programs on several frames). Registered
@@ -153,6 +159,15 @@ if(KOREVO_XSCALE_BUILD_DIR AND EXISTS ${KOREVO_XSCALE_BUILD_DIR}/firmware/korevo
   add_test(NAME deploy_local_then_run_under_qemu
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/deploy.sh ${PROJECT_SOURCE_DIR} ${KOREVO_XSCALE_BUILD_DIR}
                    "${KOREVO_QEMU_ARM} -cpu pxa255" ${CMAKE_CURRENT_BINARY_DIR}/deploy)
+endif()
+
+# The longest tests first, so that two cores stay busy to the end (ctest
+# orders by COST when it has no timings of its own yet, as on a fresh clone).
+set_tests_properties(evolve_command PROPERTIES COST 100)
+set_tests_properties(eval_host_matches_robot_program calibration_hil_host PROPERTIES COST 40)
+set_tests_properties(simulate_command PROPERTIES COST 15)
+if(TEST calibration_hil_arm)
+  set_tests_properties(calibration_hil_arm twin_fidelity_1000_programs PROPERTIES COST 40)
 endif()
 
 # The layers stay as documented, and the documentation's links resolve.

@@ -38,9 +38,14 @@ grep -q "is not the robot description this program was evolved with" "$work/warn
 grep -q "^paper    black+fog" "$work/one/assessment.txt" && grep -q "^search   gray" "$work/one/assessment.txt" \
   && grep -q "omega response to the line" "$work/one/assessment.txt" || { echo "no assessment"; exit 1; }
 
-"$korevo" evolve --config $config --out "$work/two" --workers 2 --no-assess > /dev/null
-same "$work/one" "$work/two"
-echo "1 thread = 2 threads"
+# KOREVO_SKIP_REPEATS (the sanitizer build): the thread-count repeats are
+# the optimised build's check.
+skip_repeats=${KOREVO_SKIP_REPEATS:-}
+if [ -z "$skip_repeats" ]; then
+  "$korevo" evolve --config $config --out "$work/two" --workers 2 --no-assess > /dev/null
+  same "$work/one" "$work/two"
+  echo "1 thread = 2 threads"
+fi
 
 if [ -n "$mpirun" ]; then
   "$mpirun" --allow-run-as-root --oversubscribe -np 3 "$korevo" evolve --mpi --no-assess --config $config --out "$work/mpi" \
@@ -123,10 +128,12 @@ EOF
 cp configs/worlds/paper.toml "$work/world.toml"
 "$korevo" evolve --config "$work/improved.toml" --out "$work/imp1" --workers 1 --no-assess > "$work/imp1.txt"
 grep -q "validation fitness" "$work/imp1/best.kvp" || { echo "no validation"; cat "$work/imp1/best.kvp"; exit 1; }
-"$korevo" evolve --config "$work/improved.toml" --out "$work/imp2" --workers 2 --no-assess > /dev/null
-same "$work/imp1" "$work/imp2"
+if [ -z "$skip_repeats" ]; then
+  "$korevo" evolve --config "$work/improved.toml" --out "$work/imp2" --workers 2 --no-assess > /dev/null
+  same "$work/imp1" "$work/imp2"
+  echo "improved settings: 1 thread = 2 threads"
+fi
 grep -q '"cases"' "$work/imp1/checkpoint.json"
-echo "improved settings: 1 thread = 2 threads"
 # A checkpoint copied in from another run is refused, not mixed with this
 # folder's files.
 cp "$work/one/checkpoint.json" "$work/one-checkpoint.json"
