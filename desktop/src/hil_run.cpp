@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "korevo/controller/controller.hpp"
 #include "korevo/core/program_text.hpp"
 #include "korevo/desktop/run.hpp"
 
@@ -54,7 +55,7 @@ HilReport run_hil(hil::Connection& c, Simulation& sim, const Program& program, I
 
   hal::SimulatedBoard board(sim, camera_timing(robot));
   const CostProfile& cost = interp.profile();
-  const std::int64_t frame_timeout_us = 200'000;
+  const std::int64_t frame_timeout_us = controller::ControllerConfig{}.frame_timeout_us;  // the robot loop's
   while (!sim.finished()) {
     hal::Frame f;
     const hal::CameraStatus cs = board.next_frame(board.now_us() + frame_timeout_us, f);

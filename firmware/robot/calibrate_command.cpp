@@ -79,7 +79,7 @@ const char* const kCalibrateUsage =
 
 int calibrate_command(int argc, char** argv) {
   Args a;
-  if (!parse("calibrate", argc, argv, a)) return 2;
+  if (!parse("calibrate", argc, argv, a, "--out --config --profile --quick --no-motors --motors")) return 2;
   if (a.help) return std::fputs(kCalibrateUsage, stdout), 0;
   if (a.out.empty()) return std::fputs(kCalibrateUsage, stderr), 2;
   if (a.motors && (a.no_motors || a.quick))
@@ -145,7 +145,9 @@ const char* const kHilUsage =
 
 int hil_command(int argc, char** argv) {
   Args a;
-  if (!parse("hil", argc, argv, a)) return 2;
+  if (!parse("hil", argc, argv, a,
+             "--listen --key --config --profile --sessions --idle-timeout --session-limit --frame-budget-ms"))
+    return 2;
   if (a.help) return std::fputs(kHilUsage, stdout), 0;
   if (a.listen.empty()) return std::fputs(kHilUsage, stderr), 2;
   hil::Endpoint at;

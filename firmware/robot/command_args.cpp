@@ -3,12 +3,25 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <string_view>
 
 namespace korevo::robot {
 
-bool parse(const char* cmd, int argc, char** argv, Args& a) {
+bool parse(const char* cmd, int argc, char** argv, Args& a, std::string_view accepted) {
+  auto accepts = [&](std::string_view word) {
+    for (std::size_t at = accepted.find(word); at != std::string_view::npos; at = accepted.find(word, at + 1)) {
+      const std::size_t end = at + word.size();
+      if ((at == 0 || accepted[at - 1] == ' ') && (end == accepted.size() || accepted[end] == ' ')) return true;
+    }
+    return false;
+  };
   for (int i = 0; i < argc; ++i) {
     const std::string s = argv[i];
+    // An option of another command is refused by name, not ignored.
+    if (s.size() > 2 && s[0] == '-' && s[1] == '-' && s != "--help" && !accepts(s)) {
+      std::fprintf(stderr, "korevo-robot %s: %s is not an option of %s (try --help)\n", cmd, s.c_str(), cmd);
+      return false;
+    }
     auto value = [&](std::string& out) {
       if (i + 1 >= argc) {
         std::fprintf(stderr, "korevo-robot %s: %s needs a value\n", cmd, s.c_str());
@@ -66,7 +79,7 @@ bool parse(const char* cmd, int argc, char** argv, Args& a) {
       if (s == "--seconds") a.seconds = x;
       else if (s == "--frames") a.frames = static_cast<int>(x);
       else a.sessions = static_cast<int>(x);
-    } else if (!s.empty() && s[0] != '-' && a.positional.empty()) {
+    } else if (!s.empty() && s[0] != '-' && a.positional.empty() && accepts("PROGRAM")) {
       a.positional = s;
     } else {
       std::fprintf(stderr, "korevo-robot %s: unexpected argument '%s' (try --help)\n", cmd, s.c_str());

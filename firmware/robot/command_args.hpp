@@ -1,6 +1,7 @@
 #pragma once
 // The options korevo-robot's device commands share, and their reading.
 #include <string>
+#include <string_view>
 
 #include "korevo/config/config.hpp"
 #include "korevo/hal/syscalls.hpp"
@@ -18,8 +19,10 @@ struct Args {
   bool help = false, libv4l2 = false, motors = false, quick = false, no_motors = false;
 };
 
-// False (message printed) on a bad argument.
-bool parse(const char* cmd, int argc, char** argv, Args& a);
+// False (message printed) on a bad argument. `accepted` lists the command's
+// options, space-separated, and PROGRAM when it takes a positional argument:
+// an option of another command is refused by name.
+bool parse(const char* cmd, int argc, char** argv, Args& a, std::string_view accepted);
 // The camera's system calls: raw, or through libv4l2 with --libv4l2.
 hal::Syscalls* camera_calls(const char* cmd, const Args& a);
 // The robot description and cost profile the options name.

@@ -33,7 +33,7 @@ const char* const kRunUsage =
 
 int run_command(int argc, char** argv) {
   Args a;
-  if (!parse("run", argc, argv, a)) return 2;
+  if (!parse("run", argc, argv, a, "PROGRAM --config --profile --seconds --telemetry --libv4l2")) return 2;
   if (a.help) return std::fputs(kRunUsage, stdout), 0;
   if (a.positional.empty()) return std::fputs(kRunUsage, stderr), 2;
   config::RobotSetup setup;
@@ -61,13 +61,13 @@ int run_command(int argc, char** argv) {
 }
 
 const char* const kSelftestUsage =
-    "usage: korevo-robot selftest [--config FILE]\n"
+    "usage: korevo-robot selftest [--config FILE] [--libv4l2]\n"
     "Probes the camera and the motors the robot description names and reports what it\n"
     "found, with the kernel version, this binary's ABI and the monotonic clock's resolution.\n";
 
 int selftest_command(int argc, char** argv) {
   Args a;
-  if (!parse("selftest", argc, argv, a)) return 2;
+  if (!parse("selftest", argc, argv, a, "--config --libv4l2")) return 2;
   if (a.help) return std::fputs(kSelftestUsage, stdout), 0;
   config::RobotSetup setup;
   if (!load("selftest", a, setup)) return 2;
@@ -125,13 +125,13 @@ int selftest_command(int argc, char** argv) {
 }
 
 const char* const kCaptureUsage =
-    "usage: korevo-robot capture --frames N --out DIR [--config FILE]\n"
+    "usage: korevo-robot capture --frames N --out DIR [--config FILE] [--libv4l2]\n"
     "Saves N camera frames as DIR/frame-NNN.pgm (the Y plane the program sees) and\n"
     "DIR/frame-NNN.yuv (the whole YUV420 frame), to compare with `korevo render`.\n";
 
 int capture_command(int argc, char** argv) {
   Args a;
-  if (!parse("capture", argc, argv, a)) return 2;
+  if (!parse("capture", argc, argv, a, "--frames --out --config --libv4l2")) return 2;
   if (a.help) return std::fputs(kCaptureUsage, stdout), 0;
   if (a.out.empty()) return std::fputs(kCaptureUsage, stderr), 2;
   config::RobotSetup setup;

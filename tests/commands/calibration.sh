@@ -72,6 +72,13 @@ grep -q "not a numeric IPv4 address" "$work/addr.txt"
 # shellcheck disable=SC2086
 if $emulator "$robot" hil --listen 0.0.0.0:7070 --config "$config" 2> "$work/addr.txt"; then exit 1; fi
 grep -q "would listen on every interface" "$work/addr.txt"
+# Each command takes its own options: another command's is refused by name.
+# shellcheck disable=SC2086
+if $emulator "$robot" run "$src/examples/go-straight.kvp" --listen 127.0.0.1:1 --quick --config "$config" \
+     2> "$work/options.txt"; then
+  echo "run took hil's and calibrate's options"; exit 1
+fi
+grep -q "run: --listen is not an option of run" "$work/options.txt" || { cat "$work/options.txt"; exit 1; }
 
 # With a shared key (this build's libsodium): a keyed run is whole and
 # bit-identical; a desktop without the key is refused before any frame.
