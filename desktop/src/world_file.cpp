@@ -53,51 +53,62 @@ std::string number(double v) {
 
 }  // namespace
 
+// Every key of a world file, in the canonical order of format_world (which
+// is the world's hash: the order must not change), with its member of
+// WorldConfig. The reader takes the same table; the ranges are checked per
+// section below.
+namespace {
+struct WorldKey {
+  const char* section;
+  const char* key;
+  double WorldConfig::*real;
+  int WorldConfig::*whole;
+};
+constexpr WorldKey kWorldKeys[] = {
+    {"floor", "size_m", &WorldConfig::floor_size_m, nullptr},
+    {"floor", "gray", nullptr, &WorldConfig::floor_gray},
+    {"spots", "count", nullptr, &WorldConfig::spot_count},
+    {"spots", "radius_min_m", &WorldConfig::spot_radius_min_m, nullptr},
+    {"spots", "radius_max_m", &WorldConfig::spot_radius_max_m, nullptr},
+    {"spots", "gray_min", nullptr, &WorldConfig::spot_gray_min},
+    {"spots", "gray_max", nullptr, &WorldConfig::spot_gray_max},
+    {"line", "width_m", &WorldConfig::line_width_m, nullptr},
+    {"line", "gray", nullptr, &WorldConfig::line_gray},
+    {"line", "control_points", nullptr, &WorldConfig::line_control_points},
+    {"line", "weight_min", &WorldConfig::line_weight_min, nullptr},
+    {"line", "weight_max", &WorldConfig::line_weight_max, nullptr},
+    {"line", "segments", nullptr, &WorldConfig::segments},
+    {"line.search", "radius_min_m", &WorldConfig::line_radius_min_m, nullptr},
+    {"line.search", "radius_max_m", &WorldConfig::line_radius_max_m, nullptr},
+    {"line.search", "sweep_min_deg", &WorldConfig::line_sweep_min_deg, nullptr},
+    {"line.search", "sweep_max_deg", &WorldConfig::line_sweep_max_deg, nullptr},
+    {"line.paper", "step_min_m", &WorldConfig::line_step_min_m, nullptr},
+    {"line.paper", "step_max_m", &WorldConfig::line_step_max_m, nullptr},
+    {"line.paper", "turn_max_deg", &WorldConfig::line_turn_max_deg, nullptr},
+    {"line.paper", "start_heading_sd_deg", &WorldConfig::line_start_heading_sd_deg, nullptr},
+    {"line.paper", "start_offset_m", &WorldConfig::line_start_offset_m, nullptr},
+    {"line.paper", "region_m", &WorldConfig::line_region_m, nullptr},
+    {"start", "sd_m", &WorldConfig::start_sd_m, nullptr},
+    {"start", "clamp_m", &WorldConfig::start_clamp_m, nullptr},
+    {"background", "gray_medium", nullptr, &WorldConfig::background_gray_medium},
+    {"background", "gray_black", nullptr, &WorldConfig::background_gray_black},
+    {"fog", "start_m", &WorldConfig::fog_start_m, nullptr},
+    {"fog", "end_m", &WorldConfig::fog_end_m, nullptr},
+    {"camera", "noise_sd", &WorldConfig::camera_noise_sd, nullptr},
+};
+}  // namespace
+
 std::string format_world(const WorldConfig& c) {
   std::ostringstream o;
-  auto f = [&](const char* key, double v) { o << key << " = " << number(v) << "\n"; };
-  auto i = [&](const char* key, int v) { o << key << " = " << v << "\n"; };
   o << "format = \"" << kFormat << "\"\n";
   o << "scenario = \"" << scenario_name(c.scenario) << "\"\n";
-  o << "\n[floor]\n";
-  f("size_m", c.floor_size_m);
-  i("gray", c.floor_gray);
-  o << "\n[spots]\n";
-  i("count", c.spot_count);
-  f("radius_min_m", c.spot_radius_min_m);
-  f("radius_max_m", c.spot_radius_max_m);
-  i("gray_min", c.spot_gray_min);
-  i("gray_max", c.spot_gray_max);
-  o << "\n[line]\n";
-  f("width_m", c.line_width_m);
-  i("gray", c.line_gray);
-  i("control_points", c.line_control_points);
-  f("weight_min", c.line_weight_min);
-  f("weight_max", c.line_weight_max);
-  i("segments", c.segments);
-  o << "\n[line.search]\n";
-  f("radius_min_m", c.line_radius_min_m);
-  f("radius_max_m", c.line_radius_max_m);
-  f("sweep_min_deg", c.line_sweep_min_deg);
-  f("sweep_max_deg", c.line_sweep_max_deg);
-  o << "\n[line.paper]\n";
-  f("step_min_m", c.line_step_min_m);
-  f("step_max_m", c.line_step_max_m);
-  f("turn_max_deg", c.line_turn_max_deg);
-  f("start_heading_sd_deg", c.line_start_heading_sd_deg);
-  f("start_offset_m", c.line_start_offset_m);
-  f("region_m", c.line_region_m);
-  o << "\n[start]\n";
-  f("sd_m", c.start_sd_m);
-  f("clamp_m", c.start_clamp_m);
-  o << "\n[background]\n";
-  i("gray_medium", c.background_gray_medium);
-  i("gray_black", c.background_gray_black);
-  o << "\n[fog]\n";
-  f("start_m", c.fog_start_m);
-  f("end_m", c.fog_end_m);
-  o << "\n[camera]\n";
-  f("noise_sd", c.camera_noise_sd);
+  std::string section;
+  for (const WorldKey& k : kWorldKeys) {
+    if (section != k.section) section = k.section, o << "\n[" << section << "]\n";
+    o << k.key << " = ";
+    if (k.real) o << number(c.*k.real) << "\n";
+    else o << c.*k.whole << "\n";
+  }
   return o.str();
 }
 
@@ -120,23 +131,21 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
   auto section = [&](Table& parent, const char* key, const std::string& path, auto&& body) {
     if (const toml::table* sub = parent.sub(key, false)) {
       Table s(name, *sub, path, err);
+      for (const WorldKey& k : kWorldKeys) {
+        if (path != k.section) continue;
+        if (k.real) s.get(k.key, c.*k.real);
+        else s.get(k.key, c.*k.whole);
+      }
       body(s);
       if (s.ok()) s.finish();
       parent.absorb(s);
     }
   };
   section(t, "floor", "floor", [&](Table& s) {
-    s.get("size_m", c.floor_size_m);
-    s.get("gray", c.floor_gray);
     range(s, c.floor_size_m >= 1 && c.floor_size_m <= 50, s.source(), "floor.size_m: must be in [1, 50]");
     range(s, c.floor_gray >= 0 && c.floor_gray <= 255, s.source(), "floor.gray: must be in [0, 255]");
   });
   section(t, "spots", "spots", [&](Table& s) {
-    s.get("count", c.spot_count);
-    s.get("radius_min_m", c.spot_radius_min_m);
-    s.get("radius_max_m", c.spot_radius_max_m);
-    s.get("gray_min", c.spot_gray_min);
-    s.get("gray_max", c.spot_gray_max);
     range(s, c.spot_count >= 0 && c.spot_count <= 10000, s.source(), "spots.count: must be in [0, 10000]");
     range(s, c.spot_radius_min_m > 0 && c.spot_radius_min_m <= c.spot_radius_max_m && c.spot_radius_max_m <= 2,
           s.source(), "spots: 0 < radius_min_m <= radius_max_m <= 2 is required");
@@ -144,12 +153,6 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
           "spots: 0 <= gray_min <= gray_max <= 255 is required");
   });
   section(t, "line", "line", [&](Table& s) {
-    s.get("width_m", c.line_width_m);
-    s.get("gray", c.line_gray);
-    s.get("control_points", c.line_control_points);
-    s.get("weight_min", c.line_weight_min);
-    s.get("weight_max", c.line_weight_max);
-    s.get("segments", c.segments);
     range(s, c.line_width_m >= 0.002 && c.line_width_m <= 0.5, s.source(), "line.width_m: must be in [0.002, 0.5]");
     range(s, c.line_gray >= 0 && c.line_gray <= 255, s.source(), "line.gray: must be in [0, 255]");
     range(s, c.line_control_points >= 4 && c.line_control_points <= 64, s.source(),
@@ -158,10 +161,6 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
           s.source(), "line: 0 < weight_min <= weight_max <= 100 is required");
     range(s, c.segments >= 1 && c.segments <= 10000, s.source(), "line.segments: must be in [1, 10000]");
     section(s, "search", "line.search", [&](Table& q) {
-      q.get("radius_min_m", c.line_radius_min_m);
-      q.get("radius_max_m", c.line_radius_max_m);
-      q.get("sweep_min_deg", c.line_sweep_min_deg);
-      q.get("sweep_max_deg", c.line_sweep_max_deg);
       range(q, c.line_radius_min_m >= 0 && c.line_radius_min_m <= c.line_radius_max_m && c.line_radius_max_m <= 25,
             q.source(), "line.search: 0 <= radius_min_m <= radius_max_m <= 25 is required");
       range(q, c.line_sweep_min_deg > 0 && c.line_sweep_min_deg <= c.line_sweep_max_deg &&
@@ -169,12 +168,6 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
             q.source(), "line.search: 0 < sweep_min_deg <= sweep_max_deg <= 720 is required");
     });
     section(s, "paper", "line.paper", [&](Table& q) {
-      q.get("step_min_m", c.line_step_min_m);
-      q.get("step_max_m", c.line_step_max_m);
-      q.get("turn_max_deg", c.line_turn_max_deg);
-      q.get("start_heading_sd_deg", c.line_start_heading_sd_deg);
-      q.get("start_offset_m", c.line_start_offset_m);
-      q.get("region_m", c.line_region_m);
       range(q, c.line_step_min_m > 0.01 && c.line_step_min_m <= c.line_step_max_m && c.line_step_max_m <= 10,
             q.source(), "line.paper: 0.01 < step_min_m <= step_max_m <= 10 is required");
       range(q, c.line_turn_max_deg >= 0 && c.line_turn_max_deg <= 180, q.source(),
@@ -187,26 +180,19 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
     });
   });
   section(t, "start", "start", [&](Table& s) {
-    s.get("sd_m", c.start_sd_m);
-    s.get("clamp_m", c.start_clamp_m);
     range(s, c.start_sd_m >= 0 && c.start_sd_m <= 10 && c.start_clamp_m >= 0 && c.start_clamp_m <= 25, s.source(),
           "start: sd_m in [0, 10] and clamp_m in [0, 25] are required");
   });
   section(t, "background", "background", [&](Table& s) {
-    s.get("gray_medium", c.background_gray_medium);
-    s.get("gray_black", c.background_gray_black);
     range(s, c.background_gray_medium >= 0 && c.background_gray_medium <= 255 && c.background_gray_black >= 0 &&
                  c.background_gray_black <= 255,
           s.source(), "background: gray levels must be in [0, 255]");
   });
   section(t, "fog", "fog", [&](Table& s) {
-    s.get("start_m", c.fog_start_m);
-    s.get("end_m", c.fog_end_m);
     range(s, c.fog_start_m >= 0 && c.fog_start_m < c.fog_end_m && c.fog_end_m <= 100, s.source(),
           "fog: 0 <= start_m < end_m <= 100 is required");
   });
   section(t, "camera", "camera", [&](Table& s) {
-    s.get("noise_sd", c.camera_noise_sd);
     range(s, c.camera_noise_sd >= 0 && c.camera_noise_sd <= 64, s.source(), "camera.noise_sd: must be in [0, 64]");
   });
   if (!t.ok()) return false;

@@ -32,6 +32,9 @@ TEST(WorldFile, PaperWorldIsTheBuiltInDefault) {
   const WorldConfig paper = load_ok(kSource + "/configs/worlds/paper.toml");
   EXPECT_EQ(world_hash(paper), world_hash(WorldConfig{}));
   EXPECT_EQ(format_world(paper), format_world(WorldConfig{}));
+  // The canonical text is the world's identity in every checkpoint and
+  // evolved program so far (docs/results/*): it must not change silently.
+  EXPECT_EQ(world_hash(WorldConfig{}), "34dc4c7363de513d");
 }
 
 TEST(WorldFile, SearchWorldDiffersOnlyInItsScenario) {
