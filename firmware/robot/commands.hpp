@@ -1,15 +1,30 @@
 #pragma once
+// korevo-robot's commands: each takes the arguments after its name and has
+// its usage text, which its --help prints and the program's --help lists.
 
 namespace korevo::robot {
 
-// `korevo-robot eval ...`; argv holds the arguments after "eval".
+struct Command {
+  const char* name;
+  int (*run)(int argc, char** argv);
+  const char* const* usage;  // "usage: korevo-robot NAME ..." lines, then what it does
+  const char* summary;       // one line for korevo-robot --help
+};
+
+// eval_command.cpp
 int eval_command(int argc, char** argv);
-// `korevo-robot run|selftest|capture ...` (run_command.cpp).
+extern const char* const kEvalUsage;
+// run_command.cpp
 int run_command(int argc, char** argv);
 int selftest_command(int argc, char** argv);
 int capture_command(int argc, char** argv);
-// `korevo-robot calibrate|hil ...` (calibrate_command.cpp).
+extern const char* const kRunUsage;
+extern const char* const kSelftestUsage;
+extern const char* const kCaptureUsage;
+// calibrate_command.cpp
 int calibrate_command(int argc, char** argv);
 int hil_command(int argc, char** argv);
+extern const char* const kCalibrateUsage;
+extern const char* const kHilUsage;
 
 }  // namespace korevo::robot

@@ -8,44 +8,49 @@
 
 namespace {
 
-constexpr const char* kUsage =
-    "korevo-robot: drive a KoreBot with an evolved korevo program\n"
-    "\n"
-    "usage:\n"
-    "  korevo-robot eval PROGRAM --image FILE [--config FILE] [--profile FILE]\n"
-    "      Evaluate PROGRAM once on a gray image (binary PGM, or a raw .yuv\n"
-    "      YUV420 frame of the camera's size) and print omega, V, the wheel\n"
-    "      speeds and the cycles under the cost profile. Prints exactly what\n"
-    "      `korevo eval` prints on the desktop.\n"
-    "  korevo-robot eval --list PROGRAMS --image FILE [--image FILE ...] [--config FILE]\n"
-    "      Evaluate every program of a program list (one expression a line) on\n"
-    "      every image; one line each: program image omega_raw v_raw cycles.\n"
-    "  korevo-robot run PROGRAM [--seconds S] [--telemetry FILE] [--config FILE]\n"
-    "      Drive the robot with PROGRAM through the controller loop the simulation\n"
-    "      runs; SIGINT/SIGTERM and a 200 ms watchdog stop the motors.\n"
-    "  korevo-robot selftest [--config FILE]\n"
-    "      Probe the camera and the motors; report the kernel, ABI and clock.\n"
-    "  korevo-robot capture --frames N --out DIR [--config FILE]\n"
-    "      Save N camera frames (PGM and .yuv) to compare with `korevo render`.\n"
-    "  korevo-robot calibrate --out SAMPLES [--quick] [--no-motors]\n"
-    "      Time every primitive, the frame read-out, the loop and the motors' I2C writes\n"
-    "      for `korevo fit-profile` (docs/calibration.md). Nothing moves.\n"
-    "  korevo-robot calibrate --motors --out SAMPLES\n"
-    "      Speed steps on both wheels (MOVES THE ROBOT) for `korevo fit-motors`.\n"
-    "  korevo-robot hil --listen ADDRESS:PORT [--sessions N]\n"
-    "      Serve hardware-in-the-loop runs of `korevo hil`: evaluate the frames the\n"
-    "      desktop sends and answer with the outputs and measured times. No motors.\n"
-    "  korevo-robot --help | --version\n"
-    "\n"
-    "options:\n"
-    "  --config FILE   robot description (default: configs/korebot.toml)\n"
-    "  --profile FILE  cost profile (default: the one the description names)\n";
+using korevo::robot::Command;
+const Command kCommands[] = {
+    {"eval", korevo::robot::eval_command, &korevo::robot::kEvalUsage,
+     "evaluate a program (or a program list) on images, printing what `korevo eval` prints"},
+    {"run", korevo::robot::run_command, &korevo::robot::kRunUsage,
+     "drive the robot with a program through the controller loop the simulation runs"},
+    {"selftest", korevo::robot::selftest_command, &korevo::robot::kSelftestUsage,
+     "probe the camera and the motors; report the kernel, ABI and clock"},
+    {"capture", korevo::robot::capture_command, &korevo::robot::kCaptureUsage,
+     "save camera frames (PGM and .yuv) to compare with `korevo render`"},
+    {"calibrate", korevo::robot::calibrate_command, &korevo::robot::kCalibrateUsage,
+     "time the primitives, read-out, loop and motors; or, with --motors, speed steps (MOVES THE ROBOT)"},
+    {"hil", korevo::robot::hil_command, &korevo::robot::kHilUsage,
+     "serve hardware-in-the-loop runs of `korevo hil` (no motors)"},
+};
+
+// Each command's own usage lines (its text up to the first line that does
+// not begin a usage), so that they are written once, in the command.
+void print_usage(std::FILE* out) {
+  std::fputs("korevo-robot: drive a KoreBot with an evolved korevo program\n\nusage:\n", out);
+  for (const Command& c : kCommands) {
+    std::fprintf(out, "  %s:\n", c.summary);
+    const char* p = *c.usage;
+    while (*p) {
+      const char* end = std::strchr(p, '\n');
+      const std::size_t n = end ? static_cast<std::size_t>(end - p) : std::strlen(p);
+      // "usage: ..." and its continuations, indented by the 7 columns of "usage: ".
+      const bool usage_line = n > 7 && (std::strncmp(p, "usage: ", 7) == 0 || std::strncmp(p, "       ", 7) == 0);
+      if (!usage_line) break;
+      std::fprintf(out, "    %.*s\n", static_cast<int>(n - 7), p + 7);
+      p = end ? end + 1 : p + n;
+    }
+  }
+  std::fputs("  korevo-robot --help | --version\n\n"
+             "korevo-robot COMMAND --help says what each option does.\n",
+             out);
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
-    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    print_usage(argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
   }
   if (std::strcmp(argv[1], "--version") == 0) {
@@ -54,12 +59,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   const std::string command = argv[1];
-  if (command == "eval") return korevo::robot::eval_command(argc - 2, argv + 2);
-  if (command == "run") return korevo::robot::run_command(argc - 2, argv + 2);
-  if (command == "selftest") return korevo::robot::selftest_command(argc - 2, argv + 2);
-  if (command == "capture") return korevo::robot::capture_command(argc - 2, argv + 2);
-  if (command == "calibrate") return korevo::robot::calibrate_command(argc - 2, argv + 2);
-  if (command == "hil") return korevo::robot::hil_command(argc - 2, argv + 2);
+  for (const Command& c : kCommands)
+    if (command == c.name) return c.run(argc - 2, argv + 2);
   std::fprintf(stderr, "korevo-robot: unknown command '%s' (try --help)\n", command.c_str());
   return 2;
 }

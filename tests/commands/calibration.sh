@@ -72,6 +72,13 @@ grep -q "not a numeric IPv4 address" "$work/addr.txt"
 # shellcheck disable=SC2086
 if $emulator "$robot" hil --listen 0.0.0.0:7070 --config "$config" 2> "$work/addr.txt"; then exit 1; fi
 grep -q "would listen on every interface" "$work/addr.txt"
+# The program's --help lists each command's own usage lines.
+# shellcheck disable=SC2086
+$emulator "$robot" --help > "$work/help.txt"
+for line in "korevo-robot hil --listen ADDRESS:PORT" "\[--frame-budget-ms MS\]" "korevo-robot calibrate --motors --out" \
+            "korevo-robot eval --list PROGRAMS"; do
+  grep -q "$line" "$work/help.txt" || { echo "--help lacks: $line"; cat "$work/help.txt"; exit 1; }
+done
 # Each command takes its own options: another command's is refused by name.
 # shellcheck disable=SC2086
 if $emulator "$robot" run "$src/examples/go-straight.kvp" --listen 127.0.0.1:1 --quick --config "$config" \

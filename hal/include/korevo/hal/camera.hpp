@@ -1,7 +1,7 @@
 #pragma once
 // The camera, as the controller sees it: YUV420 frames with their capture
 // time and sequence number. Implementations: V4L2 on the robot, the simulated
-// camera on the desktop (both in later issues), test cameras in tests/.
+// camera on the desktop (desktop/), test cameras in tests/.
 #include <cstddef>
 #include <cstdint>
 
