@@ -44,6 +44,7 @@ std::string seconds_text(int ms) { return std::to_string(ms / 1000) + " s"; }
 }  // namespace
 
 HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, const HilServerOptions& o) {
+  interp.set_interrupt(interrupt_flag());  // a stop or the frame budget abandons an evaluation
   HilSessionReport r;
   hil::Message m;
   std::string err;
@@ -150,7 +151,6 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
 
 void run_hil_server(hil::Listener& listener, Interpreter& interp, const HilServerOptions& o, int max_sessions,
                     std::FILE* log) {
-  interp.set_interrupt(interrupt_flag());
   std::mutex mu;
   std::condition_variable handed;
   std::optional<hil::Connection> pending;
@@ -162,7 +162,7 @@ void run_hil_server(hil::Listener& listener, Interpreter& interp, const HilServe
     sigset_t alarm;
     sigemptyset(&alarm);
     sigaddset(&alarm, SIGALRM);
-    pthread_sigmask(SIG_BLOCK, &alarm, nullptr);  // the frame budget interrupts the evaluating thread
+    pthread_sigmask(SIG_BLOCK, &alarm, nullptr);  // the frame budget's signal is the session's alone
     for (;;) {
       {
         const std::lock_guard<std::mutex> lock(mu);
