@@ -9,7 +9,7 @@
 
 #include "korevo/config/config.hpp"
 #include "korevo/core/program_text.hpp"
-#include "korevo/desktop/planar_camera.hpp"
+#include "korevo/desktop/twin.hpp"
 #include "korevo/desktop/run.hpp"
 #include "korevo/evolve/generator.hpp"
 
@@ -29,7 +29,7 @@ WorldConfig pinned_world() {
 
 struct Bench {
   config::RobotSetup setup;
-  RobotModel robot;
+  Twin twin;
   Program reference;
   Scenario scenario = make_scenario(1, 0, pinned_world());
 };
@@ -40,7 +40,7 @@ const Bench& bench() {
     config::ConfigError err;
     const std::string root = KOREVO_SOURCE_DIR;
     if (!config::load_setup(root + "/configs/korebot.toml", "", out.setup, err)) throw std::runtime_error(err.message);
-    out.robot = robot_model(out.setup.robot);
+    out.twin = Twin(out.setup.robot, pinned_world());
     LoadError lerr;
     if (!load_program_file(root + "/bench/workload/reference-line-follower-2026-12-15.kvp", out.reference, lerr))
       throw std::runtime_error(lerr.message);
@@ -59,12 +59,12 @@ void report(benchmark::State& st, std::int64_t frames) {
 
 void BM_reference_run(benchmark::State& st) {
   const Bench& b = bench();
-  PlanarCamera camera(b.scenario.world, b.robot.camera);
+  auto camera = b.twin.camera(b.scenario.world);
   auto interp = std::make_unique<Interpreter>(b.setup.profile);
   std::int64_t frames = 0;
   for (auto _ : st) {
-    Simulation sim(b.scenario.index, camera, b.robot, {}, {}, b.scenario.start, b.scenario.seed);
-    frames += run_program(sim, b.reference, *interp, b.robot, b.setup.robot.drive_limits()).frames_used;
+    Simulation sim = b.twin.new_simulation(b.scenario, *camera);
+    frames += run_program(sim, b.reference, *interp).frames_used;
   }
   report(st, frames);
 }
@@ -72,7 +72,7 @@ void BM_reference_run(benchmark::State& st) {
 // 20 generated programs (ramped half-and-half, seed 1), one run each.
 void BM_generated_runs(benchmark::State& st) {
   const Bench& b = bench();
-  PlanarCamera camera(b.scenario.world, b.robot.camera);
+  auto camera = b.twin.camera(b.scenario.world);
   auto interp = std::make_unique<Interpreter>(b.setup.profile);
   std::vector<Program> programs(20);
   Rng rng(1);
@@ -80,8 +80,8 @@ void BM_generated_runs(benchmark::State& st) {
   std::int64_t frames = 0;
   for (auto _ : st)
     for (const Program& p : programs) {
-      Simulation sim(b.scenario.index, camera, b.robot, {}, {}, b.scenario.start, b.scenario.seed);
-      frames += run_program(sim, p, *interp, b.robot, b.setup.robot.drive_limits()).frames_used;
+      Simulation sim = b.twin.new_simulation(b.scenario, *camera);
+      frames += run_program(sim, p, *interp).frames_used;
     }
   st.SetItemsProcessed(st.iterations() * 20);
   st.counters["frames_per_run"] = static_cast<double>(frames) / static_cast<double>(st.iterations() * 20);
@@ -92,10 +92,10 @@ void BM_generated_runs(benchmark::State& st) {
 // The physics and fitness alone: the oracle's 20 s (no camera, no program).
 void BM_oracle_run(benchmark::State& st) {
   const Bench& b = bench();
-  PlanarCamera camera(b.scenario.world, b.robot.camera);
+  auto camera = b.twin.camera(b.scenario.world);
   for (auto _ : st) {
-    Simulation sim(b.scenario.index, camera, b.robot, {}, {}, b.scenario.start, b.scenario.seed);
-    benchmark::DoNotOptimize(run_oracle(sim, b.scenario.index, b.robot, b.setup.robot.drive_limits()).visited);
+    Simulation sim = b.twin.new_simulation(b.scenario, *camera);
+    benchmark::DoNotOptimize(run_oracle(sim).visited);
   }
   report(st, 0);
 }
@@ -107,8 +107,8 @@ void BM_scenario_setup(benchmark::State& st) {
   int k = 0;
   for (auto _ : st) {
     const Scenario sn = make_scenario(7, k++, pinned_world());
-    PlanarCamera camera(sn.world, b.robot.camera);
-    benchmark::DoNotOptimize(&camera);
+    auto camera = b.twin.camera(sn.world);
+    benchmark::DoNotOptimize(camera.get());
   }
   st.SetItemsProcessed(st.iterations());
 }

@@ -9,7 +9,6 @@
 
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/yuv420.hpp"
-#include "korevo/desktop/cameras.hpp"
 #include "korevo/desktop/run.hpp"
 
 namespace korevo::desktop {
@@ -25,10 +24,11 @@ struct LineResult {
 
 // Omega with the line on the left minus omega with it on the right, over
 // poses beside the line, heading along it.
-double probe_response(const Program& program, Interpreter& interp, const Scenario& sn, const RobotModel& robot,
-                      const ViewSettings& view, const AssessmentConfig& c) {
-  std::unique_ptr<ViewCamera> camera = make_view_camera("planar", sn.world, robot.camera);
-  const CameraGeometry& g = robot.camera;
+double probe_response(const Program& program, Interpreter& interp, const Twin& twin, const Scenario& sn,
+                      const AssessmentConfig& c) {
+  std::unique_ptr<ViewCamera> camera = twin.camera(sn.world);
+  const CameraGeometry& g = twin.robot().camera;
+  const ViewSettings& view = twin.view();
   std::vector<std::uint8_t> frame(yuv420_bytes(g.width, g.height, g.width));
   const std::vector<Vec2>& line = sn.world.polyline;
   double left = 0, right = 0;
@@ -52,8 +52,7 @@ double probe_response(const Program& program, Interpreter& interp, const Scenari
 
 }  // namespace
 
-Assessment assess(const Program& program, const CostProfile& profile, const RobotModel& robot,
-                  const DriveLimits& limits, const WorldConfig& world, const AssessmentConfig& c) {
+Assessment assess(const Program& program, const CostProfile& profile, const Twin& twin, const AssessmentConfig& c) {
   struct Item {
     std::size_t scenario;
     int line;
@@ -69,30 +68,30 @@ Assessment assess(const Program& program, const CostProfile& profile, const Robo
   SimulationConfig transfer = clean;
   transfer.noise.enabled = true;
   transfer.motor_gain = c.transfer_motor_gain;
-  RobotModel late = robot;
+  RobotModel late = twin.robot();
   late.camera_latency_s += c.transfer_extra_latency_s;
+  const Twin clean_twin = twin.with_simulation(clean).with_camera(kPlanarCamera);
+  const Twin transfer_twin = twin.with_simulation(transfer).with_robot(late).with_camera(kOsmesaCamera);
 
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     auto interp = std::make_unique<Interpreter>(profile);
     for (std::size_t i = next++; i < items.size(); i = next++) {
-      WorldConfig w = world;
-      w.scenario = c.scenarios[items[i].scenario];
-      const Scenario sn = make_scenario(seed, items[i].line, w);
-      std::unique_ptr<ViewCamera> planar = make_view_camera("planar", sn.world, robot.camera);
+      const Twin here = clean_twin.in_scenario(c.scenarios[items[i].scenario]);
+      const Scenario sn = here.scenario(seed, items[i].line);
+      std::unique_ptr<ViewCamera> planar = here.camera(sn.world);
       LineResult& r = results[i];
-      r.oracle = oracle_fitness(sn, *planar, robot, stage_view(w, Stage::Gray), clean, limits).fitness;
+      r.oracle = here.at_stage(Stage::Gray).oracle(sn, *planar).fitness;
       for (int s = 0; s < kStageCount; ++s) {
-        const ViewSettings view = stage_view(w, kStages[s]);
-        Simulation sim(sn.index, *planar, robot, view, clean, sn.start, sn.seed);
-        r.fitness[s] = run_program(sim, program, *interp, robot, limits).fitness;
+        Simulation sim = here.at_stage(kStages[s]).new_simulation(sn, *planar);
+        r.fitness[s] = run_program(sim, program, *interp).fitness;
       }
       if (c.transfer) {
-        std::unique_ptr<ViewCamera> gl = make_view_camera("osmesa", sn.world, robot.camera);
+        const Twin there = transfer_twin.in_scenario(c.scenarios[items[i].scenario]);
+        std::unique_ptr<ViewCamera> gl = there.camera(sn.world);
         for (int s = 0; s < kStageCount; ++s) {
-          const ViewSettings view = stage_view(w, kStages[s]);
-          Simulation sim(sn.index, *gl, late, view, transfer, sn.start, sn.seed);
-          r.transfer[s] = run_program(sim, program, *interp, late, limits).fitness;
+          Simulation sim = there.at_stage(kStages[s]).new_simulation(sn, *gl);
+          r.transfer[s] = run_program(sim, program, *interp).fitness;
         }
       }
     }
@@ -125,12 +124,10 @@ Assessment assess(const Program& program, const CostProfile& profile, const Robo
     }
 
   // The probe, on the paper scenario's lines (the line in view), final stage.
-  WorldConfig w = world;
-  w.scenario = ScenarioKind::Paper;
+  const Twin probe = clean_twin.in_scenario(ScenarioKind::Paper).at_stage(Stage::BlackFog);
   auto interp = std::make_unique<Interpreter>(profile);
   double response = 0;
-  for (int k = 0; k < c.probe_lines; ++k)
-    response += probe_response(program, *interp, make_scenario(seed, k, w), robot, stage_view(w, Stage::BlackFog), c);
+  for (int k = 0; k < c.probe_lines; ++k) response += probe_response(program, *interp, probe, probe.scenario(seed, k), c);
   a.omega_response = c.probe_lines > 0 ? response / c.probe_lines : 0;
   a.omega_responds = a.omega_response >= c.probe_min_response;
   return a;

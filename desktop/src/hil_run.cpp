@@ -36,13 +36,90 @@ bool expect(hil::Connection& c, hil::Type type, int timeout_ms, hil::Message& m,
   return true;
 }
 
+// The controller's evaluation seam in a HIL run: each frame goes to the
+// robot, which evaluates it and answers with its outputs and the time it
+// measured; the step is charged that time. The desktop's interpreter
+// evaluates the frame too, for the bit-for-bit check and the predicted time.
+// A failure of the link or the robot is kept in the report and fails the
+// step (the motors stop); run_hil then ends the run.
+class RobotEvaluator final : public controller::FrameEvaluator {
+ public:
+  RobotEvaluator(hil::Connection& c, Interpreter& interp, hal::Clock& clock, const HilOptions& o, HilReport& r)
+      : c_(c), interp_(interp), clock_(clock), o_(o), r_(r) {}
+
+  controller::FrameOutputs evaluate(const Program& program, const hal::Frame& f) override {
+    controller::FrameOutputs out;
+    HilStep s;
+    s.sequence = f.sequence;
+    s.start_us = clock_.now_us();
+    out.frame_ok = interp_.set_image(f.data, f.width, f.height, f.bytes_per_line);
+    if (!out.frame_ok) return out;
+    const EvalResult e = interp_.run(program, &s.counts.ops);
+    s.counts.readout_calls = 1;
+    s.counts.readout_pixels = std::int64_t{f.width} * f.height;
+    s.predicted_cycles = interp_.image_cycles() + e.cycles;
+    const CostProfile& cost = interp_.profile();
+    s.predicted_us = static_cast<double>(s.predicted_cycles) * 1e6 / cost.cpu_hz;
+    s.desktop_omega_q16 = e.omega;
+    s.desktop_v_q16 = e.v;
+
+    buffer_.clear();
+    hil::encode_frame(f.sequence, f.width, f.height, f.data, f.bytes_per_line, buffer_);
+    std::string err;
+    const double t0 = wall_us();
+    if (!c_.send(buffer_, err)) {
+      r_.error = "sending frame " + std::to_string(f.sequence) + ": " + err;
+      return out;
+    }
+    hil::Message m;
+    if (!expect(c_, hil::Type::Answer, o_.answer_timeout_ms, m, r_)) return out;
+    s.round_trip_us = wall_us() - t0;
+    const hil::Answer& a = m.answer;
+    if (a.sequence != f.sequence) {
+      r_.error = "the answer to frame " + std::to_string(f.sequence) + " is for frame " + std::to_string(a.sequence);
+      return out;
+    }
+    if (a.status == hil::AnswerStatus::OverBudget) {
+      r_.error = "frame " + std::to_string(f.sequence) + " took the robot more than its frame budget of " +
+                 std::to_string(r_.robot.frame_budget_ms) + " ms (korevo-robot hil --frame-budget-ms); it was abandoned";
+      return out;
+    }
+    out.ok = a.status == hil::AnswerStatus::Ok;
+    out.omega = a.omega_q16;
+    out.v = a.v_q16;
+    // Robot time: what the robot measured (the loop and the motors as profiled, by the controller).
+    out.readout_cycles = static_cast<std::int64_t>(static_cast<double>(a.readout_ns) * cost.cpu_hz / 1e9);
+    out.program_cycles = static_cast<std::int64_t>(static_cast<double>(a.program_ns) * cost.cpu_hz / 1e9);
+    s.omega_q16 = a.omega_q16;
+    s.v_q16 = a.v_q16;
+    s.readout_ns = a.readout_ns;
+    s.program_ns = a.program_ns;
+    s.measured_us = static_cast<double>(a.readout_ns + a.program_ns) / 1000.0;
+    s.identical = out.ok == e.ok && a.omega_q16 == e.omega && a.v_q16 == e.v;
+    s.cycles_equal = a.cycles == e.cycles;
+    r_.steps.push_back(s);
+    return out;
+  }
+
+  const CostProfile& profile() const override { return interp_.profile(); }
+
+ private:
+  hil::Connection& c_;
+  Interpreter& interp_;
+  hal::Clock& clock_;
+  const HilOptions& o_;
+  HilReport& r_;
+  std::vector<std::uint8_t> buffer_;
+};
+
 }  // namespace
 
 HilReport run_hil(hil::Connection& c, Simulation& sim, const Program& program, Interpreter& interp,
-                  const RobotModel& robot, const DriveLimits& limits, const HilOptions& o) {
+                  const HilOptions& o) {
   HilReport r;
   std::vector<std::uint8_t> out;
   std::string err;
+  const RobotModel& robot = sim.robot();
   hil::Hello hello{static_cast<std::uint16_t>(robot.camera.width), static_cast<std::uint16_t>(robot.camera.height),
                    static_cast<std::uint16_t>(o.repeats), format_expression(program), {}};
   if (c.auth()) hello.nonce = c.auth()->own_nonce();
@@ -53,61 +130,15 @@ HilReport run_hil(hil::Connection& c, Simulation& sim, const Program& program, I
   r.robot = m.ready;
   if (c.auth()) c.auth()->set_peer_nonce(m.ready.nonce);
 
+  // The robot's own loop, with the robot as its evaluator.
   hal::SimulatedBoard board(sim, camera_timing(robot));
-  const CostProfile& cost = interp.profile();
-  const std::int64_t frame_timeout_us = controller::ControllerConfig{}.frame_timeout_us;  // the robot loop's
+  RobotEvaluator remote(c, interp, board, o, r);
+  controller::ControllerConfig cc;
+  cc.limits = robot.limits;
+  controller::Controller loop(board.board(), remote, cc);
   while (!sim.finished()) {
-    hal::Frame f;
-    const hal::CameraStatus cs = board.next_frame(board.now_us() + frame_timeout_us, f);
-    if (cs != hal::CameraStatus::Ok) {
-      board.stop();
-      continue;
-    }
-    HilStep s;
-    s.sequence = f.sequence;
-    s.start_us = board.now_us();
-    interp.set_image(f.data, f.width, f.height, f.bytes_per_line);
-    const EvalResult e = interp.run(program, &s.counts.ops);
-    s.counts.readout_calls = 1;
-    s.counts.readout_pixels = std::int64_t{f.width} * f.height;
-    s.predicted_cycles = interp.image_cycles() + e.cycles;
-    s.predicted_us = static_cast<double>(s.predicted_cycles) * 1e6 / cost.cpu_hz;
-    s.desktop_omega_q16 = e.omega;
-    s.desktop_v_q16 = e.v;
-
-    out.clear();
-    hil::encode_frame(f.sequence, f.width, f.height, f.data, f.bytes_per_line, out);
-    const double t0 = wall_us();
-    if (!c.send(out, err)) return r.error = "sending frame " + std::to_string(f.sequence) + ": " + err, r;
-    if (!expect(c, hil::Type::Answer, o.answer_timeout_ms, m, r)) return r;
-    s.round_trip_us = wall_us() - t0;
-    const hil::Answer& a = m.answer;
-    if (a.sequence != f.sequence) {
-      r.error = "the answer to frame " + std::to_string(f.sequence) + " is for frame " + std::to_string(a.sequence);
-      return r;
-    }
-    if (a.status == hil::AnswerStatus::OverBudget) {
-      r.error = "frame " + std::to_string(f.sequence) + " took the robot more than its frame budget of " +
-                std::to_string(r.robot.frame_budget_ms) + " ms (korevo-robot hil --frame-budget-ms); it was abandoned";
-      return r;
-    }
-    const bool ok = a.status == hil::AnswerStatus::Ok;
-    s.omega_q16 = a.omega_q16;
-    s.v_q16 = a.v_q16;
-    s.readout_ns = a.readout_ns;
-    s.program_ns = a.program_ns;
-    s.measured_us = static_cast<double>(a.readout_ns + a.program_ns) / 1000.0;
-    s.identical = ok == e.ok && a.omega_q16 == e.omega && a.v_q16 == e.v;
-    s.cycles_equal = a.cycles == e.cycles;
-    r.steps.push_back(s);
-
-    // Robot time: what the robot measured, then the loop and the motors as profiled.
-    const std::int64_t measured_cycles =
-        static_cast<std::int64_t>(static_cast<double>(a.readout_ns + a.program_ns) * cost.cpu_hz / 1e9);
-    board.elapse(measured_cycles + cost.loop_overhead_cycles, cost.cpu_hz);
-    const DriveCommand cmd = ok ? drive_command(a.omega_q16, a.v_q16, limits) : DriveCommand{};
-    board.set_wheel_speeds(cmd.left, cmd.right);
-    board.elapse(std::int64_t{cost.motor_command_us} * cost.cpu_hz / 1'000'000, cost.cpu_hz);
+    loop.step(program);
+    if (!r.error.empty()) return r;
   }
   out.clear();
   hil::encode_bye(out);

@@ -34,12 +34,13 @@ hal::SimulatedCameraTiming camera_timing(const RobotModel& robot) {
   return timing;
 }
 
-RunResult run_program(Simulation& sim, const Program& program, Interpreter& interpreter, const RobotModel& robot,
-                      const DriveLimits& limits, std::vector<controller::StepReport>* steps) {
-  hal::SimulatedBoard board(sim, camera_timing(robot));
+RunResult run_program(Simulation& sim, const Program& program, Interpreter& interpreter,
+                      std::vector<controller::StepReport>* steps) {
+  hal::SimulatedBoard board(sim, camera_timing(sim.robot()));
   controller::ControllerConfig cc;
-  cc.limits = limits;
-  controller::Controller loop(board.board(), interpreter, cc);
+  cc.limits = sim.robot().limits;
+  controller::LocalEvaluator local(interpreter);
+  controller::Controller loop(board.board(), local, cc);
   while (!sim.finished()) {
     const controller::StepReport r = loop.step(program);
     if (steps) steps->push_back(r);
@@ -47,9 +48,10 @@ RunResult run_program(Simulation& sim, const Program& program, Interpreter& inte
   return sim.result();
 }
 
-RunResult run_oracle(Simulation& sim, const LineIndex& index, const RobotModel& robot, const DriveLimits& limits,
-                     const OracleConfig& config) {
-  const std::vector<Vec2>& line = index.polyline();
+RunResult run_oracle(Simulation& sim, const OracleConfig& config) {
+  const RobotModel& robot = sim.robot();
+  const DriveLimits& limits = robot.limits;
+  const std::vector<Vec2>& line = sim.index().polyline();
   const int last = static_cast<int>(line.size()) - 1;
   const double v_max = std::min(limits.max_wheel_speed, limits.max_forward_speed) / 65536.0;
   const double b = robot.wheelbase_m;
@@ -112,26 +114,6 @@ RunResult run_oracle(Simulation& sim, const LineIndex& index, const RobotModel& 
     sim.command_wheels_mps(left, right);
   }
   return sim.result();
-}
-
-RunResult oracle_fitness(const Scenario& sn, ViewCamera& camera, const RobotModel& robot, const ViewSettings& view,
-                         const SimulationConfig& config, const DriveLimits& limits, std::unique_ptr<Simulation>* best) {
-  RunResult best_result;
-  bool first = true;
-  for (const double entry : {-1.0, 0.0, 0.25, 0.5, 0.75, 1.0})
-    for (const int direction : {1, -1}) {
-      auto sim = std::make_unique<Simulation>(sn.index, camera, robot, view, config, sn.start, sn.seed);
-      OracleConfig oc;
-      oc.entry = entry;
-      oc.first_direction = direction;
-      const RunResult r = run_oracle(*sim, sn.index, robot, limits, oc);
-      if (first || r.visited > best_result.visited) {
-        best_result = r;
-        if (best) *best = std::move(sim);
-      }
-      first = false;
-    }
-  return best_result;
 }
 
 }  // namespace korevo::desktop

@@ -47,6 +47,7 @@ RobotModel robot_model(const config::RobotDescription& r) {
   m.camera.hfov_deg = r.camera.hfov_deg;
   m.fps = r.camera.fps;
   m.camera_latency_s = r.camera.latency_ms / 1000;
+  m.limits = r.drive_limits();
   return m;
 }
 

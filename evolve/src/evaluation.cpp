@@ -4,7 +4,6 @@
 #include <exception>
 #include <thread>
 
-#include "korevo/desktop/cameras.hpp"
 
 namespace korevo::evolve {
 
@@ -16,11 +15,9 @@ constexpr double kMinOracle = 0.05;  // an oracle share over a line the oracle h
 int line_epoch(const EvolutionConfig& c, int generation) { return generation / std::max(1, c.lines_every); }
 
 GenerationWork make_generation_work(const EvolutionConfig& c, const config::RobotSetup& setup, int generation) {
-  const desktop::RobotModel robot = desktop::robot_model(setup.robot);
-  GenerationWork w;
-  w.generation = generation;
   const bool validation = generation < 0;
   const int stage_generation = validation ? -1 - generation : generation;
+  GenerationWork w{generation, generation_twin(c, setup.robot, stage_generation), {}, {}, {}};
   const std::uint64_t seed =
       validation ? desktop::domain_seed(desktop::LineDomain::Validation, c.seed)
                  : desktop::domain_seed(desktop::LineDomain::Training,
@@ -28,25 +25,17 @@ GenerationWork make_generation_work(const EvolutionConfig& c, const config::Robo
                                                     static_cast<std::uint64_t>(line_epoch(c, generation)))
                                             .next());
   const int runs = validation ? c.validation_lines : c.runs;
-  for (int k = 0; k < runs; ++k) w.scenarios.push_back(desktop::make_scenario(seed, k, c.world));
-  w.view = stage_view(c, stage_generation);
-  if (c.camera == "planar")
-    for (const desktop::Scenario& s : w.scenarios)
-      w.shared_cameras.push_back(desktop::make_view_camera("planar", s.world, robot.camera));
-  if (c.fitness.oracle_share) {
-    const DriveLimits limits = setup.robot.drive_limits();
-    for (const desktop::Scenario& s : w.scenarios) {
-      auto camera = desktop::make_view_camera("planar", s.world, robot.camera);
-      w.oracle.push_back(desktop::oracle_fitness(s, *camera, robot, w.view, c.simulation, limits).fitness);
-    }
-  }
+  for (int k = 0; k < runs; ++k) w.scenarios.push_back(w.twin.scenario(seed, k));
+  const desktop::Twin planar = w.twin.with_camera(desktop::kPlanarCamera);
+  if (w.twin.camera_name() == desktop::kPlanarCamera)
+    for (const desktop::Scenario& s : w.scenarios) w.shared_cameras.push_back(planar.camera(s.world));
+  if (c.fitness.oracle_share)
+    for (const desktop::Scenario& s : w.scenarios) w.oracle.push_back(planar.oracle(s, *planar.camera(s.world)).fitness);
   return w;
 }
 
 Worker::Worker(const EvolutionConfig& config, const config::RobotSetup& setup)
     : config_(config),
-      robot_(desktop::robot_model(setup.robot)),
-      limits_(setup.robot.drive_limits()),
       interpreter_(std::make_unique<Interpreter>(setup.profile)) {}
 
 Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) {
@@ -59,7 +48,7 @@ Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) 
     if (work.shared_cameras.empty() && cameras_generation_ != work.generation) {
       own_cameras_.clear();
       for (const desktop::Scenario& s : work.scenarios)
-        own_cameras_.push_back(desktop::make_view_camera(config_.camera, s.world, robot_.camera));
+        own_cameras_.push_back(work.twin.camera(s.world));
       cameras_generation_ = work.generation;
     }
     const FitnessWeights& w = config_.fitness;
@@ -68,8 +57,8 @@ Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) 
     for (std::size_t k = 0; k < work.scenarios.size(); ++k) {
       const desktop::Scenario& s = work.scenarios[k];
       desktop::ViewCamera& camera = work.shared_cameras.empty() ? *own_cameras_[k] : *work.shared_cameras[k];
-      desktop::Simulation sim(s.index, camera, robot_, work.view, config_.simulation, s.start, s.seed);
-      const desktop::RunResult r = desktop::run_program(sim, program, *interpreter_, robot_, limits_);
+      desktop::Simulation sim = work.twin.new_simulation(s, camera);
+      const desktop::RunResult r = desktop::run_program(sim, program, *interpreter_);
       const double near = r.seconds > 0 ? r.time_near_s / r.seconds : 0;
       double score = w.visited * r.fitness + w.near * near + w.collinearity * r.collinearity * near;
       // A share of what the line allows: a hard line weighs as much as an easy one.

@@ -39,8 +39,8 @@ desktop::Stage stage_of(const EvolutionConfig& c, int g) {
   return g >= c.fog_from ? desktop::Stage::BlackFog : desktop::Stage::Black;
 }
 
-desktop::ViewSettings stage_view(const EvolutionConfig& c, int g) {
-  return desktop::stage_view(c.world, stage_of(c, g));
+desktop::Twin generation_twin(const EvolutionConfig& c, const config::RobotDescription& robot, int g) {
+  return desktop::Twin(robot, c.world, stage_of(c, g), c.simulation, c.camera);
 }
 
 namespace {

@@ -130,7 +130,8 @@ bool measure_timing(const CostProfile& profile, const TimingOptions& o, hal::Kor
     ReadyCamera camera(yuv, w, h);
     IdleMotors idle;
     WallClock clock;
-    controller::Controller loop(hal::Board{camera, idle, clock}, *interp, controller::ControllerConfig{});
+    controller::LocalEvaluator local(*interp);
+    controller::Controller loop(hal::Board{camera, idle, clock}, local, controller::ControllerConfig{});
     const std::string text = "(ROOT (MMEAN IMAGE) 0)";
     LoadError le;
     parse_expression(text, *program, le);

@@ -345,7 +345,8 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
   controller::ControllerConfig cc;
   cc.limits = rd.drive_limits();
   cc.frame_timeout_us = opt.watchdog_us * 3 / 4;  // a silent camera is a fault before the watchdog's deadline
-  controller::Controller loop(hal::Board{camera, guarded, clock}, *interpreter, cc);
+  controller::LocalEvaluator local(*interpreter);
+  controller::Controller loop(hal::Board{camera, guarded, clock}, local, cc);
   const std::int64_t start_us = clock.now_us();
   const std::int64_t end_us = opt.seconds > 0 ? start_us + static_cast<std::int64_t>(opt.seconds * 1e6) : INT64_MAX;
   const std::int64_t error_check_us = 1'000'000;

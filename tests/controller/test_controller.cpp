@@ -26,12 +26,14 @@ struct Rig {
     p.motor_command_us = 1000;
     interp = std::make_unique<Interpreter>(p);
     cfg.limits = {kOne / 10, kOne * 3 / 10, 6 * kOne, kOne * 3 / 10};
-    ctl = std::make_unique<Controller>(hal::Board{*camera, motors, clock}, *interp, cfg);
+    local = std::make_unique<controller::LocalEvaluator>(*interp);
+    ctl = std::make_unique<Controller>(hal::Board{*camera, motors, clock}, *local, cfg);
   }
   test::ManualClock clock;
   std::unique_ptr<test::PeriodicCamera> camera;
   test::RecordingMotors motors;
   std::unique_ptr<Interpreter> interp;
+  std::unique_ptr<controller::LocalEvaluator> local;
   controller::ControllerConfig cfg;
   std::unique_ptr<Controller> ctl;
 };
@@ -109,10 +111,54 @@ TEST(Controller, RefusesFramesItCannotRead) {
   test::PeriodicCamera short_frames(clock, std::vector<std::uint8_t>(100, 0), 160, 120, 33'333);
   test::RecordingMotors motors;
   Interpreter interp(test::counting_profile());
-  Controller ctl(hal::Board{short_frames, motors, clock}, interp, {});
+  controller::LocalEvaluator local(interp);
+  Controller ctl(hal::Board{short_frames, motors, clock}, local, {});
   EXPECT_EQ(ctl.step(*test::program("(ROOT 0 0.2)")).status, StepStatus::BadFrame);
   EXPECT_EQ(motors.stops, 1);
   EXPECT_EQ(motors.commands, 0);
+}
+
+// The evaluation seam (as HIL uses it): the step charges the cycles the
+// evaluator reports, not the profile's, and drives by its outputs.
+class FixedEvaluator final : public controller::FrameEvaluator {
+ public:
+  explicit FixedEvaluator(const CostProfile& p) : profile_(p) {}
+  controller::FrameOutputs evaluate(const Program&, const hal::Frame& f) override {
+    last_sequence = f.sequence;
+    controller::FrameOutputs o;
+    o.ok = ok;
+    o.omega = kOne / 2;
+    o.v = kOne / 10;
+    o.readout_cycles = 400'000;    // 1 ms at 400 MHz
+    o.program_cycles = 4'000'000;  // 10 ms
+    return o;
+  }
+  const CostProfile& profile() const override { return profile_; }
+  bool ok = true;
+  std::uint32_t last_sequence = 0;
+
+ private:
+  CostProfile profile_;
+};
+
+TEST(Controller, ChargesWhatItsEvaluatorMeasured) {
+  Rig rig;
+  CostProfile p = rig.interp->profile();
+  FixedEvaluator remote(p);
+  Controller ctl(hal::Board{*rig.camera, rig.motors, rig.clock}, remote, rig.cfg);
+  const auto program = test::program("(ROOT 0 0)");  // the seam's outputs win over the program's
+  const controller::StepReport r = ctl.step(*program);
+  ASSERT_EQ(r.status, StepStatus::Ok);
+  EXPECT_EQ(remote.last_sequence, r.sequence);
+  EXPECT_EQ(r.program_cycles, 4'000'000);
+  // 1 ms read-out + 10 ms evaluation + 10 us loop overhead (4000 cycles) + 1 ms motor command.
+  EXPECT_EQ(r.end_us - r.start_us, 1'000 + 10'000 + 10 + 1'000);
+  const DriveCommand want = drive_command(kOne / 2, kOne / 10, rig.cfg.limits);
+  EXPECT_EQ(r.command.left, want.left);
+  EXPECT_EQ(r.command.right, want.right);
+  remote.ok = false;  // a failed remote evaluation stops the motors like a local one
+  EXPECT_EQ(ctl.step(*program).status, StepStatus::EvalFailed);
+  EXPECT_GE(rig.motors.stops, 1);
 }
 
 }  // namespace

@@ -113,7 +113,8 @@ TEST(SimulatedBoard, TheControllerLoopRunsOnIt) {
   auto interp = std::make_unique<Interpreter>(test::counting_profile());
   controller::ControllerConfig cc;
   cc.limits = DriveLimits{fixed_from_int(1) / 10, fixed_from_int(1), fixed_from_int(5), fixed_from_int(1)};
-  controller::Controller loop(board.board(), *interp, cc);
+  controller::LocalEvaluator local(*interp);
+  controller::Controller loop(board.board(), local, cc);
   const auto program = test::program("(ROOT 0.5 0.25)");
   std::uint32_t last = 0;
   for (int k = 0; k < 20; ++k) {

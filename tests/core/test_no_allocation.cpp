@@ -43,7 +43,8 @@ TEST(NoAllocation, ControllerStepsMakeNoHeapAllocation) {
   test::PeriodicCamera camera(clock, test::yuv_from_gray(test::line_image(rng, 160, 120), 160, 120), 160, 120, 33'333);
   test::RecordingMotors motors;
   auto interp = std::make_unique<Interpreter>(test::counting_profile());
-  controller::Controller ctl(hal::Board{camera, motors, clock}, *interp, {});
+  controller::LocalEvaluator local(*interp);
+  controller::Controller ctl(hal::Board{camera, motors, clock}, local, {});
   std::vector<std::unique_ptr<Program>> programs;
   for (const std::string& e : test::every_signature_programs()) programs.push_back(test::program(e));
   const long before = test::allocations();

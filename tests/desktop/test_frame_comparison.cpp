@@ -6,7 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "korevo/core/random.hpp"
-#include "korevo/desktop/cameras.hpp"
+#include "korevo/desktop/planar_camera.hpp"
 #include "korevo/desktop/frame_comparison.hpp"
 #include "korevo/desktop/run.hpp"
 
@@ -16,7 +16,7 @@ namespace {
 TEST(FrameComparison, RecoversAKnownOffsetNoiseAndBlur) {
   const Scenario sn = make_scenario(2, 0);
   CameraGeometry geometry;
-  auto camera = make_view_camera("planar", sn.world, geometry);
+  auto camera = std::make_unique<PlanarCamera>(sn.world, geometry);
   ViewSettings view;
   view.background_gray = 0;
   const std::vector<GrayImage> twin = render_line_views(sn.world, *camera, view, 20, 5);

@@ -13,6 +13,7 @@
 #include "korevo/desktop/assessment.hpp"
 #include "korevo/desktop/planar_camera.hpp"
 #include "korevo/desktop/run.hpp"
+#include "korevo/desktop/twin.hpp"
 #include "korevo/hal/simulated_board.hpp"
 
 namespace korevo::desktop {
@@ -46,14 +47,15 @@ struct Outcome {
 
 Outcome run_reference(std::uint64_t seed, int run, bool noise) {
   const Fixture& s = fixture();
-  const Scenario sn = make_scenario(seed, run);
-  PlanarCamera camera(sn.world, s.model.camera);
   SimulationConfig c;
   c.record_trajectory = true;
   c.noise.enabled = noise;
-  Simulation sim(sn.index, camera, s.model, {}, c, sn.start, sn.seed);
+  const Twin twin(s.robot.robot, WorldConfig{}, Stage::Gray, c);
+  const Scenario sn = twin.scenario(seed, run);
+  auto camera = twin.camera(sn.world);
+  Simulation sim = twin.new_simulation(sn, *camera);
   auto interp = std::make_unique<Interpreter>(s.robot.profile);
-  const RunResult r = run_program(sim, s.reference, *interp, s.model, s.robot.robot.drive_limits());
+  const RunResult r = run_program(sim, s.reference, *interp);
   return {r, sim.trajectory()};
 }
 
@@ -92,7 +94,7 @@ TEST(Runs, ReferenceControllerReachesEightyPercentOfTheOracleInEveryStage) {
   c.scenarios = {ScenarioKind::Paper};
   c.transfer = false;
   c.probe_lines = 3;
-  const Assessment a = assess(s.reference, s.robot.profile, s.model, s.robot.robot.drive_limits(), WorldConfig{}, c);
+  const Assessment a = assess(s.reference, s.robot.profile, Twin(s.robot.robot, WorldConfig{}), c);
   std::printf("%s", format_assessment(a, c).c_str());
   ASSERT_EQ(a.stages.size(), 3u);
   for (const StageResult& r : a.stages) {
@@ -115,7 +117,7 @@ TEST(Runs, GoingStraightScoresAsFigureSevensAndIsFlagged) {
   c.scenarios = {ScenarioKind::Paper};
   c.transfer = false;
   c.probe_lines = 3;
-  const Assessment a = assess(straight, s.robot.profile, s.model, s.robot.robot.drive_limits(), WorldConfig{}, c);
+  const Assessment a = assess(straight, s.robot.profile, Twin(s.robot.robot, WorldConfig{}), c);
   // The paper scenario is calibrated on figure 7: going straight scores
   // between 0.15 and 0.45 (the paper's scored 0.40 on its three lines).
   EXPECT_GE(a.stages[0].fitness, 0.15);
@@ -124,22 +126,24 @@ TEST(Runs, GoingStraightScoresAsFigureSevensAndIsFlagged) {
   EXPECT_EQ(a.omega_response, 0.0);
   c.lines = 2;
   // A program that reads the image but never steers by it is flagged too.
-  EXPECT_FALSE(assess(blind, s.robot.profile, s.model, s.robot.robot.drive_limits(), WorldConfig{}, c).omega_responds);
+  EXPECT_FALSE(assess(blind, s.robot.profile, Twin(s.robot.robot, WorldConfig{}), c).omega_responds);
 }
 
 TEST(Runs, ASimulatedStepAllocatesNothing) {
   const Fixture& s = fixture();
-  const Scenario sn = make_scenario(3, 0);
-  PlanarCamera camera(sn.world, s.model.camera);
   SimulationConfig c;
   c.noise.enabled = true;  // the noisy paths too
-  Simulation sim(sn.index, camera, s.model, {}, c, sn.start, sn.seed);
+  const Twin twin(s.robot.robot, WorldConfig{}, Stage::Gray, c);
+  const Scenario sn = twin.scenario(3, 0);
+  auto camera = twin.camera(sn.world);
+  Simulation sim = twin.new_simulation(sn, *camera);
   auto interp = std::make_unique<Interpreter>(s.robot.profile);
   hal::SimulatedCameraTiming timing;
   hal::SimulatedBoard board(sim, timing);
   controller::ControllerConfig cc;
-  cc.limits = s.robot.robot.drive_limits();
-  controller::Controller loop(board.board(), *interp, cc);
+  cc.limits = twin.robot().limits;
+  controller::LocalEvaluator local(*interp);
+  controller::Controller loop(board.board(), local, cc);
   loop.step(s.reference);
   const long before = test::allocations();
   for (int k = 0; k < 300; ++k) ASSERT_EQ(loop.step(s.reference).status, controller::StepStatus::Ok);

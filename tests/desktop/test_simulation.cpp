@@ -87,7 +87,7 @@ class FlatCamera final : public ViewCamera {
 
 // An ideal robot: wheels follow their set points at once.
 RobotModel ideal_robot() {
-  RobotModel r;
+  RobotModel r = robot_model(config::RobotDescription{});
   r.motors.lag_s = 0;
   r.motors.acceleration_mps2 = 1e9;
   r.motors.latency_s = 0;
@@ -196,7 +196,7 @@ TEST(Noise, DeterministicFromTheSeedAndOffByDefault) {
     SimulationConfig c;
     c.seconds = 3;
     c.noise.enabled = noise;
-    Simulation sim(index, camera, RobotModel{}, {}, c, Pose{-1, 0, 0}, seed);
+    Simulation sim(index, camera, robot_model(config::RobotDescription{}), {}, c, Pose{-1, 0, 0}, seed);
     sim.command_wheels_mps(0.2, 0.2);
     sim.advance_to(sim.end_ns());
     return sim.pose();
@@ -219,7 +219,7 @@ TEST(Noise, CameraNoiseIsPerFrameAndBounded) {
   c.noise.enabled = true;
   ViewSettings view;
   view.camera_noise_sd = 2.0;
-  Simulation sim(index, camera, RobotModel{}, view, c, Pose{}, 9);
+  Simulation sim(index, camera, robot_model(config::RobotDescription{}), view, c, Pose{}, 9);
   const std::size_t bytes = yuv420_bytes(160, 120, 160);
   std::vector<std::uint8_t> f0(bytes), f1(bytes), f0_again(bytes);
   sim.capture(0);

@@ -49,11 +49,11 @@ TEST(EvolutionConfig, StagesSwitchAtFifteenAndThirty) {
   EXPECT_STREQ(desktop::stage_name(stage_of(c, 15)), "black");
   EXPECT_STREQ(desktop::stage_name(stage_of(c, 29)), "black");
   EXPECT_STREQ(desktop::stage_name(stage_of(c, 30)), "black+fog");
-  EXPECT_EQ(stage_view(c, 14).background_gray, w.background_gray_medium);
-  EXPECT_EQ(stage_view(c, 15).background_gray, w.background_gray_black);
-  EXPECT_FALSE(stage_view(c, 29).fog);
-  EXPECT_TRUE(stage_view(c, 30).fog);
-  EXPECT_EQ(stage_view(c, 30).fog_end_m, w.fog_end_m);
+  EXPECT_EQ(generation_twin(c, {}, 14).view().background_gray, w.background_gray_medium);
+  EXPECT_EQ(generation_twin(c, {}, 15).view().background_gray, w.background_gray_black);
+  EXPECT_FALSE(generation_twin(c, {}, 29).view().fog);
+  EXPECT_TRUE(generation_twin(c, {}, 30).view().fog);
+  EXPECT_EQ(generation_twin(c, {}, 30).view().fog_end_m, w.fog_end_m);
 }
 
 TEST(EvolutionConfig, ChildrenCountIsAParameter) {

@@ -26,7 +26,7 @@ class TextEvaluator final : public Evaluator {
       const std::string text = format_expression(*p);
       asked.push_back(text);
       const double f = static_cast<double>(std::hash<std::string>{}(text) % 1000) / 1000.0;
-      out.push_back({f, f, {}});
+      out.push_back({f, f, {}, {}});
     }
   }
   std::string describe() const override { return "text"; }

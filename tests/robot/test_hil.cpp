@@ -15,7 +15,7 @@
 
 #include "hil_server.hpp"
 #include "korevo/core/program_text.hpp"
-#include "korevo/desktop/cameras.hpp"
+#include "korevo/desktop/twin.hpp"
 #include "korevo/desktop/hil_run.hpp"
 #include "korevo/desktop/run.hpp"
 #include "robot_run.hpp"
@@ -86,17 +86,17 @@ struct HilTest : ::testing::Test {
   }
   // A closed-loop run of the reference controller for `seconds` of robot time.
   desktop::HilReport closed_loop(hil::Connection& c, double seconds = 1) {
-    const desktop::RobotModel robot = desktop::robot_model(setup.robot);
-    const desktop::Scenario sn = desktop::make_scenario(3, 0);
-    auto camera = desktop::make_view_camera("planar", sn.world, robot.camera);
     desktop::SimulationConfig sc;
     sc.seconds = seconds;
-    desktop::Simulation sim(sn.index, *camera, robot, desktop::ViewSettings{}, sc, sn.start, sn.seed);
+    const desktop::Twin twin(setup.robot, desktop::WorldConfig{}, desktop::Stage::Gray, sc);
+    const desktop::Scenario sn = twin.scenario(3, 0);
+    auto camera = twin.camera(sn.world);
+    desktop::Simulation sim = twin.new_simulation(sn, *camera);
     Program program;
     LoadError le;
     EXPECT_TRUE(load_program_file(std::string(KOREVO_SOURCE_DIR) + "/examples/reference-line-follower.kvp", program, le));
     auto interp = std::make_unique<Interpreter>(setup.profile);
-    return desktop::run_hil(c, sim, program, *interp, robot, setup.robot.drive_limits(), {});
+    return desktop::run_hil(c, sim, program, *interp, {});
   }
   static hil::SharedKey key_of(std::uint8_t fill) {
     hil::SharedKey k;
@@ -114,17 +114,17 @@ struct HilTest : ::testing::Test {
 TEST_F(HilTest, AWholeClosedLoopRunAgreesBitForBit) {
   serve();
   hil::Connection c = connect();
-  const desktop::RobotModel robot = desktop::robot_model(setup.robot);
-  const desktop::Scenario sn = desktop::make_scenario(3, 0);
-  auto camera = desktop::make_view_camera("planar", sn.world, robot.camera);
   desktop::SimulationConfig sc;
   sc.seconds = 2;
-  desktop::Simulation sim(sn.index, *camera, robot, desktop::ViewSettings{}, sc, sn.start, sn.seed);
+  const desktop::Twin twin(setup.robot, desktop::WorldConfig{}, desktop::Stage::Gray, sc);
+  const desktop::Scenario sn = twin.scenario(3, 0);
+  auto camera = twin.camera(sn.world);
+  desktop::Simulation sim = twin.new_simulation(sn, *camera);
   Program program;
   LoadError le;
   ASSERT_TRUE(load_program_file(std::string(KOREVO_SOURCE_DIR) + "/examples/reference-line-follower.kvp", program, le));
   auto interp = std::make_unique<Interpreter>(setup.profile);
-  const desktop::HilReport r = desktop::run_hil(c, sim, program, *interp, robot, setup.robot.drive_limits(), {});
+  const desktop::HilReport r = desktop::run_hil(c, sim, program, *interp, {});
   ASSERT_TRUE(r.completed) << r.error;
   server.join();
   EXPECT_TRUE(served.completed) << served.ended_by;
@@ -241,18 +241,17 @@ TEST_F(HilTest, ALostRobotEndsTheDesktopsRunWithAReason) {
     c.receive(m, 5000, e);  // the first frame, never answered
   });
   hil::Connection c = connect();
-  const desktop::RobotModel robot = desktop::robot_model(setup.robot);
-  const desktop::Scenario sn = desktop::make_scenario(3, 0);
-  auto camera = desktop::make_view_camera("planar", sn.world, robot.camera);
-  desktop::Simulation sim(sn.index, *camera, robot, desktop::ViewSettings{}, desktop::SimulationConfig{}, sn.start,
-                          sn.seed);
+  const desktop::Twin twin(setup.robot, desktop::WorldConfig{});
+  const desktop::Scenario sn = twin.scenario(3, 0);
+  auto camera = twin.camera(sn.world);
+  desktop::Simulation sim = twin.new_simulation(sn, *camera);
   Program program;
   LoadError le;
   ASSERT_TRUE(parse_expression("(ROOT 0 0)", program, le));
   auto interp = std::make_unique<Interpreter>(setup.profile);
   desktop::HilOptions o;
   o.answer_timeout_ms = 3000;
-  const desktop::HilReport r = desktop::run_hil(c, sim, program, *interp, robot, setup.robot.drive_limits(), o);
+  const desktop::HilReport r = desktop::run_hil(c, sim, program, *interp, o);
   EXPECT_FALSE(r.completed);
   EXPECT_NE(r.error.find("waiting for Answer"), std::string::npos) << r.error;
   EXPECT_TRUE(r.steps.empty());

@@ -41,7 +41,8 @@ void add_assess_command(CLI::App& app) {
     const config::RobotSetup setup = load_setup_or_throw(o->config, o->profile);
     WorldOptions world_options;
     world_options.file = o->world;
-    const desktop::WorldConfig world = world_options.load();
+    const desktop::Twin twin = world_options.twin(setup.robot);
+    const desktop::WorldConfig& world = twin.world();
     Program program;
     load_program_or_throw(o->program, program);
     warn_world_provenance(o->program, world);
@@ -49,8 +50,7 @@ void add_assess_command(CLI::App& app) {
     c.transfer = !o->no_transfer;
     if (o->scenario == "paper") c.scenarios = {desktop::ScenarioKind::Paper};
     else if (o->scenario == "search") c.scenarios = {desktop::ScenarioKind::Search};
-    const desktop::Assessment r = desktop::assess(program, setup.profile, desktop::robot_model(setup.robot),
-                                                  setup.robot.drive_limits(), world, c);
+    const desktop::Assessment r = desktop::assess(program, setup.profile, twin, c);
     const std::string text = "program " + o->program + ", world " + desktop::world_hash(world) + "\n" +
                              desktop::format_assessment(r, c);
     std::fputs(text.c_str(), stdout);

@@ -63,8 +63,11 @@ void write_checked_or_throw(const std::string& path, const std::string& text,
   if (ec) throw CommandError(path + ": " + ec.message());
 }
 
-void WorldOptions::declare(CLI::App* cmd, const char* default_background) {
+void WorldOptions::declare(CLI::App* cmd, const char* default_background, bool camera_option) {
   background = default_background;
+  if (camera_option)
+    cmd->add_option("--camera", camera, "renderer: planar (ray-plane, fast) or osmesa (rasterised with OSMesa)")
+        ->check(CLI::IsMember({desktop::kPlanarCamera, desktop::kOsmesaCamera}))->capture_default_str();
   cmd->add_option("--world", file, "world file (configs/worlds/*.toml: floor, spots, line, scenario, fog, camera "
                                    "noise; default: the built-in paper world)");
   cmd->add_option("--scenario", scenario, "paper (the line begins at the robot) or search (the line lies on a ring "
@@ -94,6 +97,11 @@ void warn_world_provenance(const std::string& program_path, const desktop::World
   if (!p.world.empty() && p.world != here)
     std::fprintf(stderr, "warning: %s was evolved in another world (hash %s; this one is %s)\n",
                  program_path.c_str(), p.world.c_str(), here.c_str());
+}
+
+desktop::Twin WorldOptions::twin(const config::RobotDescription& robot,
+                                 const desktop::SimulationConfig& simulation) const {
+  return desktop::Twin(robot, load(), stage(), simulation, camera);
 }
 
 desktop::Stage WorldOptions::stage() const {

@@ -11,6 +11,7 @@
 #include "korevo/config/config.hpp"
 #include "korevo/controller/telemetry.hpp"
 #include "korevo/core/program.hpp"
+#include "korevo/desktop/twin.hpp"
 #include "korevo/desktop/world.hpp"
 
 namespace korevo::cli {
@@ -29,17 +30,22 @@ void write_file_or_throw(const std::string& path, const std::string& text);
 void write_checked_or_throw(const std::string& path, const std::string& text,
                             const std::function<bool(const std::string& file, std::string& why)>& check);
 
-// The world options every command that builds a world declares: the world
-// file, the scenario and the stage. The file wins over the built-in
-// defaults (configs/worlds/paper.toml), an option over the file.
+// The world options every command that builds a twin declares: the world
+// file, the scenario, the stage and (where the command offers a choice) the
+// camera. The file wins over the built-in defaults
+// (configs/worlds/paper.toml), an option over the file.
 struct WorldOptions {
   std::string file;                  // empty: the built-in defaults
   std::string scenario;              // empty: the file's
   std::string background = "gray";   // gray (first stage) or black
   bool fog = false;
-  void declare(CLI::App* cmd, const char* default_background = "gray");
+  std::string camera = desktop::kPlanarCamera;
+  // With `camera_option`, --camera too; otherwise the twin sees with the planar camera.
+  void declare(CLI::App* cmd, const char* default_background = "gray", bool camera_option = false);
   desktop::WorldConfig load() const;  // throws CommandError naming the file and key
   desktop::Stage stage() const;
+  // The twin of these options: the robot, the world and stage, `simulation`.
+  desktop::Twin twin(const config::RobotDescription& robot, const desktop::SimulationConfig& simulation = {}) const;
 };
 
 // Warns on stderr when the program's provenance names another world than

@@ -10,7 +10,6 @@
 
 #include "command_support.hpp"
 #include "commands.hpp"
-#include "korevo/desktop/cameras.hpp"
 #include "korevo/desktop/frame_comparison.hpp"
 #include "korevo/desktop/image_file.hpp"
 #include "korevo/desktop/run.hpp"
@@ -38,7 +37,8 @@ void add_compare_frames_command(CLI::App& app) {
       ->capture_default_str();
   cmd->callback([o] {
     const config::RobotSetup setup = load_setup_or_throw(o->config, "");
-    const desktop::RobotModel robot = desktop::robot_model(setup.robot);
+    const desktop::Twin twin = o->world.twin(setup.robot);
+    const desktop::RobotModel& robot = twin.robot();
     std::vector<std::string> names;
     std::error_code ec;
     for (const auto& e : std::filesystem::directory_iterator(o->dir, ec))
@@ -54,11 +54,10 @@ void add_compare_frames_command(CLI::App& app) {
       if (g.width < 3 || g.height < 3) throw CommandError(n + ": smaller than 3x3");
       captured.push_back(std::move(g));
     }
-    const desktop::Scenario sn = desktop::make_scenario(o->seed, 0, o->world.load());
-    const desktop::ViewSettings view = desktop::stage_view(sn.world.config, o->world.stage());
-    auto camera = desktop::make_view_camera("planar", sn.world, robot.camera);
+    const desktop::Scenario sn = twin.scenario(o->seed, 0);
+    auto camera = twin.camera(sn.world);
     const std::vector<desktop::GrayImage> rendered =
-        desktop::render_line_views(sn.world, *camera, view, o->frames, o->seed);
+        desktop::render_line_views(sn.world, *camera, twin.view(), o->frames, o->seed);
     const desktop::FrameComparison c = desktop::compare_frames(captured, rendered, sn.world.config);
     const desktop::FrameStats &a = c.robot, &b = c.twin;
     std::printf("%zu robot frames (%s), %d rendered (planar camera, seed %llu)\n", captured.size(), o->dir.c_str(),

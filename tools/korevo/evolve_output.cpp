@@ -9,7 +9,6 @@
 #include "korevo/config/provenance.hpp"
 #include "korevo/desktop/assessment.hpp"
 #include "korevo/core/program_text.hpp"
-#include "korevo/desktop/cameras.hpp"
 #include "korevo/desktop/run.hpp"
 #include "korevo/desktop/top_view.hpp"
 #include "plot.hpp"
@@ -109,20 +108,18 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
     std::fprintf(stderr, "korevo evolve: gnuplot failed, no plots: %s", output.c_str());
   // Figure 6: the best individual on three lines it never met.
   fs::create_directories(dir_ + "/paths");
-  const desktop::RobotModel robot = desktop::robot_model(setup_.robot);
   auto interpreter = std::make_unique<Interpreter>(setup_.profile);
-  const evolve::GenerationWork last = evolve::make_generation_work(config_, setup_, s.generation);
+  const desktop::Twin last = evolve::generation_twin(config_, setup_.robot, s.generation);
+  desktop::SimulationConfig with_path = config_.simulation;
+  with_path.record_trajectory = true;
+  const desktop::Twin twin = last.with_simulation(with_path);
   std::printf("the best individual on unseen lines:");
   for (int k = 0; k < 3; ++k) {
-    const desktop::Scenario sn = desktop::make_scenario(
-        desktop::domain_seed(desktop::LineDomain::Validation, Rng::derive(config_.seed, 0x0A5EE9).next()), k,
-        config_.world);
-    auto camera = desktop::make_view_camera(config_.camera, sn.world, robot.camera);
-    desktop::SimulationConfig sc = config_.simulation;
-    sc.record_trajectory = true;
-    desktop::Simulation sim(sn.index, *camera, robot, last.view, sc, sn.start, sn.seed);
-    const desktop::RunResult r =
-        desktop::run_program(sim, best_program, *interpreter, robot, setup_.robot.drive_limits());
+    const desktop::Scenario sn = twin.scenario(
+        desktop::domain_seed(desktop::LineDomain::Validation, Rng::derive(config_.seed, 0x0A5EE9).next()), k);
+    auto camera = twin.camera(sn.world);
+    desktop::Simulation sim = twin.new_simulation(sn, *camera);
+    const desktop::RunResult r = desktop::run_program(sim, best_program, *interpreter);
     std::printf(" %.3f", r.fitness);
     if (!desktop::save_top_view(dir_ + "/paths/line-" + std::to_string(k + 1) + ".png", sn.world, sim.visited(),
                                 sim.trajectory(), sn.start, 100, err))
@@ -135,7 +132,7 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
     ac.transfer = false;
     ac.lines = assess_lines;
     const desktop::Assessment a =
-        desktop::assess(best_program, setup_.profile, robot, setup_.robot.drive_limits(), config_.world, ac);
+        desktop::assess(best_program, setup_.profile, last, ac);
     const std::string text = "program best.kvp, world " + meta_.world_hash + "\n" + desktop::format_assessment(a, ac);
     std::fputs(text.c_str(), stdout);
     if (!config::write_file_atomically(dir_ + "/assessment.txt", text, err)) throw CommandError(err);

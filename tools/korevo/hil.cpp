@@ -14,7 +14,6 @@
 #include "korevo/config/config.hpp"
 #include "korevo/core/program_text.hpp"
 #include "korevo/desktop/calibration_fit.hpp"
-#include "korevo/desktop/cameras.hpp"
 #include "korevo/desktop/hil_run.hpp"
 #include "korevo/desktop/run.hpp"
 #include "measured_profile.hpp"
@@ -32,7 +31,7 @@ double percentile(std::vector<double> v, double q) {
 
 void add_hil_command(CLI::App& app) {
   struct Options {
-    std::string robot, program, camera = "planar", config = config::kDefaultRobotPath, profile, out = "hil-out", fit, key;
+    std::string robot, program, config = config::kDefaultRobotPath, profile, out = "hil-out", fit, key;
     WorldOptions world;
     std::uint64_t seed = 1;
     double seconds = 20;
@@ -46,9 +45,7 @@ void add_hil_command(CLI::App& app) {
   cmd->add_option("program", o->program, "program file (.kvp)")->required();
   cmd->add_option("--seconds", o->seconds, "robot time of the run")->check(CLI::Range(0.1, 3600.0))->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the line and the start (run 1 of korevo simulate's)")->capture_default_str();
-  cmd->add_option("--camera", o->camera, "renderer: planar or osmesa")->check(CLI::IsMember({"planar", "osmesa"}))
-      ->capture_default_str();
-  o->world.declare(cmd, "black");
+  o->world.declare(cmd, "black", true);
   cmd->add_option("--repeats", o->repeats, "evaluations the robot times per frame (a coarse robot clock)")
       ->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--timeout-ms", o->timeout_ms, "longest wait for each answer")->check(CLI::Range(100, 600000))
@@ -61,9 +58,12 @@ void add_hil_command(CLI::App& app) {
   cmd->add_option("--fit-profile", o->fit, "refit the cost profile from the run's measurements and write it here");
   cmd->callback([o] {
     const config::RobotSetup setup = load_setup_or_throw(o->config, o->profile);
+    desktop::SimulationConfig sc;
+    sc.seconds = o->seconds;
+    const desktop::Twin twin = o->world.twin(setup.robot, sc);
     Program program;
     load_program_or_throw(o->program, program);
-    warn_world_provenance(o->program, o->world.load());
+    warn_world_provenance(o->program, twin.world());
     hil::Endpoint at;
     std::string err;
     if (!hil::parse_endpoint(o->robot, at, err)) throw CommandError("--robot: " + err);
@@ -71,14 +71,10 @@ void add_hil_command(CLI::App& app) {
     if (!o->key.empty() && !hil::load_shared_key(o->key, key, err)) throw CommandError("--key " + err);
     make_folder_or_throw(o->out);
 
-    const desktop::RobotModel robot = desktop::robot_model(setup.robot);
-    const desktop::WorldConfig world = o->world.load();
-    const desktop::Scenario sn = desktop::make_scenario(o->seed, 0, world);
-    const desktop::ViewSettings view = desktop::stage_view(world, o->world.stage());
-    std::unique_ptr<desktop::ViewCamera> camera = desktop::make_view_camera(o->camera, sn.world, robot.camera);
-    desktop::SimulationConfig sc;
-    sc.seconds = o->seconds;
-    desktop::Simulation sim(sn.index, *camera, robot, view, sc, sn.start, sn.seed);
+    const desktop::RobotModel& robot = twin.robot();
+    const desktop::Scenario sn = twin.scenario(o->seed, 0);
+    std::unique_ptr<desktop::ViewCamera> camera = twin.camera(sn.world);
+    desktop::Simulation sim = twin.new_simulation(sn, *camera);
     auto interp = std::make_unique<Interpreter>(setup.profile);
 
     hil::Connection link = hil::Connection::connect(at, 5000, err);
@@ -87,7 +83,7 @@ void add_hil_command(CLI::App& app) {
     desktop::HilOptions ho;
     ho.repeats = o->repeats;
     ho.answer_timeout_ms = o->timeout_ms;
-    const desktop::HilReport r = desktop::run_hil(link, sim, program, *interp, robot, setup.robot.drive_limits(), ho);
+    const desktop::HilReport r = desktop::run_hil(link, sim, program, *interp, ho);
     if (!r.robot.robot.empty())
       std::printf("robot: %s, clock resolution %u ns, profile at %d Hz\n", r.robot.robot.c_str(),
                   r.robot.clock_resolution_ns, r.robot.cpu_hz);

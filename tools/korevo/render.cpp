@@ -10,14 +10,13 @@
 #include "korevo/config/config.hpp"
 #include "korevo/core/yuv420.hpp"
 #include "korevo/desktop/image_file.hpp"
-#include "korevo/desktop/cameras.hpp"
 #include "korevo/desktop/run.hpp"
 
 namespace korevo::cli {
 
 void add_render_command(CLI::App& app) {
   struct Options {
-    std::string pose, camera = "planar", config = config::kDefaultRobotPath, out;
+    std::string pose, config = config::kDefaultRobotPath, out;
     std::uint64_t seed = 1;
     WorldOptions world;
   };
@@ -28,9 +27,7 @@ void add_render_command(CLI::App& app) {
                                      "counter-clockwise from east")->required();
   cmd->add_option("--seed", o->seed, "world seed (the world of korevo arena --seed and of korevo simulate --seed's "
                                      "first run)")->capture_default_str();
-  cmd->add_option("--camera", o->camera, "renderer: planar (ray-plane, fast) or osmesa (rasterised with OSMesa)")
-      ->check(CLI::IsMember({"planar", "osmesa"}))->capture_default_str();
-  o->world.declare(cmd);
+  o->world.declare(cmd, "gray", true);
   cmd->add_option("--config", o->config, "robot description (camera geometry)")->capture_default_str();
   cmd->add_option("--out", o->out, "output: .png or .pgm (Y plane), or .yuv (YUV420 frame)")->required();
   cmd->callback([o] {
@@ -44,20 +41,18 @@ void add_render_command(CLI::App& app) {
     config::RobotDescription robot;
     config::ConfigError cerr;
     if (!config::load_robot(o->config, robot, cerr)) throw CommandError(cerr.message);
-    const desktop::WorldConfig settings = o->world.load();
+    const desktop::Twin twin = o->world.twin(robot);
     // The world of `korevo arena --seed S` and of `korevo simulate --seed S`'s first run.
-    const desktop::World world = desktop::make_scenario(o->seed, 0, settings).world;
+    const desktop::World world = twin.scenario(o->seed, 0).world;
     const config::CameraDescription& cd = robot.camera;
-    const desktop::CameraGeometry geometry{cd.width, cd.height, cd.height_m, cd.tilt_deg, cd.hfov_deg, 0.0};
     std::unique_ptr<desktop::ViewCamera> camera;
     try {
-      camera = desktop::make_view_camera(o->camera, world, geometry);
+      camera = twin.camera(world);
     } catch (const std::exception& e) {
       throw CommandError(std::string("render: ") + e.what());
     }
-    const desktop::ViewSettings view = desktop::stage_view(settings, o->world.stage());
     std::vector<std::uint8_t> frame(yuv420_bytes(cd.width, cd.height, cd.width));
-    camera->render_yuv420(pose, view, frame.data());
+    camera->render_yuv420(pose, twin.view(), frame.data());
     if (o->out.size() > 4 && o->out.compare(o->out.size() - 4, 4, ".yuv") == 0) {
       std::ofstream f(o->out, std::ios::binary);
       f.write(reinterpret_cast<const char*>(frame.data()), static_cast<std::streamsize>(frame.size()));

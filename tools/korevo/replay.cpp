@@ -15,7 +15,6 @@
 #include "korevo/config/config.hpp"
 #include "korevo/controller/telemetry.hpp"
 #include "korevo/core/program_text.hpp"
-#include "korevo/desktop/cameras.hpp"
 #include "korevo/desktop/run.hpp"
 #include "korevo/hal/motors.hpp"
 #include "plot.hpp"
@@ -55,9 +54,9 @@ void add_replay_command(CLI::App& app) {
     if (recs.size() < 2) throw CommandError(o->telemetry + ": fewer than 2 records");
     make_folder_or_throw(o->out);
 
-    const desktop::RobotModel robot = desktop::robot_model(setup.robot);
-    const desktop::WorldConfig world = o->world.load();
-    const desktop::Scenario sn = desktop::make_scenario(o->seed, 0, world);
+    const desktop::Twin desktop_twin = o->world.twin(setup.robot);
+    const desktop::RobotModel& robot = desktop_twin.robot();
+    const desktop::Scenario sn = desktop_twin.scenario(o->seed, 0);
     const desktop::Pose start = o->program.empty() ? desktop::Pose{} : sn.start;
     const CostProfile& cost = setup.profile;
     const std::int64_t pixels = std::int64_t{robot.camera.width} * robot.camera.height;
@@ -108,15 +107,15 @@ void add_replay_command(CLI::App& app) {
     if (!o->program.empty()) {
       Program program;
       load_program_or_throw(o->program, program);
-      const desktop::ViewSettings view = desktop::stage_view(world, o->world.stage());
-      auto camera = desktop::make_view_camera("planar", sn.world, robot.camera);
       desktop::SimulationConfig sc;
       sc.seconds = std::max(span, 0.1);
       sc.record_trajectory = true;
-      desktop::Simulation sim(sn.index, *camera, robot, view, sc, sn.start, sn.seed);
+      const desktop::Twin as_long = desktop_twin.with_simulation(sc);
+      auto camera = as_long.camera(sn.world);
+      desktop::Simulation sim = as_long.new_simulation(sn, *camera);
       auto interp = std::make_unique<Interpreter>(setup.profile);
       std::vector<controller::StepReport> steps;
-      desktop::run_program(sim, program, *interp, robot, setup.robot.drive_limits(), &steps);
+      desktop::run_program(sim, program, *interp, &steps);
       std::vector<Series> twin_series;
       const auto& path = sim.trajectory();
       std::size_t k = 0;

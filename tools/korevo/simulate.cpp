@@ -14,7 +14,6 @@
 #include "korevo/config/config.hpp"
 #include "korevo/core/program_text.hpp"
 #include "korevo/core/yuv420.hpp"
-#include "korevo/desktop/cameras.hpp"
 #include "korevo/desktop/run.hpp"
 #include "korevo/desktop/top_view.hpp"
 
@@ -57,7 +56,7 @@ void write_csv(const std::string& path, const std::vector<desktop::TrajectoryPoi
 
 void add_simulate_command(CLI::App& app) {
   struct Options {
-    std::string program, camera = "planar", config = config::kDefaultRobotPath, profile, out = "simulate-out";
+    std::string program, config = config::kDefaultRobotPath, profile, out = "simulate-out";
     WorldOptions world;
     std::uint64_t seed = 1;
     int runs = 3;
@@ -74,9 +73,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--runs", o->runs, "runs, each with its own line and start (the paper's q)")
       ->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--seconds", o->seconds, "test time of a run")->check(CLI::Range(0.1, 3600.0))->capture_default_str();
-  cmd->add_option("--camera", o->camera, "renderer: planar (ray-plane, fast) or osmesa (rasterised with OSMesa)")
-      ->check(CLI::IsMember({"planar", "osmesa"}))->capture_default_str();
-  o->world.declare(cmd);
+  o->world.declare(cmd, "gray", true);
   cmd->add_flag("--noise", o->noise, "Jakobi's noise envelope: motor gains, camera noise, pose jitter");
   cmd->add_flag("--food", o->food, "the food variant: each newly visited segment adds 0.1 s to the run");
   cmd->add_option("--config", o->config, "robot description")->capture_default_str();
@@ -86,41 +83,38 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_flag("--video", o->video, "also write the camera frames the program saw, run-K-camera.avi (MJPG)");
   cmd->callback([o] {
     const config::RobotSetup setup = load_setup_or_throw(o->config, o->profile);
-    const desktop::WorldConfig world = o->world.load();
-    const desktop::Stage stage = o->world.stage();
+    desktop::SimulationConfig sc;
+    sc.seconds = o->seconds;
+    sc.noise.enabled = o->noise;
+    sc.food_seconds_per_segment = o->food ? 0.1 : 0.0;
+    sc.record_trajectory = true;
+    const desktop::Twin twin = o->world.twin(setup.robot, sc);
+    const desktop::WorldConfig& world = twin.world();
     Program program;
     load_program_or_throw(o->program, program);
     warn_world_provenance(o->program, world);
     make_folder_or_throw(o->out);
 
-    const desktop::RobotModel robot = desktop::robot_model(setup.robot);
-    const DriveLimits limits = setup.robot.drive_limits();
-    desktop::SimulationConfig sc;
-    sc.seconds = o->seconds;
-    sc.noise.enabled = o->noise;
-    sc.food_seconds_per_segment = o->food ? 0.1 : 0.0;
     auto interpreter = std::make_unique<Interpreter>(setup.profile);
     std::printf("program %s, %d runs of %.1f s, %s scenario, camera %s, background %s%s%s, profile %s, world %s\n",
-                o->program.c_str(), o->runs, o->seconds, desktop::scenario_name(world.scenario), o->camera.c_str(),
+                o->program.c_str(), o->runs, o->seconds, desktop::scenario_name(world.scenario), twin.camera_name().c_str(),
                 o->world.background.c_str(), o->world.fog ? ", fog" : "", o->noise ? ", noise" : "",
                 setup.profile_path.c_str(), desktop::world_hash(world).c_str());
     std::printf("%4s %8s %8s %8s %7s %7s %8s %8s %7s\n", "run", "line_m", "fitness", "oracle", "ratio", "frames",
                 "path_m", "near_s", "collin");
     double sum = 0, sum_oracle = 0, sum_near = 0, sum_collinear = 0;
     for (int k = 0; k < o->runs; ++k) {
-      const desktop::Scenario sn = desktop::make_scenario(o->seed, k, world);
-      const desktop::ViewSettings view = desktop::stage_view(world, stage);
-      std::unique_ptr<desktop::ViewCamera> camera = desktop::make_view_camera(o->camera, sn.world, robot.camera);
+      const desktop::Scenario sn = twin.scenario(o->seed, k);
+      std::unique_ptr<desktop::ViewCamera> camera = twin.camera(sn.world);
       std::unique_ptr<RecordingCamera> recorder;
       desktop::ViewCamera* cam = camera.get();
       const std::string stem = o->out + "/run-" + std::to_string(k + 1);
-      if (o->video) cam = (recorder = std::make_unique<RecordingCamera>(*camera, stem + "-camera.avi", robot.fps)).get();
-      desktop::SimulationConfig with_path = sc;
-      with_path.record_trajectory = true;
-      desktop::Simulation sim(sn.index, *cam, robot, view, with_path, sn.start, sn.seed);
-      const desktop::RunResult r = desktop::run_program(sim, program, *interpreter, robot, limits);
+      if (o->video)
+        cam = (recorder = std::make_unique<RecordingCamera>(*camera, stem + "-camera.avi", twin.robot().fps)).get();
+      desktop::Simulation sim = twin.new_simulation(sn, *cam);
+      const desktop::RunResult r = desktop::run_program(sim, program, *interpreter);
       std::unique_ptr<desktop::Simulation> oracle;
-      const desktop::RunResult ro = desktop::oracle_fitness(sn, *camera, robot, view, with_path, limits, &oracle);
+      const desktop::RunResult ro = twin.oracle(sn, *camera, &oracle);
       sum += r.fitness;
       sum_oracle += ro.fitness;
       std::printf("%4d %8.2f %8.3f %8.3f %6.0f%% %7u %8.2f %8.2f %7.3f\n", k + 1, sn.world.line.length(), r.fitness,

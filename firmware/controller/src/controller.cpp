@@ -16,8 +16,21 @@ const char* step_status_name(StepStatus s) {
   return "?";
 }
 
-Controller::Controller(hal::Board board, Interpreter& interpreter, const ControllerConfig& config)
-    : board_(board), interp_(interpreter), config_(config) {}
+FrameOutputs LocalEvaluator::evaluate(const Program& program, const hal::Frame& frame) {
+  FrameOutputs o;
+  o.frame_ok = interp_.set_image(frame.data, frame.width, frame.height, frame.bytes_per_line);
+  if (!o.frame_ok) return o;
+  o.readout_cycles = interp_.image_cycles();
+  const EvalResult e = interp_.run(program);
+  o.ok = e.ok;
+  o.omega = e.omega;
+  o.v = e.v;
+  o.program_cycles = e.cycles;
+  return o;
+}
+
+Controller::Controller(hal::Board board, FrameEvaluator& evaluator, const ControllerConfig& config)
+    : board_(board), eval_(evaluator), config_(config) {}
 
 StepReport Controller::stop(StepReport r, StepStatus why) {
   board_.motors.stop();
@@ -28,7 +41,7 @@ StepReport Controller::stop(StepReport r, StepStatus why) {
 }
 
 StepReport Controller::step(const Program& program) {
-  const CostProfile& cost = interp_.profile();
+  const CostProfile& cost = eval_.profile();
   StepReport r;
   hal::Frame frame;
   const hal::CameraStatus cs = board_.camera.next_frame(board_.clock.now_us() + config_.frame_timeout_us, frame);
@@ -39,13 +52,12 @@ StepReport Controller::step(const Program& program) {
   r.capture_us = frame.capture_us;
 
   const Yuv420Frame yuv{frame.data, frame.size, frame.width, frame.height, frame.bytes_per_line};
-  if (!yuv420_valid(yuv) || !interp_.set_image(frame.data, frame.width, frame.height, frame.bytes_per_line))
-    return stop(r, StepStatus::BadFrame);
-  board_.clock.elapse(interp_.image_cycles(), cost.cpu_hz);
-
-  const EvalResult e = interp_.run(program);
-  r.program_cycles = e.cycles;
-  board_.clock.elapse(e.cycles + cost.loop_overhead_cycles, cost.cpu_hz);
+  if (!yuv420_valid(yuv)) return stop(r, StepStatus::BadFrame);
+  const FrameOutputs e = eval_.evaluate(program, frame);
+  if (!e.frame_ok) return stop(r, StepStatus::BadFrame);
+  board_.clock.elapse(e.readout_cycles, cost.cpu_hz);
+  r.program_cycles = e.program_cycles;
+  board_.clock.elapse(e.program_cycles + cost.loop_overhead_cycles, cost.cpu_hz);
   if (!e.ok) return stop(r, StepStatus::EvalFailed);
 
   r.command = drive_command(e.omega, e.v, config_.limits);

@@ -13,8 +13,7 @@
 #include "korevo/core/cost_profile.hpp"
 #include "korevo/core/kinematics.hpp"
 #include "korevo/core/program.hpp"
-#include "korevo/desktop/simulation.hpp"
-#include "korevo/desktop/world.hpp"
+#include "korevo/desktop/twin.hpp"
 
 namespace korevo::desktop {
 
@@ -55,8 +54,10 @@ struct Assessment {
   std::uint64_t seed = 0;
 };
 
-Assessment assess(const Program& program, const CostProfile& profile, const RobotModel& robot,
-                  const DriveLimits& limits, const WorldConfig& world, const AssessmentConfig& config);
+// The twin gives the robot and the world (its scenario, stage, simulation
+// settings and camera are the assessment's own).
+Assessment assess(const Program& program, const CostProfile& profile, const Twin& twin,
+                  const AssessmentConfig& config);
 
 // The assessment as a table for people (and the file beside best.kvp).
 std::string format_assessment(const Assessment& a, const AssessmentConfig& config);

@@ -2,11 +2,12 @@
 // The desktop's side of a hardware-in-the-loop run (korevo hil): the
 // simulated world renders each frame the robot would see, the robot
 // evaluates the program on it and answers, and the world goes on with the
-// robot's outputs. Lock-step: robot time advances by the robot's measured
-// read-out and evaluation time (plus the profile's loop overhead and motor
-// I2C time), never by the network's round trip. The desktop's own
-// interpreter evaluates every frame too, for the bit-for-bit check and the
-// predicted time.
+// robot's outputs. The loop is the robot's own (controller::Controller) with
+// the robot as its evaluation seam. Lock-step: robot time advances by the
+// robot's measured read-out and evaluation time (plus the profile's loop
+// overhead and motor I2C time), never by the network's round trip. The
+// desktop's own interpreter evaluates every frame too, for the bit-for-bit
+// check and the predicted time.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -46,8 +47,10 @@ struct HilReport {
   RunResult result;
 };
 
+// The run of `sim` (built by a Twin), `program` on the robot at the other
+// end of `robot_link`.
 HilReport run_hil(hil::Connection& robot_link, Simulation& sim, const Program& program, Interpreter& interpreter,
-                  const RobotModel& robot, const DriveLimits& limits, const HilOptions& options);
+                  const HilOptions& options);
 
 // The run's steps as timing samples (one program and one read-out sample a
 // frame) for fit_profile.

@@ -15,7 +15,8 @@
 
 namespace korevo::desktop {
 
-// Run `run` of a seed: its own line and its own start.
+// Run `run` of a seed: its own line and its own start (Twin::scenario
+// draws them in the twin's world).
 struct Scenario {
   std::uint64_t seed = 0;   // the run's seed: noise streams come from it
   World world;
@@ -41,8 +42,8 @@ hal::SimulatedCameraTiming camera_timing(const RobotModel& robot);
 // korevo::controller::Controller on a hal::SimulatedBoard; robot time
 // advances by the program's cycles under the interpreter's cost profile.
 // With `steps`, every step's report is appended to it.
-RunResult run_program(Simulation& sim, const Program& program, Interpreter& interpreter, const RobotModel& robot,
-                      const DriveLimits& limits, std::vector<controller::StepReport>* steps = nullptr);
+RunResult run_program(Simulation& sim, const Program& program, Interpreter& interpreter,
+                      std::vector<controller::StepReport>* steps = nullptr);
 
 // Pure pursuit on the true line at the robot's top speed, through the same
 // motor model: straight to an entry point on the line, then along the line
@@ -53,15 +54,11 @@ struct OracleConfig {
   double entry = -1;              // where to join the line, as a fraction of its length; < 0: its nearest point
   int first_direction = 1;        // +1: towards the line's last segment first; -1: towards its first
 };
-RunResult run_oracle(Simulation& sim, const LineIndex& index, const RobotModel& robot, const DriveLimits& limits,
-                     const OracleConfig& config = {});
+RunResult run_oracle(Simulation& sim, const OracleConfig& config = {});
 
-// The oracle's estimate of the best fitness a run of this length allows:
-// from the run's start, every combination of six entry points (the nearest
-// point, both ends, the quarters) and both directions is driven, and the best
-// run is returned (its simulation too, for its path, when `best` is given).
-RunResult oracle_fitness(const Scenario& scenario, ViewCamera& camera, const RobotModel& robot,
-                         const ViewSettings& view, const SimulationConfig& config, const DriveLimits& limits,
-                         std::unique_ptr<Simulation>* best = nullptr);
+// The oracle's estimate of the best fitness a run of this length allows is
+// Twin::oracle: from the run's start, every combination of six entry points
+// (the nearest point, both ends, the quarters) and both directions is
+// driven, and the best run is kept.
 
 }  // namespace korevo::desktop

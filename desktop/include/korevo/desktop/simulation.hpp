@@ -44,15 +44,19 @@ struct SimulationConfig {
   bool record_trajectory = false;    // keep the pose at every physics step
 };
 
-// The robot as the simulator needs it, from the robot description.
+// The robot as the simulator needs it, from the robot description (which
+// holds every default: robot_model(config::RobotDescription{}) is the
+// KoreBot). The drive limits travel with it, so a run's physics and its
+// controller's equation 3 come from one robot.
 struct RobotModel {
-  double wheelbase_m = 0.105;
-  double length_m = 0.110, width_m = 0.125;
+  double wheelbase_m = 0;
+  double length_m = 0, width_m = 0;
   MotorParameters motors;
-  double counts_per_m = 20000.0;
+  double counts_per_m = 0;
   CameraGeometry camera;
-  int fps = 30;
-  double camera_latency_s = 0.033;
+  int fps = 0;
+  double camera_latency_s = 0;
+  DriveLimits limits;  // Q16.16, for the controller
 };
 RobotModel robot_model(const config::RobotDescription& robot);
 
@@ -93,6 +97,8 @@ class Simulation final : public hal::SimulatedWorld {
   bool finished() const { return time_ns_ >= end_ns_; }
   std::int64_t time_ns() const { return time_ns_; }
   const Pose& pose() const { return pose_; }
+  const RobotModel& robot() const { return robot_; }
+  const LineIndex& index() const { return index_; }
   RunResult result() const;
   const std::vector<TrajectoryPoint>& trajectory() const { return trajectory_; }
   const std::vector<bool>& visited() const { return visited_; }

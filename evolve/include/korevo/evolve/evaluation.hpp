@@ -16,16 +16,17 @@
 
 namespace korevo::evolve {
 
-// The generation's lines, starts and view, the oracle's fitness on each line
-// when the fitness is a share of it, and the planar cameras over them
-// (read-only, shared by every worker). A negative generation -1 - g names
-// the validation lines met in generation g's stage (LineDomain::Validation).
+// The generation's twin (its stage), lines and starts, the oracle's fitness
+// on each line when the fitness is a share of it, and the planar cameras
+// over them (read-only, shared by every worker). A negative generation
+// -1 - g names the validation lines met in generation g's stage
+// (LineDomain::Validation).
 struct GenerationWork {
   int generation = 0;
+  desktop::Twin twin;
   std::vector<desktop::Scenario> scenarios;
   std::vector<double> oracle;  // per scenario; empty unless fitness.oracle_share
   std::vector<std::unique_ptr<desktop::ViewCamera>> shared_cameras;  // planar only; OSMesa cameras are per worker
-  desktop::ViewSettings view;
 };
 GenerationWork make_generation_work(const EvolutionConfig& config, const config::RobotSetup& setup, int generation);
 inline int validation_generation(int g) { return -1 - g; }
@@ -47,8 +48,6 @@ class Worker {
 
  private:
   const EvolutionConfig& config_;
-  desktop::RobotModel robot_;
-  DriveLimits limits_;
   std::unique_ptr<Interpreter> interpreter_;
   int cameras_generation_ = -1;
   std::vector<std::unique_ptr<desktop::ViewCamera>> own_cameras_;  // OSMesa: one context per worker

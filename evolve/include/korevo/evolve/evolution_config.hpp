@@ -8,6 +8,7 @@
 
 #include "korevo/config/config.hpp"
 #include "korevo/desktop/simulation.hpp"
+#include "korevo/desktop/twin.hpp"
 #include "korevo/evolve/breeding.hpp"
 
 namespace korevo::evolve {
@@ -79,6 +80,8 @@ desktop::Stage stage_of(const EvolutionConfig& c, int generation);
 std::uint64_t estimated_memory_bytes(const EvolutionConfig& c, int workers);
 // The machine's physical memory in bytes (0 when unknown).
 std::uint64_t physical_memory_bytes();
-desktop::ViewSettings stage_view(const EvolutionConfig& c, int generation);
+// The twin a generation's individuals run in: the robot, the run's world,
+// simulation settings and camera, in the generation's stage.
+desktop::Twin generation_twin(const EvolutionConfig& c, const config::RobotDescription& robot, int generation);
 
 }  // namespace korevo::evolve
