@@ -30,6 +30,41 @@ std::vector<double> step_response(const MotorParameters& p, double command, int 
   return v;
 }
 
+// The robot description holds every default: the model's own defaults are
+// the description's, and a description's values reach the model.
+TEST(RobotModel, DefaultsAreTheRobotDescriptions) {
+  const RobotModel a;
+  const RobotModel b = robot_model(config::RobotDescription{});
+  EXPECT_EQ(a.wheelbase_m, b.wheelbase_m);
+  EXPECT_EQ(a.length_m, b.length_m);
+  EXPECT_EQ(a.width_m, b.width_m);
+  EXPECT_EQ(a.counts_per_m, b.counts_per_m);
+  EXPECT_EQ(a.fps, b.fps);
+  EXPECT_EQ(a.camera_latency_s, b.camera_latency_s);
+  EXPECT_EQ(a.motors.lag_s, b.motors.lag_s);
+  EXPECT_EQ(a.motors.acceleration_mps2, b.motors.acceleration_mps2);
+  EXPECT_EQ(a.motors.max_speed_mps, b.motors.max_speed_mps);
+  EXPECT_EQ(a.motors.latency_s, b.motors.latency_s);
+  EXPECT_EQ(a.camera.width, b.camera.width);
+  EXPECT_EQ(a.camera.height, b.camera.height);
+  EXPECT_EQ(a.camera.height_m, b.camera.height_m);
+  EXPECT_EQ(a.camera.tilt_deg, b.camera.tilt_deg);
+  EXPECT_EQ(a.camera.hfov_deg, b.camera.hfov_deg);
+  EXPECT_EQ(a.limits.wheelbase, b.limits.wheelbase);
+  EXPECT_EQ(a.limits.max_wheel_speed, b.limits.max_wheel_speed);
+  config::RobotDescription d;
+  d.wheelbase_m = 0.2;
+  d.max_angular_speed_radps = 2;
+  d.camera.tilt_deg = 20;
+  d.motors.lag_s = 0.1;
+  const RobotModel c = robot_model(d);
+  EXPECT_EQ(c.wheelbase_m, 0.2);
+  EXPECT_EQ(c.limits.wheelbase, d.drive_limits().wheelbase);
+  EXPECT_EQ(c.limits.max_angular_speed, d.drive_limits().max_angular_speed);
+  EXPECT_EQ(c.camera.tilt_deg, 20);
+  EXPECT_EQ(c.motors.lag_s, 0.1);
+}
+
 TEST(MotorModel, PureLagReachesTwoThirdsAfterOneTimeConstant) {
   MotorParameters p;
   p.lag_s = 0.05;
@@ -87,7 +122,7 @@ class FlatCamera final : public ViewCamera {
 
 // An ideal robot: wheels follow their set points at once.
 RobotModel ideal_robot() {
-  RobotModel r = robot_model(config::RobotDescription{});
+  RobotModel r;
   r.motors.lag_s = 0;
   r.motors.acceleration_mps2 = 1e9;
   r.motors.latency_s = 0;
@@ -196,7 +231,7 @@ TEST(Noise, DeterministicFromTheSeedAndOffByDefault) {
     SimulationConfig c;
     c.seconds = 3;
     c.noise.enabled = noise;
-    Simulation sim(index, camera, robot_model(config::RobotDescription{}), {}, c, Pose{-1, 0, 0}, seed);
+    Simulation sim(index, camera, RobotModel{}, {}, c, Pose{-1, 0, 0}, seed);
     sim.command_wheels_mps(0.2, 0.2);
     sim.advance_to(sim.end_ns());
     return sim.pose();
@@ -219,7 +254,7 @@ TEST(Noise, CameraNoiseIsPerFrameAndBounded) {
   c.noise.enabled = true;
   ViewSettings view;
   view.camera_noise_sd = 2.0;
-  Simulation sim(index, camera, robot_model(config::RobotDescription{}), view, c, Pose{}, 9);
+  Simulation sim(index, camera, RobotModel{}, view, c, Pose{}, 9);
   const std::size_t bytes = yuv420_bytes(160, 120, 160);
   std::vector<std::uint8_t> f0(bytes), f1(bytes), f0_again(bytes);
   sim.capture(0);

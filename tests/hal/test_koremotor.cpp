@@ -5,7 +5,9 @@
 
 #include <cmath>
 
-#include "emulated_kernel.hpp"
+#include "../support/emulated_kernel.hpp"
+#include "korevo/config/config.hpp"
+#include "robot_run.hpp"
 #include "korevo/core/fixed.hpp"
 #include "korevo/hal/koremotor.hpp"
 
@@ -14,7 +16,7 @@ namespace {
 
 struct MotorTest : ::testing::Test {
   test::EmulatedKernel k;
-  KoreMotorSettings settings;
+  KoreMotorSettings settings = robot::motor_settings(config::RobotDescription{});  // the KoreBot's
   test::EmulatedKernel::Motor& left() { return k.motors[0x0B]; }
   test::EmulatedKernel::Motor& right() { return k.motors[0x0C]; }
 };

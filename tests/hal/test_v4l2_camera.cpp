@@ -4,7 +4,9 @@
 // format.
 #include <gtest/gtest.h>
 
-#include "emulated_kernel.hpp"
+#include "../support/emulated_kernel.hpp"
+#include "korevo/config/config.hpp"
+#include "robot_run.hpp"
 #include "korevo/hal/v4l2_camera.hpp"
 
 namespace korevo::hal {
@@ -12,7 +14,7 @@ namespace {
 
 struct CameraTest : ::testing::Test {
   test::EmulatedKernel k;
-  V4l2Settings settings;
+  V4l2Settings settings = robot::camera_settings(config::RobotDescription{});  // the KoreBot's
   std::int64_t deadline(std::int64_t us) { return k.now + us; }
 };
 

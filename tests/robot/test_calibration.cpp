@@ -6,7 +6,7 @@
 #include <cmath>
 #include <memory>
 
-#include "../hal/emulated_kernel.hpp"
+#include "../support/emulated_kernel.hpp"
 #include "calibration.hpp"
 #include "korevo/calibration/plan.hpp"
 #include "korevo/calibration/samples.hpp"

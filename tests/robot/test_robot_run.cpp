@@ -11,7 +11,7 @@
 #include <sstream>
 #include <thread>
 
-#include "../hal/emulated_kernel.hpp"
+#include "../support/emulated_kernel.hpp"
 #include "../support/counting_allocator.hpp"
 #include "korevo/controller/controller.hpp"
 #include "korevo/controller/telemetry.hpp"

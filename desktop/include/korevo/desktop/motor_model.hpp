@@ -7,13 +7,17 @@
 #include <array>
 #include <cstdint>
 
+#include "korevo/config/config.hpp"
+
 namespace korevo::desktop {
 
+// Defaults: the robot description's (config/config.hpp holds them and their
+// meanings; robot_model() fills these from a description).
 struct MotorParameters {
-  double lag_s = 0.05;             // first-order time constant of the speed loop
-  double acceleration_mps2 = 1.0;  // profile's acceleration limit
-  double max_speed_mps = 0.30;     // saturation of the set point and the wheel
-  double latency_s = 0.002;        // command written to set point taking effect
+  double lag_s = config::MotorDescription{}.lag_s;                          // speed loop's time constant
+  double acceleration_mps2 = config::MotorDescription{}.acceleration_mps2;  // profile's acceleration limit
+  double max_speed_mps = config::RobotDescription{}.max_wheel_speed_mps;    // saturation of set point and wheel
+  double latency_s = config::MotorDescription{}.command_latency_ms / 1000;  // command to set point taking effect
 };
 
 class MotorModel {

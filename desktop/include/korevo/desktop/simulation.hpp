@@ -44,19 +44,20 @@ struct SimulationConfig {
   bool record_trajectory = false;    // keep the pose at every physics step
 };
 
-// The robot as the simulator needs it, from the robot description (which
-// holds every default: robot_model(config::RobotDescription{}) is the
-// KoreBot). The drive limits travel with it, so a run's physics and its
-// controller's equation 3 come from one robot.
+// The robot as the simulator needs it, from the robot description, which
+// holds every default and its meaning (RobotModel{} equals
+// robot_model(config::RobotDescription{}), tested). The drive limits travel
+// with it, so a run's physics and its controller's equation 3 come from one
+// robot.
 struct RobotModel {
-  double wheelbase_m = 0;
-  double length_m = 0, width_m = 0;
+  double wheelbase_m = config::RobotDescription{}.wheelbase_m;
+  double length_m = config::RobotDescription{}.length_m, width_m = config::RobotDescription{}.width_m;
   MotorParameters motors;
-  double counts_per_m = 0;
+  double counts_per_m = config::MotorDescription{}.counts_per_m;
   CameraGeometry camera;
-  int fps = 0;
-  double camera_latency_s = 0;
-  DriveLimits limits;  // Q16.16, for the controller
+  int fps = config::CameraDescription{}.fps;
+  double camera_latency_s = config::CameraDescription{}.latency_ms / 1000;
+  DriveLimits limits = config::RobotDescription{}.drive_limits();  // Q16.16, for the controller
 };
 RobotModel robot_model(const config::RobotDescription& robot);
 

@@ -5,13 +5,17 @@
 // does, so the same pipeline reads them.
 #include <cstdint>
 
+#include "korevo/config/config.hpp"
+
 namespace korevo::desktop {
 
+// Defaults: the robot description's camera (config/config.hpp holds them
+// and their meanings; robot_model() fills these from a description).
 struct CameraGeometry {
-  int width = 160, height = 120;
-  double height_m = 0.10;   // lens above the floor
-  double tilt_deg = 12.0;   // optical axis below the horizontal
-  double hfov_deg = 50.0;   // horizontal field of view
+  int width = config::CameraDescription{}.width, height = config::CameraDescription{}.height;
+  double height_m = config::CameraDescription{}.height_m;  // lens above the floor
+  double tilt_deg = config::CameraDescription{}.tilt_deg;  // optical axis below the horizontal
+  double hfov_deg = config::CameraDescription{}.hfov_deg;  // horizontal field of view
   double forward_m = 0.0;   // lens ahead of the robot's centre
 };
 

@@ -27,14 +27,18 @@ inline constexpr std::uint8_t kModeIdle = 0, kModeNormal = 1, kModeStop = 2;
 inline constexpr std::uint8_t kSpeedWithProfile = 4;
 }  // namespace kmot
 
+// What the driver is told; the values come from the robot description
+// (config::MotorDescription, which holds their defaults and meanings, by
+// korevo::robot::motor_settings), so only the driver's own retry count has a
+// default here.
 struct KoreMotorSettings {
-  std::string device = "/dev/i2c-0";
-  int left_address = 0x0B, right_address = 0x0C;
-  bool invert_left = false, invert_right = true;
-  double units_per_mps = 144000.0;   // speed units per m/s
-  int pid_kp = 768, pid_kd = 0, pid_ki = 18;
-  int sample_time = 1550;
-  int profile_max_speed = 30, profile_acceleration = 10;
+  std::string device;
+  int left_address = 0, right_address = 0;
+  bool invert_left = false, invert_right = false;
+  double units_per_mps = 0;          // speed units per m/s
+  int pid_kp = 0, pid_kd = 0, pid_ki = 0;
+  int sample_time = 0;
+  int profile_max_speed = 0, profile_acceleration = 0;
   int retries = 3;                   // attempts of a transfer before giving up
 };
 

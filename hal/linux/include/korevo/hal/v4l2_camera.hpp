@@ -16,10 +16,14 @@
 
 namespace korevo::hal {
 
+// What the driver is told; the camera's values come from the robot
+// description (config::CameraDescription, which holds their defaults and
+// meanings, by korevo::robot::camera_settings), so only the driver's own
+// buffering and back-off have defaults here.
 struct V4l2Settings {
-  std::string device = "/dev/video0";
-  int width = 160, height = 120;
-  int fps = 30;
+  std::string device;
+  int width = 0, height = 0;
+  int fps = 0;
   int buffers = 3;                                 // 2 to 4
   int exposure = -1, gain = -1, white_balance = -1;  // fixed controls; -1 leaves the driver's value
   std::int64_t reopen_backoff_us = 100'000;        // first back-off; doubles up to 2 s
