@@ -16,8 +16,13 @@ add_library(korevo_hil_protocol STATIC hil/src/protocol.cpp)
 target_include_directories(korevo_hil_protocol PUBLIC hil/include)
 target_link_libraries(korevo_hil_protocol PUBLIC korevo_core)
 
-# The configuration reader (robot description, cost profile), shared by the
-# robot program and the desktop: toml++ from Debian, header-only.
+# Whole files: read with a bound on their size, written atomically (POSIX).
+add_library(korevo_files STATIC files/src/file_read.cpp files/src/file_write.cpp)
+target_include_directories(korevo_files PUBLIC files/include)
+
+# The configuration reader (robot description, cost profile) and program
+# provenance, shared by the robot program and the desktop: toml++ from
+# Debian, header-only.
 find_path(KOREVO_TOMLPP_INCLUDE toml++/toml.h PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
 if(CMAKE_CROSSCOMPILING)
   # Never put the host's /usr/include on the cross compiler's path: expose only
@@ -27,15 +32,19 @@ if(CMAKE_CROSSCOMPILING)
   file(CREATE_LINK ${KOREVO_TOMLPP_INCLUDE}/toml++ ${_tomlpp_dir}/toml++ SYMBOLIC)
   set(KOREVO_TOMLPP_INCLUDE ${_tomlpp_dir})
 endif()
-add_library(korevo_config STATIC config/src/config.cpp config/src/eval_session.cpp config/src/provenance.cpp
-  config/src/file_write.cpp config/src/file_read.cpp)
+add_library(korevo_config STATIC config/src/config.cpp config/src/provenance.cpp)
 target_include_directories(korevo_config PUBLIC config/include)
 target_include_directories(korevo_config SYSTEM PUBLIC ${KOREVO_TOMLPP_INCLUDE})
-target_link_libraries(korevo_config PUBLIC korevo_core)
+target_link_libraries(korevo_config PUBLIC korevo_core korevo_files)
 
 if(KOREVO_FUZZ)  # the fuzz targets need the core, the HIL codec and the configuration reader
   return()
 endif()
+
+# The eval command's work, shared by `korevo eval` and `korevo-robot eval`.
+add_library(korevo_eval STATIC eval/src/eval_session.cpp)
+target_include_directories(korevo_eval PUBLIC eval/include)
+target_link_libraries(korevo_eval PUBLIC korevo_core korevo_config)
 
 # The controller loop shared by the robot and the simulation: core + HAL.
 add_library(korevo_controller STATIC controller/src/controller.cpp)
@@ -49,9 +58,9 @@ find_package(Threads REQUIRED)
 target_link_libraries(korevo_robot_run PUBLIC korevo_controller korevo_config korevo_hal_linux korevo_calibration korevo_hil
   Threads::Threads)
 add_executable(korevo-robot robot/main.cpp robot/eval_command.cpp robot/run_command.cpp robot/command_args.cpp
-  robot/calibrate_command.cpp)
+  robot/calibrate_command.cpp robot/hil_command.cpp)
 target_compile_definitions(korevo-robot PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
-target_link_libraries(korevo-robot PRIVATE korevo_core korevo_config korevo_robot_run)
+target_link_libraries(korevo-robot PRIVATE korevo_core korevo_config korevo_eval korevo_robot_run)
 
 # Calibration's measurement plan and sample files, written on the robot and
 # fitted on the desktop (standard library only); the HIL connection (POSIX

@@ -84,7 +84,7 @@ target_link_libraries(test_frame_comparison PRIVATE korevo_desktop OpenCV::core 
 korevo_test(test_image_file desktop/test_image_file.cpp)
 target_link_libraries(test_image_file PRIVATE korevo_desktop)
 korevo_test(test_bounded_input config/test_bounded_input.cpp)
-target_link_libraries(test_bounded_input PRIVATE korevo_config korevo_desktop)
+target_link_libraries(test_bounded_input PRIVATE korevo_config korevo_eval korevo_desktop)
 target_compile_definitions(test_bounded_input PRIVATE KOREVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 korevo_test(test_config config/test_config.cpp)
 target_link_libraries(test_config PRIVATE korevo_config)
@@ -96,8 +96,10 @@ target_compile_definitions(test_hil PRIVATE KOREVO_SOURCE_DIR="${PROJECT_SOURCE_
 korevo_test(test_calibration robot/test_calibration.cpp)
 target_link_libraries(test_calibration PRIVATE korevo_robot_run korevo_desktop)
 target_compile_definitions(test_calibration PRIVATE KOREVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+korevo_test(test_calibration_fit desktop/test_calibration_fit.cpp)
+target_link_libraries(test_calibration_fit PRIVATE korevo_desktop)
 
-add_executable(korevo-test-frames tools/test_frames.cpp core/test_images.cpp)
+add_executable(korevo-test-frames generators/test_frames.cpp core/test_images.cpp)
 target_link_libraries(korevo-test-frames PRIVATE korevo_core)
 
 # korevo eval and korevo-robot eval print the same text.
@@ -106,7 +108,7 @@ add_test(NAME eval_host_matches_robot_program
                  $<TARGET_FILE:korevo> $<TARGET_FILE:korevo-robot> "" $<TARGET_FILE:korevo-test-frames>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/eval-host)
 
-add_executable(korevo-test-telemetry tools/test_telemetry.cpp)
+add_executable(korevo-test-telemetry generators/test_telemetry.cpp)
 target_link_libraries(korevo-test-telemetry PRIVATE korevo_controller)
 
 # Calibration, HIL and replay with the host's robot program.

@@ -10,7 +10,7 @@ endif()
 find_package(CLI11 CONFIG REQUIRED)
 find_package(OpenCVModules REQUIRED COMPONENTS videoio imgproc imgcodecs)
 add_executable(korevo korevo/main.cpp korevo/eval.cpp korevo/generate.cpp korevo/arena.cpp korevo/render.cpp
-  korevo/simulate.cpp korevo/assess.cpp korevo/evolve.cpp korevo/evolve_output.cpp korevo/telemetry.cpp korevo/calibrate.cpp korevo/hil.cpp
+  korevo/simulate.cpp korevo/assess.cpp korevo/evolve.cpp korevo/evolve_output.cpp korevo/telemetry.cpp korevo/fit.cpp korevo/hil.cpp
   korevo/replay.cpp korevo/compare_frames.cpp korevo/plot.cpp korevo/command_support.cpp)
 target_compile_definitions(korevo PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
 # The commands parse options and print; their work is in the libraries, which
@@ -20,7 +20,7 @@ target_compile_definitions(korevo PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
 # times rather than seventeen.
 target_compile_options(korevo PRIVATE -O0)
 set_target_properties(korevo PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
-target_link_libraries(korevo PRIVATE korevo_core korevo_config korevo_desktop korevo_evolve korevo_controller CLI11::CLI11
+target_link_libraries(korevo PRIVATE korevo_core korevo_config korevo_eval korevo_desktop korevo_evolve korevo_controller CLI11::CLI11
   OpenCV::core OpenCV::videoio OpenCV::imgproc OpenCV::imgcodecs)
 
 add_library(korevo_xscale_model STATIC profile/xscale_model.cpp)

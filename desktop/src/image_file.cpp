@@ -3,7 +3,7 @@
 #include <cstring>
 #include <opencv2/imgcodecs.hpp>
 
-#include "korevo/config/file_read.hpp"
+#include "korevo/files/file_read.hpp"
 
 namespace korevo::desktop {
 namespace {
@@ -21,7 +21,7 @@ bool load_gray_image(const std::string& path, int yuv_width, int yuv_height, Gra
   // A PNG's size is read from its header before anything is decoded: a
   // small file can claim 20000x20000 pixels (800 MB decoded).
   std::string bytes;
-  if (!config::read_file_bounded(path, kMaxImageFileBytes, "an image file", bytes, err)) return false;
+  if (!files::read_file_bounded(path, kMaxImageFileBytes, "an image file", bytes, err)) return false;
   static constexpr unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (bytes.size() < 24 || std::memcmp(bytes.data(), kPng, 8) != 0 || bytes.compare(12, 4, "IHDR") != 0)
     return err = path + ": not a PNG, binary PGM (.pgm) or YUV420 frame (.yuv)", false;

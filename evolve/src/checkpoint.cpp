@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "korevo/config/file_read.hpp"
-#include "korevo/config/file_write.hpp"
+#include "korevo/files/file_read.hpp"
+#include "korevo/files/file_write.hpp"
 #include "korevo/config/provenance.hpp"
 #include "korevo/core/program_text.hpp"
 
@@ -100,12 +100,12 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
   CheckpointMeta again_meta;
   if (!parse_checkpoint(file, dir + "/" + kCheckpointFile, again, again_meta, err))
     return fail(err, "the new checkpoint would not read back (" + err + "); the last one is kept");
-  return config::write_file_atomically(dir + "/" + kCheckpointFile, file, err);
+  return files::write_file_atomically(dir + "/" + kCheckpointFile, file, err);
 }
 
 bool load_checkpoint(const std::string& path, EvolutionState& s, CheckpointMeta& meta, std::string& err) {
   std::string text;
-  return config::read_file_bounded(path, kMaxCheckpointBytes, "a checkpoint", text, err) &&
+  return files::read_file_bounded(path, kMaxCheckpointBytes, "a checkpoint", text, err) &&
          parse_checkpoint(text, path, s, meta, err);
 }
 

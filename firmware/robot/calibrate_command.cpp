@@ -1,8 +1,7 @@
-// korevo-robot calibrate and hil: the measurements behind the twin's models
+// korevo-robot calibrate: the measurements behind the twin's models
 // (docs/calibration.md).
 #include <sys/stat.h>
 #include <sys/utsname.h>
-#include <time.h>
 
 #include <cstdio>
 #include <memory>
@@ -11,9 +10,7 @@
 #include "calibration.hpp"
 #include "command_args.hpp"
 #include "commands.hpp"
-#include "hil_server.hpp"
-#include "korevo/config/file_write.hpp"
-#include "korevo/hil/connection.hpp"
+#include "korevo/files/file_write.hpp"
 #include "robot_run.hpp"
 
 namespace korevo::robot {
@@ -37,7 +34,7 @@ bool check_output(const std::string& path) {
     return std::fprintf(stderr, "korevo-robot calibrate: --out %s is a folder; name a file in it\n", path.c_str()),
            false;
   std::string err;
-  if (!config::write_file_atomically(path + ".probe", "", err))
+  if (!files::write_file_atomically(path + ".probe", "", err))
     return std::fprintf(stderr, "korevo-robot calibrate: --out %s: cannot write there (%s)\n", path.c_str(),
                         err.c_str()),
            false;
@@ -49,16 +46,10 @@ bool check_output(const std::string& path) {
 // go to standard output rather than being lost.
 int write_samples(const std::string& path, const std::string& text) {
   std::string err;
-  if (config::write_file_atomically(path, text, err)) return std::printf("wrote %s\n", path.c_str()), 0;
+  if (files::write_file_atomically(path, text, err)) return std::printf("wrote %s\n", path.c_str()), 0;
   std::fprintf(stderr, "korevo-robot calibrate: %s; the samples follow on standard output\n", err.c_str());
   std::fputs(text.c_str(), stdout);
   return 1;
-}
-
-std::uint32_t clock_resolution_ns() {
-  timespec res{};
-  clock_getres(CLOCK_MONOTONIC, &res);
-  return static_cast<std::uint32_t>(res.tv_sec * 1'000'000'000 + res.tv_nsec);
 }
 
 }  // namespace
@@ -122,62 +113,6 @@ int calibrate_command(int argc, char** argv) {
                  static_cast<long long>(s.clock_resolution_ns));
   }
   return write_samples(a.out, text);
-}
-
-const char* const kHilUsage =
-    "usage: korevo-robot hil --listen ADDRESS:PORT [--key FILE] [--config FILE] [--profile FILE]\n"
-    "                        [--sessions N] [--idle-timeout S] [--session-limit S] [--frame-budget-ms MS]\n"
-    "Serves hardware-in-the-loop sessions for `korevo hil --robot ADDRESS:PORT`: evaluates the\n"
-    "desktop's program on every frame it sends and answers with the outputs and the measured\n"
-    "times. The motors are never used. One session at a time; a second client is told at once\n"
-    "that the robot is busy. Ends on SIGINT/SIGTERM (within one image operation), or after N\n"
-    "sessions.\n"
-    "  --listen ADDRESS:PORT  one unicast IPv4 address of this robot (not 0.0.0.0, a broadcast or\n"
-    "                         multicast address); port 0: any free port, printed\n"
-    "  --key FILE             a shared key (64 hex digits, mode 0600): every message is then\n"
-    "                         authenticated, and clients without the key are refused\n"
-    "  --idle-timeout S       longest wait for the next frame (default 30)\n"
-    "  --session-limit S      longest session (default 3600)\n"
-    "  --frame-budget-ms MS   a frame's evaluations (all repeats) running longer are abandoned and\n"
-    "                         answered as over budget (default 60000)\n"
-    "Without --key anyone who can reach the port can make the robot compute (never move):\n"
-    "docs/calibration.md, \"Trust\".\n";
-
-int hil_command(int argc, char** argv) {
-  Args a;
-  if (!parse("hil", argc, argv, a,
-             "--listen --key --config --profile --sessions --idle-timeout --session-limit --frame-budget-ms"))
-    return 2;
-  if (a.help) return std::fputs(kHilUsage, stdout), 0;
-  if (a.listen.empty()) return std::fputs(kHilUsage, stderr), 2;
-  hil::Endpoint at;
-  std::string err;
-  if (!hil::parse_endpoint(a.listen, at, err)) return std::fprintf(stderr, "korevo-robot hil: --listen: %s\n", err.c_str()), 2;
-  if (!hil::is_listenable(at.address, err)) return std::fprintf(stderr, "korevo-robot hil: --listen: %s\n", err.c_str()), 2;
-  hil::SharedKey key;
-  if (!a.key.empty() && !hil::load_shared_key(a.key, key, err))
-    return std::fprintf(stderr, "korevo-robot hil: --key %s\n", err.c_str()), 2;
-  config::RobotSetup setup;
-  if (!load("hil", a, setup)) return 2;
-  install_stop_handlers();
-  hil::Listener listener;
-  if (!listener.open(at, err)) return std::fprintf(stderr, "korevo-robot hil: %s\n", err.c_str()), 3;
-  at.port = listener.port();
-  std::printf("korevo-robot hil: listening on %s (motors not used; %s)\n", hil::to_string(at).c_str(),
-              a.key.empty() ? "no key: anyone who reaches this port may use it" : "messages authenticated with the key");
-  std::fflush(stdout);
-  auto interp = std::make_unique<Interpreter>(setup.profile);
-  HilServerOptions o;
-  o.idle_timeout_ms = a.idle_timeout_s * 1000;
-  o.session_limit_ms = a.session_limit_s * 1000;
-  o.frame_budget_ms = a.frame_budget_ms;
-  o.key = a.key.empty() ? nullptr : &key;
-  o.clock_resolution_ns = clock_resolution_ns();
-  utsname u{};
-  uname(&u);
-  o.robot_text = std::string("korevo-robot ") + KOREVO_VERSION + " on " + u.sysname + " " + u.release + " " + u.machine;
-  run_hil_server(listener, *interp, o, a.sessions, stderr);
-  return 0;
 }
 
 }  // namespace korevo::robot

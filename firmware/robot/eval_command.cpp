@@ -4,7 +4,7 @@
 
 #include "commands.hpp"
 #include "korevo/config/config.hpp"
-#include "korevo/config/eval_session.hpp"
+#include "korevo/eval/eval_session.hpp"
 #include "korevo/core/gray_file.hpp"
 
 namespace korevo::robot {
@@ -62,7 +62,7 @@ int eval_command(int argc, char** argv) {
     std::fprintf(stderr, "korevo-robot eval: %s\n", cerr.message.c_str());
     return 1;
   }
-  config::EvalRequest request{program_path, list_path, std::vector<GrayImage>(images.size()), images};
+  eval::EvalRequest request{program_path, list_path, std::vector<GrayImage>(images.size()), images};
   for (std::size_t k = 0; k < images.size(); ++k) {
     std::string err;
     if (!read_gray_file(images[k], setup.robot.camera.width, setup.robot.camera.height, request.frames[k], err)) {
@@ -71,7 +71,7 @@ int eval_command(int argc, char** argv) {
     }
   }
   std::string err;
-  if (!config::run_eval(setup, request, stdout, err)) {
+  if (!eval::run_eval(setup, request, stdout, err)) {
     std::fprintf(stderr, "korevo-robot eval: %s\n", err.c_str());
     return 1;
   }

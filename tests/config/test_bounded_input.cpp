@@ -7,8 +7,8 @@
 #include <fstream>
 #include <string>
 
-#include "korevo/config/eval_session.hpp"
-#include "korevo/config/file_read.hpp"
+#include "korevo/eval/eval_session.hpp"
+#include "korevo/files/file_read.hpp"
 #include "korevo/core/program_text.hpp"
 #include "korevo/core/text_excerpt.hpp"
 #include "korevo/desktop/image_file.hpp"
@@ -48,22 +48,22 @@ TEST(TextExcerpt, AMegabyteIdentifierCostsOneShortLine) {
 
 TEST(BoundedRead, DevZeroAndFilesOverTheLimitAreRefusedNotRead) {
   std::string text, err;
-  ASSERT_FALSE(config::read_file_bounded("/dev/zero", 1 << 20, "a test file", text, err));
+  ASSERT_FALSE(files::read_file_bounded("/dev/zero", 1 << 20, "a test file", text, err));
   EXPECT_NE(err.find("/dev/zero: a device, not a test file"), std::string::npos) << err;
   EXPECT_TRUE(text.empty());
   // A pipe that never ends is read up to the bound, then refused.
   std::FILE* endless = popen("yes", "r");
   ASSERT_NE(endless, nullptr);
   const std::string pipe = "/proc/self/fd/" + std::to_string(fileno(endless));
-  ASSERT_FALSE(config::read_file_bounded(pipe, 1 << 20, "a test file", text, err));
+  ASSERT_FALSE(files::read_file_bounded(pipe, 1 << 20, "a test file", text, err));
   EXPECT_NE(err.find("larger than 1 MiB, the limit for a test file"), std::string::npos) << err;
   pclose(endless);
   const std::string path = temp("bounded.txt", std::string(1000, 'x'));
-  EXPECT_TRUE(config::read_file_bounded(path, 1000, "a test file", text, err)) << err;
+  EXPECT_TRUE(files::read_file_bounded(path, 1000, "a test file", text, err)) << err;
   EXPECT_EQ(text.size(), 1000u);
-  EXPECT_FALSE(config::read_file_bounded(path, 999, "a test file", text, err));
+  EXPECT_FALSE(files::read_file_bounded(path, 999, "a test file", text, err));
   EXPECT_NE(err.find("larger than 999 bytes"), std::string::npos) << err;
-  EXPECT_FALSE(config::read_file_bounded(path + ".missing", 10, "a test file", text, err));
+  EXPECT_FALSE(files::read_file_bounded(path + ".missing", 10, "a test file", text, err));
   EXPECT_NE(err.find("cannot open: No such file"), std::string::npos) << err;
 }
 
@@ -71,7 +71,7 @@ TEST(BoundedRead, AProgramListIsReadAsProgramFormatSays) {
   config::RobotSetup setup;
   config::ConfigError ce;
   ASSERT_TRUE(config::load_setup(std::string(KOREVO_SOURCE_DIR) + "/configs/korebot.toml", "", setup, ce)) << ce.message;
-  config::EvalRequest req;
+  eval::EvalRequest req;
   GrayImage g;
   g.width = 8, g.height = 6;
   g.pixels.assign(48, 100);
@@ -80,12 +80,12 @@ TEST(BoundedRead, AProgramListIsReadAsProgramFormatSays) {
   std::FILE* sink = std::fopen("/dev/null", "w");
   std::string err;
   req.list_path = temp("list.txt", "; comment\n\n(ROOT 1 2)\n   \n");
-  EXPECT_FALSE(config::run_eval(setup, req, sink, err));
+  EXPECT_FALSE(eval::run_eval(setup, req, sink, err));
   EXPECT_NE(err.find("list.txt:4:4: no program expression"), std::string::npos) << err;  // whitespace only: an error
   req.list_path = temp("list.txt", "; comment\n\n(ROOT 1 2)\n(ROOT (CoGH IMAGE) 0)\n");
-  EXPECT_TRUE(config::run_eval(setup, req, sink, err)) << err;
+  EXPECT_TRUE(eval::run_eval(setup, req, sink, err)) << err;
   req.list_path = "/dev/zero";
-  EXPECT_FALSE(config::run_eval(setup, req, sink, err));
+  EXPECT_FALSE(eval::run_eval(setup, req, sink, err));
   EXPECT_NE(err.find("a device, not a program list"), std::string::npos) << err;
   std::fclose(sink);
 }

@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "korevo/config/file_read.hpp"
-#include "korevo/config/file_write.hpp"
+#include "korevo/files/file_read.hpp"
+#include "korevo/files/file_write.hpp"
 #include "korevo/config/provenance.hpp"
 #include "korevo/core/program_text.hpp"
 
@@ -28,7 +28,7 @@ void load_program_or_throw(const std::string& path, Program& out) {
 
 std::string read_file_or_throw(const std::string& path, std::size_t max_bytes, const char* what) {
   std::string text, err;
-  if (!config::read_file_bounded(path, max_bytes, what, text, err)) throw CommandError(err);
+  if (!files::read_file_bounded(path, max_bytes, what, text, err)) throw CommandError(err);
   return text;
 }
 
@@ -46,7 +46,7 @@ void make_folder_or_throw(const std::string& dir) {
 
 void write_file_or_throw(const std::string& path, const std::string& text) {
   std::string err;
-  if (!config::write_file_atomically(path, text, err)) throw CommandError(err);
+  if (!files::write_file_atomically(path, text, err)) throw CommandError(err);
 }
 
 void write_checked_or_throw(const std::string& path, const std::string& text,

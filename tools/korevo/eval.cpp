@@ -5,7 +5,7 @@
 
 #include "commands.hpp"
 #include "korevo/config/config.hpp"
-#include "korevo/config/eval_session.hpp"
+#include "korevo/eval/eval_session.hpp"
 #include "korevo/desktop/image_file.hpp"
 
 namespace korevo::cli {
@@ -21,7 +21,7 @@ void run_eval(const EvalOptions& o) {
   config::ConfigError cerr;
   if (!config::load_setup(o.config, o.profile, setup, cerr))
     throw CommandError(cerr.message);
-  config::EvalRequest request{o.program, o.list, std::vector<GrayImage>(o.images.size()), o.images};
+  eval::EvalRequest request{o.program, o.list, std::vector<GrayImage>(o.images.size()), o.images};
   for (std::size_t k = 0; k < o.images.size(); ++k) {
     std::string err;
     if (!desktop::load_gray_image(o.images[k], setup.robot.camera.width, setup.robot.camera.height,
@@ -29,7 +29,7 @@ void run_eval(const EvalOptions& o) {
       throw CommandError(err);
   }
   std::string err;
-  if (!config::run_eval(setup, request, stdout, err)) throw CommandError(err);
+  if (!eval::run_eval(setup, request, stdout, err)) throw CommandError(err);
 }
 
 }  // namespace

@@ -22,8 +22,8 @@
 #include "command_support.hpp"
 #include "commands.hpp"
 #include "evolve_output.hpp"
-#include "korevo/config/file_read.hpp"
-#include "korevo/config/file_write.hpp"
+#include "korevo/files/file_read.hpp"
+#include "korevo/files/file_write.hpp"
 #include "korevo/config/provenance.hpp"
 #include "korevo/core/program_text.hpp"
 #include "korevo/core/text_excerpt.hpp"
@@ -98,7 +98,7 @@ std::string run_identity(const evolve::CheckpointMeta& m) {
 void check_run_identity(const std::string& dir, const evolve::CheckpointMeta& meta, bool resuming) {
   const std::string path = dir + "/" + kRunIdentityFile, id = run_identity(meta);
   std::string text, err;
-  if (resuming && config::read_file_bounded(path, 4096, "a run identity", text, err)) {
+  if (resuming && files::read_file_bounded(path, 4096, "a run identity", text, err)) {
     const std::string line = text.substr(0, text.find('\n'));
     if (line != "korevo-run " + id)
       throw CommandError("evolve --resume: " + dir + "/" + evolve::kCheckpointFile + " is not of the run whose files " +
@@ -107,7 +107,7 @@ void check_run_identity(const std::string& dir, const evolve::CheckpointMeta& me
     return;
   }
   // A new run, or one from before run identities: this checkpoint's.
-  if (!config::write_file_atomically(path, "korevo-run " + id + "\nconfig " + meta.config_name + "\nseed " +
+  if (!files::write_file_atomically(path, "korevo-run " + id + "\nconfig " + meta.config_name + "\nseed " +
                                                std::to_string(meta.seed) + "\n",
                                      err))
     throw CommandError(err);

@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "commands.hpp"
-#include "korevo/config/file_write.hpp"
+#include "korevo/files/file_write.hpp"
 #include "korevo/config/provenance.hpp"
 #include "korevo/desktop/assessment.hpp"
 #include "korevo/core/program_text.hpp"
@@ -57,7 +57,7 @@ void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
   std::string err;
   char name[64];
   std::snprintf(name, sizeof name, "/best/gen-%03d.kvp", s.generation);
-  if (!config::write_file_atomically(dir_ + name, program_file(s, s.generation), err)) throw CommandError(err);
+  if (!files::write_file_atomically(dir_ + name, program_file(s, s.generation), err)) throw CommandError(err);
   std::string csv =
       "generation,stage,best,mean,sd,best_visited,mean_depth,max_depth,mean_size,max_size,evaluations,failures,"
       "wall_s\n";
@@ -72,14 +72,14 @@ void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
     line.resize(static_cast<std::size_t>(row(line.data(), line.size())));
     csv += line;
   }
-  if (!config::write_file_atomically(dir_ + "/stats.csv", csv, err)) throw CommandError(err);
+  if (!files::write_file_atomically(dir_ + "/stats.csv", csv, err)) throw CommandError(err);
 }
 
 void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double validation, int assess_lines) {
   const bool assess = assess_lines > 0;
   std::string err;
   const Program& best_program = s.population[static_cast<std::size_t>(best)];
-  if (!config::write_file_atomically(dir_ + "/best.kvp", program_file(s, s.generation, best, validation), err))
+  if (!files::write_file_atomically(dir_ + "/best.kvp", program_file(s, s.generation, best, validation), err))
     throw CommandError(err);
   if (validation >= 0)
     std::printf("the run's best: individual %d of the last generation, validation fitness %.3f on %d lines\n", best,
@@ -135,7 +135,7 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
         desktop::assess(best_program, setup_.profile, last, ac);
     const std::string text = "program best.kvp, world " + meta_.world_hash + "\n" + desktop::format_assessment(a, ac);
     std::fputs(text.c_str(), stdout);
-    if (!config::write_file_atomically(dir_ + "/assessment.txt", text, err)) throw CommandError(err);
+    if (!files::write_file_atomically(dir_ + "/assessment.txt", text, err)) throw CommandError(err);
   }
   std::printf("wrote %s: stats.csv, best.kvp, best/gen-NNN.kvp, evolution.png, paths/line-K.png, %scheckpoint.json\n",
               dir_.c_str(), assess ? "assessment.txt, " : "");

@@ -1,6 +1,6 @@
 #include "korevo/config/provenance.hpp"
 
-#include "korevo/config/file_read.hpp"
+#include "korevo/files/file_read.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -21,7 +21,7 @@ std::string hash_hex(std::string_view bytes) {
 
 bool file_hash(const std::string& path, std::string& hex) {
   std::string text, err;
-  if (!read_file_bounded(path, std::size_t{64} << 20, "a file whose hash is kept", text, err)) return false;
+  if (!files::read_file_bounded(path, std::size_t{64} << 20, "a file whose hash is kept", text, err)) return false;
   hex = hash_hex(text);
   return true;
 }

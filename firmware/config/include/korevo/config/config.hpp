@@ -3,6 +3,7 @@
 // program and the desktop alike (toml++, header-only). Every key is known and
 // typed: an unknown, missing or ill-typed key is an error that names the file,
 // the key and the line. Formats: docs/configuration.md, docs/cost-profile.md.
+#include <cstddef>
 #include <string>
 
 #include "korevo/core/cost_profile.hpp"
@@ -14,6 +15,9 @@ namespace korevo::config {
 // to the working directory, on the robot (next to korevo-robot) as on the
 // desktop (the project's root).
 inline constexpr const char* kDefaultRobotPath = "configs/korebot.toml";
+
+// The most a configuration file (TOML: robot, profile, evolution, world) may hold.
+inline constexpr std::size_t kMaxConfigBytes = 1u << 20;
 
 struct ConfigError {
   std::string message;  // "configs/korebot.toml:12:1: drive.wheelbase_m: expected a number"

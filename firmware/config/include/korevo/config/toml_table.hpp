@@ -14,7 +14,7 @@
 #include <toml++/toml.h>
 
 #include "korevo/config/config.hpp"
-#include "korevo/config/file_read.hpp"
+#include "korevo/files/file_read.hpp"
 #include "korevo/core/text_excerpt.hpp"
 
 namespace korevo::config {
@@ -207,7 +207,7 @@ inline bool parse_text(const std::string& text, const std::string& name, toml::t
 }
 
 inline bool read_config_text(const std::string& path, std::string& text, ConfigError& err) {
-  return read_file_bounded(path, kMaxConfigBytes, "a configuration file", text, err.message);
+  return files::read_file_bounded(path, kMaxConfigBytes, "a configuration file", text, err.message);
 }
 
 inline bool check_format(Table& t, const char* expected, ConfigError& err, const std::string& path) {

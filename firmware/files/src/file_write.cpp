@@ -1,4 +1,4 @@
-#include "korevo/config/file_write.hpp"
+#include "korevo/files/file_write.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <cstring>
 #include <filesystem>
 
-namespace korevo::config {
+namespace korevo::files {
 namespace {
 
 bool fail(std::string& err, const std::string& what) {
@@ -50,4 +50,4 @@ bool write_file_atomically(const std::string& path, const std::string& text, std
   return true;
 }
 
-}  // namespace korevo::config
+}  // namespace korevo::files

@@ -1,23 +1,23 @@
-#include "korevo/config/eval_session.hpp"
+#include "korevo/eval/eval_session.hpp"
 
 #include <algorithm>
 #include <fstream>
 #include <memory>
 
-#include "korevo/config/file_read.hpp"
+#include "korevo/files/file_read.hpp"
 #include "korevo/config/provenance.hpp"
 #include "korevo/core/eval_report.hpp"
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/program_text.hpp"
 
-namespace korevo::config {
+namespace korevo::eval {
 
 namespace {
 // A program list's size: ten thousand programs of the deepest kind fit many times.
 constexpr std::size_t kMaxProgramListBytes = std::size_t{64} << 20;
 }  // namespace
 
-bool run_eval(const RobotSetup& setup, const EvalRequest& req, std::FILE* out, std::string& err) {
+bool run_eval(const config::RobotSetup& setup, const EvalRequest& req, std::FILE* out, std::string& err) {
   if (req.frames.empty() || req.frames.size() != req.frame_names.size()) return err = "no image to evaluate on", false;
   auto interp = std::make_unique<Interpreter>(setup.profile);
   auto program = std::make_unique<Program>();
@@ -38,7 +38,7 @@ bool run_eval(const RobotSetup& setup, const EvalRequest& req, std::FILE* out, s
       const std::size_t n = std::fread(head, 1, sizeof head, f);
       std::fclose(f);
       for (const std::string& w :
-           provenance_warnings(read_provenance(std::string_view(head, n)), setup.robot_path, setup.profile_path))
+           config::provenance_warnings(config::read_provenance(std::string_view(head, n)), setup.robot_path, setup.profile_path))
         std::fprintf(stderr, "%s\n", w.c_str());
     }
     if (!set_frame(0)) return false;
@@ -50,7 +50,7 @@ bool run_eval(const RobotSetup& setup, const EvalRequest& req, std::FILE* out, s
   }
 
   std::string text;
-  if (!read_file_bounded(req.list_path, kMaxProgramListBytes, "a program list", text, err)) return false;
+  if (!files::read_file_bounded(req.list_path, kMaxProgramListBytes, "a program list", text, err)) return false;
   int index = 0, line_no = 0;
   for (std::size_t at = 0; at < text.size();) {
     const std::size_t end = std::min(text.find('\n', at), text.size());
@@ -73,4 +73,4 @@ bool run_eval(const RobotSetup& setup, const EvalRequest& req, std::FILE* out, s
   return true;
 }
 
-}  // namespace korevo::config
+}  // namespace korevo::eval

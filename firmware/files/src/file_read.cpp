@@ -1,4 +1,4 @@
-#include "korevo/config/file_read.hpp"
+#include "korevo/files/file_read.hpp"
 
 #include <sys/stat.h>
 
@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstring>
 
-namespace korevo::config {
+namespace korevo::files {
 
 bool read_file_bounded(const std::string& path, std::size_t max_bytes, const char* what, std::string& out,
                        std::string& err) {
@@ -42,4 +42,4 @@ bool read_file_bounded(const std::string& path, std::size_t max_bytes, const cha
   return true;
 }
 
-}  // namespace korevo::config
+}  // namespace korevo::files

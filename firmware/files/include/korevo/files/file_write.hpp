@@ -4,9 +4,9 @@
 // robot descriptions and the robot's calibration samples alike.
 #include <string>
 
-namespace korevo::config {
+namespace korevo::files {
 
 // False with `err` naming the file and the reason; the temporary is removed.
 bool write_file_atomically(const std::string& path, const std::string& text, std::string& err);
 
-}  // namespace korevo::config
+}  // namespace korevo::files

@@ -6,14 +6,12 @@
 #include <cstddef>
 #include <string>
 
-namespace korevo::config {
+namespace korevo::files {
 
-// The most a configuration file (TOML: robot, profile, evolution, world) may hold.
-inline constexpr std::size_t kMaxConfigBytes = 1u << 20;
 
 // False with `err` naming the file and the reason ("larger than N MiB, the
 // limit for WHAT", "a device, not WHAT", "cannot open: ...").
 bool read_file_bounded(const std::string& path, std::size_t max_bytes, const char* what, std::string& out,
                        std::string& err);
 
-}  // namespace korevo::config
+}  // namespace korevo::files

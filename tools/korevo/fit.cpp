@@ -8,7 +8,7 @@
 
 #include "command_support.hpp"
 #include "commands.hpp"
-#include "korevo/config/file_read.hpp"
+#include "korevo/files/file_read.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/desktop/calibration_fit.hpp"
 #include "measured_profile.hpp"
