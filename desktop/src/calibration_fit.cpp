@@ -1,5 +1,7 @@
 #include "korevo/desktop/calibration_fit.hpp"
 
+#include "korevo/desktop/toml_patch.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
@@ -380,102 +382,18 @@ bool fit_motors(const calibration::MotorSamples& ms, double max_speed, MotorFit&
   return true;
 }
 
-namespace {
-
-// The table a header line opens ("[ motors ]", "[\"motors\"]" -> motors), or
-// "" for a line that is no header.
-std::string header_name(const std::string& t) {
-  if (t.size() < 2 || t[0] != '[' || t[1] == '[') return "";
-  const std::size_t close = t.find(']');
-  if (close == std::string::npos) return "";
-  std::string name = t.substr(1, close - 1);
-  name.erase(0, name.find_first_not_of(" \t"));
-  name.erase(name.find_last_not_of(" \t") + 1);
-  if (name.size() >= 2 && (name.front() == '"' || name.front() == '\'') && name.back() == name.front())
-    name = name.substr(1, name.size() - 2);
-  return name;
-}
-
-// How much deeper in brackets a value line leaves us (strings and comments
-// skipped), to tell a multi-line array's lines from headers.
-int bracket_change(const std::string& line) {
-  int depth = 0;
-  char quote = 0;
-  for (char c : line) {
-    if (quote) {
-      if (c == quote) quote = 0;
-    } else if (c == '"' || c == '\'') {
-      quote = c;
-    } else if (c == '#') {
-      break;
-    } else if (c == '[' || c == '{') {
-      ++depth;
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-  return depth;
-}
-
-}  // namespace
-
 std::string with_motor_fit(const std::string& text, const MotorFit& fit, const std::string& source) {
   char v[4][64];
   std::snprintf(v[0], sizeof v[0], "%.1f", fit.units_per_mps);
   std::snprintf(v[1], sizeof v[1], "%.4f", fit.lag_s);
   std::snprintf(v[2], sizeof v[2], "%.3f", fit.acceleration_mps2);
   std::snprintf(v[3], sizeof v[3], "%.2f", fit.latency_s * 1000);
-  const char* keys[4] = {"units_per_mps", "lag_s", "acceleration_mps2", "command_latency_ms"};
-  const std::string note = "# fitted by korevo fit-motors from " + source;
-  bool done[4] = {};
-  std::istringstream in(text);
-  std::ostringstream out;
-  std::string line, section;
-  bool seen_motors = false;
-  int depth = 0;  // inside a multi-line array or inline table
-  auto flush_missing = [&] {
-    if (section != "motors") return;
-    for (int k = 0; k < 4; ++k)
-      if (!done[k]) out << keys[k] << " = " << v[k] << "  " << note << "\n", done[k] = true;
-  };
-  while (std::getline(in, line)) {
-    const std::size_t a = line.find_first_not_of(" \t");
-    const std::string t = a == std::string::npos ? "" : line.substr(a);
-    if (depth == 0 && !t.empty() && t[0] == '[') {
-      const std::string name = header_name(t);
-      if (!name.empty()) {
-        flush_missing();
-        section = name;
-        seen_motors = seen_motors || name == "motors";
-        out << line << "\n";
-        continue;
-      }
-    }
-    bool replaced = false;
-    if (depth == 0 && section == "motors")
-      for (int k = 0; k < 4; ++k) {
-        const std::string key = keys[k];
-        if (t.compare(0, key.size(), key) == 0 && t.find('=') != std::string::npos &&
-            t.find_first_not_of(" \t", key.size()) == t.find('=')) {
-          // The old comment stays, after the note.
-          const std::size_t hash = t.find('#');
-          out << key << " = " << v[k] << "  " << note
-              << (hash == std::string::npos ? "" : "; was: " + t.substr(t.find('=') + 1, hash - t.find('=') - 1) +
-                                                       t.substr(hash))
-              << "\n";
-          done[k] = replaced = true;
-        }
-      }
-    if (!replaced) out << line << "\n";
-    depth = std::max(0, depth + bracket_change(t));
-  }
-  flush_missing();
-  if (!seen_motors) {
-    out << "\n[motors]\n";
-    section = "motors";
-    flush_missing();
-  }
-  return out.str();
+  return with_toml_values(text,
+                          {{"motors", "units_per_mps", v[0]},
+                           {"motors", "lag_s", v[1]},
+                           {"motors", "acceleration_mps2", v[2]},
+                           {"motors", "command_latency_ms", v[3]}},
+                          "fitted by korevo fit-motors from " + source);
 }
 
 }  // namespace korevo::desktop

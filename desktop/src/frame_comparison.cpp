@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 
 #include "korevo/core/random.hpp"
+#include "korevo/desktop/toml_patch.hpp"
 
 namespace korevo::desktop {
 namespace {
@@ -106,6 +108,18 @@ std::vector<GrayImage> render_line_views(const World& world, ViewCamera& camera,
     out.push_back(GrayImage{g.width, g.height, std::vector<std::uint8_t>(yuv.begin(), yuv.begin() + g.width * g.height)});
   }
   return out;
+}
+
+std::string with_frame_fit(const std::string& world_text, const FrameComparison& fit, const std::string& source) {
+  char noise[32];
+  std::snprintf(noise, sizeof noise, "%.1f", fit.camera_noise_sd);
+  return with_toml_values(world_text,
+                          {{"floor", "gray", std::to_string(fit.floor_gray)},
+                           {"spots", "gray_min", std::to_string(fit.spot_gray_min)},
+                           {"spots", "gray_max", std::to_string(fit.spot_gray_max)},
+                           {"line", "gray", std::to_string(fit.line_gray)},
+                           {"camera", "noise_sd", noise}},
+                          "fitted by korevo compare-frames from " + source);
 }
 
 }  // namespace korevo::desktop

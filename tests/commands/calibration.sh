@@ -112,8 +112,11 @@ wait $server
 trap - EXIT
 
 # Camera: "captured" frames (here the OSMesa camera's views of a world of
-# another seed) set beside the planar camera's views; the two cameras
-# agree, so the suggestions are the current settings within a few levels.
+# another seed, from poses that mostly miss its line) set beside the planar
+# camera's views along its line. This checks the chain (statistics,
+# suggestions, the world file written), not the fit's accuracy: with these
+# frames the line's gray is suggested far from the twin's (about 145 for
+# 20), because the frames hardly show the line.
 mkdir -p "$work/frames"
 k=0
 for pose in 0,-1.3,20 0.5,0,90 -1,0.5,0 1,1,200; do
@@ -121,8 +124,19 @@ for pose in 0,-1.3,20 0.5,0,90 -1,0.5,0 1,1,200; do
   "$korevo" render --seed 4 --camera osmesa --background black --pose "$pose" --config "$config" \
     --out "$work/frames/frame-00$k.pgm" > /dev/null
 done
-"$korevo" compare-frames "$work/frames" --frames 8 --config "$config" --out "$work/compare" > "$work/compare.txt"
-grep -q "^  floor_gray = " "$work/compare.txt" && grep -q "^floor gray (median)" "$work/compare.txt"
+"$korevo" compare-frames "$work/frames" --frames 8 --config "$config" --world "$src/configs/worlds/search.toml" \
+  --out "$work/compare" --write-world "$work/fitted-world.toml" > "$work/compare.txt"
+grep -q "^  floor.gray = " "$work/compare.txt" || { cat "$work/compare.txt"; exit 1; }
+grep -q "^floor gray (median)" "$work/compare.txt"
+# The fitted world file: search.toml's lines and comments, the fitted keys
+# replaced (the suggestion printed is the value written), and it loads.
+floor=$(sed -n 's/^  floor.gray = \([0-9]*\) .*/\1/p' "$work/compare.txt")
+grep -q "^gray = $floor  # fitted by korevo compare-frames from $work/frames; was: 200" "$work/fitted-world.toml" \
+  || { cat "$work/fitted-world.toml"; exit 1; }
+grep -q '^scenario = "search"' "$work/fitted-world.toml"
+grep -q '"a 5m x 5m clear gray plane surface"' "$work/fitted-world.toml"
+grep -q "^wrote $work/fitted-world.toml (world " "$work/compare.txt"
+"$korevo" render --world "$work/fitted-world.toml" --pose 0,0,0 --config "$config" --out "$work/fitted.png" > /dev/null
 [ -s "$work/compare/side-by-side.png" ]
 if "$korevo" compare-frames "$work/sim" --config "$config" 2> "$work/noframes.txt"; then exit 1; fi
 grep -q "no .pgm frames" "$work/noframes.txt"

@@ -12,6 +12,9 @@
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/program_text.hpp"
 #include "korevo/desktop/calibration_fit.hpp"
+#include "korevo/desktop/frame_comparison.hpp"
+#include "korevo/desktop/toml_patch.hpp"
+#include "korevo/desktop/world.hpp"
 
 namespace korevo {
 namespace {
@@ -158,6 +161,35 @@ TEST(TimingSamples, MalformedFilesAreRefusedWithTheLine) {
   EXPECT_FALSE(calibration::parse_motor_samples("korevo-motor-samples 1\nunits_per_mps\t1\ncounts_per_m\t1\n"
                                                 "step\t5\t0\t0\t0\t0\nstep\t2000006\t0\t0\t0\t0\n", m, err));
   EXPECT_NE(err.find("5: step: more than 1 s after"), std::string::npos) << err;
+}
+
+// compare-frames' suggestions written into a world file: the fitted keys
+// change, every other setting stays, and a file without a table gets it.
+TEST(WorldFit, TheSuggestionsReplaceTheirKeysAndTheFileStillLoads) {
+  desktop::WorldConfig before;
+  before.scenario = desktop::ScenarioKind::Search;
+  before.fog_end_m = 3.0;
+  desktop::FrameComparison fit;
+  fit.floor_gray = 190, fit.spot_gray_min = 140, fit.spot_gray_max = 170, fit.line_gray = 35;
+  fit.camera_noise_sd = 3.25;
+  const std::string text = desktop::with_frame_fit(desktop::format_world(before), fit, "frames/");
+  desktop::WorldConfig after;
+  config::ConfigError err;
+  ASSERT_TRUE(desktop::parse_world(text, "fitted.toml", after, err)) << err.message << "\n" << text;
+  EXPECT_EQ(after.floor_gray, 190);
+  EXPECT_EQ(after.spot_gray_min, 140);
+  EXPECT_EQ(after.spot_gray_max, 170);
+  EXPECT_EQ(after.line_gray, 35);
+  EXPECT_DOUBLE_EQ(after.camera_noise_sd, 3.2);  // written with one decimal (%.1f of 3.25)
+  // Everything else as it was: with the fitted keys put back, the same world.
+  after.floor_gray = before.floor_gray, after.spot_gray_min = before.spot_gray_min;
+  after.spot_gray_max = before.spot_gray_max, after.line_gray = before.line_gray;
+  after.camera_noise_sd = before.camera_noise_sd;
+  EXPECT_EQ(desktop::world_hash(after), desktop::world_hash(before));
+  // A table the file lacks is added; a root key is set before the first table.
+  const std::string added = desktop::with_toml_values("format = \"x\"\n[floor]\ngray = 1\n",
+                                                      {{"", "scenario", "\"paper\""}, {"camera", "noise_sd", "2.0"}}, "n");
+  EXPECT_EQ(added, "format = \"x\"\nscenario = \"paper\"  # n\n[floor]\ngray = 1\n\n[camera]\nnoise_sd = 2.0  # n\n");
 }
 
 }  // namespace

@@ -73,7 +73,7 @@ TEST(MotorCalibration, TheFittedKeysReplaceTheirLinesAndNothingElse) {
       "[camera]\nlag_s = 3\n";
   const std::string text = desktop::with_motor_fit(in, fit, "s.txt");
   EXPECT_NE(text.find("pid_kp = 9"), std::string::npos);
-  EXPECT_NE(text.find("lag_s = 0.0800  # fitted by korevo fit-motors from s.txt; was:  0.05   # assumed"),
+  EXPECT_NE(text.find("lag_s = 0.0800  # fitted by korevo fit-motors from s.txt; was: 0.05 # assumed"),
             std::string::npos) << text;
   EXPECT_NE(text.find("[camera]\nlag_s = 3\n"), std::string::npos) << "other sections are left alone";
   EXPECT_NE(text.find("  [1, 2],\n]\n"), std::string::npos) << "an array's line is not a header";

@@ -18,7 +18,7 @@ namespace korevo::cli {
 
 void add_compare_frames_command(CLI::App& app) {
   struct Options {
-    std::string dir, config = config::kDefaultRobotPath, out = "compare-frames-out";
+    std::string dir, config = config::kDefaultRobotPath, out = "compare-frames-out", write_world;
     WorldOptions world;
     std::uint64_t seed = 1;
     int frames = 20;
@@ -35,6 +35,9 @@ void add_compare_frames_command(CLI::App& app) {
   cmd->add_option("--config", o->config, "robot description (camera geometry)")->capture_default_str();
   cmd->add_option("--out", o->out, "folder for side-by-side.png (robot frames left, rendered right)")
       ->capture_default_str();
+  cmd->add_option("--write-world", o->write_world,
+                  "write the suggested settings into this world file: --world's text with the fitted keys' lines "
+                  "replaced (or the built-in world's settings); read back before it replaces anything");
   cmd->callback([o] {
     const config::RobotSetup setup = load_setup_or_throw(o->config, "");
     const desktop::Twin twin = o->world.twin(setup.robot);
@@ -82,6 +85,24 @@ void add_compare_frames_command(CLI::App& app) {
                   c.blur_sigma);
     else
       std::printf("  blur: the robot's edges are as sharp as the twin's\n");
+    if (!o->write_world.empty()) {
+      const std::string base = o->world.file.empty()
+                                   ? desktop::format_world(twin.world())
+                                   : read_file_or_throw(o->world.file, config::kMaxConfigBytes, "a world file");
+      write_checked_or_throw(o->write_world, desktop::with_frame_fit(base, c, o->dir),
+                             [](const std::string& file, std::string& why) {
+                               desktop::WorldConfig back;
+                               config::ConfigError err;
+                               const bool loads = desktop::load_world(file, back, err);
+                               if (!loads) why = err.message;
+                               return loads;
+                             });
+      desktop::WorldConfig written;
+      config::ConfigError err;
+      desktop::load_world(o->write_world, written, err);
+      std::printf("wrote %s (world %s): use it with --world\n", o->write_world.c_str(),
+                  desktop::world_hash(written).c_str());
+    }
     make_folder_or_throw(o->out);
     const int w = robot.camera.width, h = robot.camera.height;
     const std::size_t rows = std::min<std::size_t>(6, std::min(captured.size(), rendered.size()));

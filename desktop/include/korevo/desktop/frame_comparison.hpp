@@ -3,6 +3,7 @@
 // the floor, the spots and the line, the pixel noise and the edges'
 // sharpness, and the world settings that would bring the twin's frames to
 // the robot's (korevo compare-frames; docs/calibration.md).
+#include <string>
 #include <vector>
 
 #include "korevo/core/gray_file.hpp"
@@ -30,6 +31,11 @@ struct FrameComparison {
 };
 FrameComparison compare_frames(const std::vector<GrayImage>& robot, const std::vector<GrayImage>& twin,
                                const WorldConfig& current);
+
+// A world file's text with the suggested settings written in (floor.gray,
+// spots.gray_min and gray_max, line.gray, camera.noise_sd), its other lines
+// kept; `source` is named in each changed line's note.
+std::string with_frame_fit(const std::string& world_text, const FrameComparison& fit, const std::string& source);
 
 // `count` frames of the twin's world, from poses a little behind points
 // along its line, facing along it with a seeded turn of up to +-0.3 rad (what
