@@ -130,6 +130,17 @@ add_test(NAME evolve_command
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/evolve.sh $<TARGET_FILE:korevo> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/evolve "${KOREVO_MPIRUN}")
 set_tests_properties(evolve_command PROPERTIES TIMEOUT 900)
+# The README's main job as one command (scripts/evolve.sh), on the host
+# preset's own build (the script builds and runs build/host), with the tiny
+# configuration.
+if(CMAKE_BINARY_DIR STREQUAL "${PROJECT_SOURCE_DIR}/build/host")
+  set(_run ${CMAKE_CURRENT_BINARY_DIR}/evolve-script)
+  add_test(NAME evolve_script
+           COMMAND bash -c "rm -rf '${_run}' && exec bash '${PROJECT_SOURCE_DIR}/scripts/evolve.sh' \
+--config tests/evolve/tiny.toml --out '${_run}' --workers 1 --assess-lines 3")
+  set_tests_properties(evolve_script PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+    PASS_REGULAR_EXPRESSION "wrote .*evolve-script: stats.csv, best.kvp")
+endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Debug")
   # Under the sanitizers, what is checked is memory and arithmetic: the
   # repeats that show results do not depend on the thread count are the

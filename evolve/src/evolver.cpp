@@ -225,4 +225,13 @@ int Evolver::pick_best(const EvolutionState& s, double* score) {
   return best;
 }
 
+double seconds_left(const std::vector<GenerationStats>& stats, int generations) {
+  if (stats.empty()) return 0;
+  double sum = 0;
+  int n = 0;
+  for (auto it = stats.rbegin(); it != stats.rend() && n < 3 && it->generation > 0; ++it, ++n) sum += it->wall_s;
+  const double per_generation = n > 0 ? sum / n : stats.back().wall_s;  // only generation 0: the best guess there is
+  return per_generation * std::max(0, generations - stats.back().generation);
+}
+
 }  // namespace korevo::evolve

@@ -118,5 +118,22 @@ TEST(Checkpoint, ANonFiniteFitnessIsRefusedAndTheLastCheckpointKept) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Progress, TheTimeLeftFollowsTheRecentGenerations) {
+  std::vector<GenerationStats> stats;
+  EXPECT_EQ(seconds_left(stats, 10), 0.0);
+  stats.push_back({});
+  stats.back().wall_s = 4;  // generation 0 only: its time is the guess
+  EXPECT_DOUBLE_EQ(seconds_left(stats, 10), 40.0);
+  // Generations 1-2 took 10 s, 3-5 took 100 s: the last three say 100 s
+  // each for the 5 left (the run's mean, 64 s, would say 320 s).
+  for (int g = 1; g <= 5; ++g) {
+    stats.push_back({});
+    stats.back().generation = g;
+    stats.back().wall_s = g <= 2 ? 10 : 100;
+  }
+  EXPECT_DOUBLE_EQ(seconds_left(stats, 10), 500.0);
+  EXPECT_DOUBLE_EQ(seconds_left(stats, 5), 0.0);
+}
+
 }  // namespace
 }  // namespace korevo::evolve

@@ -10,7 +10,6 @@
 #include <cerrno>
 #include <cstring>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -44,15 +43,11 @@ std::string duration(double s) {
   return b;
 }
 
-// A progress bar on a terminal, a plain log line otherwise. The time left is
-// estimated from the evaluations done in this session.
-void progress(const evolve::EvolutionState& s, const evolve::EvolutionConfig& c, double elapsed_s,
-              long evaluations_this_session, long distinct) {
+// A progress bar on a terminal, a plain log line otherwise. The time left
+// comes from the recent generations (evolve::seconds_left).
+void progress(const evolve::EvolutionState& s, const evolve::EvolutionConfig& c, long distinct) {
   const evolve::GenerationStats& g = s.stats.back();
-  const long per_generation = c.children() + (c.reevaluate_parents ? c.population : 0);
-  const double left = evaluations_this_session > 0 ? elapsed_s / static_cast<double>(evaluations_this_session) *
-                                                          static_cast<double>(per_generation) * (c.generations - s.generation)
-                                                    : 0.0;
+  const double left = evolve::seconds_left(s.stats, c.generations);
   if (isatty(STDOUT_FILENO)) {
     const int width = 24, filled = c.generations > 0 ? width * s.generation / c.generations : width;
     std::printf("\rgeneration %d/%d [%s%s] %ld evaluations, best %.3f, mean %.3f, %s, %s left   ", s.generation,
@@ -231,13 +226,10 @@ void add_evolve_command(CLI::App& app) {
                 evaluator->describe().c_str(), static_cast<unsigned long long>(cfg.seed), out.c_str(),
                 resuming ? (", resuming after generation " + std::to_string(state.generation)).c_str() : "");
     std::fflush(stdout);
-    const auto t0 = std::chrono::steady_clock::now();
-    const long evaluations_before = state.evaluations;
     auto after_generation = [&] {
       output.write_generation(state);
       if (!evolve::save_checkpoint(out, state, meta, err)) throw CommandError(err);
-      progress(state, cfg, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-               state.evaluations - evaluations_before, evolver.last_distinct());
+      progress(state, cfg, evolver.last_distinct());
     };
     if (!resuming) {
       evolver.initialise(state);

@@ -26,6 +26,12 @@ struct GenerationStats {
   double wall_s = 0;                   // this generation's wall time
 };
 
+// The time the rest of a run takes, from its recent generations: the mean
+// wall time of the last three (generation 0, which breeds nothing, left
+// out) times the generations left. Later generations are slower (programs
+// grow, the stages add fog), so the whole run's mean would promise too little.
+double seconds_left(const std::vector<GenerationStats>& stats, int generations);
+
 struct EvolutionState {
   int generation = -1;                 // the last generation completed
   std::vector<Program> population;     // sorted best first
