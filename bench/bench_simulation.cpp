@@ -37,13 +37,13 @@ struct Bench {
 const Bench& bench() {
   static const Bench b = [] {
     Bench out;
-    config::ConfigError err;
+    Error err;
     const std::string root = KOREVO_SOURCE_DIR;
-    if (!config::load_setup(root + "/configs/korebot.toml", "", out.setup, err)) throw std::runtime_error(err.message);
+    if (!config::load_setup(root + "/configs/korebot.toml", "", out.setup, err)) throw std::runtime_error(err.to_string());
     out.twin = Twin(out.setup.robot, pinned_world());
-    LoadError lerr;
+    Error lerr;
     if (!load_program_file(root + "/bench/workload/reference-line-follower-2026-12-15.kvp", out.reference, lerr))
-      throw std::runtime_error(lerr.message);
+      throw std::runtime_error(lerr.to_string());
     return out;
   }();
   return b;

@@ -114,7 +114,7 @@ std::string format_world(const WorldConfig& c) {
 
 std::string world_hash(const WorldConfig& c) { return config::hash_hex(format_world(c)); }
 
-bool parse_world(const std::string& text, const std::string& name, WorldConfig& out, config::ConfigError& err) {
+bool parse_world(const std::string& text, const std::string& name, WorldConfig& out, Error& err) {
   using config::Table;
   toml::table root;
   if (!config::parse_text(text, name, root, err)) return false;
@@ -201,14 +201,14 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
   // The floor must hold the start region and the lines' reach.
   const double half = c.floor_size_m / 2;
   if (c.start_clamp_m >= half) {
-    err.message = name + ": start.clamp_m must be under half the floor's size (" + number(half) + " m)";
+    err = Error{name, 0, 0, "start.clamp_m: must be under half the floor's size (" + number(half) + " m)"};
     return false;
   }
   out = c;
   return true;
 }
 
-bool load_world(const std::string& path, WorldConfig& out, config::ConfigError& err) {
+bool load_world(const std::string& path, WorldConfig& out, Error& err) {
   std::string text;
   return config::read_config_text(path, text, err) && parse_world(text, path, out, err);
 }

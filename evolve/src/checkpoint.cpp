@@ -137,9 +137,9 @@ bool parse_checkpoint(const std::string& text, const std::string& path, Evolutio
     int k = 0;
     for (const json& ind : body.at("population")) {
       Program p;
-      LoadError le;
-      if (!parse_expression(ind.at("program").get<std::string>(), p, le))
-        return fail(err, path + ": population[" + std::to_string(k) + "]: " + le.to_string("program"));
+      Error le;
+      if (!parse_expression(ind.at("program").get<std::string>(), p, le, "program"))
+        return fail(err, path + ": population[" + std::to_string(k) + "]: " + le.to_string());
       r.population.push_back(p);
       r.fitness.push_back(ind.at("fitness").get<double>());
       r.visited.push_back(ind.at("visited").get<double>());

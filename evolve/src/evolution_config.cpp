@@ -12,7 +12,6 @@
 
 namespace korevo::evolve {
 
-using config::ConfigError;
 using config::Table;
 
 int EvolutionConfig::children() const {
@@ -52,7 +51,7 @@ bool range(Table& t, bool ok, const std::string& what) {
 
 }  // namespace
 
-bool parse_evolution_config(const std::string& text, const std::string& name, EvolutionConfig& c, ConfigError& err) {
+bool parse_evolution_config(const std::string& text, const std::string& name, EvolutionConfig& c, Error& err) {
   toml::table root;
   if (!config::parse_text(text, name, root, err)) return false;
   Table t(name, root, "", err);
@@ -191,13 +190,13 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
   t.finish();
   if (!t.ok()) return false;
   if (!c.world_file.empty() && !desktop::load_world(c.world_file, c.world, err)) {
-    err.message = name + ": world.file: " + err.message;
+    err = Error{name, 0, 0, "world.file: " + err.to_string()};
     return false;
   }
   return true;
 }
 
-bool load_evolution_config(const std::string& path, EvolutionConfig& out, ConfigError& err) {
+bool load_evolution_config(const std::string& path, EvolutionConfig& out, Error& err) {
   std::string text;
   return config::read_config_text(path, text, err) && parse_evolution_config(text, path, out, err);
 }

@@ -117,9 +117,9 @@ void serve_mpi_evaluations(const EvolutionConfig& config, const config::RobotSet
     } else {
       std::memcpy(&generation, buf.data(), 4);
       std::memcpy(&index, buf.data() + 4, 4);
-      LoadError le;
+      Error le;
       if (!parse_expression(std::string_view(buf.data() + 8, static_cast<std::size_t>(n - 8)), p, le)) {
-        e.failure = "MPI: the program does not parse: " + le.message;
+        e.failure = "MPI: the program does not parse: " + le.to_string();
       } else {
         if (!work || work->generation != generation)
           work = std::make_unique<GenerationWork>(make_generation_work(config, setup, generation));

@@ -91,9 +91,9 @@ bool measure_timing(const CostProfile& profile, const TimingOptions& o, hal::Kor
     }
   std::size_t done = 0;
   for (const auto& [text, per_pixel] : programs) {
-    LoadError le;
-    if (!parse_expression(text, *program, le)) {
-      std::fprintf(log, "korevo-robot calibrate: internal program %s: %s\n", text.c_str(), le.to_string("plan").c_str());
+    Error le;
+    if (!parse_expression(text, *program, le, "plan")) {
+      std::fprintf(log, "korevo-robot calibrate: internal program %s: %s\n", text.c_str(), le.to_string().c_str());
       return false;
     }
     for (int s = 0; s < (per_pixel ? 3 : 1); ++s) {
@@ -133,7 +133,7 @@ bool measure_timing(const CostProfile& profile, const TimingOptions& o, hal::Kor
     controller::LocalEvaluator local(*interp);
     controller::Controller loop(hal::Board{camera, idle, clock}, local, controller::ControllerConfig{});
     const std::string text = "(ROOT (MMEAN IMAGE) 0)";
-    LoadError le;
+    Error le;
     parse_expression(text, *program, le);
     TimingSample x{SampleKind::Loop, w, h, 0, 0, {}, "controller step: " + text};
     interp->set_image(yuv.data(), w, h, w);

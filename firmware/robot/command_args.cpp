@@ -98,9 +98,9 @@ hal::Syscalls* camera_calls(const char* cmd, const Args& a) {
 }
 
 bool load(const char* cmd, const Args& a, config::RobotSetup& setup) {
-  config::ConfigError err;
+  Error err;
   if (!config::load_setup(a.config, a.profile, setup, err)) {
-    std::fprintf(stderr, "korevo-robot %s: %s\n", cmd, err.message.c_str());
+    std::fprintf(stderr, "korevo-robot %s: %s\n", cmd, err.to_string().c_str());
     return false;
   }
   return true;

@@ -57,9 +57,9 @@ int eval_command(int argc, char** argv) {
   }
 
   config::RobotSetup setup;
-  config::ConfigError cerr;
+  Error cerr;
   if (!config::load_setup(config_path, profile_path, setup, cerr)) {
-    std::fprintf(stderr, "korevo-robot eval: %s\n", cerr.message.c_str());
+    std::fprintf(stderr, "korevo-robot eval: %s\n", cerr.to_string().c_str());
     return 1;
   }
   eval::EvalRequest request{program_path, list_path, std::vector<GrayImage>(images.size()), images};

@@ -64,8 +64,8 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
   const hil::Hello hello = m.hello;
   if (c.auth()) c.auth()->set_peer_nonce(hello.nonce);
   auto program = std::make_unique<Program>();
-  LoadError le;
-  if (!parse_expression(hello.program, *program, le)) return refuse(c, r, "program: " + le.to_string("Hello"));
+  Error le;
+  if (!parse_expression(hello.program, *program, le, "Hello")) return refuse(c, r, "program: " + le.to_string());
 
   std::vector<std::uint8_t> out;
   hil::Ready ready{interp.profile().cpu_hz, o.clock_resolution_ns, o.robot_text,

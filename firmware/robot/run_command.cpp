@@ -39,9 +39,9 @@ int run_command(int argc, char** argv) {
   config::RobotSetup setup;
   if (!load("run", a, setup)) return 2;
   auto program = std::make_unique<Program>();
-  LoadError le;
+  Error le;
   if (!load_program_file(a.positional, *program, le)) {
-    std::fprintf(stderr, "korevo-robot run: %s\n", le.to_string(a.positional).c_str());
+    std::fprintf(stderr, "korevo-robot run: %s\n", le.to_string().c_str());
     return 2;
   }
   std::ifstream f(a.positional, std::ios::binary);

@@ -36,14 +36,14 @@ TEST(TextExcerpt, KeepsPrintableTextAndEscapesTheRest) {
 
 TEST(TextExcerpt, AMegabyteIdentifierCostsOneShortLine) {
   Program p;
-  LoadError err;
+  Error err;
   ASSERT_FALSE(parse_expression("(ROOT (" + std::string(1000000, 'X') + " 1) 2)", p, err));
-  EXPECT_LT(err.message.size(), 120u) << err.message.substr(0, 200);
-  EXPECT_NE(err.message.find("unknown primitive 'XXXX"), std::string::npos);
-  EXPECT_NE(err.message.find("(1000000 bytes)"), std::string::npos);
+  EXPECT_LT(err.to_string().size(), 120u) << err.to_string().substr(0, 200);
+  EXPECT_NE(err.to_string().find("unknown primitive 'XXXX"), std::string::npos);
+  EXPECT_NE(err.to_string().find("(1000000 bytes)"), std::string::npos);
   ASSERT_FALSE(parse_expression("(ROOT (CoGH IMAGE) \x1b]0;owned\x07)", p, err));
-  EXPECT_EQ(err.message.find('\x1b'), std::string::npos) << err.message;
-  EXPECT_NE(err.message.find("\\x1b"), std::string::npos) << err.message;
+  EXPECT_EQ(err.to_string().find('\x1b'), std::string::npos) << err.to_string();
+  EXPECT_NE(err.to_string().find("\\x1b"), std::string::npos) << err.to_string();
 }
 
 TEST(BoundedRead, DevZeroAndFilesOverTheLimitAreRefusedNotRead) {
@@ -69,8 +69,8 @@ TEST(BoundedRead, DevZeroAndFilesOverTheLimitAreRefusedNotRead) {
 
 TEST(BoundedRead, AProgramListIsReadAsProgramFormatSays) {
   config::RobotSetup setup;
-  config::ConfigError ce;
-  ASSERT_TRUE(config::load_setup(std::string(KOREVO_SOURCE_DIR) + "/configs/korebot.toml", "", setup, ce)) << ce.message;
+  Error ce;
+  ASSERT_TRUE(config::load_setup(std::string(KOREVO_SOURCE_DIR) + "/configs/korebot.toml", "", setup, ce)) << ce.to_string();
   eval::EvalRequest req;
   GrayImage g;
   g.width = 8, g.height = 6;

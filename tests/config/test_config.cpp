@@ -22,8 +22,8 @@ std::string write_temp(const std::string& name, const std::string& text) {
 
 TEST(Config, NonAsciiOutsideStringsAndCommentsIsRefusedBeforeTomlSeesIt) {
   auto refusal = [](const std::string& text) {
-    config::ConfigError err;
-    return config::check_toml_limits(text, "c.toml", err) ? std::string() : err.message;
+    Error err;
+    return config::check_toml_limits(text, "c.toml", err) ? std::string() : err.to_string();
   };
   // What the fuzz target found: toml++ 3.3 reaches __builtin_unreachable on these.
   EXPECT_EQ(refusal("a = 1\nb = 2875(\xc8\xb8\n"), "c.toml:2:10: a non-ASCII character outside a string or comment");
@@ -38,8 +38,8 @@ TEST(Config, NonAsciiOutsideStringsAndCommentsIsRefusedBeforeTomlSeesIt) {
 
 TEST(Config, TheShippedRobotAndProfileLoad) {
   RobotSetup s;
-  ConfigError err;
-  ASSERT_TRUE(load_setup(kRoot + "/configs/korebot.toml", "", s, err)) << err.message;
+  Error err;
+  ASSERT_TRUE(load_setup(kRoot + "/configs/korebot.toml", "", s, err)) << err.to_string();
   EXPECT_DOUBLE_EQ(s.robot.wheelbase_m, 0.105);
   EXPECT_EQ(s.robot.camera.width, 160);
   EXPECT_EQ(s.robot.motors.left_address, 0x0B);
@@ -52,13 +52,13 @@ TEST(Config, TheShippedRobotAndProfileLoad) {
 
 TEST(Config, ProfilesRoundTripThroughTheirText) {
   RobotSetup s;
-  ConfigError err;
-  ASSERT_TRUE(load_setup(kRoot + "/configs/korebot.toml", "", s, err)) << err.message;
+  Error err;
+  ASSERT_TRUE(load_setup(kRoot + "/configs/korebot.toml", "", s, err)) << err.to_string();
   s.profile.op[3].per_pixel_q8 = 3160491;  // needs all 8 decimals: 12345.66796875
   const std::string path = write_temp("profile-copy.toml", format_profile(s.profile, s.profile_info));
   CostProfile again;
   ProfileInfo info;
-  ASSERT_TRUE(load_profile(path, again, info, err)) << err.message;
+  ASSERT_TRUE(load_profile(path, again, info, err)) << err.to_string();
   for (int e = 0; e < kCostEntryCount; ++e) {
     EXPECT_EQ(again.op[e].base, s.profile.op[e].base);
     EXPECT_EQ(again.op[e].per_pixel_q8, s.profile.op[e].per_pixel_q8);
@@ -75,40 +75,40 @@ std::string robot_text(const std::string& drive_extra, const std::string& tail =
 void expect_refused(const std::string& text, const std::string& part) {
   const std::string path = write_temp("robot.toml", text);
   RobotDescription r;
-  ConfigError err;
+  Error err;
   EXPECT_FALSE(load_robot(path, r, err)) << text;
-  EXPECT_NE(err.message.find(part), std::string::npos) << err.message;
-  EXPECT_NE(err.message.find(path), std::string::npos) << err.message;
+  EXPECT_NE(err.to_string().find(part), std::string::npos) << err.to_string();
+  EXPECT_NE(err.to_string().find(path), std::string::npos) << err.to_string();
 }
 
 TEST(Config, RefusesBadRobotDescriptions) {
   expect_refused(robot_text("wheelbase = 3\n"), "drive.wheelbase: unknown key");
   expect_refused(robot_text("", "[camera]\nfps = \"fast\"\n"), "camera.fps: expected an integer");
   expect_refused(robot_text("", "[motors]\nleft_address = 0x20\n"), "core-voltage DAC");
-  expect_refused(robot_text("", "[camera]\nwidth = 641\n"), "camera: width and height");
+  expect_refused(robot_text("", "[camera]\nwidth = 641\n"), ":8:9: camera.width: must be even and in [2, ");
   expect_refused(robot_text("", "[cameras]\n"), "cameras: unknown key");
   expect_refused("format = \"korevo-robot 1\"\n", "drive: missing table");
   expect_refused("format = \"something else\"\n", "expected 'korevo-robot 1'");
   expect_refused("format = \"korevo-robot 1\"\n[drive\n", ":2:");
   expect_refused(robot_text("max_wheel_speed_mps = 0.4\n"), ":7:");  // duplicate key: a TOML error at its line
-  expect_refused(robot_text("", "[camera]\ntilt_deg = 95.0\n"), "tilt_deg in [0, 90)");
+  expect_refused(robot_text("", "[camera]\ntilt_deg = 95.0\n"), ":8:12: camera.tilt_deg: must be in [0, 90)");
   expect_refused(robot_text("", "[motors]\nunits_per_mps = -1.0\n"), "motors.units_per_mps: must be in (0, 1e7]");
   // A typo must not become the largest set point the register holds.
   expect_refused(robot_text("", "[motors]\nunits_per_mps = 1e300\n"), "motors.units_per_mps: must be in (0, 1e7]");
   expect_refused(robot_text("", "[motors]\nleft_address = 0x0C\n"), "motors.right_address: the same I2C address");
   expect_refused(robot_text("", "[motors]\n\npid_kd = 70000\n"), ":9:");  // the failing key's own line
   expect_refused(robot_text("", "[motors]\nprofile_acceleration = 256\n"), "motors.profile_acceleration: must be in");
-  expect_refused(robot_text("length_m = -0.1\n"), "length_m and width_m must be positive");
+  expect_refused(robot_text("length_m = -0.1\n"), ":7:12: drive.length_m: must be in (0, 10]");
   expect_refused("format = \"korevo-robot 1\"\n[drive]\nwheelbase_m = 0.1\n", "drive.max_wheel_speed_mps: missing");
   RobotDescription r;
-  ConfigError err;
-  ASSERT_TRUE(load_robot(write_temp("ok.toml", robot_text("")), r, err)) << err.message;
+  Error err;
+  ASSERT_TRUE(load_robot(write_temp("ok.toml", robot_text("")), r, err)) << err.to_string();
 }
 
 TEST(Config, RefusesIncompleteProfiles) {
   RobotSetup s;
-  ConfigError err;
-  ASSERT_TRUE(load_setup(kRoot + "/configs/korebot.toml", "", s, err)) << err.message;
+  Error err;
+  ASSERT_TRUE(load_setup(kRoot + "/configs/korebot.toml", "", s, err)) << err.to_string();
   std::string text = format_profile(s.profile, s.profile_info);
   const std::size_t at = text.find("\"MEDIAN.5\"");
   ASSERT_NE(at, std::string::npos);
@@ -117,18 +117,18 @@ TEST(Config, RefusesIncompleteProfiles) {
   CostProfile p;
   ProfileInfo info;
   EXPECT_FALSE(load_profile(write_temp("p1.toml", missing), p, info, err));
-  EXPECT_NE(err.message.find("ops.MEDIAN.5: missing"), std::string::npos) << err.message;
+  EXPECT_NE(err.to_string().find("ops.MEDIAN.5: missing"), std::string::npos) << err.to_string();
   EXPECT_FALSE(load_profile(write_temp("p2.toml", text + "\"FOO\" = { base = 1, per_pixel = 1 }\n"), p, info, err));
-  EXPECT_NE(err.message.find("ops.FOO: unknown key"), std::string::npos) << err.message;
+  EXPECT_NE(err.to_string().find("ops.FOO: unknown key"), std::string::npos) << err.to_string();
   std::string ill_typed = text;
   const std::size_t base_at = ill_typed.find("base = ", at) + 7;
   ill_typed.replace(base_at, ill_typed.find(',', base_at) - base_at, "\"many\"");
   EXPECT_FALSE(load_profile(write_temp("p4.toml", ill_typed), p, info, err));
-  EXPECT_NE(err.message.find("ops.MEDIAN.5.base: expected a number"), std::string::npos) << err.message;
+  EXPECT_NE(err.to_string().find("ops.MEDIAN.5.base: expected a number"), std::string::npos) << err.to_string();
   std::string negative = text;
   negative.insert(negative.find("base = ", at) + 7, "-");
   EXPECT_FALSE(load_profile(write_temp("p3.toml", negative), p, info, err));
-  EXPECT_NE(err.message.find("ops.MEDIAN.5: costs must be"), std::string::npos) << err.message;
+  EXPECT_NE(err.to_string().find("ops.MEDIAN.5: costs must be"), std::string::npos) << err.to_string();
 }
 
 }  // namespace

@@ -13,7 +13,7 @@ namespace {
 
 struct Parsed {
   bool ok;
-  LoadError err;
+  Error err;
   std::unique_ptr<Program> p = std::make_unique<Program>();
 };
 
@@ -159,7 +159,10 @@ TEST(ProgramText, ReportsLinesAndColumns) {
   ASSERT_FALSE(r.ok);
   EXPECT_EQ(r.err.line, 5);
   EXPECT_EQ(r.err.column, 4);
-  EXPECT_EQ(r.err.to_string("p.kvp"), "p.kvp:5:4: unknown primitive 'BAD'");
+  Error named = r.err;
+  named.file = "p.kvp";
+  EXPECT_EQ(named.to_string(), "p.kvp:5:4: unknown primitive 'BAD'");
+  EXPECT_EQ(r.err.to_string(), "5:4: unknown primitive 'BAD'");
 }
 
 TEST(ProgramText, EnforcesDepthAndSizeLimits) {

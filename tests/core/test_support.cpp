@@ -10,8 +10,8 @@ namespace korevo::test {
 
 std::unique_ptr<Program> program(const std::string& expr) {
   auto p = std::make_unique<Program>();
-  LoadError err;
-  EXPECT_TRUE(parse_expression(expr, *p, err)) << expr << ": " << err.to_string("expr");
+  Error err;
+  EXPECT_TRUE(parse_expression(expr, *p, err, "expr")) << err.to_string();
   return p;
 }
 

@@ -51,7 +51,7 @@ TEST(ProfileFit, RecoversAKnownProfileFromThePlansTalliesDespiteOutliers) {
   for (const calibration::CostPlan& plan : calibration::cost_plans())
     for (const std::string& text : {plan.with, plan.without}) {
       if (text.empty()) continue;
-      LoadError le;
+      Error le;
       ASSERT_TRUE(parse_expression(text, *program, le)) << text;
       for (const auto& sz : sizes) {
         std::vector<std::uint8_t> img(static_cast<std::size_t>(sz[0]) * sz[1], 100);
@@ -109,7 +109,7 @@ TEST(ProfileFit, SamplesThatCannotSeparateTheEntriesScaleThePrior) {
   prior.frame_readout = {100, 256};
   auto interp = std::make_unique<Interpreter>(prior);
   auto program = std::make_unique<Program>();
-  LoadError le;
+  Error le;
   ASSERT_TRUE(parse_expression("(ROOT (CoGH (THRESH IMAGE 100)) (MMEAN IMAGE))", *program, le));
   std::vector<std::uint8_t> img(160 * 120, 90);
   interp->set_image(img.data(), 160, 120, 160);
@@ -174,8 +174,8 @@ TEST(WorldFit, TheSuggestionsReplaceTheirKeysAndTheFileStillLoads) {
   fit.camera_noise_sd = 3.25;
   const std::string text = desktop::with_frame_fit(desktop::format_world(before), fit, "frames/");
   desktop::WorldConfig after;
-  config::ConfigError err;
-  ASSERT_TRUE(desktop::parse_world(text, "fitted.toml", after, err)) << err.message << "\n" << text;
+  Error err;
+  ASSERT_TRUE(desktop::parse_world(text, "fitted.toml", after, err)) << err.to_string() << "\n" << text;
   EXPECT_EQ(after.floor_gray, 190);
   EXPECT_EQ(after.spot_gray_min, 140);
   EXPECT_EQ(after.spot_gray_max, 170);

@@ -28,13 +28,13 @@ struct Fixture {
 const Fixture& fixture() {
   static const Fixture s = [] {
     Fixture out;
-    config::ConfigError err;
+    Error err;
     const std::string root = KOREVO_SOURCE_DIR;
-    if (!config::load_setup(root + "/configs/korebot.toml", "", out.robot, err)) throw std::runtime_error(err.message);
+    if (!config::load_setup(root + "/configs/korebot.toml", "", out.robot, err)) throw std::runtime_error(err.to_string());
     out.model = robot_model(out.robot.robot);
-    LoadError lerr;
+    Error lerr;
     if (!load_program_file(root + "/examples/reference-line-follower.kvp", out.reference, lerr))
-      throw std::runtime_error(lerr.message);
+      throw std::runtime_error(lerr.to_string());
     return out;
   }();
   return s;
@@ -108,7 +108,7 @@ TEST(Runs, ReferenceControllerReachesEightyPercentOfTheOracleInEveryStage) {
 TEST(Runs, GoingStraightScoresAsFigureSevensAndIsFlagged) {
   const Fixture& s = fixture();
   Program straight, blind;
-  LoadError err;
+  Error err;
   ASSERT_TRUE(parse_expression("(ROOT 0 0.3)", straight, err));
   ASSERT_TRUE(parse_expression("(ROOT (MUL 0 (CoGH IMAGE)) (ADD 0.2 (MUL 0.1 (CoGH IMAGE))))", blind, err));
   AssessmentConfig c;

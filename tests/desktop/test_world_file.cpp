@@ -16,16 +16,16 @@ const std::string kSource = KOREVO_SOURCE_DIR;
 
 WorldConfig load_ok(const std::string& path) {
   WorldConfig c;
-  config::ConfigError err;
-  EXPECT_TRUE(load_world(path, c, err)) << err.message;
+  Error err;
+  EXPECT_TRUE(load_world(path, c, err)) << err.to_string();
   return c;
 }
 
 std::string refusal(const std::string& text) {
   WorldConfig c;
-  config::ConfigError err;
+  Error err;
   EXPECT_FALSE(parse_world(text, "w.toml", c, err)) << text;
-  return err.message;
+  return err.to_string();
 }
 
 TEST(WorldFile, PaperWorldIsTheBuiltInDefault) {
@@ -52,13 +52,13 @@ TEST(WorldFile, CanonicalTextRoundTrips) {
   c.spot_count = 12;
   c.camera_noise_sd = 0.1;
   WorldConfig back;
-  config::ConfigError err;
-  ASSERT_TRUE(parse_world(format_world(c), "canonical", back, err)) << err.message;
+  Error err;
+  ASSERT_TRUE(parse_world(format_world(c), "canonical", back, err)) << err.to_string();
   EXPECT_EQ(format_world(back), format_world(c));
   EXPECT_EQ(back.fog_end_m, 3.75);
   // A key left out keeps its default; comments and order do not matter.
   ASSERT_TRUE(parse_world("format = \"korevo-world 1\"\n[fog]\nend_m = 3.75 # later\n", "short", back, err))
-      << err.message;
+      << err.to_string();
   EXPECT_EQ(back.fog_end_m, 3.75);
   EXPECT_EQ(back.floor_gray, WorldConfig{}.floor_gray);
 }
@@ -83,15 +83,15 @@ TEST(WorldFile, DeeplyNestedKeysAreRefusedBeforeParsing) {
   std::string deep = "format = \"korevo-world 1\"\n";
   for (int k = 0; k < 300000; ++k) deep += "a.";
   deep += "a = 1\n";
-  EXPECT_NE(refusal(deep).find("w.toml:2: keys nested deeper than 32 levels"), std::string::npos);
+  EXPECT_NE(refusal(deep).find(": keys nested deeper than 32 levels"), std::string::npos);
   std::string header = "format = \"korevo-world 1\"\n[";
   for (int k = 0; k < 20000; ++k) header += "a.";
   EXPECT_NE(refusal(header + "a]\n").find("nested deeper"), std::string::npos);
   // Dots in strings and comments are not keys.
   WorldConfig c;
-  config::ConfigError err;
+  Error err;
   EXPECT_TRUE(parse_world("format = \"korevo-world 1\" # " + std::string(100, '.') + "\n", "w.toml", c, err))
-      << err.message;
+      << err.to_string();
   EXPECT_NE(refusal(std::string(2u << 20, ' ')).find("larger than 1 MiB"), std::string::npos);
 }
 

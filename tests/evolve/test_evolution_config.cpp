@@ -12,15 +12,15 @@ const std::string kHeader = "format = \"korevo-evolution 1\"\n";
 
 std::string refusal(const std::string& text) {
   EvolutionConfig c;
-  config::ConfigError err;
+  Error err;
   EXPECT_FALSE(parse_evolution_config(text, "t.toml", c, err)) << text;
-  return err.message;
+  return err.to_string();
 }
 
 TEST(EvolutionConfig, PaperConfigurationIsTableOne) {
   EvolutionConfig c;
-  config::ConfigError err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR) + "/configs/paper.toml", c, err)) << err.message;
+  Error err;
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR) + "/configs/paper.toml", c, err)) << err.to_string();
   EXPECT_EQ(c.population, 100);
   EXPECT_EQ(c.generations, 50);
   EXPECT_EQ(c.children(), 600);  // oversize ratio 7, parents counted
@@ -36,7 +36,7 @@ TEST(EvolutionConfig, PaperConfigurationIsTableOne) {
   EXPECT_EQ(c.robot, std::string(KOREVO_SOURCE_DIR) + "/configs/korebot.toml");  // relative to the project
   // The defaults are the same setup: an empty file is the paper too.
   EvolutionConfig d;
-  ASSERT_TRUE(parse_evolution_config(kHeader, "empty.toml", d, err)) << err.message;
+  ASSERT_TRUE(parse_evolution_config(kHeader, "empty.toml", d, err)) << err.to_string();
   EXPECT_EQ(d.children(), c.children());
   EXPECT_EQ(d.black_background_from, c.black_background_from);
 }
@@ -58,7 +58,7 @@ TEST(EvolutionConfig, StagesSwitchAtFifteenAndThirty) {
 
 TEST(EvolutionConfig, ChildrenCountIsAParameter) {
   EvolutionConfig c;
-  config::ConfigError err;
+  Error err;
   ASSERT_TRUE(parse_evolution_config(kHeader + "[evolution]\nratio_counts_parents = false\n", "t.toml", c, err));
   EXPECT_EQ(c.children(), 700);  // 7N, Open BEAGLE before 3.0.2
 }

@@ -35,8 +35,8 @@ class TextEvaluator final : public Evaluator {
 
 TEST(Evolver, IdenticalProgramsAreEvaluatedOnceAndShareTheirScore) {
   EvolutionConfig c;
-  config::ConfigError err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR) + "/tests/evolve/tiny.toml", c, err)) << err.message;
+  Error err;
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR) + "/tests/evolve/tiny.toml", c, err)) << err.to_string();
   TextEvaluator ev;
   Evolver evolver(c, ev);
   EvolutionState s;
@@ -77,7 +77,7 @@ TEST(Checkpoint, ANonFiniteFitnessIsRefusedAndTheLastCheckpointKept) {
   std::filesystem::create_directories(dir);
   EvolutionState s;
   Program p;
-  LoadError le;
+  Error le;
   ASSERT_TRUE(parse_expression("(ROOT (CoGH IMAGE) 0.1)", p, le));
   s.generation = 0;
   s.population = {p, p};

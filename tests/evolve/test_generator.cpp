@@ -33,9 +33,9 @@ TEST(Generator, ProgramsAreWellTypedWithinLimitsAndRoundTrip) {
       ++op_seen[static_cast<int>(p->op(n))];
       ++sig_seen[p->nodes[n].sig];
     }
-    LoadError err;
+    Error err;
     const std::string text = format_expression(*p);
-    ASSERT_TRUE(parse_expression(text, *back, err)) << text << ": " << err.message;
+    ASSERT_TRUE(parse_expression(text, *back, err)) << text << ": " << err.to_string();
     ASSERT_EQ(format_expression(*back), text);
     ASSERT_EQ(back->count, p->count);
   }

@@ -36,7 +36,7 @@ void expect_structurally_within(const Program& p, const OperatorConfig& cfg) {
 
 TEST(Operators, SpliceReplacesASubtreeAndKeepsSizesConsistent) {
   Program a, b, out;
-  LoadError err;
+  Error err;
   ASSERT_TRUE(parse_expression("(ROOT (ADD 1 2) (CoGH (CONV IMAGE [1 2 3 4 5 6 7 8 9])))", a, err));
   ASSERT_TRUE(parse_expression("(ROOT (MMEAN (CONV IMAGE [0 0 0 0 1 0 0 0 0])) 3)", b, err));
   ASSERT_TRUE(splice(a, 1, b, 1, out));  // (ADD 1 2) <- (MMEAN (CONV ...))
@@ -115,7 +115,7 @@ TEST(Operators, DepthLimitHoldsWhenItBinds) {
 TEST(Operators, CrossoverPointsFollowTheNinetyTenRule) {
   // a's scalar points: ADD (internal) and the leaves 1, 2, 3; b's: MUL and 4, 5, 6.
   Program a, b, ca, cb;
-  LoadError err;
+  Error err;
   ASSERT_TRUE(parse_expression("(ROOT (ADD 1 2) 3)", a, err));
   ASSERT_TRUE(parse_expression("(ROOT (MUL 4 5) 6)", b, err));
   const OperatorConfig cfg;

@@ -12,7 +12,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace korevo;
   const std::string text(reinterpret_cast<const char*>(data), size);
-  config::ConfigError err;
+  Error err;
   config::RobotDescription robot;
   if (!config::parse_robot(text, "fuzz.toml", robot, err) && err.message.empty()) std::abort();
   err = {};

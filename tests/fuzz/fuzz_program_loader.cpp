@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static auto p = std::make_unique<korevo::Program>();
   static auto again = std::make_unique<korevo::Program>();
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  korevo::LoadError err;
+  korevo::Error err;
   // Both entry points: a whole file and a bare expression.
   const bool file_ok = korevo::parse_program(text, *p, err);
   if (!file_ok && !korevo::parse_expression(text, *p, err)) {

@@ -20,8 +20,8 @@ namespace {
 
 config::RobotDescription description() {
   config::RobotDescription d;
-  config::ConfigError err;
-  EXPECT_TRUE(config::load_robot(std::string(KOREVO_SOURCE_DIR) + "/configs/korebot.toml", d, err)) << err.message;
+  Error err;
+  EXPECT_TRUE(config::load_robot(std::string(KOREVO_SOURCE_DIR) + "/configs/korebot.toml", d, err)) << err.to_string();
   return d;
 }
 
@@ -110,7 +110,7 @@ TEST(TimingCalibration, QuickSamplesOnThisMachineFitIntoAProfileThatLoads) {
   o.samples_per_case = 2;
   CostProfile prior;
   config::ProfileInfo info;
-  config::ConfigError cerr;
+  Error cerr;
   ASSERT_TRUE(config::load_profile(std::string(KOREVO_SOURCE_DIR) + "/profiles/pxa255-estimated.toml", prior, info, cerr));
   calibration::TimingSamples s;
   std::FILE* log = std::tmpfile();
@@ -146,7 +146,7 @@ TEST(TimingCalibration, QuickSamplesOnThisMachineFitIntoAProfileThatLoads) {
   std::fputs(text.c_str(), f);
   std::fclose(f);
   CostProfile back;
-  ASSERT_TRUE(config::load_profile(path, back, info, cerr)) << cerr.message;
+  ASSERT_TRUE(config::load_profile(path, back, info, cerr)) << cerr.to_string();
   EXPECT_EQ(info.kind, "measured");
   EXPECT_EQ(back.op[cost_entry(0)].base, fit.profile.op[cost_entry(0)].base);
 }

@@ -31,7 +31,7 @@ struct HilTest : ::testing::Test {
   std::thread server;
 
   void SetUp() override {
-    config::ConfigError err;
+    Error err;
     ASSERT_TRUE(config::load_setup(std::string(KOREVO_SOURCE_DIR) + "/configs/korebot.toml", "", setup, err));
     std::string e;
     ASSERT_TRUE(hil::parse_endpoint("127.0.0.1:0", at, e));
@@ -93,7 +93,7 @@ struct HilTest : ::testing::Test {
     auto camera = twin.camera(sn.world);
     desktop::Simulation sim = twin.new_simulation(sn, *camera);
     Program program;
-    LoadError le;
+    Error le;
     EXPECT_TRUE(load_program_file(std::string(KOREVO_SOURCE_DIR) + "/examples/reference-line-follower.kvp", program, le));
     auto interp = std::make_unique<Interpreter>(setup.profile);
     return desktop::run_hil(c, sim, program, *interp, {});
@@ -121,7 +121,7 @@ TEST_F(HilTest, AWholeClosedLoopRunAgreesBitForBit) {
   auto camera = twin.camera(sn.world);
   desktop::Simulation sim = twin.new_simulation(sn, *camera);
   Program program;
-  LoadError le;
+  Error le;
   ASSERT_TRUE(load_program_file(std::string(KOREVO_SOURCE_DIR) + "/examples/reference-line-follower.kvp", program, le));
   auto interp = std::make_unique<Interpreter>(setup.profile);
   const desktop::HilReport r = desktop::run_hil(c, sim, program, *interp, {});
@@ -246,7 +246,7 @@ TEST_F(HilTest, ALostRobotEndsTheDesktopsRunWithAReason) {
   auto camera = twin.camera(sn.world);
   desktop::Simulation sim = twin.new_simulation(sn, *camera);
   Program program;
-  LoadError le;
+  Error le;
   ASSERT_TRUE(parse_expression("(ROOT 0 0)", program, le));
   auto interp = std::make_unique<Interpreter>(setup.profile);
   desktop::HilOptions o;

@@ -33,11 +33,11 @@ struct RobotRunTest : ::testing::Test {
     telemetry = ::testing::TempDir() + "korevo-telemetry-" +
                 ::testing::UnitTest::GetInstance()->current_test_info()->name() + "-" + std::to_string(getpid()) +
                 ".bin";
-    config::ConfigError err;
+    Error err;
     const std::string root = KOREVO_SOURCE_DIR;
-    ASSERT_TRUE(config::load_setup(root + "/configs/korebot.toml", "", setup, err)) << err.message;
-    LoadError le;
-    ASSERT_TRUE(load_program_file(root + "/examples/reference-line-follower.kvp", program, le)) << le.message;
+    ASSERT_TRUE(config::load_setup(root + "/configs/korebot.toml", "", setup, err)) << err.to_string();
+    Error le;
+    ASSERT_TRUE(load_program_file(root + "/examples/reference-line-follower.kvp", program, le)) << le.to_string();
     opt.seconds = 2;
     opt.telemetry_path = telemetry;
     opt.telemetry_capacity = 1000;

@@ -16,14 +16,14 @@ namespace korevo::cli {
 
 config::RobotSetup load_setup_or_throw(const std::string& robot_path, const std::string& profile_override) {
   config::RobotSetup setup;
-  config::ConfigError err;
-  if (!config::load_setup(robot_path, profile_override, setup, err)) throw CommandError(err.message);
+  Error err;
+  if (!config::load_setup(robot_path, profile_override, setup, err)) throw CommandError(err.to_string());
   return setup;
 }
 
 void load_program_or_throw(const std::string& path, Program& out) {
-  LoadError err;
-  if (!load_program_file(path, out, err)) throw CommandError(err.to_string(path));
+  Error err;
+  if (!load_program_file(path, out, err)) throw CommandError(err.to_string());
 }
 
 std::string read_file_or_throw(const std::string& path, std::size_t max_bytes, const char* what) {
@@ -81,8 +81,8 @@ void WorldOptions::declare(CLI::App* cmd, const char* default_background, bool c
 
 desktop::WorldConfig WorldOptions::load() const {
   desktop::WorldConfig world;
-  config::ConfigError err;
-  if (!file.empty() && !desktop::load_world(file, world, err)) throw CommandError(err.message);
+  Error err;
+  if (!file.empty() && !desktop::load_world(file, world, err)) throw CommandError(err.to_string());
   if (!scenario.empty()) desktop::parse_scenario(scenario, world.scenario);
   return world;
 }

@@ -92,13 +92,13 @@ void add_compare_frames_command(CLI::App& app) {
       write_checked_or_throw(o->write_world, desktop::with_frame_fit(base, c, o->dir),
                              [](const std::string& file, std::string& why) {
                                desktop::WorldConfig back;
-                               config::ConfigError err;
+                               Error err;
                                const bool loads = desktop::load_world(file, back, err);
-                               if (!loads) why = err.message;
+                               if (!loads) why = err.to_string();
                                return loads;
                              });
       desktop::WorldConfig written;
-      config::ConfigError err;
+      Error err;
       desktop::load_world(o->write_world, written, err);
       std::printf("wrote %s (world %s): use it with --world\n", o->write_world.c_str(),
                   desktop::world_hash(written).c_str());

@@ -18,9 +18,9 @@ struct EvalOptions {
 
 void run_eval(const EvalOptions& o) {
   config::RobotSetup setup;
-  config::ConfigError cerr;
+  Error cerr;
   if (!config::load_setup(o.config, o.profile, setup, cerr))
-    throw CommandError(cerr.message);
+    throw CommandError(cerr.to_string());
   eval::EvalRequest request{o.program, o.list, std::vector<GrayImage>(o.images.size()), o.images};
   for (std::size_t k = 0; k < o.images.size(); ++k) {
     std::string err;

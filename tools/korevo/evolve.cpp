@@ -145,7 +145,7 @@ void add_evolve_command(CLI::App& app) {
     evolve::EvolutionConfig cfg;
     evolve::CheckpointMeta meta;
     evolve::EvolutionState state;
-    config::ConfigError cerr;
+    Error cerr;
     std::string err;
     const bool resuming = !o->resume.empty();
     std::string out = resuming ? o->resume : o->out;
@@ -153,7 +153,7 @@ void add_evolve_command(CLI::App& app) {
       if (!evolve::load_checkpoint(out + "/" + evolve::kCheckpointFile, state, meta, err)) throw CommandError(err);
       if (!evolve::parse_evolution_config(meta.config_text, meta.config_name + " (as saved in the checkpoint)", cfg,
                                           cerr))
-        throw CommandError(cerr.message);
+        throw CommandError(cerr.to_string());
       if (o->seed_given || !o->profile.empty())
         throw CommandError("evolve --resume: --seed and --profile are the run's own; they cannot change");
       cfg.seed = meta.seed;  // the command line's overrides when the run started
@@ -162,14 +162,14 @@ void add_evolve_command(CLI::App& app) {
     } else {
       meta.config_text = read_file_or_throw(o->config, config::kMaxConfigBytes, "a configuration");
       meta.config_name = o->config;
-      if (!evolve::parse_evolution_config(meta.config_text, o->config, cfg, cerr)) throw CommandError(cerr.message);
+      if (!evolve::parse_evolution_config(meta.config_text, o->config, cfg, cerr)) throw CommandError(cerr.to_string());
       if (o->seed_given) cfg.seed = o->seed;
       if (!o->profile.empty()) cfg.profile = o->profile;
     }
     if (o->generations >= 0) cfg.generations = o->generations;
     meta.generations = cfg.generations;
     config::RobotSetup setup;
-    if (!config::load_setup(cfg.robot, cfg.profile, setup, cerr)) throw CommandError(cerr.message);
+    if (!config::load_setup(cfg.robot, cfg.profile, setup, cerr)) throw CommandError(cerr.to_string());
     std::string robot_hash, profile_hash;
     config::file_hash(cfg.robot, robot_hash);
     config::file_hash(setup.profile_path, profile_hash);

@@ -18,8 +18,10 @@ namespace korevo::cli {
 bool loads_as_profile(const std::string& file, std::string& why) {
   CostProfile check;
   config::ProfileInfo info;
-  config::ConfigError e;
-  return config::load_profile(file, check, info, e) || (why = e.message, false);
+  Error e;
+  if (config::load_profile(file, check, info, e)) return true;
+  why = e.to_string();
+  return false;
 }
 
 std::string fit_summary(const desktop::ProfileFit& fit) {
@@ -53,8 +55,8 @@ std::string measured_profile_text(const desktop::ProfileFit& fit, const std::str
 desktop::ProfileFit fit_profile_or_throw(const calibration::TimingSamples& samples, const std::string& prior_path,
                                          CostProfile& prior) {
   config::ProfileInfo info;
-  config::ConfigError cerr;
-  if (!config::load_profile(prior_path, prior, info, cerr)) throw CommandError(cerr.message);
+  Error cerr;
+  if (!config::load_profile(prior_path, prior, info, cerr)) throw CommandError(cerr.to_string());
   desktop::ProfileFit fit;
   std::string err;
   if (!desktop::fit_profile(samples, prior, fit, err)) throw CommandError(err);
@@ -110,8 +112,8 @@ void add_fit_motors_command(CLI::App& app) {
     std::string err;
     if (!calibration::parse_motor_samples(read_file_or_throw(o->samples, std::size_t{64} << 20, "a samples file"), s, err)) throw CommandError(o->samples + ":" + err);
     config::RobotDescription robot;
-    config::ConfigError cerr;
-    if (!config::load_robot(o->config, robot, cerr)) throw CommandError(cerr.message);
+    Error cerr;
+    if (!config::load_robot(o->config, robot, cerr)) throw CommandError(cerr.to_string());
     desktop::MotorFit fit;
     if (!desktop::fit_motors(s, robot.max_wheel_speed_mps, fit, err)) throw CommandError(o->samples + ": " + err);
     std::printf("%-6s %8s %9s %12s %11s %9s\n", "wheel", "gain", "lag_s", "accel_mps2", "latency_ms", "rms_mm");
@@ -126,8 +128,10 @@ void add_fit_motors_command(CLI::App& app) {
     write_checked_or_throw(o->out, desktop::with_motor_fit(read_file_or_throw(o->config, config::kMaxConfigBytes, "a robot description"), fit, o->samples),
                            [](const std::string& file, std::string& why) {
                              config::RobotDescription check;
-                             config::ConfigError e;
-                             return config::load_robot(file, check, e) || (why = e.message, false);
+                             Error e;
+                             if (config::load_robot(file, check, e)) return true;
+                             why = e.to_string();
+                             return false;
                            });
     std::printf("wrote %s\n", o->out.c_str());
   });

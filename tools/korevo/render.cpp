@@ -39,8 +39,8 @@ void add_render_command(CLI::App& app) {
       throw CommandError("render: --pose must be X,Y,HEADING, got '" + o->pose + "'");
     pose.heading = heading_deg * M_PI / 180;
     config::RobotDescription robot;
-    config::ConfigError cerr;
-    if (!config::load_robot(o->config, robot, cerr)) throw CommandError(cerr.message);
+    Error cerr;
+    if (!config::load_robot(o->config, robot, cerr)) throw CommandError(cerr.to_string());
     const desktop::Twin twin = o->world.twin(robot);
     // The world of `korevo arena --seed S` and of `korevo simulate --seed S`'s first run.
     const desktop::World world = twin.scenario(o->seed, 0).world;

@@ -33,9 +33,9 @@ int main(int argc, char** argv) {
     for (int r = 0; r < reps; ++r) checksum += interp->set_image(img.data(), w, h, w);
   } else {
     auto p = std::make_unique<korevo::Program>();
-    korevo::LoadError err;
-    if (!korevo::parse_expression(argv[1], *p, err)) {
-      std::fprintf(stderr, "%s\n", err.to_string("expression").c_str());
+    korevo::Error err;
+    if (!korevo::parse_expression(argv[1], *p, err, "expression")) {
+      std::fprintf(stderr, "%s\n", err.to_string().c_str());
       return 1;
     }
     for (int r = 0; r < reps; ++r) {

@@ -27,7 +27,7 @@ DriveLimits RobotDescription::drive_limits() const {
           to_fixed(max_wheel_speed_mps)};
 }
 
-bool parse_robot(const std::string& text, const std::string& path, RobotDescription& r, ConfigError& err) {
+bool parse_robot(const std::string& text, const std::string& path, RobotDescription& r, Error& err) {
   toml::table root;
   if (!parse_text(text, path, root, err)) return false;
   Table t(path, root, "", err);
@@ -42,13 +42,16 @@ bool parse_robot(const std::string& text, const std::string& path, RobotDescript
     s.get("max_wheel_speed_mps", r.max_wheel_speed_mps, true);
     s.get("max_forward_speed_mps", r.max_forward_speed_mps, true);
     s.get("max_angular_speed_radps", r.max_angular_speed_radps, true);
+    s.check("wheelbase_m", r.wheelbase_m > 0 && r.wheelbase_m <= 10, "must be in (0, 10]");
+    s.check("length_m", r.length_m > 0 && r.length_m <= 10, "must be in (0, 10]");
+    s.check("width_m", r.width_m > 0 && r.width_m <= 10, "must be in (0, 10]");
+    s.check("max_wheel_speed_mps", r.max_wheel_speed_mps > 0 && r.max_wheel_speed_mps <= 100, "must be in (0, 100]");
+    s.check("max_forward_speed_mps", r.max_forward_speed_mps > 0 && r.max_forward_speed_mps <= 100,
+            "must be in (0, 100]");
+    s.check("max_angular_speed_radps", r.max_angular_speed_radps > 0 && r.max_angular_speed_radps <= 1000,
+            "must be in (0, 1000]");
     s.finish();
     if (!s.ok()) return false;
-    if (r.wheelbase_m <= 0 || r.wheelbase_m > 10) return err.message = path + ": drive.wheelbase_m must be in (0, 10]", false;
-    if (r.length_m <= 0 || r.width_m <= 0) return err.message = path + ": drive: length_m and width_m must be positive", false;
-    if (r.max_wheel_speed_mps <= 0 || r.max_forward_speed_mps <= 0 || r.max_angular_speed_radps <= 0 ||
-        r.max_wheel_speed_mps > 100 || r.max_forward_speed_mps > 100 || r.max_angular_speed_radps > 1000)
-      return err.message = path + ": drive: speed limits must be positive (and at most 100 m/s, 1000 rad/s)", false;
   }
   if (!t.ok()) return false;
   if (const toml::table* c = t.sub("camera", false)) {
@@ -65,21 +68,18 @@ bool parse_robot(const std::string& text, const std::string& path, RobotDescript
     s.get("exposure", cam.exposure);
     s.get("gain", cam.gain);
     s.get("white_balance", cam.white_balance);
+    s.check("width", cam.width >= 2 && cam.width % 2 == 0 && cam.width <= kMaxWidth,
+            "must be even and in [2, " + std::to_string(kMaxWidth) + "] (the interpreter's limit)");
+    s.check("height", cam.height >= 2 && cam.height % 2 == 0 && cam.height <= kMaxHeight,
+            "must be even and in [2, " + std::to_string(kMaxHeight) + "] (the interpreter's limit)");
+    s.check("fps", cam.fps >= 1 && cam.fps <= 120, "must be in [1, 120]");
+    s.check("height_m", cam.height_m > 0 && cam.height_m <= 10, "must be in (0, 10]");
+    s.check("tilt_deg", cam.tilt_deg >= 0 && cam.tilt_deg < 90, "must be in [0, 90)");
+    s.check("hfov_deg", cam.hfov_deg > 0 && cam.hfov_deg < 180, "must be in (0, 180)");
+    s.check("latency_ms", cam.latency_ms >= 0 && cam.latency_ms * cam.fps <= 10'000,
+            "must be in [0, 10 frame periods]");
     s.finish();
     if (!s.ok()) return false;
-  }
-  if (!t.ok()) return false;
-  {
-    const CameraDescription& cam = r.camera;
-    if (cam.width < 2 || cam.height < 2 || cam.width % 2 || cam.height % 2 || cam.width > kMaxWidth ||
-        cam.height > kMaxHeight)
-      return err.message = path + ": camera: width and height must be even and at most " + std::to_string(kMaxWidth) +
-                           "x" + std::to_string(kMaxHeight), false;
-    if (cam.fps < 1 || cam.fps > 120) return err.message = path + ": camera.fps must be in [1, 120]", false;
-    if (cam.height_m <= 0 || cam.tilt_deg < 0 || cam.tilt_deg >= 90 || cam.hfov_deg <= 0 || cam.hfov_deg >= 180 ||
-        cam.latency_ms < 0 || cam.latency_ms * cam.fps > 10'000)
-      return err.message = path + ": camera: height_m > 0, tilt_deg in [0, 90), hfov_deg in (0, 180) and "
-                                  "latency_ms in [0, 10 frame periods] are required", false;
   }
   if (!t.ok()) return false;
   if (const toml::table* m = t.sub("motors", false)) {
@@ -131,7 +131,7 @@ bool parse_robot(const std::string& text, const std::string& path, RobotDescript
   return t.ok();
 }
 
-bool load_robot(const std::string& path, RobotDescription& r, ConfigError& err) {
+bool load_robot(const std::string& path, RobotDescription& r, Error& err) {
   std::string text;
   return read_config_text(path, text, err) && parse_robot(text, path, r, err);
 }
@@ -151,7 +151,7 @@ std::string profile_path(const std::string& robot_path, const RobotDescription& 
   return resolve_path(robot_path, robot.profile);
 }
 
-bool parse_profile(const std::string& text, const std::string& path, CostProfile& p, ProfileInfo& info, ConfigError& err) {
+bool parse_profile(const std::string& text, const std::string& path, CostProfile& p, ProfileInfo& info, Error& err) {
   toml::table root;
   if (!parse_text(text, path, root, err)) return false;
   Table t(path, root, "", err);
@@ -159,10 +159,9 @@ bool parse_profile(const std::string& text, const std::string& path, CostProfile
   t.get("kind", info.kind, true);
   t.get("description", info.description);
   t.get("cpu_hz", p.cpu_hz, true);
+  t.check("kind", info.kind == "estimated" || info.kind == "measured", "must be \"estimated\" or \"measured\"");
+  t.check("cpu_hz", p.cpu_hz >= 1'000'000, "must be at least 1000000");
   if (!t.ok()) return false;
-  if (info.kind != "estimated" && info.kind != "measured")
-    return err.message = path + ": kind must be \"estimated\" or \"measured\"", false;
-  if (p.cpu_hz < 1'000'000) return err.message = path + ": cpu_hz must be at least 1000000", false;
 
   auto term = [&](Table& tab, const char* key, CostTerm& out) {
     const toml::table* e = tab.sub(key, true);
@@ -185,10 +184,10 @@ bool parse_profile(const std::string& text, const std::string& path, CostProfile
     term(s, "frame_readout", p.frame_readout);
     s.get("overhead_cycles", p.loop_overhead_cycles, true);
     s.get("motor_command_us", p.motor_command_us, true);
+    s.check("overhead_cycles", p.loop_overhead_cycles >= 0, "must not be negative");
+    s.check("motor_command_us", p.motor_command_us >= 0, "must not be negative");
     s.finish();
     if (!s.ok()) return false;
-    if (p.loop_overhead_cycles < 0 || p.motor_command_us < 0)
-      return err.message = path + ": loop: overhead_cycles and motor_command_us must not be negative", false;
   }
   if (!t.ok()) return false;
   if (const toml::table* o = t.sub("ops", true)) {
@@ -206,7 +205,7 @@ bool parse_profile(const std::string& text, const std::string& path, CostProfile
   return t.ok();
 }
 
-bool load_profile(const std::string& path, CostProfile& p, ProfileInfo& info, ConfigError& err) {
+bool load_profile(const std::string& path, CostProfile& p, ProfileInfo& info, Error& err) {
   std::string text;
   return read_config_text(path, text, err) && parse_profile(text, path, p, info, err);
 }
@@ -246,7 +245,7 @@ std::string format_profile(const CostProfile& p, const ProfileInfo& info) {
 
 namespace korevo::config {
 
-bool load_setup(const std::string& robot_path, const std::string& profile_override, RobotSetup& out, ConfigError& err) {
+bool load_setup(const std::string& robot_path, const std::string& profile_override, RobotSetup& out, Error& err) {
   if (!load_robot(robot_path, out.robot, err)) return false;
   out.robot_path = robot_path;
   out.profile_path = profile_override.empty() ? profile_path(robot_path, out.robot) : profile_override;

@@ -27,7 +27,7 @@ bool same_ignoring_case(std::string_view a, std::string_view b) {
 
 class Parser {
  public:
-  Parser(std::string_view text, Program& out, LoadError& err) : s_(text), p_(out), err_(err) {}
+  Parser(std::string_view text, Program& out, Error& err) : s_(text), p_(out), err_(err) {}
 
   bool header() {
     skip_blank_lines();
@@ -267,7 +267,7 @@ class Parser {
 
   std::string_view s_;
   Program& p_;
-  LoadError& err_;
+  Error& err_;
   std::size_t pos_ = 0;
   std::size_t node_pos_[kMaxNodes] = {};
 };
@@ -302,12 +302,6 @@ constexpr std::int64_t kPow10[13] = {1,         10,         100,         1000,  
                                      10000000,  100000000,  1000000000,  10000000000,  100000000000,  1000000000000};
 
 }  // namespace
-
-std::string LoadError::to_string(std::string_view source_name) const {
-  std::string s(source_name);
-  if (line > 0) s += ":" + std::to_string(line) + ":" + std::to_string(column);
-  return s + ": " + message;
-}
 
 bool parse_fixed(std::string_view t, Fixed& out) {
   std::size_t k = 0;
@@ -355,38 +349,42 @@ std::string format_fixed(Fixed v) {
   return "0";  // unreachable: six decimals always round-trip a Q16.16 value
 }
 
-bool parse_program(std::string_view text, Program& out, LoadError& err) {
+bool parse_program(std::string_view text, Program& out, Error& err, std::string_view source) {
   if (text.size() > kMaxProgramFileBytes) {
-    err = {0, 0, "program larger than " + std::to_string(kMaxProgramFileBytes) + " bytes"};
+    err = {std::string(source), 0, 0, "program larger than " + std::to_string(kMaxProgramFileBytes) + " bytes"};
     return false;
   }
   Parser parser(text, out, err);
-  return parser.header() && parser.expression();
+  if (parser.header() && parser.expression()) return true;
+  err.file = source;
+  return false;
 }
 
-bool parse_expression(std::string_view text, Program& out, LoadError& err) {
+bool parse_expression(std::string_view text, Program& out, Error& err, std::string_view source) {
   if (text.size() > kMaxProgramFileBytes) {
-    err = {0, 0, "program larger than " + std::to_string(kMaxProgramFileBytes) + " bytes"};
+    err = {std::string(source), 0, 0, "program larger than " + std::to_string(kMaxProgramFileBytes) + " bytes"};
     return false;
   }
   Parser parser(text, out, err);
-  return parser.expression();
+  if (parser.expression()) return true;
+  err.file = source;
+  return false;
 }
 
-bool load_program_file(const std::string& path, Program& out, LoadError& err) {
+bool load_program_file(const std::string& path, Program& out, Error& err) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    err = {0, 0, "cannot open the program file"};
+    err = {path, 0, 0, "cannot open the program file"};
     return false;
   }
   std::string text(kMaxProgramFileBytes + 1, '\0');
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   text.resize(static_cast<std::size_t>(in.gcount()));
   if (in.bad()) {
-    err = {0, 0, "error reading the program file"};
+    err = {path, 0, 0, "error reading the program file"};
     return false;
   }
-  return parse_program(text, out, err);
+  return parse_program(text, out, err, path);
 }
 
 bool is_list_filler(std::string_view line) {

@@ -30,8 +30,11 @@ bool run_eval(const config::RobotSetup& setup, const EvalRequest& req, std::FILE
   };
 
   if (!req.program_path.empty()) {
-    LoadError le;
-    if (!load_program_file(req.program_path, *program, le)) return err = le.to_string(req.program_path), false;
+    Error le;
+    if (!load_program_file(req.program_path, *program, le)) {
+      err = le.to_string();
+      return false;
+    }
     // An evolved program says what it was evolved with; warn when this differs.
     if (std::FILE* f = std::fopen(req.program_path.c_str(), "rb")) {
       char head[4096];
@@ -58,11 +61,12 @@ bool run_eval(const config::RobotSetup& setup, const EvalRequest& req, std::FILE
     at = end + 1;
     ++line_no;
     if (is_list_filler(line)) continue;
-    LoadError le;
-    if (!parse_expression(line, *program, le)) {
+    Error le;
+    if (!parse_expression(line, *program, le, req.list_path)) {
       le.line = line_no;
       le.column = std::max(le.column, 1);  // a whole-line problem points at its start
-      return err = le.to_string(req.list_path), false;
+      err = le.to_string();
+      return false;
     }
     for (std::size_t k = 0; k < req.frames.size(); ++k) {
       if (!set_frame(k)) return false;

@@ -75,8 +75,8 @@ std::string world_hash(const WorldConfig& c);
 // Reads a world file strictly: an unknown, ill-typed or out-of-range key is
 // refused with file:line:column and its key path. Keys left out keep their
 // defaults.
-bool load_world(const std::string& path, WorldConfig& out, config::ConfigError& err);
-bool parse_world(const std::string& text, const std::string& source_name, WorldConfig& out, config::ConfigError& err);
+bool load_world(const std::string& path, WorldConfig& out, Error& err);
+bool parse_world(const std::string& text, const std::string& source_name, WorldConfig& out, Error& err);
 
 // What the camera sees in each stage of the paper's incremental realism
 // (section 3.1): gray background, black background, black with fog.

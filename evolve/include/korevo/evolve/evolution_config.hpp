@@ -65,9 +65,9 @@ struct EvolutionConfig {
 
 // Reads an evolution configuration strictly: an unknown, ill-typed or
 // out-of-range key is refused with file:line:column and its key path.
-bool load_evolution_config(const std::string& path, EvolutionConfig& out, config::ConfigError& err);
+bool load_evolution_config(const std::string& path, EvolutionConfig& out, Error& err);
 bool parse_evolution_config(const std::string& text, const std::string& source_name, EvolutionConfig& out,
-                            config::ConfigError& err);
+                            Error& err);
 
 // The visual stage of a generation, and what the camera sees in it.
 desktop::Stage stage_of(const EvolutionConfig& c, int generation);

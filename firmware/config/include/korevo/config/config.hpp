@@ -7,6 +7,7 @@
 #include <string>
 
 #include "korevo/core/cost_profile.hpp"
+#include "korevo/core/error.hpp"
 #include "korevo/core/kinematics.hpp"
 
 namespace korevo::config {
@@ -19,9 +20,6 @@ inline constexpr const char* kDefaultRobotPath = "configs/korebot.toml";
 // The most a configuration file (TOML: robot, profile, evolution, world) may hold.
 inline constexpr std::size_t kMaxConfigBytes = 1u << 20;
 
-struct ConfigError {
-  std::string message;  // "configs/korebot.toml:12:1: drive.wheelbase_m: expected a number"
-};
 
 struct CameraDescription {
   std::string device = "/dev/video0";
@@ -63,9 +61,9 @@ struct RobotDescription {
   DriveLimits drive_limits() const;  // Q16.16 form for the evaluation path
 };
 
-bool load_robot(const std::string& path, RobotDescription& out, ConfigError& err);
+bool load_robot(const std::string& path, RobotDescription& out, Error& err);
 // The same from text already read (`name` for messages; the fuzz target's entry).
-bool parse_robot(const std::string& text, const std::string& name, RobotDescription& out, ConfigError& err);
+bool parse_robot(const std::string& text, const std::string& name, RobotDescription& out, Error& err);
 // The profile a description names. A relative name is resolved against the
 // project's root when the description sits in a configs/ folder (so
 // configs/korebot.toml names profiles/...), else against its own folder.
@@ -79,9 +77,9 @@ struct ProfileInfo {
   std::string kind;         // "estimated" or "measured"
   std::string description;
 };
-bool load_profile(const std::string& path, CostProfile& out, ProfileInfo& info, ConfigError& err);
+bool load_profile(const std::string& path, CostProfile& out, ProfileInfo& info, Error& err);
 bool parse_profile(const std::string& text, const std::string& name, CostProfile& out, ProfileInfo& info,
-                   ConfigError& err);
+                   Error& err);
 // TOML text of a profile, in the format load_profile reads. per-pixel costs are
 // written in cycles (the file) and held in 1/256 cycles (CostTerm).
 std::string format_profile(const CostProfile& p, const ProfileInfo& info);
@@ -102,6 +100,6 @@ struct RobotSetup {
   std::string robot_path;
   std::string profile_path;
 };
-bool load_setup(const std::string& robot_path, const std::string& profile_override, RobotSetup& out, ConfigError& err);
+bool load_setup(const std::string& robot_path, const std::string& profile_override, RobotSetup& out, Error& err);
 
 }  // namespace korevo::config

@@ -23,7 +23,7 @@ namespace korevo::config {
 // any key nobody asked for.
 class Table {
  public:
-  Table(const std::string& file, const toml::table& t, std::string prefix, ConfigError& err)
+  Table(const std::string& file, const toml::table& t, std::string prefix, Error& err)
       : file_(file), t_(t), prefix_(std::move(prefix)), err_(err) {}
 
   bool ok() const { return ok_; }
@@ -102,7 +102,7 @@ class Table {
   void fail(const toml::source_region& at, const std::string& what) {
     if (!ok_) return;
     ok_ = false;
-    err_.message = file_ + ":" + std::to_string(at.begin.line) + ":" + std::to_string(at.begin.column) + ": " + what;
+    err_ = Error{file_, static_cast<int>(at.begin.line), static_cast<int>(at.begin.column), what};
   }
   std::string name(const char* key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
 
@@ -110,7 +110,7 @@ class Table {
   const std::string& file_;
   const toml::table& t_;
   std::string prefix_;
-  ConfigError& err_;
+  Error& err_;
   std::set<std::string> seen_;
   bool ok_ = true;
 };
@@ -130,9 +130,9 @@ inline constexpr int kMaxKeyDots = 32;
 // a string only where a value or a key begins (after '=', '[', '{', ',',
 // '.' or at a line's start), a '#' a comment only after a space, a quote or
 // a bracket, or at a line's start.
-inline bool check_toml_limits(const std::string& text, const std::string& name, ConfigError& err) {
+inline bool check_toml_limits(const std::string& text, const std::string& name, Error& err) {
   if (text.size() > kMaxConfigBytes) {
-    err.message = name + ": larger than 1 MiB; not a korevo configuration";
+    err = Error{name, 0, 0, "larger than 1 MiB; not a korevo configuration"};
     return false;
   }
   enum class In { Text, Comment, Basic, Literal, MultiBasic, MultiLiteral } in = In::Text;
@@ -175,12 +175,11 @@ inline bool check_toml_limits(const std::string& text, const std::string& name, 
         } else if (c == '\'' && value_starts) {
           in = at(i, "'''") ? (i += 2, column += 2, In::MultiLiteral) : In::Literal;
         } else if (c == '.' && ++dots > kMaxKeyDots) {
-          err.message = name + ":" + std::to_string(line) + ": keys nested deeper than " +
-                        std::to_string(kMaxKeyDots) + " levels; not a korevo configuration";
+          err = Error{name, line, column,
+                      "keys nested deeper than " + std::to_string(kMaxKeyDots) + " levels; not a korevo configuration"};
           return false;
         } else if (static_cast<unsigned char>(c) >= 0x80) {
-          err.message = name + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                        ": a non-ASCII character outside a string or comment";
+          err = Error{name, line, column, "a non-ASCII character outside a string or comment"};
           return false;
         }
         if (c != ' ' && c != '\t' && in == In::Text) last = c;
@@ -193,29 +192,30 @@ inline bool check_toml_limits(const std::string& text, const std::string& name, 
 }
 
 // Parses TOML text after check_toml_limits; errors carry name:line:column.
-inline bool parse_text(const std::string& text, const std::string& name, toml::table& out, ConfigError& err) {
+inline bool parse_text(const std::string& text, const std::string& name, toml::table& out, Error& err) {
   if (!check_toml_limits(text, name, err)) return false;
   toml::parse_result r = toml::parse(text, name);
   if (!r) {
     const auto& e = r.error();
-    err.message = name + ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column) +
-                  ": " + text_excerpt(e.description(), 200);
+    err = Error{name, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column),
+                text_excerpt(e.description(), 200)};
     return false;
   }
   out = std::move(r).table();
   return true;
 }
 
-inline bool read_config_text(const std::string& path, std::string& text, ConfigError& err) {
+inline bool read_config_text(const std::string& path, std::string& text, Error& err) {
+  err = Error{};  // the message names the file
   return files::read_file_bounded(path, kMaxConfigBytes, "a configuration file", text, err.message);
 }
 
-inline bool check_format(Table& t, const char* expected, ConfigError& err, const std::string& path) {
+inline bool check_format(Table& t, const char* expected, Error& err, const std::string& path) {
   std::string format;
   t.get("format", format, true);
   if (!t.ok()) return false;
   if (format != expected) {
-    err.message = path + ": format is '" + text_excerpt(format) + "', expected '" + expected + "'";
+    t.check("format", false, "is '" + text_excerpt(format) + "', expected '" + expected + "'");
     return false;
   }
   return true;

@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 
+#include "korevo/core/error.hpp"
 #include "korevo/core/fixed.hpp"
 #include "korevo/core/program.hpp"
 
@@ -20,19 +21,13 @@ namespace korevo {
 inline constexpr int kProgramFormatVersion = 1;
 inline constexpr std::size_t kMaxProgramFileBytes = 1 << 20;
 
-struct LoadError {
-  int line = 0;    // 1-based; 0 when the error concerns the whole input
-  int column = 0;  // 1-based
-  std::string message;
-  std::string to_string(std::string_view source_name) const;
-};
-
-// A whole program file: header line, comments, one expression.
-bool parse_program(std::string_view text, Program& out, LoadError& err);
+// A whole program file: header line, comments, one expression. `source`
+// names the text in the error (Error::file).
+bool parse_program(std::string_view text, Program& out, Error& err, std::string_view source = {});
 // One expression without the header (a line of a program list).
-bool parse_expression(std::string_view text, Program& out, LoadError& err);
+bool parse_expression(std::string_view text, Program& out, Error& err, std::string_view source = {});
 // Reads and parses a file, refusing files over kMaxProgramFileBytes.
-bool load_program_file(const std::string& path, Program& out, LoadError& err);
+bool load_program_file(const std::string& path, Program& out, Error& err);
 
 // A program list's line that holds no program: empty, or a ';' comment from
 // its first character (a line of whitespace is an error).
