@@ -19,6 +19,7 @@ target_link_libraries(korevo_hil_protocol PUBLIC korevo_core)
 # Whole files: read with a bound on their size, written atomically (POSIX).
 add_library(korevo_files STATIC files/src/file_read.cpp files/src/file_write.cpp)
 target_include_directories(korevo_files PUBLIC files/include)
+target_link_libraries(korevo_files PUBLIC korevo_core)
 
 # The configuration reader (robot description, cost profile) and program
 # provenance, shared by the robot program and the desktop: toml++ from

@@ -13,7 +13,7 @@ target_link_libraries(korevo_hal_sim PUBLIC korevo_hal)
 # system-call seam (hal::Syscalls) that the tests emulate devices at.
 add_library(korevo_hal_linux STATIC linux/src/syscalls.cpp linux/src/v4l2_camera.cpp linux/src/koremotor.cpp)
 target_include_directories(korevo_hal_linux PUBLIC linux/include)
-target_link_libraries(korevo_hal_linux PUBLIC korevo_hal)
+target_link_libraries(korevo_hal_linux PUBLIC korevo_hal korevo_core)  # core: its Error type (header only)
 # The libv4l2 back-end, on hosts that have the library (never in the static
 # XScale build): built, not exercised by the tests (docs/robot.md).
 find_package(PkgConfig QUIET)

@@ -31,7 +31,7 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-bool fit_profile(const calibration::TimingSamples& in, const CostProfile& prior, ProfileFit& out, std::string& err) {
+bool fit_profile(const calibration::TimingSamples& in, const CostProfile& prior, ProfileFit& out, Error& err) {
   using calibration::SampleKind;
   out = ProfileFit{};
   out.profile = prior;
@@ -83,7 +83,10 @@ bool fit_profile(const calibration::TimingSamples& in, const CostProfile& prior,
   }
   if (rows.empty()) {
     if (out.motor_measured) return true;
-    return err = "no timing samples", false;
+    {
+      err = Error{"", 0, 0, "no timing samples"};
+      return false;
+    }
   }
 
   // Rows: cycles of one repetition = sum(coefficient * count), weighted by
@@ -96,8 +99,10 @@ bool fit_profile(const calibration::TimingSamples& in, const CostProfile& prior,
     else kept.push_back(s);
   }
   rows.swap(kept);
-  if (rows.empty()) return err = "no timing sample lasts 20 clock ticks (" + std::to_string(in.clock_resolution_ns) +
-                                 " ns each): nothing to fit", false;
+  if (rows.empty()) {
+    err = Error{"", 0, 0, "no timing sample lasts 20 clock ticks (" + std::to_string(in.clock_resolution_ns) + " ns each): nothing to fit"};
+    return false;
+  }
   const int n = static_cast<int>(rows.size()), m = static_cast<int>(cols.size());
   Eigen::MatrixXd a(n, m);
   Eigen::VectorXd y(n), prior_coef(m);
@@ -338,12 +343,18 @@ std::array<double, 4> minimise(const std::function<double(const std::array<doubl
 
 }  // namespace
 
-bool fit_motors(const calibration::MotorSamples& ms, double max_speed, MotorFit& out, std::string& err) {
+bool fit_motors(const calibration::MotorSamples& ms, double max_speed, MotorFit& out, Error& err) {
   out = MotorFit{};
-  if (ms.samples.size() < 50) return err = "fewer than 50 motor samples", false;
+  if (ms.samples.size() < 50) {
+    err = Error{"", 0, 0, "fewer than 50 motor samples"};
+    return false;
+  }
   bool moved = false;
   for (const auto& s : ms.samples) moved = moved || s.left_q16 != 0 || s.right_q16 != 0;
-  if (!moved) return err = "no sample commands a speed", false;
+  if (!moved) {
+    err = Error{"", 0, 0, "no sample commands a speed"};
+    return false;
+  }
   const auto& s = ms.samples;
   for (int wheel = 0; wheel < 2; ++wheel) {
     auto counts = [&](std::size_t k) { return wheel ? s[k].right_counts : s[k].left_counts; };

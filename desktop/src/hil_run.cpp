@@ -16,10 +16,10 @@ double wall_us() {
 
 // The robot's answer to what was just sent: anything else ends the run.
 bool expect(hil::Connection& c, hil::Type type, int timeout_ms, hil::Message& m, HilReport& r) {
-  std::string err;
+  Error err;
   const hil::Received got = c.receive(m, timeout_ms, err);
   if (got != hil::Received::Ok) {
-    r.error = std::string("waiting for ") + hil::type_name(type) + ": " + err;
+    r.error = std::string("waiting for ") + hil::type_name(type) + ": " + err.to_string();
     return false;
   }
   if (m.type == hil::Type::Error) {
@@ -65,10 +65,10 @@ class RobotEvaluator final : public controller::FrameEvaluator {
 
     buffer_.clear();
     hil::encode_frame(f.sequence, f.width, f.height, f.data, f.bytes_per_line, buffer_);
-    std::string err;
+    Error err;
     const double t0 = wall_us();
     if (!c_.send(buffer_, err)) {
-      r_.error = "sending frame " + std::to_string(f.sequence) + ": " + err;
+      r_.error = "sending frame " + std::to_string(f.sequence) + ": " + err.to_string();
       return out;
     }
     hil::Message m;
@@ -118,14 +118,17 @@ HilReport run_hil(hil::Connection& c, Simulation& sim, const Program& program, I
                   const HilOptions& o) {
   HilReport r;
   std::vector<std::uint8_t> out;
-  std::string err;
+  Error err;
   const RobotModel& robot = sim.robot();
   hil::Hello hello{static_cast<std::uint16_t>(robot.camera.width), static_cast<std::uint16_t>(robot.camera.height),
                    static_cast<std::uint16_t>(o.repeats), format_expression(program), {}};
   if (c.auth()) hello.nonce = c.auth()->own_nonce();
   hil::encode_hello(hello, out);
   hil::Message m;
-  if (!c.send(out, err)) return r.error = "sending Hello: " + err, r;
+  if (!c.send(out, err)) {
+    r.error = "sending Hello: " + err.to_string();
+    return r;
+  }
   if (!expect(c, hil::Type::Ready, o.answer_timeout_ms, m, r)) return r;
   r.robot = m.ready;
   if (c.auth()) c.auth()->set_peer_nonce(m.ready.nonce);
@@ -142,7 +145,10 @@ HilReport run_hil(hil::Connection& c, Simulation& sim, const Program& program, I
   }
   out.clear();
   hil::encode_bye(out);
-  if (!c.send(out, err)) return r.error = "sending Bye: " + err, r;
+  if (!c.send(out, err)) {
+    r.error = "sending Bye: " + err.to_string();
+    return r;
+  }
   if (!expect(c, hil::Type::Bye, o.answer_timeout_ms, m, r)) return r;
   r.completed = true;
   r.result = sim.result();

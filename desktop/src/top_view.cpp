@@ -8,7 +8,7 @@ namespace korevo::desktop {
 
 bool save_top_view(const std::string& path, const World& world, const std::vector<bool>& visited,
                    const std::vector<TrajectoryPoint>& trajectory, const Pose& start, double ppm,
-                   std::string& err) {
+                   Error& err) {
   const GrayImage floor = render_floor(world, ppm);
   cv::Mat gray(floor.height, floor.width, CV_8UC1, const_cast<std::uint8_t*>(floor.pixels.data()));
   cv::Mat img;
@@ -36,11 +36,11 @@ bool save_top_view(const std::string& path, const World& world, const std::vecto
            cv::Scalar(220, 80, 20), 2, cv::LINE_AA);
   try {
     if (!cv::imwrite(path, img)) {
-      err = path + ": cannot write the top view";
+      err = Error{path, 0, 0, "cannot write the top view"};
       return false;
     }
   } catch (const cv::Exception& e) {
-    err = path + ": " + e.what();
+    err = Error{path, 0, 0, e.what()};
     return false;
   }
   return true;

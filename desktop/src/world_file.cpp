@@ -120,7 +120,7 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
   if (!config::parse_text(text, name, root, err)) return false;
   WorldConfig c;
   Table t(name, root, "", err);
-  if (!config::check_format(t, kFormat, err, name)) return false;
+  if (!config::check_format(t, kFormat)) return false;
   std::string scenario = scenario_name(c.scenario);
   t.get("scenario", scenario);
   if (t.ok() && !parse_scenario(scenario, c.scenario))

@@ -20,8 +20,8 @@ namespace {
 constexpr const char* kFormat = "korevo-checkpoint 1";
 constexpr std::size_t kMaxCheckpointBytes = std::size_t{1} << 30;
 
-bool fail(std::string& err, const std::string& what) {
-  err = what;
+bool fail(Error& err, const std::string& what) {
+  err = Error{"", 0, 0, what};
   return false;
 }
 
@@ -52,7 +52,7 @@ GenerationStats stats_from(const json& j) {
 
 }  // namespace
 
-bool save_checkpoint(const std::string& dir, const EvolutionState& s, const CheckpointMeta& meta, std::string& err) {
+bool save_checkpoint(const std::string& dir, const EvolutionState& s, const CheckpointMeta& meta, Error& err) {
   // A non-finite number would be stored as null and make every later resume
   // fail: refused here, with the last checkpoint left as it was.
   auto finite = [](double v) { return std::isfinite(v); };
@@ -99,18 +99,18 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
   EvolutionState again;
   CheckpointMeta again_meta;
   if (!parse_checkpoint(file, dir + "/" + kCheckpointFile, again, again_meta, err))
-    return fail(err, "the new checkpoint would not read back (" + err + "); the last one is kept");
+    return fail(err, "the new checkpoint would not read back (" + err.to_string() + "); the last one is kept");
   return files::write_file_atomically(dir + "/" + kCheckpointFile, file, err);
 }
 
-bool load_checkpoint(const std::string& path, EvolutionState& s, CheckpointMeta& meta, std::string& err) {
+bool load_checkpoint(const std::string& path, EvolutionState& s, CheckpointMeta& meta, Error& err) {
   std::string text;
   return files::read_file_bounded(path, kMaxCheckpointBytes, "a checkpoint", text, err) &&
          parse_checkpoint(text, path, s, meta, err);
 }
 
 bool parse_checkpoint(const std::string& text, const std::string& path, EvolutionState& s, CheckpointMeta& meta,
-                      std::string& err) {
+                      Error& err) {
   json whole = json::parse(text, nullptr, false);
   if (whole.is_discarded() || !whole.is_object()) return fail(err, path + ": not valid JSON (damaged or truncated)");
   try {

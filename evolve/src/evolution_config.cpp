@@ -55,7 +55,7 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
   toml::table root;
   if (!config::parse_text(text, name, root, err)) return false;
   Table t(name, root, "", err);
-  if (!config::check_format(t, "korevo-evolution 1", err, name)) return false;
+  if (!config::check_format(t, "korevo-evolution 1")) return false;
   auto section = [&](const char* key, auto&& read) {
     if (!t.ok()) return;
     if (const toml::table* s = t.sub(key, false)) {

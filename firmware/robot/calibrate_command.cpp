@@ -30,14 +30,15 @@ std::vector<std::pair<std::string, std::string>> machine_meta(const config::Robo
 // The output, before any work: not a folder, and its folder writable.
 bool check_output(const std::string& path) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-    return std::fprintf(stderr, "korevo-robot calibrate: --out %s is a folder; name a file in it\n", path.c_str()),
-           false;
-  std::string err;
-  if (!files::write_file_atomically(path + ".probe", "", err))
-    return std::fprintf(stderr, "korevo-robot calibrate: --out %s: cannot write there (%s)\n", path.c_str(),
-                        err.c_str()),
-           false;
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    std::fprintf(stderr, "korevo-robot calibrate: --out %s is a folder; name a file in it\n", path.c_str());
+    return false;
+  }
+  Error err;
+  if (!files::write_file_atomically(path + ".probe", "", err)) {
+    std::fprintf(stderr, "korevo-robot calibrate: --out %s: cannot write there (%s)\n", path.c_str(), err.to_string().c_str());
+    return false;
+  }
   std::remove((path + ".probe").c_str());
   return true;
 }
@@ -45,9 +46,12 @@ bool check_output(const std::string& path) {
 // The samples, written whole; if that fails after all (a full disk), they
 // go to standard output rather than being lost.
 int write_samples(const std::string& path, const std::string& text) {
-  std::string err;
-  if (files::write_file_atomically(path, text, err)) return std::printf("wrote %s\n", path.c_str()), 0;
-  std::fprintf(stderr, "korevo-robot calibrate: %s; the samples follow on standard output\n", err.c_str());
+  Error err;
+  if (files::write_file_atomically(path, text, err)) {
+    std::printf("wrote %s\n", path.c_str());
+    return 0;
+  }
+  std::fprintf(stderr, "korevo-robot calibrate: %s; the samples follow on standard output\n", err.to_string().c_str());
   std::fputs(text.c_str(), stdout);
   return 1;
 }
@@ -71,10 +75,18 @@ const char* const kCalibrateUsage =
 int calibrate_command(int argc, char** argv) {
   Args a;
   if (!parse("calibrate", argc, argv, a, "--out --config --profile --quick --no-motors --motors")) return 2;
-  if (a.help) return std::fputs(kCalibrateUsage, stdout), 0;
-  if (a.out.empty()) return std::fputs(kCalibrateUsage, stderr), 2;
-  if (a.motors && (a.no_motors || a.quick))
-    return std::fputs("korevo-robot calibrate: --motors does not go with --no-motors or --quick\n", stderr), 2;
+  if (a.help) {
+    std::fputs(kCalibrateUsage, stdout);
+    return 0;
+  }
+  if (a.out.empty()) {
+    std::fputs(kCalibrateUsage, stderr);
+    return 2;
+  }
+  if (a.motors && (a.no_motors || a.quick)) {
+    std::fputs("korevo-robot calibrate: --motors does not go with --no-motors or --quick\n", stderr);
+    return 2;
+  }
   config::RobotSetup setup;
   if (!load("calibrate", a, setup)) return 2;
   // Can the samples be written? Asked before a run that would be lost; an
@@ -85,13 +97,19 @@ int calibrate_command(int argc, char** argv) {
   hal::KoreMotors motors(hal::linux_syscalls(), ms);
   std::string text;
   if (a.motors) {
-    if (!motors.open()) return std::fprintf(stderr, "korevo-robot calibrate: %s\n", motors.error().c_str()), 3;
+    if (!motors.open()) {
+      std::fprintf(stderr, "korevo-robot calibrate: %s\n", motors.error().to_string().c_str());
+      return 3;
+    }
     arm_fatal_motor_stop(motors.bus_fd(), ms.left_address, ms.right_address);
     calibration::MotorSamples s;
-    std::string err;
+    Error err;
     const bool ok = calibrate_motors(hal::linux_syscalls(), motors, setup.robot, MotorCalibrationOptions{}, s, err);
     arm_fatal_motor_stop(-1, 0, 0);
-    if (!ok) return std::fprintf(stderr, "korevo-robot calibrate --motors: %s (motors stopped)\n", err.c_str()), 4;
+    if (!ok) {
+      std::fprintf(stderr, "korevo-robot calibrate --motors: %s (motors stopped)\n", err.to_string().c_str());
+      return 4;
+    }
     s.meta = machine_meta(setup);
     text = calibration::format_motor_samples(s);
     std::fprintf(stderr, "korevo-robot calibrate: %zu motor samples\n", s.samples.size());
@@ -99,7 +117,7 @@ int calibrate_command(int argc, char** argv) {
     const bool have_motors = !a.no_motors && motors.open();
     if (!a.no_motors && !have_motors)
       std::fprintf(stderr, "korevo-robot calibrate: no motor timing (%s); the fit keeps the profile's value\n",
-                   motors.error().c_str());
+                   motors.error().to_string().c_str());
     TimingOptions o;
     o.width = setup.robot.camera.width;
     o.height = setup.robot.camera.height;

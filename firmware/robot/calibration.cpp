@@ -107,7 +107,10 @@ bool measure_timing(const CostProfile& profile, const TimingOptions& o, hal::Kor
         out.samples.push_back(x);
       }
     }
-    if (stop_requested()) return std::fprintf(log, "korevo-robot calibrate: stopped\n"), false;
+    if (stop_requested()) {
+      std::fprintf(log, "korevo-robot calibrate: stopped\n");
+      return false;
+    }
     if (isatty(fileno(log))) std::fprintf(log, "\rkorevo-robot calibrate: programs %zu/%zu", ++done, programs.size());
     std::fflush(log);
   }
@@ -155,13 +158,13 @@ bool measure_timing(const CostProfile& profile, const TimingOptions& o, hal::Kor
       if (ok) out.samples.push_back(x);
     }
     motors->stop();
-    if (!ok) std::fprintf(log, "korevo-robot calibrate: motor set points failed: %s\n", motors->error().c_str());
+    if (!ok) std::fprintf(log, "korevo-robot calibrate: motor set points failed: %s\n", motors->error().to_string().c_str());
   }
   return true;
 }
 
 bool calibrate_motors(hal::Syscalls& sys, hal::KoreMotors& motors, const config::RobotDescription& robot,
-                      const MotorCalibrationOptions& o, calibration::MotorSamples& out, std::string& err) {
+                      const MotorCalibrationOptions& o, calibration::MotorSamples& out, Error& err) {
   out = calibration::MotorSamples{};
   out.units_per_mps = robot.motors.units_per_mps;
   out.counts_per_m = robot.motors.counts_per_m;
@@ -172,16 +175,28 @@ bool calibrate_motors(hal::Syscalls& sys, hal::KoreMotors& motors, const config:
   auto hold = [&](double mps, double seconds) {
     const auto q = static_cast<std::int32_t>(std::lround(std::clamp(mps, -robot.max_wheel_speed_mps,
                                                                     robot.max_wheel_speed_mps) * 65536));
-    if (stop_requested()) return err = "stopped by a signal", false;  // never a new set point after a stop
-    if (!motors.set_wheel_speeds(q, q)) return err = "set point: " + motors.error(), false;
+    if (stop_requested()) {
+    err = Error{"", 0, 0, "stopped by a signal"};
+    return false;
+  }  // never a new set point after a stop
+    if (!motors.set_wheel_speeds(q, q)) {
+    err = Error{"", 0, 0, "set point: " + motors.error().to_string()};
+    return false;
+  }
     const std::int64_t end = sys.monotonic_us() + static_cast<std::int64_t>(seconds * 1e6);
     for (;;) {
-      if (stop_requested()) return err = "stopped by a signal", false;
+      if (stop_requested()) {
+    err = Error{"", 0, 0, "stopped by a signal"};
+    return false;
+  }
       const std::int64_t now = sys.monotonic_us();
       if (now >= end) return true;
       if (now < next) sys.sleep_us(std::min(next, end) - now);
       hal::Odometry od;
-      if (!motors.read_odometry(od)) return err = "position registers: " + motors.error(), false;
+      if (!motors.read_odometry(od)) {
+    err = Error{"", 0, 0, "position registers: " + motors.error().to_string()};
+    return false;
+  }
       const std::int64_t t = sys.monotonic_us();
       if (out.samples.empty() || t - t0 > out.samples.back().t_us)
         out.samples.push_back({t - t0, q, q, od.left, od.right});

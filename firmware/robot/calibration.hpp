@@ -40,6 +40,6 @@ struct MotorCalibrationOptions {
 // stop signal, stops the motors and returns false with `err`; the motors are
 // stopped on every return.
 bool calibrate_motors(hal::Syscalls& sys, hal::KoreMotors& motors, const config::RobotDescription& robot,
-                      const MotorCalibrationOptions& options, calibration::MotorSamples& out, std::string& err);
+                      const MotorCalibrationOptions& options, calibration::MotorSamples& out, Error& err);
 
 }  // namespace korevo::robot

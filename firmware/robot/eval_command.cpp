@@ -64,15 +64,15 @@ int eval_command(int argc, char** argv) {
   }
   eval::EvalRequest request{program_path, list_path, std::vector<GrayImage>(images.size()), images};
   for (std::size_t k = 0; k < images.size(); ++k) {
-    std::string err;
+    Error err;
     if (!read_gray_file(images[k], setup.robot.camera.width, setup.robot.camera.height, request.frames[k], err)) {
-      std::fprintf(stderr, "korevo-robot eval: %s\n", err.c_str());
+      std::fprintf(stderr, "korevo-robot eval: %s\n", err.to_string().c_str());
       return 1;
     }
   }
-  std::string err;
+  Error err;
   if (!eval::run_eval(setup, request, stdout, err)) {
-    std::fprintf(stderr, "korevo-robot eval: %s\n", err.c_str());
+    std::fprintf(stderr, "korevo-robot eval: %s\n", err.to_string().c_str());
     return 1;
   }
   return 0;

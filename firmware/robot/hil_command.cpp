@@ -57,14 +57,14 @@ int hil_command(int argc, char** argv) {
     return 2;
   }
   hil::Endpoint at;
-  std::string err;
+  Error err;
   if (!hil::parse_endpoint(a.listen, at, err) || !hil::is_listenable(at.address, err)) {
-    std::fprintf(stderr, "korevo-robot hil: --listen: %s\n", err.c_str());
+    std::fprintf(stderr, "korevo-robot hil: --listen: %s\n", err.to_string().c_str());
     return 2;
   }
   hil::SharedKey key;
   if (!a.key.empty() && !hil::load_shared_key(a.key, key, err)) {
-    std::fprintf(stderr, "korevo-robot hil: --key %s\n", err.c_str());
+    std::fprintf(stderr, "korevo-robot hil: --key %s\n", err.to_string().c_str());
     return 2;
   }
   config::RobotSetup setup;
@@ -72,7 +72,7 @@ int hil_command(int argc, char** argv) {
   install_stop_handlers();
   hil::Listener listener;
   if (!listener.open(at, err)) {
-    std::fprintf(stderr, "korevo-robot hil: %s\n", err.c_str());
+    std::fprintf(stderr, "korevo-robot hil: %s\n", err.to_string().c_str());
     return 3;
   }
   at.port = listener.port();

@@ -28,7 +28,7 @@ std::uint64_t now_ns() {
 void send_error(hil::Connection& c, const std::string& why) {
   std::vector<std::uint8_t> out;
   hil::encode_error(why, out);
-  std::string ignored;
+  Error ignored;
   c.send(out, ignored);
   c.close();
 }
@@ -47,7 +47,7 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
   interp.set_interrupt(interrupt_flag());  // a stop or the frame budget abandons an evaluation
   HilSessionReport r;
   hil::Message m;
-  std::string err;
+  Error err;
   const std::uint64_t session_end = now_ns() + std::uint64_t(o.session_limit_ms) * 1'000'000u;
   // Waits in slices of 500 ms, so that a stop signal ends the wait.
   auto receive = [&](int timeout_ms) {
@@ -58,8 +58,11 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
   };
   hil::Received got = receive(o.hello_timeout_ms);
   if (stop_requested()) return refuse(c, r, "the robot was stopped (signal)");
-  if (got == hil::Received::Closed) return r.ended_by = "connection lost before Hello: " + err, r;
-  if (got != hil::Received::Ok) return refuse(c, r, "expected Hello: " + err);
+  if (got == hil::Received::Closed) {
+    r.ended_by = "connection lost before Hello: " + err.to_string();
+    return r;
+  }
+  if (got != hil::Received::Ok) return refuse(c, r, "expected Hello: " + err.to_string());
   if (m.type != hil::Type::Hello) return refuse(c, r, std::string("expected Hello, got ") + hil::type_name(m.type));
   const hil::Hello hello = m.hello;
   if (c.auth()) c.auth()->set_peer_nonce(hello.nonce);
@@ -72,7 +75,10 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
                    static_cast<std::uint32_t>(o.frame_budget_ms), {}};
   if (c.auth()) ready.nonce = c.auth()->own_nonce();
   hil::encode_ready(ready, out);
-  if (!c.send(out, err)) return r.ended_by = "connection lost: " + err, r;
+  if (!c.send(out, err)) {
+    r.ended_by = "connection lost: " + err.to_string();
+    return r;
+  }
 
   bool first = true;
   std::uint32_t last = 0;
@@ -86,9 +92,11 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
     if (stop_requested()) break;
     if (got == hil::Received::Timeout && left_ms < o.idle_timeout_ms) continue;  // the session's end: above
     if (got == hil::Received::Timeout) return refuse(c, r, "no frame for " + seconds_text(o.idle_timeout_ms));
-    if (got == hil::Received::Closed)
-      return r.ended_by = "connection lost after " + std::to_string(r.frames) + " frames: " + err, r;
-    if (got == hil::Received::Malformed) return refuse(c, r, "malformed message: " + err);
+    if (got == hil::Received::Closed) {
+      r.ended_by = "connection lost after " + std::to_string(r.frames) + " frames: " + err.to_string();
+      return r;
+    }
+    if (got == hil::Received::Malformed) return refuse(c, r, "malformed message: " + err.to_string());
     if (m.type == hil::Type::Bye) {
       out.clear();
       hil::encode_bye(out);
@@ -143,7 +151,10 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
     }
     out.clear();
     hil::encode_answer(a, out);
-    if (!c.send(out, err)) return r.ended_by = "connection lost: " + err, r;
+    if (!c.send(out, err)) {
+      r.ended_by = "connection lost: " + err.to_string();
+      return r;
+    }
     ++r.frames;
   }
   return refuse(c, r, "the robot was stopped (signal)");
@@ -168,10 +179,10 @@ void run_hil_server(hil::Listener& listener, Interpreter& interp, const HilServe
         const std::lock_guard<std::mutex> lock(mu);
         if (done) return;
       }
-      std::string err;
+      Error err;
       hil::Connection c = listener.accept(100, err);
       if (!c.is_open()) {
-        if (!err.empty()) std::fprintf(log, "korevo-robot hil: %s\n", err.c_str());
+        if (!err.message.empty()) std::fprintf(log, "korevo-robot hil: %s\n", err.to_string().c_str());
         continue;
       }
       std::unique_lock<std::mutex> lock(mu);

@@ -114,7 +114,7 @@ class GuardedMotors final : public hal::Motors {
     }
     return m_.set_wheel_speeds(l, r);
   }
-  std::string error() {
+  Error error() {
     std::lock_guard<std::mutex> g(mutex_);
     return m_.error();
   }
@@ -188,7 +188,7 @@ class Watchdog {
 // and each record is written through with pwrite.
 class TelemetryFile {
  public:
-  bool open(const std::string& path, std::uint32_t capacity, std::int32_t cpu_hz, std::string& err) {
+  bool open(const std::string& path, std::uint32_t capacity, std::int32_t cpu_hz, Error& err) {
     bytes_ = controller::telemetry_bytes(capacity);
     fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd_ < 0) return fail(path, "cannot create the telemetry file", err);
@@ -222,9 +222,8 @@ class TelemetryFile {
   }
 
  private:
-  bool fail(const std::string& path, const char* what, std::string& err) {
-    err = path + ": " + what + ": " + std::strerror(errno);
-    return false;
+  static bool fail(const std::string& path, const char* what, Error& err) {
+    return failure(err, {path, 0, 0, std::string(what) + ": " + std::strerror(errno)});
   }
   bool write_through(std::uint64_t slot) {
     const std::size_t at =
@@ -316,24 +315,24 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
   const config::RobotDescription& rd = setup.robot;
   hal::V4l2Camera camera(camera_sys ? *camera_sys : sys, camera_settings(rd));
   if (!camera.open()) {
-    std::fprintf(log, "korevo-robot run: %s\n", camera.error().c_str());
+    std::fprintf(log, "korevo-robot run: %s\n", camera.error().to_string().c_str());
     report.exit_code = 3;
     report.stopped_by = "camera";
     return report;
   }
   hal::KoreMotors motors(sys, motor_settings(rd));
   if (!motors.open()) {
-    std::fprintf(log, "korevo-robot run: %s\n", motors.error().c_str());
+    std::fprintf(log, "korevo-robot run: %s\n", motors.error().to_string().c_str());
     report.exit_code = 3;
     report.stopped_by = "motors";
     return report;
   }
   arm_fatal_motor_stop(motors.bus_fd(), rd.motors.left_address, rd.motors.right_address);
   TelemetryFile telemetry;
-  std::string err;
+  Error err;
   if (!telemetry.open(opt.telemetry_path, opt.telemetry_capacity, setup.profile.cpu_hz, err)) {
     motors.stop();
-    std::fprintf(log, "korevo-robot run: %s\n", err.c_str());
+    std::fprintf(log, "korevo-robot run: %s\n", err.to_string().c_str());
     report.exit_code = 3;
     report.stopped_by = "telemetry";
     return report;
@@ -377,7 +376,7 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
       if (r.status == controller::StepStatus::CameraFault || r.status == controller::StepStatus::CameraTimeout)
         ++report.camera_faults;  // the controller stopped the motors; the camera reopens with back-off
       if (r.status == controller::StepStatus::MotorFault) {
-        report.stopped_by = "motor fault: " + guarded.error();
+        report.stopped_by = "motor fault: " + guarded.error().to_string();
         report.exit_code = 4;
         break;
       }

@@ -34,8 +34,14 @@ const char* const kRunUsage =
 int run_command(int argc, char** argv) {
   Args a;
   if (!parse("run", argc, argv, a, "PROGRAM --config --profile --seconds --telemetry --libv4l2")) return 2;
-  if (a.help) return std::fputs(kRunUsage, stdout), 0;
-  if (a.positional.empty()) return std::fputs(kRunUsage, stderr), 2;
+  if (a.help) {
+    std::fputs(kRunUsage, stdout);
+    return 0;
+  }
+  if (a.positional.empty()) {
+    std::fputs(kRunUsage, stderr);
+    return 2;
+  }
   config::RobotSetup setup;
   if (!load("run", a, setup)) return 2;
   auto program = std::make_unique<Program>();
@@ -68,7 +74,10 @@ const char* const kSelftestUsage =
 int selftest_command(int argc, char** argv) {
   Args a;
   if (!parse("selftest", argc, argv, a, "--config --libv4l2")) return 2;
-  if (a.help) return std::fputs(kSelftestUsage, stdout), 0;
+  if (a.help) {
+    std::fputs(kSelftestUsage, stdout);
+    return 0;
+  }
   config::RobotSetup setup;
   if (!load("selftest", a, setup)) return 2;
   utsname u{};
@@ -105,7 +114,7 @@ int selftest_command(int argc, char** argv) {
     for (const hal::CameraControl& c : camera.controls())
       std::printf("  control   %-32s %d (%d..%d)\n", c.name.c_str(), c.value, c.minimum, c.maximum);
   } else {
-    std::printf("camera      FAILED: %s\n", camera.error().c_str());
+    std::printf("camera      FAILED: %s\n", camera.error().to_string().c_str());
     ++failures;
   }
   const hal::KoreMotorSettings ms = motor_settings(setup.robot);
@@ -118,7 +127,7 @@ int selftest_command(int argc, char** argv) {
                 motors.stats().last_error_flags[1]);
     motors.stop();
   } else {
-    std::printf("motors      FAILED: %s\n", motors.error().c_str());
+    std::printf("motors      FAILED: %s\n", motors.error().to_string().c_str());
     ++failures;
   }
   return failures ? 1 : 0;
@@ -132,8 +141,14 @@ const char* const kCaptureUsage =
 int capture_command(int argc, char** argv) {
   Args a;
   if (!parse("capture", argc, argv, a, "--frames --out --config --libv4l2")) return 2;
-  if (a.help) return std::fputs(kCaptureUsage, stdout), 0;
-  if (a.out.empty()) return std::fputs(kCaptureUsage, stderr), 2;
+  if (a.help) {
+    std::fputs(kCaptureUsage, stdout);
+    return 0;
+  }
+  if (a.out.empty()) {
+    std::fputs(kCaptureUsage, stderr);
+    return 2;
+  }
   config::RobotSetup setup;
   if (!load("capture", a, setup)) return 2;
   std::error_code ec;
@@ -142,11 +157,16 @@ int capture_command(int argc, char** argv) {
   if (!cam) return 2;
   hal::Syscalls& sys = *cam;
   hal::V4l2Camera camera(sys, camera_settings(setup.robot));
-  if (!camera.open()) return std::fprintf(stderr, "korevo-robot capture: %s\n", camera.error().c_str()), 1;
+  if (!camera.open()) {
+    std::fprintf(stderr, "korevo-robot capture: %s\n", camera.error().to_string().c_str());
+    return 1;
+  }
   for (int k = 0; k < a.frames; ++k) {
     hal::Frame f;
-    if (camera.next_frame(sys.monotonic_us() + 2'000'000, f) != hal::CameraStatus::Ok)
-      return std::fprintf(stderr, "korevo-robot capture: no frame: %s\n", camera.error().c_str()), 1;
+    if (camera.next_frame(sys.monotonic_us() + 2'000'000, f) != hal::CameraStatus::Ok) {
+      std::fprintf(stderr, "korevo-robot capture: no frame: %s\n", camera.error().to_string().c_str());
+      return 1;
+    }
     char name[64];
     std::snprintf(name, sizeof name, "/frame-%03d", k);
     std::ofstream pgm(a.out + name + ".pgm", std::ios::binary);
@@ -163,7 +183,10 @@ int capture_command(int argc, char** argv) {
     for (const std::uint8_t* plane : {u, v})
       for (int r = 0; r < ch; ++r)
         yuv.write(reinterpret_cast<const char*>(plane) + static_cast<std::ptrdiff_t>(r) * cstride, cw);
-    if (!pgm || !yuv) return std::fprintf(stderr, "korevo-robot capture: %s: cannot write\n", a.out.c_str()), 1;
+    if (!pgm || !yuv) {
+      std::fprintf(stderr, "korevo-robot capture: %s: cannot write\n", a.out.c_str());
+      return 1;
+    }
   }
   std::printf("captured %d frames into %s (%u dropped)\n", a.frames, a.out.c_str(), camera.stats().dropped);
   return 0;

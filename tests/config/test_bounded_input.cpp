@@ -47,24 +47,25 @@ TEST(TextExcerpt, AMegabyteIdentifierCostsOneShortLine) {
 }
 
 TEST(BoundedRead, DevZeroAndFilesOverTheLimitAreRefusedNotRead) {
-  std::string text, err;
+  std::string text;
+  Error err;
   ASSERT_FALSE(files::read_file_bounded("/dev/zero", 1 << 20, "a test file", text, err));
-  EXPECT_NE(err.find("/dev/zero: a device, not a test file"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("/dev/zero: a device, not a test file"), std::string::npos) << err.to_string();
   EXPECT_TRUE(text.empty());
   // A pipe that never ends is read up to the bound, then refused.
   std::FILE* endless = popen("yes", "r");
   ASSERT_NE(endless, nullptr);
   const std::string pipe = "/proc/self/fd/" + std::to_string(fileno(endless));
   ASSERT_FALSE(files::read_file_bounded(pipe, 1 << 20, "a test file", text, err));
-  EXPECT_NE(err.find("larger than 1 MiB, the limit for a test file"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("larger than 1 MiB, the limit for a test file"), std::string::npos) << err.to_string();
   pclose(endless);
   const std::string path = temp("bounded.txt", std::string(1000, 'x'));
-  EXPECT_TRUE(files::read_file_bounded(path, 1000, "a test file", text, err)) << err;
+  EXPECT_TRUE(files::read_file_bounded(path, 1000, "a test file", text, err)) << err.to_string();
   EXPECT_EQ(text.size(), 1000u);
   EXPECT_FALSE(files::read_file_bounded(path, 999, "a test file", text, err));
-  EXPECT_NE(err.find("larger than 999 bytes"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("larger than 999 bytes"), std::string::npos) << err.to_string();
   EXPECT_FALSE(files::read_file_bounded(path + ".missing", 10, "a test file", text, err));
-  EXPECT_NE(err.find("cannot open: No such file"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("cannot open: No such file"), std::string::npos) << err.to_string();
 }
 
 TEST(BoundedRead, AProgramListIsReadAsProgramFormatSays) {
@@ -78,15 +79,15 @@ TEST(BoundedRead, AProgramListIsReadAsProgramFormatSays) {
   req.frames = {g};
   req.frame_names = {"frame"};
   std::FILE* sink = std::fopen("/dev/null", "w");
-  std::string err;
+  Error err;
   req.list_path = temp("list.txt", "; comment\n\n(ROOT 1 2)\n   \n");
   EXPECT_FALSE(eval::run_eval(setup, req, sink, err));
-  EXPECT_NE(err.find("list.txt:4:4: no program expression"), std::string::npos) << err;  // whitespace only: an error
+  EXPECT_NE(err.to_string().find("list.txt:4:4: no program expression"), std::string::npos) << err.to_string();  // whitespace only: an error
   req.list_path = temp("list.txt", "; comment\n\n(ROOT 1 2)\n(ROOT (CoGH IMAGE) 0)\n");
-  EXPECT_TRUE(eval::run_eval(setup, req, sink, err)) << err;
+  EXPECT_TRUE(eval::run_eval(setup, req, sink, err)) << err.to_string();
   req.list_path = "/dev/zero";
   EXPECT_FALSE(eval::run_eval(setup, req, sink, err));
-  EXPECT_NE(err.find("a device, not a program list"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("a device, not a program list"), std::string::npos) << err.to_string();
   std::fclose(sink);
 }
 
@@ -97,12 +98,12 @@ TEST(BoundedRead, APngIsSizedFromItsHeaderBeforeDecoding) {
     for (int k = 3; k >= 0; --k) png += static_cast<char>(v >> (8 * k));
   png += std::string("\x08\0\0\0\0", 5);
   GrayImage g;
-  std::string err;
+  Error err;
   EXPECT_FALSE(desktop::load_gray_image(temp("huge.png", png), 160, 120, g, err));
-  EXPECT_NE(err.find("a PNG of 20000x20000 pixels (at most 4096x4096)"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("a PNG of 20000x20000 pixels (at most 4096x4096)"), std::string::npos) << err.to_string();
   EXPECT_FALSE(desktop::load_gray_image(temp("not.png", "GIF89a..."), 160, 120, g, err));
-  EXPECT_NE(err.find("not a PNG"), std::string::npos) << err;
-  ASSERT_TRUE(desktop::load_gray_image(std::string(KOREVO_SOURCE_DIR) + "/examples/line.pgm", 160, 120, g, err)) << err;
+  EXPECT_NE(err.to_string().find("not a PNG"), std::string::npos) << err.to_string();
+  ASSERT_TRUE(desktop::load_gray_image(std::string(KOREVO_SOURCE_DIR) + "/examples/line.pgm", 160, 120, g, err)) << err.to_string();
 }
 
 }  // namespace

@@ -182,18 +182,18 @@ TEST(Telemetry, RingWrapsAndReadsBackInOrder) {
   }
   TelemetryHeader h;
   std::vector<TelemetryRecord> recs;
-  std::string err;
-  ASSERT_TRUE(read_telemetry(file, h, recs, err)) << err;
+  Error err;
+  ASSERT_TRUE(read_telemetry(file, h, recs, err)) << err.to_string();
   EXPECT_EQ(h.written, 10u);
   ASSERT_EQ(recs.size(), 4u);
   for (std::uint32_t k = 0; k < 4; ++k) EXPECT_EQ(recs[k].sequence, 6 + k);
   EXPECT_EQ(recs.back().program_cycles, 1009);
   EXPECT_FALSE(read_telemetry(file.substr(0, file.size() - 1), h, recs, err));
-  EXPECT_NE(err.find("truncated"), std::string::npos);
+  EXPECT_NE(err.to_string().find("truncated"), std::string::npos);
   std::string other = file;
   other[0] = 'X';
   EXPECT_FALSE(read_telemetry(other, h, recs, err));
-  EXPECT_EQ(err, "not a korevo telemetry file");
+  EXPECT_EQ(err.to_string(), "not a korevo telemetry file");
 }
 
 // What no robot run writes is refused before any reader subtracts or
@@ -210,13 +210,13 @@ TEST(Telemetry, ImpossibleClockRatesAndTimesAreRefused) {
   };
   TelemetryHeader h;
   std::vector<TelemetryRecord> recs;
-  std::string err;
-  EXPECT_TRUE(read_telemetry(file_with(400'000'000, 10, 20), h, recs, err)) << err;
+  Error err;
+  EXPECT_TRUE(read_telemetry(file_with(400'000'000, 10, 20), h, recs, err)) << err.to_string();
   EXPECT_FALSE(read_telemetry(file_with(0, 10, 20), h, recs, err));
-  EXPECT_NE(err.find("clock rate 0 Hz"), std::string::npos);
+  EXPECT_NE(err.to_string().find("clock rate 0 Hz"), std::string::npos);
   EXPECT_FALSE(read_telemetry(file_with(-5, 10, 20), h, recs, err));
   EXPECT_FALSE(read_telemetry(file_with(400'000'000, 20, 10), h, recs, err));
-  EXPECT_NE(err.find("record 0"), std::string::npos);
+  EXPECT_NE(err.to_string().find("record 0"), std::string::npos);
   EXPECT_FALSE(read_telemetry(file_with(400'000'000, INT64_MIN, INT64_MAX), h, recs, err));
 }
 

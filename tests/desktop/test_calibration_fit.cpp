@@ -76,11 +76,11 @@ TEST(ProfileFit, RecoversAKnownProfileFromThePlansTalliesDespiteOutliers) {
   }
   // Through the file format.
   calibration::TimingSamples read;
-  std::string err;
-  ASSERT_TRUE(calibration::parse_timing_samples(calibration::format_timing_samples(samples), read, err)) << err;
+  Error err;
+  ASSERT_TRUE(calibration::parse_timing_samples(calibration::format_timing_samples(samples), read, err)) << err.to_string();
   CostProfile prior{};  // all zero: nothing to lean on
   desktop::ProfileFit fit;
-  ASSERT_TRUE(desktop::fit_profile(read, prior, fit, err)) << err;
+  ASSERT_TRUE(desktop::fit_profile(read, prior, fit, err)) << err.to_string();
   EXPECT_GT(fit.outliers, 0);
   for (int e = 0; e < kCostEntryCount; ++e) {
     if (!fit.ops[e].measured) continue;
@@ -128,8 +128,8 @@ TEST(ProfileFit, SamplesThatCannotSeparateTheEntriesScaleThePrior) {
   calibration::TimingSample tiny{calibration::SampleKind::Program, 160, 120, 1, 15'000, {}, "under 20 ticks"};
   samples.samples.push_back(tiny);
   desktop::ProfileFit fit;
-  std::string err;
-  ASSERT_TRUE(desktop::fit_profile(samples, prior, fit, err)) << err;
+  Error err;
+  ASSERT_TRUE(desktop::fit_profile(samples, prior, fit, err)) << err.to_string();
   EXPECT_FALSE(fit.separable);
   EXPECT_EQ(fit.skipped, 1);
   EXPECT_NEAR(fit.scale_program, 1.3, 0.01);
@@ -142,25 +142,25 @@ TEST(ProfileFit, SamplesThatCannotSeparateTheEntriesScaleThePrior) {
 
 TEST(TimingSamples, MalformedFilesAreRefusedWithTheLine) {
   calibration::TimingSamples s;
-  std::string err;
+  Error err;
   EXPECT_FALSE(calibration::parse_timing_samples("korevo-timing-samples 2\n", s, err));
-  EXPECT_EQ(err.rfind("1: ", 0), 0u) << err;
+  EXPECT_EQ(err.line, 1) << err.to_string();
   const std::string head = "korevo-timing-samples 1\ncpu_hz\t400000000\nclock_resolution_ns\t1\n";
   EXPECT_FALSE(calibration::parse_timing_samples(head + "sample\tprogram\t1\t1\t0\t5\t-\tx\n", s, err));
-  EXPECT_NE(err.find("4: sample: REPS"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("4: sample: REPS"), std::string::npos) << err.to_string();
   EXPECT_FALSE(calibration::parse_timing_samples(head + "sample\tprogram\t1\t1\t1\t5\tFOO.X:1:0\tx\n", s, err));
-  EXPECT_NE(err.find("no cost entry 'FOO.X'"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("no cost entry 'FOO.X'"), std::string::npos) << err.to_string();
   EXPECT_FALSE(calibration::parse_timing_samples(head + "sample\tprogram\t1\t1\n", s, err));
-  EXPECT_NE(err.find("expected 8"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("expected 8"), std::string::npos) << err.to_string();
   EXPECT_FALSE(calibration::parse_timing_samples("korevo-timing-samples 1\ncpu_hz\t400000000\n", s, err));
-  EXPECT_NE(err.find("missing"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("missing"), std::string::npos) << err.to_string();
   calibration::MotorSamples m;
   EXPECT_FALSE(calibration::parse_motor_samples("korevo-motor-samples 1\nunits_per_mps\t1\ncounts_per_m\t1\n"
                                                 "step\t5\t0\t0\t0\t0\nstep\t5\t0\t0\t0\t0\n", m, err));
-  EXPECT_NE(err.find("5: step: times must increase"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("5: step: times must increase"), std::string::npos) << err.to_string();
   EXPECT_FALSE(calibration::parse_motor_samples("korevo-motor-samples 1\nunits_per_mps\t1\ncounts_per_m\t1\n"
                                                 "step\t5\t0\t0\t0\t0\nstep\t2000006\t0\t0\t0\t0\n", m, err));
-  EXPECT_NE(err.find("5: step: more than 1 s after"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("5: step: more than 1 s after"), std::string::npos) << err.to_string();
 }
 
 // compare-frames' suggestions written into a world file: the fitted keys

@@ -21,10 +21,10 @@ TEST(ImageFile, PngAndPgmRoundTripExactly) {
   const GrayImage g = gradient(160, 120);
   for (const char* ext : {".png", ".pgm"}) {
     const std::string path = ::testing::TempDir() + "frame" + ext;
-    std::string err;
-    ASSERT_TRUE(save_gray_png(path, g, err)) << err;
+    Error err;
+    ASSERT_TRUE(save_gray_png(path, g, err)) << err.to_string();
     GrayImage back;
-    ASSERT_TRUE(load_gray_image(path, 160, 120, back, err)) << err;
+    ASSERT_TRUE(load_gray_image(path, 160, 120, back, err)) << err.to_string();
     EXPECT_EQ(back.width, 160);
     EXPECT_EQ(back.height, 120);
     EXPECT_EQ(back.pixels, g.pixels) << ext;
@@ -38,23 +38,23 @@ TEST(ImageFile, YuvFramesAreReadByTheirSize) {
   std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(frame.data()),
                                               static_cast<std::streamsize>(frame.size()));
   GrayImage g;
-  std::string err;
-  ASSERT_TRUE(load_gray_image(path, 160, 120, g, err)) << err;
+  Error err;
+  ASSERT_TRUE(load_gray_image(path, 160, 120, g, err)) << err.to_string();
   EXPECT_EQ(g.pixels.size(), 19200u);
   EXPECT_EQ(g.pixels[250], 250);
   EXPECT_EQ(g.pixels[251], 0);
   // The same bytes are not a 320x240 frame.
   EXPECT_FALSE(load_gray_image(path, 320, 240, g, err));
-  EXPECT_NE(err.find("YUV420 frame has 115200 bytes"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("YUV420 frame has 115200 bytes"), std::string::npos) << err.to_string();
 }
 
 TEST(ImageFile, RefusesWhatIsNotAnImage) {
   const std::string path = ::testing::TempDir() + "not-an-image.png";
   std::ofstream(path) << "hello";
   GrayImage g;
-  std::string err;
+  Error err;
   EXPECT_FALSE(load_gray_image(path, 160, 120, g, err));
-  EXPECT_NE(err.find(path), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find(path), std::string::npos) << err.to_string();
   EXPECT_FALSE(load_gray_image(::testing::TempDir() + "missing.pgm", 160, 120, g, err));
 }
 

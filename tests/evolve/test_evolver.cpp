@@ -90,11 +90,11 @@ TEST(Checkpoint, ANonFiniteFitnessIsRefusedAndTheLastCheckpointKept) {
   CheckpointMeta meta;
   meta.config_text = "format = \"korevo-evolution 1\"\n";
   meta.config_name = "c.toml";
-  std::string err;
-  ASSERT_TRUE(save_checkpoint(dir, s, meta, err)) << err;
+  Error err;
+  ASSERT_TRUE(save_checkpoint(dir, s, meta, err)) << err.to_string();
   EvolutionState back;
   CheckpointMeta back_meta;
-  ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, back, back_meta, err)) << err;
+  ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, back, back_meta, err)) << err.to_string();
   EXPECT_EQ(back.fitness, s.fitness);
 
   EvolutionState bad = s;
@@ -102,18 +102,18 @@ TEST(Checkpoint, ANonFiniteFitnessIsRefusedAndTheLastCheckpointKept) {
   bad.stats.push_back(g);
   bad.fitness[1] = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(save_checkpoint(dir, bad, meta, err));
-  EXPECT_NE(err.find("individual 1 has a non-finite fitness"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("individual 1 has a non-finite fitness"), std::string::npos) << err.to_string();
   bad.fitness[1] = 0.25;
   bad.cases[0][0] = std::nan("");
   EXPECT_FALSE(save_checkpoint(dir, bad, meta, err));
-  ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, back, back_meta, err)) << err;
+  ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, back, back_meta, err)) << err.to_string();
   EXPECT_EQ(back.generation, 0);  // the first one, untouched
   // What the reader would refuse is not written either.
   EvolutionState inconsistent = s;
   inconsistent.generation = 3;
   EXPECT_FALSE(save_checkpoint(dir, inconsistent, meta, err));
-  EXPECT_NE(err.find("would not read back"), std::string::npos) << err;
-  ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, back, back_meta, err)) << err;
+  EXPECT_NE(err.to_string().find("would not read back"), std::string::npos) << err.to_string();
+  ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, back, back_meta, err)) << err.to_string();
   EXPECT_EQ(back.generation, 0);
   std::filesystem::remove_all(dir);
 }

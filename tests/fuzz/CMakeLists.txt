@@ -38,10 +38,13 @@ set_tests_properties(fuzz_config PROPERTIES TIMEOUT 600)
 
 # Telemetry files, seeded with two rings as the robot writes them.
 add_executable(fuzz_telemetry fuzz_telemetry.cpp)
+# The telemetry format is header-only: its header and the core (korevo::Error).
 target_include_directories(fuzz_telemetry PRIVATE ${PROJECT_SOURCE_DIR}/firmware/controller/include)
+target_link_libraries(fuzz_telemetry PRIVATE korevo_core)
 target_link_options(fuzz_telemetry PRIVATE -fsanitize=fuzzer,address,undefined)
 add_executable(telemetry_seeds telemetry_seeds.cpp)
 target_include_directories(telemetry_seeds PRIVATE ${PROJECT_SOURCE_DIR}/firmware/controller/include)
+target_link_libraries(telemetry_seeds PRIVATE korevo_core)
 set(telemetry_corpus ${CMAKE_CURRENT_BINARY_DIR}/telemetry-corpus)
 add_test(NAME fuzz_telemetry
          COMMAND bash -c "mkdir -p '${telemetry_corpus}' && $<TARGET_FILE:telemetry_seeds> '${telemetry_corpus}' && \

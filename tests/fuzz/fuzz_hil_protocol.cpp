@@ -14,9 +14,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // An exact-size copy, so the address sanitizer sees any read past the end.
   std::vector<std::uint8_t> bytes(data, data + size);
   Message m;
-  std::string err;
+  korevo::Error err;
   if (!decode_message(bytes.data(), bytes.size(), m, err)) {
-    if (err.empty()) std::abort();  // every refusal says why
+    if (err.message.empty()) std::abort();  // every refusal says why
     return 0;
   }
   std::vector<std::uint8_t> again;

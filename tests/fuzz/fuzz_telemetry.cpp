@@ -16,9 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string bytes(reinterpret_cast<const char*>(data), size);
   TelemetryHeader h;
   std::vector<TelemetryRecord> records;
-  std::string err;
+  korevo::Error err;
   if (!read_telemetry(bytes, h, records, err)) {
-    if (err.empty()) std::abort();
+    if (err.message.empty()) std::abort();
     return 0;
   }
   if (h.cpu_hz <= 0 || records.size() > h.capacity) std::abort();

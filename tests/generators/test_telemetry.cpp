@@ -9,7 +9,10 @@
 #include "korevo/controller/telemetry.hpp"
 
 int main(int argc, char** argv) {
-  if (argc != 4) return std::fprintf(stderr, "usage: korevo-test-telemetry FILE COUNTS_PER_M WHEELBASE_M\n"), 2;
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: korevo-test-telemetry FILE COUNTS_PER_M WHEELBASE_M\n");
+    return 2;
+  }
   const double counts_per_m = std::atof(argv[2]), b = std::atof(argv[3]);
   const std::uint32_t n = 300;
   std::vector<unsigned char> region(korevo::controller::telemetry_bytes(n));

@@ -23,7 +23,7 @@ struct MotorTest : ::testing::Test {
 
 TEST_F(MotorTest, ProbesAndRunsTheStartUpSequence) {
   KoreMotors m(k, settings);
-  ASSERT_TRUE(m.open()) << m.error();
+  ASSERT_TRUE(m.open()) << m.error().to_string();
   EXPECT_EQ(m.version(0), 0x4A);
   for (auto* mot : {&left(), &right()}) {
     EXPECT_EQ(mot->reg[kmot::kMode], kmot::kModeNormal);
@@ -41,7 +41,7 @@ TEST_F(MotorTest, AMissingMotorIsNamed) {
   k.motors.erase(0x0C);
   KoreMotors m(k, settings);
   EXPECT_FALSE(m.open());
-  EXPECT_NE(m.error().find("no KoreMotor answers at 0x0C (right motor)"), std::string::npos) << m.error();
+  EXPECT_NE(m.error().to_string().find("no KoreMotor answers at 0x0C (right motor)"), std::string::npos) << m.error().to_string();
 }
 
 TEST_F(MotorTest, SetPointsInSpeedUnitsWithTheRightSideInverted) {
@@ -56,7 +56,7 @@ TEST_F(MotorTest, SetPointsInSpeedUnitsWithTheRightSideInverted) {
   k.sleep_us(0);
   for (int i = 0; i < 200; ++i) {
     Odometry o;
-    ASSERT_TRUE(m.read_odometry(o)) << m.error();
+    ASSERT_TRUE(m.read_odometry(o)) << m.error().to_string();
   }
   EXPECT_GT(left().speed, 1000);
   Odometry o;
@@ -74,7 +74,7 @@ TEST_F(MotorTest, TornReadsAreDetectedAndReadAgain) {
   for (int i = 0; i < 300; ++i) {
     const auto before = static_cast<std::int32_t>(std::floor(left().position));
     Odometry o;
-    ASSERT_TRUE(m.read_odometry(o)) << m.error();
+    ASSERT_TRUE(m.read_odometry(o)) << m.error().to_string();
     const auto after = static_cast<std::int32_t>(std::floor(left().position));
     // A value the register held during the read, never a mix of bytes from
     // two moments (that would be off by a multiple of 256).
@@ -97,7 +97,7 @@ TEST_F(MotorTest, NacksAreRetriedThenBothMotorsStop) {
   k.nack_forever = true;
   k.nack_address = 0x0C;
   EXPECT_FALSE(m.set_wheel_speeds(kOne / 10, kOne / 10));
-  EXPECT_NE(m.error().find("0x0C failed 3 times"), std::string::npos) << m.error();
+  EXPECT_NE(m.error().to_string().find("0x0C failed 3 times"), std::string::npos) << m.error().to_string();
   EXPECT_EQ(test::EmulatedKernel::set_point(left()), 0);
 }
 

@@ -22,7 +22,7 @@ TEST_F(CameraTest, OpensInYuv420AndHonoursThePaddedStride) {
   settings.exposure = 200;
   settings.gain = 40;
   V4l2Camera cam(k, settings);
-  ASSERT_TRUE(cam.open()) << cam.error();
+  ASSERT_TRUE(cam.open()) << cam.error().to_string();
   EXPECT_EQ(cam.width(), 160);
   EXPECT_EQ(cam.bytes_per_line(), 176);
   EXPECT_EQ(cam.image_size(), 176u * 120 * 3 / 2);
@@ -93,7 +93,7 @@ TEST_F(CameraTest, EioAndEnodevCloseAndReopenWithBackOff) {
     kk.camera.dqbuf_errno = e;
     EXPECT_EQ(cam.next_frame(kk.now + 100'000, f), CameraStatus::Fault) << e;
     EXPECT_FALSE(cam.is_open());
-    EXPECT_NE(cam.error().find("VIDIOC_DQBUF failed"), std::string::npos);
+    EXPECT_NE(cam.error().to_string().find("VIDIOC_DQBUF failed"), std::string::npos);
     // The next call waits out the back-off (100 ms), reopens and streams.
     const std::int64_t t = kk.now;
     CameraStatus s = cam.next_frame(kk.now + 50'000, f);
@@ -119,7 +119,7 @@ TEST_F(CameraTest, PollErrorIsAFault) {
 TEST_F(CameraTest, InterruptedCallsAreRetried) {
   k.camera.eintr = 3;
   V4l2Camera cam(k, settings);
-  ASSERT_TRUE(cam.open()) << cam.error();
+  ASSERT_TRUE(cam.open()) << cam.error().to_string();
   EXPECT_EQ(cam.stats().interrupted, 3u);
   Frame f;
   k.camera.eintr = 2;
@@ -130,16 +130,16 @@ TEST_F(CameraTest, AChangedFormatOrSizeIsRefusedClearly) {
   k.camera.pixelformat = V4L2_PIX_FMT_YUYV;
   V4l2Camera cam(k, settings);
   EXPECT_FALSE(cam.open());
-  EXPECT_NE(cam.error().find("does not offer YUV420"), std::string::npos) << cam.error();
+  EXPECT_NE(cam.error().to_string().find("does not offer YUV420"), std::string::npos) << cam.error().to_string();
   EXPECT_FALSE(cam.is_open());
   k.camera.pixelformat = V4L2_PIX_FMT_YUV420;
   k.camera.width = 176;
   k.camera.height = 144;
   EXPECT_FALSE(cam.open());
-  EXPECT_NE(cam.error().find("176x144 instead of 160x120"), std::string::npos) << cam.error();
+  EXPECT_NE(cam.error().to_string().find("176x144 instead of 160x120"), std::string::npos) << cam.error().to_string();
   k.camera.present = false;
   EXPECT_FALSE(cam.open());
-  EXPECT_NE(cam.error().find("/dev/video0: cannot open"), std::string::npos) << cam.error();
+  EXPECT_NE(cam.error().to_string().find("/dev/video0: cannot open"), std::string::npos) << cam.error().to_string();
 }
 
 }  // namespace

@@ -9,17 +9,17 @@ namespace {
 
 Message decode_ok(const std::vector<std::uint8_t>& b) {
   Message m;
-  std::string err;
-  EXPECT_TRUE(decode_message(b.data(), b.size(), m, err)) << err;
+  Error err;
+  EXPECT_TRUE(decode_message(b.data(), b.size(), m, err)) << err.to_string();
   return m;
 }
 
 std::string refusal(const std::vector<std::uint8_t>& b) {
   Message m;
-  std::string err;
+  Error err;
   EXPECT_FALSE(decode_message(b.data(), b.size(), m, err));
-  EXPECT_FALSE(err.empty());
-  return err;
+  EXPECT_FALSE(err.message.empty());
+  return err.to_string();
 }
 
 TEST(HilProtocol, EveryMessageRoundTrips) {

@@ -38,18 +38,18 @@ TEST(MotorCalibration, TheFitRecoversTheEmulatedMotorsParameters) {
     m.accel_units_s2 = 0.8 * true_units_per_mps;
   }
   hal::KoreMotors motors(k, robot::motor_settings(d));
-  ASSERT_TRUE(motors.open()) << motors.error();
+  ASSERT_TRUE(motors.open()) << motors.error().to_string();
   calibration::MotorSamples samples;
-  std::string err;
-  ASSERT_TRUE(robot::calibrate_motors(k, motors, d, robot::MotorCalibrationOptions{}, samples, err)) << err;
+  Error err;
+  ASSERT_TRUE(robot::calibrate_motors(k, motors, d, robot::MotorCalibrationOptions{}, samples, err)) << err.to_string();
   EXPECT_EQ(test::EmulatedKernel::set_point(k.motors[0x0B]), 0) << "the motors are stopped at the end";
   EXPECT_GT(samples.samples.size(), 2500u);  // 15 s every 5 ms
 
   // Through the file format, as the desktop would read it.
   calibration::MotorSamples read;
-  ASSERT_TRUE(calibration::parse_motor_samples(calibration::format_motor_samples(samples), read, err)) << err;
+  ASSERT_TRUE(calibration::parse_motor_samples(calibration::format_motor_samples(samples), read, err)) << err.to_string();
   desktop::MotorFit fit;
-  ASSERT_TRUE(desktop::fit_motors(read, d.max_wheel_speed_mps, fit, err)) << err;
+  ASSERT_TRUE(desktop::fit_motors(read, d.max_wheel_speed_mps, fit, err)) << err.to_string();
   for (const desktop::WheelFit& w : fit.wheel) {
     EXPECT_NEAR(w.gain, 0.9, 0.01);
     EXPECT_NEAR(w.lag_s, 0.08, 0.08 * 0.15);
@@ -95,9 +95,9 @@ TEST(MotorCalibration, AFaultStopsTheMotorsAndSaysWhy) {
   k.nack_forever = true;
   k.nack_address = 0x0C;
   calibration::MotorSamples samples;
-  std::string err;
+  Error err;
   EXPECT_FALSE(robot::calibrate_motors(k, motors, d, robot::MotorCalibrationOptions{}, samples, err));
-  EXPECT_FALSE(err.empty());
+  EXPECT_FALSE(err.message.empty());
   EXPECT_EQ(test::EmulatedKernel::set_point(k.motors[0x0B]), 0);
 }
 
@@ -127,8 +127,8 @@ TEST(TimingCalibration, QuickSamplesOnThisMachineFitIntoAProfileThatLoads) {
   EXPECT_EQ(readouts, 6);
   EXPECT_EQ(loops, 2);
   desktop::ProfileFit fit;
-  std::string err;
-  ASSERT_TRUE(desktop::fit_profile(s, prior, fit, err)) << err;
+  Error err;
+  ASSERT_TRUE(desktop::fit_profile(s, prior, fit, err)) << err.to_string();
   for (int e = 0; e < kCostEntryCount; ++e) {
     char name[24];
     cost_entry_name(e, name);

@@ -33,16 +33,16 @@ struct HilTest : ::testing::Test {
   void SetUp() override {
     Error err;
     ASSERT_TRUE(config::load_setup(std::string(KOREVO_SOURCE_DIR) + "/configs/korebot.toml", "", setup, err));
-    std::string e;
+    Error e;
     ASSERT_TRUE(hil::parse_endpoint("127.0.0.1:0", at, e));
-    ASSERT_TRUE(listener.open(at, e)) << e;
+    ASSERT_TRUE(listener.open(at, e)) << e.to_string();
     at.port = listener.port();
   }
   // Serves one session; `frames_then_close` > 0 drops the connection after
   // that many frames (a robot that dies).
   void serve(robot::HilServerOptions o = {}) {
     server = std::thread([this, o] {
-      std::string e;
+      Error e;
       hil::Connection c;
       for (int k = 0; k < 100 && !c.is_open(); ++k) c = listener.accept(100, e);
       auto interp = std::make_unique<Interpreter>(setup.profile);
@@ -53,19 +53,19 @@ struct HilTest : ::testing::Test {
     if (server.joinable()) server.join();
   }
   hil::Connection connect() {
-    std::string e;
+    Error e;
     hil::Connection c = hil::Connection::connect(at, 2000, e);
-    EXPECT_TRUE(c.is_open()) << e;
+    EXPECT_TRUE(c.is_open()) << e.to_string();
     return c;
   }
   static void send(hil::Connection& c, const std::vector<std::uint8_t>& b) {
-    std::string e;
-    ASSERT_TRUE(c.send(b, e)) << e;
+    Error e;
+    ASSERT_TRUE(c.send(b, e)) << e.to_string();
   }
   static hil::Message receive(hil::Connection& c) {
     hil::Message m;
-    std::string e;
-    EXPECT_EQ(c.receive(m, 5000, e), hil::Received::Ok) << e;
+    Error e;
+    EXPECT_EQ(c.receive(m, 5000, e), hil::Received::Ok) << e.to_string();
     return m;
   }
   void hello(hil::Connection& c, const std::string& program = "(ROOT (CoGH IMAGE) 0.1)", int repeats = 1,
@@ -230,7 +230,7 @@ TEST_F(HilTest, AStopSignalEndsAWaitingSessionPromptly) {
 TEST_F(HilTest, ALostRobotEndsTheDesktopsRunWithAReason) {
   // A robot that answers Ready and then dies.
   server = std::thread([this] {
-    std::string e;
+    Error e;
     hil::Connection c;
     for (int k = 0; k < 100 && !c.is_open(); ++k) c = listener.accept(100, e);
     hil::Message m;
@@ -399,37 +399,37 @@ TEST(HilKeyFile, OnlyAPrivateFileOf64HexDigitsIsAKey) {
     chmod(path.c_str(), mode);
   };
   hil::SharedKey k;
-  std::string err;
+  Error err;
   write(std::string(64, 'a') + "\n", 0600);
-  ASSERT_TRUE(hil::load_shared_key(path, k, err)) << err;
+  ASSERT_TRUE(hil::load_shared_key(path, k, err)) << err.to_string();
   EXPECT_EQ(k.bytes[0], 0xaa);
   write(std::string(64, 'a'), 0644);
   EXPECT_FALSE(hil::load_shared_key(path, k, err));
-  EXPECT_NE(err.find("read by others (mode 0644): chmod 600"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("read by others (mode 0644): chmod 600"), std::string::npos) << err.to_string();
   write(std::string(63, 'a'), 0600);
   EXPECT_FALSE(hil::load_shared_key(path, k, err));
-  EXPECT_NE(err.find("64 hexadecimal digits"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("64 hexadecimal digits"), std::string::npos) << err.to_string();
   write(std::string(63, 'a') + "g", 0600);
   EXPECT_FALSE(hil::load_shared_key(path, k, err));
   EXPECT_FALSE(hil::load_shared_key(path + ".missing", k, err));
-  EXPECT_NE(err.find("cannot open the key"), std::string::npos) << err;
+  EXPECT_NE(err.to_string().find("cannot open the key"), std::string::npos) << err.to_string();
   std::remove(path.c_str());
 }
 
 TEST(HilListen, OnlyOneUnicastAddressMayBeListenedOn) {
   hil::Endpoint e;
-  std::string err;
+  Error err;
   for (const char* bad : {"0.0.0.0:17072", "255.255.255.255:17072", "224.0.0.1:17072", "240.0.0.1:17072"}) {
     ASSERT_TRUE(hil::parse_endpoint(bad, e, err)) << bad;
     hil::Listener l;
     EXPECT_FALSE(l.open(e, err)) << bad;
-    EXPECT_FALSE(err.empty());
+    EXPECT_FALSE(err.message.empty());
   }
   for (const char* bad : {"127.0.0.1:+17072", "127.0.0.1: 17073", "127.0.0.1:-0", "127.0.0.1:65536",
                           "127.0.0.1:0x10", "127.0.0.1:", "127.0.0.1:000017072"})
     EXPECT_FALSE(hil::parse_endpoint(bad, e, err)) << bad;
   ASSERT_TRUE(hil::parse_endpoint("127.0.0.1:0", e, err));
-  EXPECT_TRUE(hil::is_listenable(e.address, err)) << err;
+  EXPECT_TRUE(hil::is_listenable(e.address, err)) << err.to_string();
 }
 
 }  // namespace

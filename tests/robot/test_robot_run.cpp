@@ -90,8 +90,8 @@ TEST_F(RobotRunTest, AProgramDrivesTheMotorsFromTheFrames) {
   ss << f.rdbuf();
   controller::TelemetryHeader h;
   std::vector<controller::TelemetryRecord> recs;
-  std::string err;
-  ASSERT_TRUE(controller::read_telemetry(ss.str(), h, recs, err)) << err;
+  Error err;
+  ASSERT_TRUE(controller::read_telemetry(ss.str(), h, recs, err)) << err.to_string();
   ASSERT_EQ(recs.size(), r.steps);
   for (std::size_t i = 1; i < recs.size(); ++i) {
     EXPECT_GT(recs[i].sequence, recs[i - 1].sequence);

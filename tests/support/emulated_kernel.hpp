@@ -108,15 +108,21 @@ class EmulatedKernel : public hal::Syscalls {
     return static_cast<std::uint16_t>(m.reg[r] | (m.reg[r + 1] << 8));
   }
 
+  // What a failing system call does: sets errno, returns -1.
+  static int fail(int error_number) {
+    errno = error_number;
+    return -1;
+  }
+
   // Syscalls
   int open(const char* path, int) override {
     if (std::string(path) == "/dev/video0") {
-      if (!camera.present) return errno = ENOENT, -1;
+      if (!camera.present) return fail(ENOENT);
       ++camera.opens;
       return kCameraFd;
     }
     if (std::string(path) == "/dev/i2c-0") return kBusFd;
-    return errno = ENOENT, -1;
+    return fail(ENOENT);
   }
   int close(int fd) override {
     if (fd == kCameraFd) {
@@ -129,7 +135,7 @@ class EmulatedKernel : public hal::Syscalls {
   int ioctl(int fd, unsigned long request, void* arg) override {
     if (fd == kCameraFd) return camera_ioctl(request, arg);
     if (fd == kBusFd && request == I2C_RDWR) return i2c_rdwr(*static_cast<i2c_rdwr_ioctl_data*>(arg));
-    return errno = ENOTTY, -1;
+    return fail(ENOTTY);
   }
   int poll(struct pollfd* fds, unsigned long, int timeout_ms) override {
     produce();
@@ -152,8 +158,8 @@ class EmulatedKernel : public hal::Syscalls {
     return camera.buffers[i].data();
   }
   int munmap(void*, std::size_t) override { return 0; }
-  ssize_t read(int, void*, std::size_t) override { return errno = EINVAL, -1; }
-  ssize_t write(int, const void*, std::size_t) override { return errno = EINVAL, -1; }
+  ssize_t read(int, void*, std::size_t) override { return fail(EINVAL); }
+  ssize_t write(int, const void*, std::size_t) override { return fail(EINVAL); }
   std::int64_t monotonic_us() override { return now; }
   void sleep_us(std::int64_t us) override {
     if (us > 0) now += us, advance_motors(us);
@@ -187,7 +193,7 @@ class EmulatedKernel : public hal::Syscalls {
   int camera_ioctl(unsigned long request, void* arg) {
     if (camera.eintr > 0) {
       --camera.eintr;
-      return errno = EINTR, -1;
+      return fail(EINTR);
     }
     switch (request) {
       case VIDIOC_QUERYCAP: {
@@ -227,7 +233,7 @@ class EmulatedKernel : public hal::Syscalls {
             q->default_value = 128;
             return 0;
           }
-        return errno = EINVAL, -1;
+        return fail(EINVAL);
       }
       case VIDIOC_G_CTRL: static_cast<v4l2_control*>(arg)->value = 128; return 0;
       case VIDIOC_REQBUFS: {
@@ -238,7 +244,7 @@ class EmulatedKernel : public hal::Syscalls {
       }
       case VIDIOC_QUERYBUF: {
         auto* b = static_cast<v4l2_buffer*>(arg);
-        if (b->index >= camera.buffers.size()) return errno = EINVAL, -1;
+        if (b->index >= camera.buffers.size()) return fail(EINVAL);
         b->length = static_cast<std::uint32_t>(camera.buffers[b->index].size());
         b->m.offset = b->index * 0x10000;
         return 0;
@@ -254,10 +260,10 @@ class EmulatedKernel : public hal::Syscalls {
         if (camera.dqbuf_errno) {
           const int e = camera.dqbuf_errno;
           camera.dqbuf_errno = 0;
-          return errno = e, -1;
+          return fail(e);
         }
         produce();
-        if (camera.ready.empty()) return errno = EAGAIN, -1;
+        if (camera.ready.empty()) return fail(EAGAIN);
         const Camera::Ready r = camera.ready.front();
         camera.ready.pop_front();
         auto* b = static_cast<v4l2_buffer*>(arg);
@@ -269,7 +275,7 @@ class EmulatedKernel : public hal::Syscalls {
         b->timestamp.tv_usec = static_cast<decltype(b->timestamp.tv_usec)>(r.t_us % 1'000'000);
         return 0;
       }
-      default: return errno = ENOTTY, -1;
+      default: return fail(ENOTTY);
     }
   }
 
@@ -299,13 +305,13 @@ class EmulatedKernel : public hal::Syscalls {
     const int addr = d.msgs[0].addr;
     if (nacks > 0 && (nack_address < 0 || nack_address == addr)) {
       if (!nack_forever) --nacks;
-      return errno = EREMOTEIO, -1;
+      return fail(EREMOTEIO);
     }
     auto it = motors.find(addr);
-    if (it == motors.end()) return errno = ENXIO, -1;
+    if (it == motors.end()) return fail(ENXIO);
     Motor& m = it->second;
     const i2c_msg& w = d.msgs[0];
-    if (w.len < 1) return errno = EINVAL, -1;
+    if (w.len < 1) return fail(EINVAL);
     const int reg = w.buf[0];
     for (int k = 1; k < w.len; ++k) m.reg[(reg + k - 1) & 127] = w.buf[k];
     if (w.len > 1) ++m.writes;

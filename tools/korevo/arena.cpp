@@ -43,8 +43,8 @@ void add_arena_command(CLI::App& app) {
     for (int r = 0; r < floor.height; ++r)
       std::copy_n(floor.pixels.begin() + static_cast<std::ptrdiff_t>(r) * floor.width, floor.width,
                   canvas.pixels.begin() + static_cast<std::ptrdiff_t>(r + y0) * w + x0);
-    std::string err;
-    if (!desktop::save_gray_png(o->out, canvas, err)) throw CommandError(err);
+    Error err;
+    if (!desktop::save_gray_png(o->out, canvas, err)) throw CommandError(err.to_string());
     std::printf("arena seed %llu: line %.3f m in %d segments of %.4f m, %zu spots -> %s (%.1f px/m)\n",
                 static_cast<unsigned long long>(o->seed), world.line.length(), world.config.segments,
                 world.line.length() / world.config.segments, world.spots.size(), o->out.c_str(),

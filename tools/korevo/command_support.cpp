@@ -27,15 +27,20 @@ void load_program_or_throw(const std::string& path, Program& out) {
 }
 
 std::string read_file_or_throw(const std::string& path, std::size_t max_bytes, const char* what) {
-  std::string text, err;
-  if (!files::read_file_bounded(path, max_bytes, what, text, err)) throw CommandError(err);
+  std::string text;
+  Error err;
+  if (!files::read_file_bounded(path, max_bytes, what, text, err)) throw CommandError(err.to_string());
   return text;
 }
 
 void read_telemetry_or_throw(const std::string& path, controller::TelemetryHeader& header,
                              std::vector<controller::TelemetryRecord>& records) {
-  std::string err;
-  if (!controller::read_telemetry(read_file_or_throw(path, std::size_t{256} << 20, "a telemetry file"), header, records, err)) throw CommandError(path + ": " + err);
+  Error err;
+  if (!controller::read_telemetry(read_file_or_throw(path, std::size_t{256} << 20, "a telemetry file"), header,
+                                  records, err)) {
+    err.file = path;
+    throw CommandError(err.to_string());
+  }
 }
 
 void make_folder_or_throw(const std::string& dir) {
@@ -45,18 +50,18 @@ void make_folder_or_throw(const std::string& dir) {
 }
 
 void write_file_or_throw(const std::string& path, const std::string& text) {
-  std::string err;
-  if (!files::write_file_atomically(path, text, err)) throw CommandError(err);
+  Error err;
+  if (!files::write_file_atomically(path, text, err)) throw CommandError(err.to_string());
 }
 
 void write_checked_or_throw(const std::string& path, const std::string& text,
-                            const std::function<bool(const std::string& file, std::string& why)>& check) {
+                            const std::function<bool(const std::string& file, Error& why)>& check) {
   const std::string draft = path + ".draft";
   write_file_or_throw(draft, text);
-  std::string why;
+  Error why;
   if (!check(draft, why)) {
     std::filesystem::remove(draft);
-    throw CommandError(path + ": not written, the result does not load: " + why);
+    throw CommandError(path + ": not written, the result does not load: " + why.to_string());
   }
   std::error_code ec;
   std::filesystem::rename(draft, path, ec);

@@ -10,6 +10,7 @@
 
 #include "korevo/config/config.hpp"
 #include "korevo/controller/telemetry.hpp"
+#include "korevo/core/error.hpp"
 #include "korevo/core/program.hpp"
 #include "korevo/desktop/twin.hpp"
 #include "korevo/desktop/world.hpp"
@@ -28,7 +29,7 @@ void write_file_or_throw(const std::string& path, const std::string& text);
 // The same, renamed only once `check` accepts the temporary file (it says
 // why not otherwise): a file that would not load never replaces one.
 void write_checked_or_throw(const std::string& path, const std::string& text,
-                            const std::function<bool(const std::string& file, std::string& why)>& check);
+                            const std::function<bool(const std::string& file, Error& why)>& check);
 
 // The world options every command that builds a twin declares: the world
 // file, the scenario, the stage and (where the command offers a choice) the

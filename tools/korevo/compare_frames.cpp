@@ -52,8 +52,8 @@ void add_compare_frames_command(CLI::App& app) {
     std::vector<desktop::GrayImage> captured;
     for (const std::string& n : names) {
       desktop::GrayImage g;
-      std::string err;
-      if (!desktop::load_gray_image(n, robot.camera.width, robot.camera.height, g, err)) throw CommandError(err);
+      Error err;
+      if (!desktop::load_gray_image(n, robot.camera.width, robot.camera.height, g, err)) throw CommandError(err.to_string());
       if (g.width < 3 || g.height < 3) throw CommandError(n + ": smaller than 3x3");
       captured.push_back(std::move(g));
     }
@@ -90,12 +90,9 @@ void add_compare_frames_command(CLI::App& app) {
                                    ? desktop::format_world(twin.world())
                                    : read_file_or_throw(o->world.file, config::kMaxConfigBytes, "a world file");
       write_checked_or_throw(o->write_world, desktop::with_frame_fit(base, c, o->dir),
-                             [](const std::string& file, std::string& why) {
+                             [](const std::string& file, Error& why) {
                                desktop::WorldConfig back;
-                               Error err;
-                               const bool loads = desktop::load_world(file, back, err);
-                               if (!loads) why = err.to_string();
-                               return loads;
+                               return desktop::load_world(file, back, why);
                              });
       desktop::WorldConfig written;
       Error err;

@@ -23,13 +23,13 @@ void run_eval(const EvalOptions& o) {
     throw CommandError(cerr.to_string());
   eval::EvalRequest request{o.program, o.list, std::vector<GrayImage>(o.images.size()), o.images};
   for (std::size_t k = 0; k < o.images.size(); ++k) {
-    std::string err;
+    Error err;
     if (!desktop::load_gray_image(o.images[k], setup.robot.camera.width, setup.robot.camera.height,
                                   request.frames[k], err))
-      throw CommandError(err);
+      throw CommandError(err.to_string());
   }
-  std::string err;
-  if (!eval::run_eval(setup, request, stdout, err)) throw CommandError(err);
+  Error err;
+  if (!eval::run_eval(setup, request, stdout, err)) throw CommandError(err.to_string());
 }
 
 }  // namespace

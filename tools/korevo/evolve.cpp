@@ -92,7 +92,8 @@ std::string run_identity(const evolve::CheckpointMeta& m) {
 
 void check_run_identity(const std::string& dir, const evolve::CheckpointMeta& meta, bool resuming) {
   const std::string path = dir + "/" + kRunIdentityFile, id = run_identity(meta);
-  std::string text, err;
+  std::string text;
+  Error err;
   if (resuming && files::read_file_bounded(path, 4096, "a run identity", text, err)) {
     const std::string line = text.substr(0, text.find('\n'));
     if (line != "korevo-run " + id)
@@ -105,7 +106,7 @@ void check_run_identity(const std::string& dir, const evolve::CheckpointMeta& me
   if (!files::write_file_atomically(path, "korevo-run " + id + "\nconfig " + meta.config_name + "\nseed " +
                                                std::to_string(meta.seed) + "\n",
                                      err))
-    throw CommandError(err);
+    throw CommandError(err.to_string());
 }
 
 }  // namespace
@@ -146,11 +147,11 @@ void add_evolve_command(CLI::App& app) {
     evolve::CheckpointMeta meta;
     evolve::EvolutionState state;
     Error cerr;
-    std::string err;
+    Error err;
     const bool resuming = !o->resume.empty();
     std::string out = resuming ? o->resume : o->out;
     if (resuming) {
-      if (!evolve::load_checkpoint(out + "/" + evolve::kCheckpointFile, state, meta, err)) throw CommandError(err);
+      if (!evolve::load_checkpoint(out + "/" + evolve::kCheckpointFile, state, meta, err)) throw CommandError(err.to_string());
       if (!evolve::parse_evolution_config(meta.config_text, meta.config_name + " (as saved in the checkpoint)", cfg,
                                           cerr))
         throw CommandError(cerr.to_string());
@@ -228,7 +229,7 @@ void add_evolve_command(CLI::App& app) {
     std::fflush(stdout);
     auto after_generation = [&] {
       output.write_generation(state);
-      if (!evolve::save_checkpoint(out, state, meta, err)) throw CommandError(err);
+      if (!evolve::save_checkpoint(out, state, meta, err)) throw CommandError(err.to_string());
       progress(state, cfg, evolver.last_distinct());
     };
     if (!resuming) {

@@ -54,10 +54,10 @@ std::string EvolveOutput::program_file(const evolve::EvolutionState& s, int gene
 }
 
 void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
-  std::string err;
+  Error err;
   char name[64];
   std::snprintf(name, sizeof name, "/best/gen-%03d.kvp", s.generation);
-  if (!files::write_file_atomically(dir_ + name, program_file(s, s.generation), err)) throw CommandError(err);
+  if (!files::write_file_atomically(dir_ + name, program_file(s, s.generation), err)) throw CommandError(err.to_string());
   std::string csv =
       "generation,stage,best,mean,sd,best_visited,mean_depth,max_depth,mean_size,max_size,evaluations,failures,"
       "wall_s\n";
@@ -72,15 +72,15 @@ void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
     line.resize(static_cast<std::size_t>(row(line.data(), line.size())));
     csv += line;
   }
-  if (!files::write_file_atomically(dir_ + "/stats.csv", csv, err)) throw CommandError(err);
+  if (!files::write_file_atomically(dir_ + "/stats.csv", csv, err)) throw CommandError(err.to_string());
 }
 
 void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double validation, int assess_lines) {
   const bool assess = assess_lines > 0;
-  std::string err;
+  Error err;
   const Program& best_program = s.population[static_cast<std::size_t>(best)];
   if (!files::write_file_atomically(dir_ + "/best.kvp", program_file(s, s.generation, best, validation), err))
-    throw CommandError(err);
+    throw CommandError(err.to_string());
   if (validation >= 0)
     std::printf("the run's best: individual %d of the last generation, validation fitness %.3f on %d lines\n", best,
                 validation, config_.validation_lines);
@@ -123,7 +123,7 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
     std::printf(" %.3f", r.fitness);
     if (!desktop::save_top_view(dir_ + "/paths/line-" + std::to_string(k + 1) + ".png", sn.world, sim.visited(),
                                 sim.trajectory(), sn.start, 100, err))
-      throw CommandError(err);
+      throw CommandError(err.to_string());
   }
   std::printf("\n");
   if (assess) {
@@ -135,7 +135,7 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
         desktop::assess(best_program, setup_.profile, last, ac);
     const std::string text = "program best.kvp, world " + meta_.world_hash + "\n" + desktop::format_assessment(a, ac);
     std::fputs(text.c_str(), stdout);
-    if (!files::write_file_atomically(dir_ + "/assessment.txt", text, err)) throw CommandError(err);
+    if (!files::write_file_atomically(dir_ + "/assessment.txt", text, err)) throw CommandError(err.to_string());
   }
   std::printf("wrote %s: stats.csv, best.kvp, best/gen-NNN.kvp, evolution.png, paths/line-K.png, %scheckpoint.json\n",
               dir_.c_str(), assess ? "assessment.txt, " : "");

@@ -15,13 +15,10 @@
 
 namespace korevo::cli {
 
-bool loads_as_profile(const std::string& file, std::string& why) {
+bool loads_as_profile(const std::string& file, Error& why) {
   CostProfile check;
   config::ProfileInfo info;
-  Error e;
-  if (config::load_profile(file, check, info, e)) return true;
-  why = e.to_string();
-  return false;
+  return config::load_profile(file, check, info, why);
 }
 
 std::string fit_summary(const desktop::ProfileFit& fit) {
@@ -58,8 +55,8 @@ desktop::ProfileFit fit_profile_or_throw(const calibration::TimingSamples& sampl
   Error cerr;
   if (!config::load_profile(prior_path, prior, info, cerr)) throw CommandError(cerr.to_string());
   desktop::ProfileFit fit;
-  std::string err;
-  if (!desktop::fit_profile(samples, prior, fit, err)) throw CommandError(err);
+  Error err;
+  if (!desktop::fit_profile(samples, prior, fit, err)) throw CommandError(err.to_string());
   return fit;
 }
 
@@ -78,8 +75,8 @@ void add_fit_profile_command(CLI::App& app) {
   cmd->add_option("--config", o->config, "robot description")->capture_default_str();
   cmd->callback([o] {
     calibration::TimingSamples s;
-    std::string err;
-    if (!calibration::parse_timing_samples(read_file_or_throw(o->samples, std::size_t{64} << 20, "a samples file"), s, err)) throw CommandError(o->samples + ":" + err);
+    Error err;
+    if (!calibration::parse_timing_samples(read_file_or_throw(o->samples, std::size_t{64} << 20, "a samples file"), s, err)) throw CommandError(o->samples + ":" + err.to_string());
     const config::RobotSetup setup = load_setup_or_throw(o->config, o->prior);
     CostProfile prior;
     const desktop::ProfileFit fit = fit_profile_or_throw(s, setup.profile_path, prior);
@@ -109,13 +106,13 @@ void add_fit_motors_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "robot description to write (the input with the [motors] keys replaced)")->required();
   cmd->callback([o] {
     calibration::MotorSamples s;
-    std::string err;
-    if (!calibration::parse_motor_samples(read_file_or_throw(o->samples, std::size_t{64} << 20, "a samples file"), s, err)) throw CommandError(o->samples + ":" + err);
+    Error err;
+    if (!calibration::parse_motor_samples(read_file_or_throw(o->samples, std::size_t{64} << 20, "a samples file"), s, err)) throw CommandError(o->samples + ":" + err.to_string());
     config::RobotDescription robot;
     Error cerr;
     if (!config::load_robot(o->config, robot, cerr)) throw CommandError(cerr.to_string());
     desktop::MotorFit fit;
-    if (!desktop::fit_motors(s, robot.max_wheel_speed_mps, fit, err)) throw CommandError(o->samples + ": " + err);
+    if (!desktop::fit_motors(s, robot.max_wheel_speed_mps, fit, err)) throw CommandError(o->samples + ": " + err.to_string());
     std::printf("%-6s %8s %9s %12s %11s %9s\n", "wheel", "gain", "lag_s", "accel_mps2", "latency_ms", "rms_mm");
     const char* names[2] = {"left", "right"};
     for (int w = 0; w < 2; ++w)
@@ -126,12 +123,9 @@ void add_fit_motors_command(CLI::App& app) {
     if (std::abs(fit.wheel[0].gain - fit.wheel[1].gain) > 0.05 * (fit.wheel[0].gain + fit.wheel[1].gain) / 2)
       std::printf("warning: the wheels' gains differ by more than 5%%; the description has one constant for both\n");
     write_checked_or_throw(o->out, desktop::with_motor_fit(read_file_or_throw(o->config, config::kMaxConfigBytes, "a robot description"), fit, o->samples),
-                           [](const std::string& file, std::string& why) {
+                           [](const std::string& file, Error& why) {
                              config::RobotDescription check;
-                             Error e;
-                             if (config::load_robot(file, check, e)) return true;
-                             why = e.to_string();
-                             return false;
+                             return config::load_robot(file, check, why);
                            });
     std::printf("wrote %s\n", o->out.c_str());
   });

@@ -65,10 +65,10 @@ void add_hil_command(CLI::App& app) {
     load_program_or_throw(o->program, program);
     warn_world_provenance(o->program, twin.world());
     hil::Endpoint at;
-    std::string err;
-    if (!hil::parse_endpoint(o->robot, at, err)) throw CommandError("--robot: " + err);
+    Error err;
+    if (!hil::parse_endpoint(o->robot, at, err)) throw CommandError("--robot: " + err.to_string());
     hil::SharedKey key;
-    if (!o->key.empty() && !hil::load_shared_key(o->key, key, err)) throw CommandError("--key " + err);
+    if (!o->key.empty() && !hil::load_shared_key(o->key, key, err)) throw CommandError("--key " + err.to_string());
     make_folder_or_throw(o->out);
 
     const desktop::RobotModel& robot = twin.robot();
@@ -78,7 +78,7 @@ void add_hil_command(CLI::App& app) {
     auto interp = std::make_unique<Interpreter>(setup.profile);
 
     hil::Connection link = hil::Connection::connect(at, 5000, err);
-    if (!link.is_open()) throw CommandError(err);
+    if (!link.is_open()) throw CommandError(err.to_string());
     if (!o->key.empty()) link.use_key(key, hil::Role::Desktop);
     desktop::HilOptions ho;
     ho.repeats = o->repeats;

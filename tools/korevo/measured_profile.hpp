@@ -3,6 +3,7 @@
 #include <string>
 
 #include "korevo/calibration/samples.hpp"
+#include "korevo/core/error.hpp"
 #include "korevo/desktop/calibration_fit.hpp"
 
 namespace korevo::cli {
@@ -18,6 +19,6 @@ std::string measured_profile_text(const desktop::ProfileFit& fit, const std::str
 // One line: samples, residuals, outliers, and whether the prior was scaled.
 std::string fit_summary(const desktop::ProfileFit& fit);
 // For write_checked_or_throw: does `file` load as a cost profile?
-bool loads_as_profile(const std::string& file, std::string& why);
+bool loads_as_profile(const std::string& file, Error& why);
 
 }  // namespace korevo::cli

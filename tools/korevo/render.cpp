@@ -59,8 +59,8 @@ void add_render_command(CLI::App& app) {
       if (!f) throw CommandError(o->out + ": cannot write");
     } else {
       const GrayImage y{cd.width, cd.height, std::vector<std::uint8_t>(frame.begin(), frame.begin() + cd.width * cd.height)};
-      std::string err;
-      if (!desktop::save_gray_png(o->out, y, err)) throw CommandError(err);
+      Error err;
+      if (!desktop::save_gray_png(o->out, y, err)) throw CommandError(err.to_string());
     }
   });
 }

@@ -124,11 +124,11 @@ void add_simulate_command(CLI::App& app) {
       sum_collinear += r.collinearity * r.time_near_s / r.seconds;
       write_csv(stem + ".csv", sim.trajectory());
       write_csv(stem + "-oracle.csv", oracle->trajectory());
-      std::string err;
+      Error err;
       if (!desktop::save_top_view(stem + ".png", sn.world, sim.visited(), sim.trajectory(), sn.start, 100, err) ||
           !desktop::save_top_view(stem + "-oracle.png", sn.world, oracle->visited(), oracle->trajectory(),
                                   sn.start, 100, err))
-        throw CommandError(err);
+        throw CommandError(err.to_string());
     }
     std::printf("mean fitness %.3f, oracle %.3f (%.0f%% of the oracle)\n", sum / o->runs, sum_oracle / o->runs,
                 sum_oracle > 0 ? 100 * sum / sum_oracle : 0.0);

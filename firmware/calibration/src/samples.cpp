@@ -56,8 +56,8 @@ struct Lines {
   }
 };
 
-bool fail(std::string& err, int line, const std::string& what) {
-  err = std::to_string(line) + ": " + what;
+bool fail(Error& err, int line, const std::string& what) {
+  err = Error{"", line, 0, what};
   return false;
 }
 
@@ -94,15 +94,20 @@ bool parse_counts(std::string_view s, SampleCounts& c, std::string& what) {
   for (std::string_view item : split(s, ',')) {
     const std::vector<std::string_view> f = split(item, ':');
     std::int64_t calls = 0, pixels = 0;
-    if (f.size() != 3 || !to_int(f[1], 1, kMaxCount, calls) || !to_int(f[2], 0, kMaxCount, pixels))
-      return what = "count '" + std::string(item) + "': expected NAME:CALLS:PIXELS", false;
+    if (f.size() != 3 || !to_int(f[1], 1, kMaxCount, calls) || !to_int(f[2], 0, kMaxCount, pixels)) {
+      what = "count '" + std::string(item) + "': expected NAME:CALLS:PIXELS";
+      return false;
+    }
     if (f[0] == "readout") {
       c.readout_calls = calls, c.readout_pixels = pixels;
     } else if (f[0] == "loop") {
       c.loop_calls = calls;
     } else {
       const int e = entry_by_name(f[0]);
-      if (e < 0) return what = "count '" + std::string(item) + "': no cost entry '" + std::string(f[0]) + "'", false;
+      if (e < 0) {
+        what = "count '" + std::string(item) + "': no cost entry '" + std::string(f[0]) + "'";
+        return false;
+      }
       c.ops.calls[e] = calls, c.ops.pixels[e] = pixels;
     }
   }
@@ -150,7 +155,7 @@ std::string format_timing_samples(const TimingSamples& s) {
   return out;
 }
 
-bool parse_timing_samples(std::string_view text, TimingSamples& out, std::string& err) {
+bool parse_timing_samples(std::string_view text, TimingSamples& out, Error& err) {
   out = TimingSamples{};
   Lines lines{text};
   std::string_view line;
@@ -209,7 +214,7 @@ std::string format_motor_samples(const MotorSamples& s) {
   return out;
 }
 
-bool parse_motor_samples(std::string_view text, MotorSamples& out, std::string& err) {
+bool parse_motor_samples(std::string_view text, MotorSamples& out, Error& err) {
   out = MotorSamples{};
   Lines lines{text};
   std::string_view line;

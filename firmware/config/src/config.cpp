@@ -31,7 +31,7 @@ bool parse_robot(const std::string& text, const std::string& path, RobotDescript
   toml::table root;
   if (!parse_text(text, path, root, err)) return false;
   Table t(path, root, "", err);
-  if (!check_format(t, "korevo-robot 1", err, path)) return false;
+  if (!check_format(t, "korevo-robot 1")) return false;
   t.get("name", r.name);
   t.get("profile", r.profile);
   if (const toml::table* d = t.sub("drive", true)) {
@@ -155,7 +155,7 @@ bool parse_profile(const std::string& text, const std::string& path, CostProfile
   toml::table root;
   if (!parse_text(text, path, root, err)) return false;
   Table t(path, root, "", err);
-  if (!check_format(t, "korevo-cost-profile 1", err, path)) return false;
+  if (!check_format(t, "korevo-cost-profile 1")) return false;
   t.get("kind", info.kind, true);
   t.get("description", info.description);
   t.get("cpu_hz", p.cpu_hz, true);

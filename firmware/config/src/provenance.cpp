@@ -20,7 +20,8 @@ std::string hash_hex(std::string_view bytes) {
 }
 
 bool file_hash(const std::string& path, std::string& hex) {
-  std::string text, err;
+  std::string text;
+  Error err;
   if (!files::read_file_bounded(path, std::size_t{64} << 20, "a file whose hash is kept", text, err)) return false;
   hex = hash_hex(text);
   return true;

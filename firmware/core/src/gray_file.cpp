@@ -33,38 +33,38 @@ bool pgm_int(const std::vector<std::uint8_t>& b, std::size_t& i, int& out) {
 
 }  // namespace
 
-bool read_gray_file(const std::string& path, int yuv_width, int yuv_height, GrayImage& out, std::string& err) {
+bool read_gray_file(const std::string& path, int yuv_width, int yuv_height, GrayImage& out, Error& err) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return err = path + ": cannot open", false;
+  if (!in) return failure(err, {path, 0, 0, "cannot open"});
   const std::size_t limit = 16u << 20;
   std::vector<std::uint8_t> b;
   b.reserve(1 << 16);
   char chunk[65536];
   while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
     b.insert(b.end(), chunk, chunk + in.gcount());
-    if (b.size() > limit) return err = path + ": larger than 16 MiB", false;
+    if (b.size() > limit) return failure(err, {path, 0, 0, "larger than 16 MiB"});
   }
   if (ends_with(path, ".yuv")) {
     const std::size_t need = yuv420_bytes(yuv_width, yuv_height, yuv_width);
     if (b.size() != need)
-      return err = path + ": a " + std::to_string(yuv_width) + "x" + std::to_string(yuv_height) + " YUV420 frame has " +
-                   std::to_string(need) + " bytes, this file " + std::to_string(b.size()), false;
+      return failure(err, {path, 0, 0, "a " + std::to_string(yuv_width) + "x" + std::to_string(yuv_height) + " YUV420 frame has " +
+                   std::to_string(need) + " bytes, this file " + std::to_string(b.size())});
     out.width = yuv_width;
     out.height = yuv_height;
     out.pixels.assign(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(yuv_width) * yuv_height);
     return true;
   }
   if (b.size() < 2 || b[0] != 'P' || b[1] != '5')
-    return err = path + ": not a binary PGM (P5) or .yuv frame", false;
+    return failure(err, {path, 0, 0, "not a binary PGM (P5) or .yuv frame"});
   std::size_t i = 2;
   int w = 0, h = 0, maxval = 0;
   if (!pgm_int(b, i, w) || !pgm_int(b, i, h) || !pgm_int(b, i, maxval))
-    return err = path + ": malformed PGM header", false;
-  if (w < 1 || h < 1 || w > 4096 || h > 4096) return err = path + ": PGM size out of range", false;
-  if (maxval != 255) return err = path + ": only 8-bit PGM (maxval 255) is supported", false;
+    return failure(err, {path, 0, 0, "malformed PGM header"});
+  if (w < 1 || h < 1 || w > 4096 || h > 4096) return failure(err, {path, 0, 0, "PGM size out of range"});
+  if (maxval != 255) return failure(err, {path, 0, 0, "only 8-bit PGM (maxval 255) is supported"});
   ++i;  // the single whitespace after maxval
   const std::size_t n = static_cast<std::size_t>(w) * h;
-  if (b.size() < i + n) return err = path + ": PGM truncated", false;
+  if (b.size() < i + n) return failure(err, {path, 0, 0, "PGM truncated"});
   out.width = w;
   out.height = h;
   out.pixels.assign(b.begin() + static_cast<std::ptrdiff_t>(i), b.begin() + static_cast<std::ptrdiff_t>(i + n));

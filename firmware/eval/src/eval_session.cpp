@@ -17,22 +17,26 @@ namespace {
 constexpr std::size_t kMaxProgramListBytes = std::size_t{64} << 20;
 }  // namespace
 
-bool run_eval(const config::RobotSetup& setup, const EvalRequest& req, std::FILE* out, std::string& err) {
-  if (req.frames.empty() || req.frames.size() != req.frame_names.size()) return err = "no image to evaluate on", false;
+bool run_eval(const config::RobotSetup& setup, const EvalRequest& req, std::FILE* out, Error& err) {
+  if (req.frames.empty() || req.frames.size() != req.frame_names.size()) {
+    err = Error{"", 0, 0, "no image to evaluate on"};
+    return false;
+  }
   auto interp = std::make_unique<Interpreter>(setup.profile);
   auto program = std::make_unique<Program>();
   auto set_frame = [&](std::size_t k) {
     const GrayImage& g = req.frames[k];
     if (interp->set_image(g.pixels.data(), g.width, g.height, g.width)) return true;
-    err = req.frame_names[k] + ": image " + std::to_string(g.width) + "x" + std::to_string(g.height) +
-          " exceeds the interpreter's " + std::to_string(kMaxWidth) + "x" + std::to_string(kMaxHeight);
+    err = Error{req.frame_names[k], 0, 0,
+                "image " + std::to_string(g.width) + "x" + std::to_string(g.height) + " exceeds the interpreter's " +
+                    std::to_string(kMaxWidth) + "x" + std::to_string(kMaxHeight)};
     return false;
   };
 
   if (!req.program_path.empty()) {
     Error le;
     if (!load_program_file(req.program_path, *program, le)) {
-      err = le.to_string();
+      err = le;
       return false;
     }
     // An evolved program says what it was evolved with; warn when this differs.
@@ -48,7 +52,10 @@ bool run_eval(const config::RobotSetup& setup, const EvalRequest& req, std::FILE
     const EvalResult r = interp->run(*program);
     const DriveCommand c = drive_command(r.omega, r.v, setup.robot.drive_limits());
     std::fputs(format_eval_report(r, c, interp->image_cycles(), setup.profile).c_str(), out);
-    if (!r.ok) return err = "evaluation failed", false;
+    if (!r.ok) {
+    err = Error{"", 0, 0, "evaluation failed"};
+    return false;
+  }
     return true;
   }
 
@@ -65,7 +72,7 @@ bool run_eval(const config::RobotSetup& setup, const EvalRequest& req, std::FILE
     if (!parse_expression(line, *program, le, req.list_path)) {
       le.line = line_no;
       le.column = std::max(le.column, 1);  // a whole-line problem points at its start
-      err = le.to_string();
+      err = le;
       return false;
     }
     for (std::size_t k = 0; k < req.frames.size(); ++k) {

@@ -36,31 +36,50 @@ std::string errno_text(const char* what) { return std::string(what) + ": " + std
 
 }  // namespace
 
-bool parse_endpoint(std::string_view text, Endpoint& out, std::string& err) {
+bool parse_endpoint(std::string_view text, Endpoint& out, Error& err) {
   const std::size_t colon = text.rfind(':');
-  if (colon == std::string_view::npos) return err = "'" + std::string(text) + "': expected ADDRESS:PORT", false;
+  if (colon == std::string_view::npos) {
+    err = Error{"", 0, 0, "'" + std::string(text) + "': expected ADDRESS:PORT"};
+    return false;
+  }
   const std::string host(text.substr(0, colon)), port(text.substr(colon + 1));
   in_addr a{};
-  if (inet_pton(AF_INET, host.c_str(), &a) != 1)
-    return err = "'" + host + "' is not a numeric IPv4 address (such as 192.168.1.20)", false;
+  if (inet_pton(AF_INET, host.c_str(), &a) != 1) {
+    err = Error{"", 0, 0, "'" + host + "' is not a numeric IPv4 address (such as 192.168.1.20)"};
+    return false;
+  }
   // Decimal digits only: no sign, space or base prefix (strtol would take them).
   long p = 0;
   bool digits = !port.empty() && port.size() <= 5;
   for (const char c : port) digits = digits && c >= '0' && c <= '9', p = p * 10 + (c - '0');
-  if (!digits || p > 65535) return err = "'" + port + "' is not a port (decimal digits, 0 to 65535)", false;
+  if (!digits || p > 65535) {
+    err = Error{"", 0, 0, "'" + port + "' is not a port (decimal digits, 0 to 65535)"};
+    return false;
+  }
   out.address = ntohl(a.s_addr);
   out.port = static_cast<std::uint16_t>(p);
   return true;
 }
 
-bool is_listenable(std::uint32_t address, std::string& err) {
+bool is_listenable(std::uint32_t address, Error& err) {
   const Endpoint e{address, 0};
   const std::string name = to_string(e).substr(0, to_string(e).rfind(':'));
-  if (address == 0)
-    return err = "0.0.0.0 would listen on every interface; name this robot's address on the lab network", false;
-  if (address == 0xffffffffu) return err = name + " is the broadcast address", false;
-  if ((address >> 28) == 0xe) return err = name + " is a multicast address", false;
-  if ((address >> 28) == 0xf) return err = name + " is a reserved address", false;
+  if (address == 0) {
+    err = Error{"", 0, 0, "0.0.0.0 would listen on every interface; name this robot's address on the lab network"};
+    return false;
+  }
+  if (address == 0xffffffffu) {
+    err = Error{"", 0, 0, name + " is the broadcast address"};
+    return false;
+  }
+  if ((address >> 28) == 0xe) {
+    err = Error{"", 0, 0, name + " is a multicast address"};
+    return false;
+  }
+  if ((address >> 28) == 0xf) {
+    err = Error{"", 0, 0, name + " is a reserved address"};
+    return false;
+  }
   ifaddrs* list = nullptr;
   if (getifaddrs(&list) == 0) {
     bool broadcast = false;
@@ -69,7 +88,10 @@ bool is_listenable(std::uint32_t address, std::string& err) {
           ntohl(reinterpret_cast<const sockaddr_in*>(i->ifa_broadaddr)->sin_addr.s_addr) == address)
         broadcast = true;
     freeifaddrs(list);
-    if (broadcast) return err = name + " is the broadcast address of one of this machine's networks", false;
+    if (broadcast) {
+      err = Error{"", 0, 0, name + " is the broadcast address of one of this machine's networks"};
+      return false;
+    }
   }
   return true;
 }
@@ -103,28 +125,37 @@ void Connection::close() {
   fd_ = -1;
 }
 
-Connection Connection::connect(const Endpoint& to, int timeout_ms, std::string& err) {
+Connection Connection::connect(const Endpoint& to, int timeout_ms, Error& err) {
   const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
-  if (fd < 0) return err = errno_text("socket"), Connection();
+  if (fd < 0) {
+    err = Error{"", 0, 0, errno_text("socket")};
+    return Connection();
+  }
   Connection c(fd);
   const sockaddr_in a = socket_address(to);
   if (::connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
-    if (errno != EINPROGRESS) return err = errno_text(("connect to " + to_string(to)).c_str()), Connection();
+    if (errno != EINPROGRESS) {
+      err = Error{"", 0, 0, errno_text(("connect to " + to_string(to)).c_str())};
+      return Connection();
+    }
     pollfd p{fd, POLLOUT, 0};
     int soerr = 0;
     socklen_t len = sizeof soerr;
-    if (::poll(&p, 1, timeout_ms) != 1)
-      return err = "connect to " + to_string(to) + ": no answer within " + std::to_string(timeout_ms) + " ms",
-             Connection();
-    if (getsockopt(fd, SOL_SOCKET, SO_ERROR, &soerr, &len) != 0 || soerr != 0)
-      return err = "connect to " + to_string(to) + ": " + std::strerror(soerr), Connection();
+    if (::poll(&p, 1, timeout_ms) != 1) {
+      err = Error{"", 0, 0, "connect to " + to_string(to) + ": no answer within " + std::to_string(timeout_ms) + " ms"};
+      return Connection();
+    }
+    if (getsockopt(fd, SOL_SOCKET, SO_ERROR, &soerr, &len) != 0 || soerr != 0) {
+      err = Error{"", 0, 0, "connect to " + to_string(to) + ": " + std::strerror(soerr)};
+      return Connection();
+    }
   }
   const int one = 1;
   setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);  // lock-step: no Nagle delay
   return c;
 }
 
-bool Connection::send(const std::vector<std::uint8_t>& message, std::string& err) {
+bool Connection::send(const std::vector<std::uint8_t>& message, Error& err) {
   std::vector<std::uint8_t> tagged;
   const std::vector<std::uint8_t>* out = &message;
   if (auth_ && auth_->can_send() && message.size() >= kHeaderBytes) {
@@ -145,15 +176,21 @@ bool Connection::send(const std::vector<std::uint8_t>& message, std::string& err
       continue;
     } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
       pollfd p{fd_, POLLOUT, 0};
-      if (::poll(&p, 1, 10'000) != 1) return err = "send: the peer takes nothing for 10 s", false;
+      if (::poll(&p, 1, 10'000) != 1) {
+        err = Error{"", 0, 0, "send: the peer takes nothing for 10 s"};
+        return false;
+      }
     } else {
-      return err = errno_text("send"), false;
+      {
+        err = Error{"", 0, 0, errno_text("send")};
+        return false;
+      }
     }
   }
   return true;
 }
 
-Received Connection::read_exact(std::uint8_t* p, std::size_t n, std::int64_t deadline_ms, std::string& err) {
+Received Connection::read_exact(std::uint8_t* p, std::size_t n, std::int64_t deadline_ms, Error& err) {
   std::size_t done = 0;
   bool extended = false;  // a message under way gets 5 s more once
   while (done < n) {
@@ -162,9 +199,15 @@ Received Connection::read_exact(std::uint8_t* p, std::size_t n, std::int64_t dea
       done += static_cast<std::size_t>(r);
       continue;
     }
-    if (r == 0) return err = "the peer closed the connection", Received::Closed;
+    if (r == 0) {
+      err = Error{"", 0, 0, "the peer closed the connection"};
+      return Received::Closed;
+    }
     if (errno == EINTR) continue;
-    if (errno != EAGAIN && errno != EWOULDBLOCK) return err = errno_text("recv"), Received::Closed;
+    if (errno != EAGAIN && errno != EWOULDBLOCK) {
+      err = Error{"", 0, 0, errno_text("recv")};
+      return Received::Closed;
+    }
     const std::int64_t left = deadline_ms - now_ms();
     pollfd q{fd_, POLLIN, 0};
     const int ready = left > 0 ? ::poll(&q, 1, static_cast<int>(left)) : 0;
@@ -174,19 +217,33 @@ Received Connection::read_exact(std::uint8_t* p, std::size_t n, std::int64_t dea
       continue;
     }
     if (ready == 0) {
-      if (done == 0) return err = "nothing received within the deadline", Received::Timeout;
-      return err = "a message broke off (" + std::to_string(done) + " of " + std::to_string(n) + " bytes)",
-             Received::Malformed;
+      if (done == 0) {
+        err = Error{"", 0, 0, "nothing received within the deadline"};
+        return Received::Timeout;
+      }
+      {
+        err = Error{"", 0, 0, "a message broke off (" + std::to_string(done) + " of " + std::to_string(n) + " bytes)"};
+        return Received::Malformed;
+      }
     }
-    if (ready < 0 && errno != EINTR) return err = errno_text("poll"), Received::Closed;
+    if (ready < 0 && errno != EINTR) {
+      err = Error{"", 0, 0, errno_text("poll")};
+      return Received::Closed;
+    }
     // A signal with nothing read yet: back to the caller, who may be stopping.
-    if (ready < 0 && done == 0) return err = "interrupted", Received::Timeout;
+    if (ready < 0 && done == 0) {
+      err = Error{"", 0, 0, "interrupted"};
+      return Received::Timeout;
+    }
   }
   return Received::Ok;
 }
 
-Received Connection::receive(Message& out, int timeout_ms, std::string& err) {
-  if (fd_ < 0) return err = "not connected", Received::Closed;
+Received Connection::receive(Message& out, int timeout_ms, Error& err) {
+  if (fd_ < 0) {
+    err = Error{"", 0, 0, "not connected"};
+    return Received::Closed;
+  }
   const std::int64_t deadline = now_ms() + timeout_ms;
   std::uint8_t head[kHeaderBytes];
   Received r = read_exact(head, kHeaderBytes, deadline, err);
@@ -197,19 +254,23 @@ Received Connection::receive(Message& out, int timeout_ms, std::string& err) {
   const std::int64_t rest = std::max(deadline, now_ms() + 5000);
   r = read_exact(buffer_.data(), h.length, rest, err);
   if (r == Received::Ok && h.tagged) r = read_exact(tag, kTagBytes, rest, err);
-  if (r == Received::Timeout) return err = "a message broke off after its header", Received::Malformed;
+  if (r == Received::Timeout) {
+    err = Error{"", 0, 0, "a message broke off after its header"};
+    return Received::Malformed;
+  }
   if (r != Received::Ok) return r;
-  if (h.tagged && !auth_)
-    return err = "the peer authenticates its messages (it was given --key): give this side the same key",
-           Received::Malformed;
-  if (auth_ && !h.tagged && h.type != Type::Error)
-    return err = std::string("an unauthenticated ") + type_name(h.type) +
-                 ": this side requires the shared key (--key), and the peer sent none",
-           Received::Malformed;
-  if (auth_ && h.tagged && !auth_->verify(head, buffer_.data(), h.length, tag))
-    return err = std::string("a ") + type_name(h.type) +
-                 " whose tag does not verify (another key, or altered, replayed or reordered on the way)",
-           Received::Malformed;
+  if (h.tagged && !auth_) {
+    err = Error{"", 0, 0, "the peer authenticates its messages (it was given --key): give this side the same key"};
+    return Received::Malformed;
+  }
+  if (auth_ && !h.tagged && h.type != Type::Error) {
+    err = Error{"", 0, 0, std::string("an unauthenticated ") + type_name(h.type) + ": this side requires the shared key (--key), and the peer sent none"};
+    return Received::Malformed;
+  }
+  if (auth_ && h.tagged && !auth_->verify(head, buffer_.data(), h.length, tag)) {
+    err = Error{"", 0, 0, std::string("a ") + type_name(h.type) + " whose tag does not verify (another key, or altered, replayed or reordered on the way)"};
+    return Received::Malformed;
+  }
   out.authenticated = auth_ && h.tagged;
   return decode_payload(h, buffer_.data(), out, err) ? Received::Ok : Received::Malformed;
 }
@@ -218,31 +279,42 @@ Listener::~Listener() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-bool Listener::open(const Endpoint& at, std::string& err) {
+bool Listener::open(const Endpoint& at, Error& err) {
   if (!is_listenable(at.address, err)) return false;
   fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) return err = errno_text("socket"), false;
+  if (fd_ < 0) {
+    err = Error{"", 0, 0, errno_text("socket")};
+    return false;
+  }
   const int one = 1;
   setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   sockaddr_in a = socket_address(at);
-  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0)
-    return err = errno_text(("bind " + to_string(at)).c_str()), false;
-  if (::listen(fd_, 4) != 0) return err = errno_text("listen"), false;
+  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
+    err = Error{"", 0, 0, errno_text(("bind " + to_string(at)).c_str())};
+    return false;
+  }
+  if (::listen(fd_, 4) != 0) {
+    err = Error{"", 0, 0, errno_text("listen")};
+    return false;
+  }
   socklen_t len = sizeof a;
   getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
   port_ = ntohs(a.sin_port);
   return true;
 }
 
-Connection Listener::accept(int timeout_ms, std::string& err) {
+Connection Listener::accept(int timeout_ms, Error& err) {
   pollfd p{fd_, POLLIN, 0};
   const int ready = ::poll(&p, 1, timeout_ms);
   if (ready <= 0) {
-    if (ready < 0 && errno != EINTR) err = errno_text("poll");
+    if (ready < 0 && errno != EINTR) err = Error{"", 0, 0, errno_text("poll")};
     return Connection();
   }
   const int fd = ::accept4(fd_, nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
-  if (fd < 0) return err = errno_text("accept"), Connection();
+  if (fd < 0) {
+    err = Error{"", 0, 0, errno_text("accept")};
+    return Connection();
+  }
   const int one = 1;
   setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
   return Connection(fd);

@@ -24,14 +24,14 @@ int hex_digit(char c) {
   return -1;
 }
 
-bool fail(std::string& err, const std::string& path, const std::string& why) {
-  err = path + ": " + why;
+bool fail(Error& err, const std::string& path, const std::string& why) {
+  err = Error{path, 0, 0, why};
   return false;
 }
 
 }  // namespace
 
-bool load_shared_key(const std::string& path, SharedKey& out, std::string& err) {
+bool load_shared_key(const std::string& path, SharedKey& out, Error& err) {
   if (sodium_init() < 0) return fail(err, path, "libsodium could not be initialised");
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
   if (fd < 0) return fail(err, path, std::string("cannot open the key: ") + std::strerror(errno));

@@ -54,8 +54,8 @@ void finish(Writer& w, std::size_t length_at) {
   for (int k = 0; k < 4; ++k) w.out[length_at + k] = static_cast<std::uint8_t>(n >> (8 * k));
 }
 
-bool fail(std::string& err, std::string text) {
-  err = std::move(text);
+bool fail(Error& err, std::string text) {
+  err = Error{"", 0, 0, std::move(text)};
   return false;
 }
 
@@ -75,7 +75,7 @@ const char* type_name(Type t) {
   return "?";
 }
 
-bool decode_header(const std::uint8_t* bytes, Header& out, std::string& err) {
+bool decode_header(const std::uint8_t* bytes, Header& out, Error& err) {
   if (std::memcmp(bytes, kMagic, 4) != 0) return fail(err, "not a korevo HIL message (bad magic)");
   Reader r{bytes + 4};
   out.version = r.u16();
@@ -103,7 +103,7 @@ bool decode_header(const std::uint8_t* bytes, Header& out, std::string& err) {
   return true;
 }
 
-bool decode_payload(const Header& h, const std::uint8_t* payload, Message& out, std::string& err) {
+bool decode_payload(const Header& h, const std::uint8_t* payload, Message& out, Error& err) {
   Reader r{payload};
   out.type = h.type;
   const std::string what = type_name(h.type);
@@ -183,7 +183,7 @@ bool decode_payload(const Header& h, const std::uint8_t* payload, Message& out, 
   return fail(err, what + ": unknown");
 }
 
-bool decode_message(const std::uint8_t* data, std::size_t n, Message& out, std::string& err) {
+bool decode_message(const std::uint8_t* data, std::size_t n, Message& out, Error& err) {
   if (n < kHeaderBytes) return fail(err, "shorter than a header");
   Header h;
   if (!decode_header(data, h, err)) return false;

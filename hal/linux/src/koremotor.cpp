@@ -46,7 +46,7 @@ bool KoreMotors::transfer(int address, std::uint8_t* write, int write_len, std::
   char what[96];
   std::snprintf(what, sizeof what, "I2C transfer with 0x%02X failed %d times (%s)", address, settings_.retries,
                 std::strerror(errno));
-  error_ = settings_.device + ": " + what;
+  error_ = Error{settings_.device, 0, 0, what};
   return false;
 }
 
@@ -93,7 +93,7 @@ bool KoreMotors::read_multi(int address, std::uint8_t reg, int bytes, std::uint3
     }
     ++stats_.torn_reads;
   }
-  error_ = settings_.device + ": register reads never agreed (a value changing too fast)";
+  error_ = Error{settings_.device, 0, 0, "register reads never agreed (a value changing too fast)"};
   return false;
 }
 
@@ -114,7 +114,7 @@ bool KoreMotors::open() {
   close();
   fd_ = sys_.open(settings_.device.c_str(), O_RDWR);
   if (fd_ < 0) {
-    error_ = settings_.device + ": cannot open: " + std::strerror(errno);
+    error_ = Error{settings_.device, 0, 0, std::string("cannot open: ") + std::strerror(errno)};
     return false;
   }
   const int addresses[2] = {settings_.left_address, settings_.right_address};
@@ -122,9 +122,9 @@ bool KoreMotors::open() {
     std::uint8_t v = 0;
     if (!read_reg(addresses[m], kmot::kVersion, v)) {
       char what[96];
-      std::snprintf(what, sizeof what, ": no KoreMotor answers at 0x%02X (%s motor)", addresses[m],
+      std::snprintf(what, sizeof what, "no KoreMotor answers at 0x%02X (%s motor)", addresses[m],
                     m == 0 ? "left" : "right");
-      error_ = settings_.device + what;
+      error_ = Error{settings_.device, 0, 0, what};
       close();
       return false;
     }
@@ -157,7 +157,7 @@ bool KoreMotors::set_wheel_speeds(std::int32_t left_q16, std::int32_t right_q16)
   if (write_multi(settings_.left_address, kmot::kSetPoint, static_cast<std::uint32_t>(l), 4) &&
       write_multi(settings_.right_address, kmot::kSetPoint, static_cast<std::uint32_t>(r), 4))
     return true;
-  const std::string why = error_;
+  const Error why = error_;
   stop();
   error_ = why;
   return false;

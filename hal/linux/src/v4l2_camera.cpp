@@ -26,7 +26,7 @@ int V4l2Camera::xioctl(unsigned long request, void* arg) {
 }
 
 bool V4l2Camera::fail(const std::string& what) {
-  error_ = settings_.device + ": " + what;
+  error_ = Error{settings_.device, 0, 0, what};
   close();
   return false;
 }
@@ -36,7 +36,7 @@ bool V4l2Camera::set_control(std::uint32_t id, std::int32_t value, const char* n
   c.id = id;
   c.value = value;
   if (xioctl(VIDIOC_S_CTRL, &c) < 0) {
-    error_ = settings_.device + ": cannot set " + name + " (" + std::strerror(errno) + ")";
+    error_ = Error{settings_.device, 0, 0, std::string("cannot set ") + name + " (" + std::strerror(errno) + ")"};
     return false;
   }
   return true;
@@ -127,7 +127,7 @@ bool V4l2Camera::open() {
   held_ = -1;
   last_sequence_ = -1;
   backoff_us_ = 0;
-  error_.clear();
+  error_ = Error{};
   return true;
 }
 
@@ -144,7 +144,7 @@ void V4l2Camera::close() {
 }
 
 void V4l2Camera::device_lost(const char* why) {
-  error_ = settings_.device + ": " + why + " (" + std::strerror(errno) + "): closed, reopening";
+  error_ = Error{settings_.device, 0, 0, std::string(why) + " (" + std::strerror(errno) + "): closed, reopening"};
   close();
   backoff_us_ = backoff_us_ == 0 ? settings_.reopen_backoff_us : std::min<std::int64_t>(2 * backoff_us_, 2'000'000);
   reopen_at_us_ = sys_.monotonic_us() + backoff_us_;

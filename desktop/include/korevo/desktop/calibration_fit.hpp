@@ -43,7 +43,7 @@ struct ProfileFit {
 // measured (the estimated one). Leaves (IMAGE, constants, masks) keep the
 // prior's cost: the calibration programs cannot separate them from ROOT.
 bool fit_profile(const calibration::TimingSamples& samples, const CostProfile& prior, ProfileFit& out,
-                 std::string& err);
+                 Error& err);
 
 // A Markdown comparison, entry by entry: prior and measured base and per-pixel
 // cost and their cycles on a `pixels`-pixel image.
@@ -60,7 +60,7 @@ struct MotorFit {
   double lag_s = 0, acceleration_mps2 = 0, latency_s = 0;  // the wheels' mean
 };
 
-bool fit_motors(const calibration::MotorSamples& samples, double max_speed_mps, MotorFit& out, std::string& err);
+bool fit_motors(const calibration::MotorSamples& samples, double max_speed_mps, MotorFit& out, Error& err);
 
 // The robot description's text with the fitted motor keys replaced (comments
 // and everything else kept); a key the file lacks is added to [motors].

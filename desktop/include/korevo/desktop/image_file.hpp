@@ -12,8 +12,8 @@ namespace korevo::desktop {
 using korevo::GrayImage;
 
 // `yuv_width` x `yuv_height` is the frame size assumed for .yuv files.
-bool load_gray_image(const std::string& path, int yuv_width, int yuv_height, GrayImage& out, std::string& err);
+bool load_gray_image(const std::string& path, int yuv_width, int yuv_height, GrayImage& out, Error& err);
 // Writes an 8-bit gray image; the format follows the name's extension.
-bool save_gray_png(const std::string& path, const GrayImage& img, std::string& err);
+bool save_gray_png(const std::string& path, const GrayImage& img, Error& err);
 
 }  // namespace korevo::desktop

@@ -13,6 +13,6 @@ namespace korevo::desktop {
 // red, the start a blue disc with a stroke along the initial heading.
 bool save_top_view(const std::string& path, const World& world, const std::vector<bool>& visited,
                    const std::vector<TrajectoryPoint>& trajectory, const Pose& start, double pixels_per_m,
-                   std::string& err);
+                   Error& err);
 
 }  // namespace korevo::desktop

@@ -27,11 +27,11 @@ struct CheckpointMeta {
 };
 
 bool save_checkpoint(const std::string& dir, const EvolutionState& state, const CheckpointMeta& meta,
-                     std::string& err);
-bool load_checkpoint(const std::string& path, EvolutionState& state, CheckpointMeta& meta, std::string& err);
+                     Error& err);
+bool load_checkpoint(const std::string& path, EvolutionState& state, CheckpointMeta& meta, Error& err);
 // The same from the file's text (`path` for messages); save_checkpoint reads
 // every checkpoint back with it before the file is replaced.
 bool parse_checkpoint(const std::string& text, const std::string& path, EvolutionState& state, CheckpointMeta& meta,
-                      std::string& err);
+                      Error& err);
 
 }  // namespace korevo::evolve

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "korevo/core/error.hpp"
 #include "korevo/core/cost_profile.hpp"
 
 namespace korevo::calibration {
@@ -54,7 +55,7 @@ struct TimingSamples {
 
 std::string format_timing_samples(const TimingSamples& s);
 // `err` is "LINE: problem".
-bool parse_timing_samples(std::string_view text, TimingSamples& out, std::string& err);
+bool parse_timing_samples(std::string_view text, TimingSamples& out, Error& err);
 
 struct MotorSample {
   std::int64_t t_us = 0;                     // since the first sample
@@ -70,6 +71,6 @@ struct MotorSamples {
 };
 
 std::string format_motor_samples(const MotorSamples& s);
-bool parse_motor_samples(std::string_view text, MotorSamples& out, std::string& err);
+bool parse_motor_samples(std::string_view text, MotorSamples& out, Error& err);
 
 }  // namespace korevo::calibration

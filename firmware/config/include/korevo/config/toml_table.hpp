@@ -206,11 +206,10 @@ inline bool parse_text(const std::string& text, const std::string& name, toml::t
 }
 
 inline bool read_config_text(const std::string& path, std::string& text, Error& err) {
-  err = Error{};  // the message names the file
-  return files::read_file_bounded(path, kMaxConfigBytes, "a configuration file", text, err.message);
+  return files::read_file_bounded(path, kMaxConfigBytes, "a configuration file", text, err);
 }
 
-inline bool check_format(Table& t, const char* expected, Error& err, const std::string& path) {
+inline bool check_format(Table& t, const char* expected) {
   std::string format;
   t.get("format", format, true);
   if (!t.ok()) return false;

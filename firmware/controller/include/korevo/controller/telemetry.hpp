@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "korevo/core/error.hpp"
+
 namespace korevo::controller {
 
 inline constexpr char kTelemetryMagic[8] = {'K', 'V', 'T', 'L', 'M', '1', 0, 0};
@@ -76,14 +78,14 @@ class TelemetryRing {
 // is not a complete telemetry file, or whose clock rate or times no robot
 // run can have written (readers subtract and divide them without checks).
 inline bool read_telemetry(const std::string& bytes, TelemetryHeader& header, std::vector<TelemetryRecord>& out,
-                           std::string& err) {
-  if (bytes.size() < sizeof(TelemetryHeader)) return err = "too short for a telemetry header", false;
+                           Error& err) {
+  if (bytes.size() < sizeof(TelemetryHeader)) return failure(err, {"", 0, 0, "too short for a telemetry header"});
   std::memcpy(&header, bytes.data(), sizeof header);
-  if (std::memcmp(header.magic, kTelemetryMagic, sizeof header.magic) != 0) return err = "not a korevo telemetry file", false;
-  if (header.record_size != sizeof(TelemetryRecord)) return err = "record size " + std::to_string(header.record_size) + ", expected 64", false;
+  if (std::memcmp(header.magic, kTelemetryMagic, sizeof header.magic) != 0) return failure(err, {"", 0, 0, "not a korevo telemetry file"});
+  if (header.record_size != sizeof(TelemetryRecord)) return failure(err, {"", 0, 0, "record size " + std::to_string(header.record_size) + ", expected 64"});
   if (header.capacity == 0 || bytes.size() < telemetry_bytes(header.capacity))
-    return err = "truncated: the header promises " + std::to_string(header.capacity) + " records", false;
-  if (header.cpu_hz <= 0) return err = "clock rate " + std::to_string(header.cpu_hz) + " Hz: not a robot's", false;
+    return failure(err, {"", 0, 0, "truncated: the header promises " + std::to_string(header.capacity) + " records"});
+  if (header.cpu_hz <= 0) return failure(err, {"", 0, 0, "clock rate " + std::to_string(header.cpu_hz) + " Hz: not a robot's"});
   const std::uint64_t n = header.written < header.capacity ? header.written : header.capacity;
   out.clear();
   // Microsecond times of a monotonic clock: non-negative, under 2^52 (142
@@ -94,7 +96,7 @@ inline bool read_telemetry(const std::string& bytes, TelemetryHeader& header, st
     std::memcpy(&r, bytes.data() + sizeof(TelemetryHeader) + (k % header.capacity) * sizeof(TelemetryRecord), sizeof r);
     if (r.start_us < 0 || r.start_us > kMaxUs || r.end_us < r.start_us || r.end_us > kMaxUs || r.capture_us < 0 ||
         r.capture_us > kMaxUs || r.program_cycles < 0 || r.program_cycles > kMaxUs)
-      return err = "record " + std::to_string(out.size()) + ": times or cycles no robot run can have written", false;
+      return failure(err, {"", 0, 0, "record " + std::to_string(out.size()) + ": times or cycles no robot run can have written"});
     out.push_back(r);
   }
   return true;

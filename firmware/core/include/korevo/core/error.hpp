@@ -5,6 +5,7 @@
 // reports through it, so every message has the same form:
 //   configs/korebot.toml:12:1: drive.wheelbase_m: expected a number
 #include <string>
+#include <utility>
 
 namespace korevo {
 
@@ -16,9 +17,16 @@ struct Error {
   // "file:line:column: message", leaving out what is not known.
   std::string to_string() const {
     std::string s = file;
-    if (line > 0) s += (s.empty() ? "" : ":") + std::to_string(line) + ":" + std::to_string(column);
+    if (line > 0) s += (s.empty() ? "" : ":") + std::to_string(line) + (column > 0 ? ":" + std::to_string(column) : "");
     return s.empty() ? message : s + ": " + message;
   }
 };
+
+// Sets `err` and says false, for readers that stop at the first error:
+//   if (!in) return failure(err, {path, 0, 0, "cannot open"});
+inline bool failure(Error& err, Error what) {
+  err = std::move(what);
+  return false;
+}
 
 }  // namespace korevo

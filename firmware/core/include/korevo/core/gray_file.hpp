@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "korevo/core/error.hpp"
+
 namespace korevo {
 
 struct GrayImage {  // an 8-bit gray image
@@ -16,6 +18,6 @@ struct GrayImage {  // an 8-bit gray image
 
 // Reads a P5 PGM, or (name ending in .yuv) a YUV420 frame of yuv_width x
 // yuv_height, keeping its Y plane. On failure err names the file and the reason.
-bool read_gray_file(const std::string& path, int yuv_width, int yuv_height, GrayImage& out, std::string& err);
+bool read_gray_file(const std::string& path, int yuv_width, int yuv_height, GrayImage& out, Error& err);
 
 }  // namespace korevo

@@ -21,6 +21,6 @@ struct EvalRequest {
 // Writes the report (one program, first frame) or one line per program and
 // frame (a list) to `out`. On failure returns false with `err` naming the file,
 // line and reason; what was written before the failure stays written.
-bool run_eval(const config::RobotSetup& setup, const EvalRequest& request, std::FILE* out, std::string& err);
+bool run_eval(const config::RobotSetup& setup, const EvalRequest& request, std::FILE* out, Error& err);
 
 }  // namespace korevo::eval

@@ -6,12 +6,14 @@
 #include <cstddef>
 #include <string>
 
+#include "korevo/core/error.hpp"
+
 namespace korevo::files {
 
 
 // False with `err` naming the file and the reason ("larger than N MiB, the
 // limit for WHAT", "a device, not WHAT", "cannot open: ...").
 bool read_file_bounded(const std::string& path, std::size_t max_bytes, const char* what, std::string& out,
-                       std::string& err);
+                       Error& err);
 
 }  // namespace korevo::files

@@ -4,9 +4,11 @@
 // robot descriptions and the robot's calibration samples alike.
 #include <string>
 
+#include "korevo/core/error.hpp"
+
 namespace korevo::files {
 
 // False with `err` naming the file and the reason; the temporary is removed.
-bool write_file_atomically(const std::string& path, const std::string& text, std::string& err);
+bool write_file_atomically(const std::string& path, const std::string& text, Error& err);
 
 }  // namespace korevo::files

@@ -21,11 +21,11 @@ struct Endpoint {
 };
 // "A.B.C.D:PORT" (the port in decimal digits, 0 to 65535); false with `err`
 // naming what is wrong.
-bool parse_endpoint(std::string_view text, Endpoint& out, std::string& err);
+bool parse_endpoint(std::string_view text, Endpoint& out, Error& err);
 // Whether a server may listen on `address`: one unicast address, not the
 // wildcard 0.0.0.0, a broadcast (limited, or of one of this machine's
 // interfaces), multicast or reserved one. False with `err` saying why.
-bool is_listenable(std::uint32_t address, std::string& err);
+bool is_listenable(std::uint32_t address, Error& err);
 std::string to_string(const Endpoint& e);
 
 enum class Received : std::uint8_t {
@@ -45,7 +45,7 @@ class Connection {
   Connection(const Connection&) = delete;
   Connection& operator=(const Connection&) = delete;
 
-  static Connection connect(const Endpoint& to, int timeout_ms, std::string& err);
+  static Connection connect(const Endpoint& to, int timeout_ms, Error& err);
   bool is_open() const { return fd_ >= 0; }
   // From now on every message sent is tagged, and every message received
   // must carry a good tag (message_auth.hpp) or be an untagged Error, which
@@ -54,19 +54,19 @@ class Connection {
   MessageAuth* auth() { return auth_.get(); }
   // One encoded message, whole (tagged on a keyed connection once this side
   // can tag); false if the connection broke (no SIGPIPE).
-  bool send(const std::vector<std::uint8_t>& message, std::string& err);
+  bool send(const std::vector<std::uint8_t>& message, Error& err);
   // One message; a Frame's pixels point into this connection's buffer and
   // stay valid until the next receive. Timeout: nothing arrived within
   // timeout_ms, or a signal came before anything did. A message once begun
   // gets 5 s more to arrive whole; one that does not is Malformed, as is a
   // bad tag, a tag on a connection without a key, or an untagged message
   // other than Error on a connection with one.
-  Received receive(Message& out, int timeout_ms, std::string& err);
+  Received receive(Message& out, int timeout_ms, Error& err);
   void close();
 
  private:
   // Reads exactly n bytes into p before the deadline.
-  Received read_exact(std::uint8_t* p, std::size_t n, std::int64_t deadline_ms, std::string& err);
+  Received read_exact(std::uint8_t* p, std::size_t n, std::int64_t deadline_ms, Error& err);
 
   int fd_ = -1;
   std::vector<std::uint8_t> buffer_;
@@ -81,11 +81,11 @@ class Listener {
   ~Listener();
   Listener(const Listener&) = delete;
   Listener& operator=(const Listener&) = delete;
-  bool open(const Endpoint& at, std::string& err);
+  bool open(const Endpoint& at, Error& err);
   std::uint16_t port() const { return port_; }
   // A connection, or a closed one after timeout_ms (or on EINTR, so a
   // signal flag can be checked between calls).
-  Connection accept(int timeout_ms, std::string& err);
+  Connection accept(int timeout_ms, Error& err);
 
  private:
   int fd_ = -1;

@@ -24,7 +24,7 @@ struct SharedKey {
 // A key file: 64 hexadecimal digits (32 bytes) and an optional newline,
 // which nobody but its owner may read (mode 0600 or stricter, as ssh asks of
 // private keys). False with `err` naming the file and what is wrong.
-bool load_shared_key(const std::string& path, SharedKey& out, std::string& err);
+bool load_shared_key(const std::string& path, SharedKey& out, Error& err);
 
 enum class Role : std::uint8_t { Desktop, Robot };
 

@@ -24,6 +24,7 @@
 #include <string_view>
 #include <vector>
 
+#include "korevo/core/error.hpp"
 #include "korevo/core/limits.hpp"
 
 namespace korevo::hil {
@@ -99,13 +100,13 @@ struct Message {
 
 // Header checks: magic, version, a known type and a length within the limits
 // (exact for the fixed-size messages). False with `err` naming the problem.
-bool decode_header(const std::uint8_t* bytes, Header& out, std::string& err);
+bool decode_header(const std::uint8_t* bytes, Header& out, Error& err);
 // The payload of a checked header. Frame data points into `payload`.
-bool decode_payload(const Header& h, const std::uint8_t* payload, Message& out, std::string& err);
+bool decode_payload(const Header& h, const std::uint8_t* payload, Message& out, Error& err);
 // Header, payload and tag (if flagged; not checked here) from one buffer
 // (the fuzz target's entry point): false unless `n` is exactly one whole,
 // valid message.
-bool decode_message(const std::uint8_t* data, std::size_t n, Message& out, std::string& err);
+bool decode_message(const std::uint8_t* data, std::size_t n, Message& out, Error& err);
 
 // Whole messages, header included and untagged (Connection tags what it
 // sends on a keyed session), appended to `out`.

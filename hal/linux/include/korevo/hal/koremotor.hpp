@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <string>
 
+#include "korevo/core/error.hpp"
 #include "korevo/hal/motors.hpp"
 #include "korevo/hal/syscalls.hpp"
 
@@ -65,7 +66,7 @@ class KoreMotors final : public Motors {
   // True when both were clear.
   bool check_errors();
 
-  const std::string& error() const { return error_; }
+  const Error& error() const { return error_; }  // file: the device
   // The bus, for an emergency stop from a signal handler (stop_motors_raw).
   int bus_fd() const { return fd_; }
   const KoreMotorStats& stats() const { return stats_; }
@@ -85,7 +86,7 @@ class KoreMotors final : public Motors {
   KoreMotorSettings settings_;
   int fd_ = -1;
   int version_[2] = {-1, -1};
-  std::string error_;
+  Error error_;
   KoreMotorStats stats_;
 };
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "korevo/core/error.hpp"
 #include "korevo/hal/camera.hpp"
 #include "korevo/hal/syscalls.hpp"
 
@@ -54,7 +55,7 @@ class V4l2Camera final : public Camera {
   // deadline_us is on CLOCK_MONOTONIC (Syscalls::monotonic_us).
   CameraStatus next_frame(std::int64_t deadline_us, Frame& out) override;
 
-  const std::string& error() const { return error_; }
+  const Error& error() const { return error_; }  // file: the device
   const V4l2Stats& stats() const { return stats_; }
   std::string driver() const { return driver_; }
   int width() const { return width_; }
@@ -80,7 +81,8 @@ class V4l2Camera final : public Camera {
   int fd_ = -1;
   std::vector<Buffer> buffers_;
   int held_ = -1;  // index of the buffer lent to the caller, re-queued on the next call
-  std::string error_, driver_;
+  Error error_;
+  std::string driver_;
   int width_ = 0, height_ = 0, bytes_per_line_ = 0;
   std::uint32_t image_size_ = 0;
   double interval_s_ = 0;
