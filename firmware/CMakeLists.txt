@@ -58,8 +58,8 @@ target_include_directories(korevo_robot_run PUBLIC robot)
 find_package(Threads REQUIRED)
 target_link_libraries(korevo_robot_run PUBLIC korevo_controller korevo_config korevo_hal_linux korevo_calibration korevo_hil
   Threads::Threads)
-add_executable(korevo-robot robot/main.cpp robot/eval_command.cpp robot/run_command.cpp robot/command_args.cpp
-  robot/calibrate_command.cpp robot/hil_command.cpp)
+add_executable(korevo-robot robot/main.cpp robot/command_args.cpp robot/eval_command.cpp robot/run_command.cpp
+  robot/selftest_command.cpp robot/capture_command.cpp robot/calibrate_command.cpp robot/hil_command.cpp)
 target_compile_definitions(korevo-robot PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(korevo-robot PRIVATE korevo_core korevo_config korevo_eval korevo_robot_run)
 

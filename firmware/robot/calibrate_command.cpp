@@ -74,15 +74,10 @@ const char* const kCalibrateUsage =
 
 int calibrate_command(int argc, char** argv) {
   Args a;
-  if (!parse("calibrate", argc, argv, a, "--out --config --profile --quick --no-motors --motors")) return 2;
-  if (a.help) {
-    std::fputs(kCalibrateUsage, stdout);
-    return 0;
-  }
-  if (a.out.empty()) {
-    std::fputs(kCalibrateUsage, stderr);
-    return 2;
-  }
+  int exit_code = 0;
+  if (!parse_command("calibrate", argc, argv, a, "--out --config --profile --quick --no-motors --motors",
+                     kCalibrateUsage, "--out", exit_code))
+    return exit_code;
   if (a.motors && (a.no_motors || a.quick)) {
     std::fputs("korevo-robot calibrate: --motors does not go with --no-motors or --quick\n", stderr);
     return 2;

@@ -89,6 +89,26 @@ bool parse(const char* cmd, int argc, char** argv, Args& a, std::string_view acc
   return true;
 }
 
+bool parse_command(const char* cmd, int argc, char** argv, Args& a, std::string_view accepted, const char* usage,
+                   const char* required, int& exit_code) {
+  exit_code = 2;
+  if (!parse(cmd, argc, argv, a, accepted)) return false;
+  if (a.help) {
+    std::fputs(usage, stdout);
+    exit_code = 0;
+    return false;
+  }
+  const std::string_view need = required ? required : "";
+  const bool missing = (need == "PROGRAM" && a.positional.empty()) || (need == "--out" && a.out.empty()) ||
+                       (need == "--listen" && a.listen.empty());
+  if (missing) {
+    std::fprintf(stderr, "korevo-robot %s: %s is required\n", cmd, required);
+    std::fputs(usage, stderr);
+    return false;
+  }
+  return true;
+}
+
 // The camera's system calls: raw, or through libv4l2 with --libv4l2.
 hal::Syscalls* camera_calls(const char* cmd, const Args& a) {
   if (!a.libv4l2) return &hal::linux_syscalls();

@@ -23,6 +23,12 @@ struct Args {
 // options, space-separated, and PROGRAM when it takes a positional argument:
 // an option of another command is refused by name.
 bool parse(const char* cmd, int argc, char** argv, Args& a, std::string_view accepted);
+// A command's way in: parse(), then --help prints `usage` (exit code 0), and
+// a bad argument or a missing `required` one (PROGRAM, --out or --listen;
+// nullptr for none) prints why and the usage (exit code 2). False with
+// `exit_code` set when the command ends here.
+bool parse_command(const char* cmd, int argc, char** argv, Args& a, std::string_view accepted, const char* usage,
+                   const char* required, int& exit_code);
 // The camera's system calls: raw, or through libv4l2 with --libv4l2.
 hal::Syscalls* camera_calls(const char* cmd, const Args& a);
 // The robot description and cost profile the options name.

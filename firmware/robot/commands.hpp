@@ -16,15 +16,18 @@ int eval_command(int argc, char** argv);
 extern const char* const kEvalUsage;
 // run_command.cpp
 int run_command(int argc, char** argv);
-int selftest_command(int argc, char** argv);
-int capture_command(int argc, char** argv);
 extern const char* const kRunUsage;
+// selftest_command.cpp
+int selftest_command(int argc, char** argv);
 extern const char* const kSelftestUsage;
+// capture_command.cpp
+int capture_command(int argc, char** argv);
 extern const char* const kCaptureUsage;
 // calibrate_command.cpp
 int calibrate_command(int argc, char** argv);
-int hil_command(int argc, char** argv);
 extern const char* const kCalibrateUsage;
+// hil_command.cpp
+int hil_command(int argc, char** argv);
 extern const char* const kHilUsage;
 
 }  // namespace korevo::robot

@@ -45,17 +45,11 @@ const char* const kHilUsage =
 
 int hil_command(int argc, char** argv) {
   Args a;
-  if (!parse("hil", argc, argv, a,
-             "--listen --key --config --profile --sessions --idle-timeout --session-limit --frame-budget-ms"))
-    return 2;
-  if (a.help) {
-    std::fputs(kHilUsage, stdout);
-    return 0;
-  }
-  if (a.listen.empty()) {
-    std::fputs(kHilUsage, stderr);
-    return 2;
-  }
+  int exit_code = 0;
+  if (!parse_command("hil", argc, argv, a,
+                     "--listen --key --config --profile --sessions --idle-timeout --session-limit --frame-budget-ms",
+                     kHilUsage, "--listen", exit_code))
+    return exit_code;
   hil::Endpoint at;
   Error err;
   if (!hil::parse_endpoint(a.listen, at, err) || !hil::is_listenable(at.address, err)) {
