@@ -9,8 +9,10 @@
 
 #include "korevo/config/config.hpp"
 #include "korevo/core/program_text.hpp"
+#include "korevo/core/shared_subtrees.hpp"
 #include "korevo/desktop/twin.hpp"
 #include "korevo/desktop/run.hpp"
+#include "korevo/evolve/checkpoint.hpp"
 #include "korevo/evolve/generator.hpp"
 
 namespace {
@@ -89,6 +91,41 @@ void BM_generated_runs(benchmark::State& st) {
       benchmark::Counter(20.0 * 20 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 
+// The late programs of the pinned workload: every tenth of the final
+// population of docs/results/paper-seed1 (generation 50, 63 nodes and 4.2
+// STDV a program on average), one 20 s run each on one line, with the
+// shared-subtree lever off (0) and on (1). The programs, not the camera,
+// take the time here, as in a late generation.
+void BM_late_programs(benchmark::State& st) {
+  const Bench& b = bench();
+  static const std::vector<Program> programs = [] {
+    evolve::EvolutionState s;
+    evolve::CheckpointMeta meta;
+    Error err;
+    if (!evolve::load_checkpoint(std::string(KOREVO_SOURCE_DIR) + "/docs/results/paper-seed1/checkpoint.json", s, meta,
+                                 err))
+      throw std::runtime_error(err.to_string());
+    std::vector<Program> out;
+    for (std::size_t i = 0; i < s.population.size(); i += 10) out.push_back(s.population[i]);
+    return out;
+  }();
+  auto camera = b.twin.camera(b.scenario.world);
+  auto interp = std::make_unique<Interpreter>(b.setup.profile);
+  auto shared = std::make_unique<SharedSubtrees>();
+  if (st.range(0)) interp->share_subtrees(shared.get());
+  const Twin final_stage = b.twin.at_stage(Stage::BlackFog);
+  std::int64_t frames = 0;
+  for (auto _ : st)
+    for (const Program& p : programs) {
+      Simulation sim = final_stage.new_simulation(b.scenario, *camera);
+      frames += run_program(sim, p, *interp).frames_used;
+    }
+  const auto n = static_cast<std::int64_t>(programs.size());
+  st.SetItemsProcessed(st.iterations() * n);
+  st.counters["frames_per_run"] = static_cast<double>(frames) / static_cast<double>(st.iterations() * n);
+  st.counters["reused_subtrees"] = static_cast<double>(shared->reuses()) / static_cast<double>(frames);
+}
+
 // The physics and fitness alone: the oracle's 20 s (no camera, no program).
 void BM_oracle_run(benchmark::State& st) {
   const Bench& b = bench();
@@ -117,5 +154,6 @@ void BM_scenario_setup(benchmark::State& st) {
 
 BENCHMARK(BM_reference_run)->Name("run20s/reference")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_generated_runs)->Name("run20s/generated-20")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_late_programs)->Name("run20s/late-programs")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_oracle_run)->Name("run20s/oracle-physics-only")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_scenario_setup)->Name("scenario/setup")->Unit(benchmark::kMillisecond);

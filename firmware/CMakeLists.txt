@@ -6,6 +6,7 @@ add_library(korevo_core STATIC
   core/src/program.cpp
   core/src/program_text.cpp
   core/src/gray_file.cpp
+  core/src/shared_subtrees.cpp
 )
 target_include_directories(korevo_core PUBLIC core/include)
 target_compile_definitions(korevo_core PUBLIC

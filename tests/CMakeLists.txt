@@ -28,6 +28,7 @@ endfunction()
 korevo_test(test_fixed core/test_fixed.cpp)
 korevo_test(test_program_text core/test_program_text.cpp)
 korevo_test(test_interpreter core/test_interpreter.cpp core/test_support.cpp core/test_images.cpp)
+korevo_test(test_shared_subtrees core/test_shared_subtrees.cpp core/test_support.cpp core/test_images.cpp)
 korevo_test(test_kernels_reference core/test_kernels_reference.cpp core/test_support.cpp core/test_images.cpp)
 korevo_test(test_no_allocation core/test_no_allocation.cpp core/test_support.cpp core/test_images.cpp
   support/counting_allocator.cpp)

@@ -34,9 +34,14 @@ GenerationWork make_generation_work(const EvolutionConfig& c, const config::Robo
   return w;
 }
 
-Worker::Worker(const EvolutionConfig& config, const config::RobotSetup& setup)
+Worker::Worker(const EvolutionConfig& config, const config::RobotSetup& setup, const EvaluationLevers& levers)
     : config_(config),
-      interpreter_(std::make_unique<Interpreter>(setup.profile)) {}
+      interpreter_(std::make_unique<Interpreter>(setup.profile)) {
+  if (levers.shared_subtrees) {
+    shared_ = std::make_unique<SharedSubtrees>();
+    interpreter_->share_subtrees(shared_.get());
+  }
+}
 
 Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) {
   Evaluation e;
@@ -77,10 +82,11 @@ Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) 
   return e;
 }
 
-ThreadEvaluator::ThreadEvaluator(const EvolutionConfig& config, const config::RobotSetup& setup, int threads)
+ThreadEvaluator::ThreadEvaluator(const EvolutionConfig& config, const config::RobotSetup& setup, int threads,
+                                 const EvaluationLevers& levers)
     : config_(config), setup_(setup) {
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  for (int k = 0; k < threads; ++k) workers_.push_back(std::make_unique<Worker>(config, setup));
+  for (int k = 0; k < threads; ++k) workers_.push_back(std::make_unique<Worker>(config, setup, levers));
 }
 
 std::string ThreadEvaluator::describe() const { return std::to_string(workers_.size()) + " threads"; }

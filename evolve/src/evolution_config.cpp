@@ -9,6 +9,7 @@
 #include "korevo/config/toml_table.hpp"
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/program.hpp"
+#include "korevo/core/shared_subtrees.hpp"
 
 namespace korevo::evolve {
 
@@ -24,7 +25,8 @@ std::uint64_t estimated_memory_bytes(const EvolutionConfig& c, int workers) {
   const std::uint64_t per_program = 3 * sizeof(Program)                      // kept, bred, copies
                                     + 256 + 16 * std::uint64_t(c.runs)       // the evaluation and its cases
                                     + 12 * std::uint64_t(kMaxNodes);         // its checkpoint text, at most
-  const std::uint64_t per_worker = Interpreter::storage_bytes() + (std::uint64_t{16} << 20);  // cameras, world
+  const std::uint64_t per_worker = Interpreter::storage_bytes() + sizeof(SharedSubtrees)  // the lever's, from above
+                                   + (std::uint64_t{16} << 20);                             // cameras, world
   return (std::uint64_t{128} << 20) + programs * per_program + std::uint64_t(std::max(workers, 1)) * per_worker;
 }
 

@@ -99,8 +99,9 @@ std::unique_ptr<Evaluator> make_mpi_evaluator(const EvolutionConfig&, const conf
   return s.is_root() ? std::make_unique<MpiEvaluator>(s) : nullptr;
 }
 
-void serve_mpi_evaluations(const EvolutionConfig& config, const config::RobotSetup& setup, MpiSession&) {
-  Worker worker(config, setup);
+void serve_mpi_evaluations(const EvolutionConfig& config, const config::RobotSetup& setup, MpiSession&,
+                           const EvaluationLevers& levers) {
+  Worker worker(config, setup, levers);
   std::unique_ptr<GenerationWork> work;
   std::vector<char> buf(kMaxMessage);
   for (;;) {
@@ -148,7 +149,7 @@ MpiSession::~MpiSession() = default;
 std::unique_ptr<Evaluator> make_mpi_evaluator(const EvolutionConfig&, const config::RobotSetup&, MpiSession&) {
   throw std::runtime_error("--mpi: this build has no MPI");
 }
-void serve_mpi_evaluations(const EvolutionConfig&, const config::RobotSetup&, MpiSession&) {
+void serve_mpi_evaluations(const EvolutionConfig&, const config::RobotSetup&, MpiSession&, const EvaluationLevers&) {
   throw std::runtime_error("--mpi: this build has no MPI");
 }
 

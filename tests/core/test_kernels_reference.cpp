@@ -66,7 +66,9 @@ struct Case {
 };
 
 const Case kCases[] = {{1, 1, 0, 255},    {2, 3, 0, 255},       {7, 1, -50, 50},       {1, 9, 0, 255},
-                       {13, 9, 0, 255},   {13, 9, -32768, 32767}, {40, 30, -32768, 32767}, {160, 120, 0, 255}};
+                       {13, 9, 0, 255},   {13, 9, -32768, 32767}, {40, 30, -32768, 32767}, {160, 120, 0, 255},
+                       // STDV's bounds: |x| <= 255 (9-bit roots), up to 32768 / 49 (16-bit), 0/1 edges
+                       {30, 20, -255, 255}, {30, 20, -668, 668}, {30, 20, 0, 1}};
 
 TEST(KernelsReference, FiltersMatchTheirDefinitions) {
   auto scratch = std::make_unique<kernels::FilterScratch>();

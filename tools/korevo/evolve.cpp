@@ -118,6 +118,7 @@ void add_evolve_command(CLI::App& app) {
     std::uint64_t seed = 0;
     bool seed_given = false, mpi = false, no_assess = false;
     int assess_lines = 30;
+    evolve::EvaluationLevers levers;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -131,6 +132,10 @@ void add_evolve_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "seed of every random stream (default: the configuration's)")
       ->each([o](const std::string&) { o->seed_given = true; });
   cmd->add_option("--workers", o->workers, "evaluation threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--shared-subtrees", o->levers.shared_subtrees,
+                  "compute a program's repeated matrix subtrees once a frame (true or false; the results are the "
+                  "same either way, only the speed differs)")
+      ->capture_default_str();
   cmd->add_option("--profile", o->profile, "cost profile (default: the configuration's, else the robot's)");
   cmd->add_flag("--no-assess", o->no_assess, "skip the assessment of the run's best on held-out lines at the end "
                                              "(korevo assess, without the transfer column; about half a minute)");
@@ -201,11 +206,11 @@ void add_evolve_command(CLI::App& app) {
     if (o->mpi) {
       evaluator = evolve::make_mpi_evaluator(cfg, setup, mpi);
       if (!mpi.is_root()) {  // the evaluating ranks serve until rank 0 is done
-        evolve::serve_mpi_evaluations(cfg, setup, mpi);
+        evolve::serve_mpi_evaluations(cfg, setup, mpi, o->levers);
         return;
       }
     } else {
-      evaluator = std::make_unique<evolve::ThreadEvaluator>(cfg, setup, o->workers);
+      evaluator = std::make_unique<evolve::ThreadEvaluator>(cfg, setup, o->workers, o->levers);
     }
     if (!resuming) {
       std::error_code ec;

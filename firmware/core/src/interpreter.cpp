@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <bit>
 
+#include "korevo/core/shared_subtrees.hpp"
+
 namespace korevo {
 namespace {
 
@@ -73,6 +75,9 @@ EvalResult Interpreter::run(const Program& p, CostTally* tally) {
     r.ok = false;
     return r;
   }
+  // A tally counts every occurrence's work, so it sees the program as written.
+  sharing_ = shared_ && !tally_;
+  if (sharing_) shared_->begin(p);
   const int c1 = 1, c2 = 1 + p.nodes[1].size;
   r.omega = eval(p, c1).scalar;
   r.v = eval(p, c2).scalar;
@@ -96,6 +101,7 @@ Interpreter::Value Interpreter::eval(const Program& p, int i) {
       return out;
     case Op::IMAGE:
       charge(cost_entry(n.sig), 0);
+      if (sharing_) out.vn = SharedSubtrees::kImage;
       out.data = image_;
       out.w = static_cast<std::int16_t>(image_w_);
       out.h = static_cast<std::int16_t>(image_h_);
@@ -154,9 +160,38 @@ Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Si
     out.h = static_cast<std::int16_t>(image_h_);
     return out;
   }
+  const bool window_filter =
+      sig.op == Op::MAX || sig.op == Op::MIN || sig.op == Op::MEAN || sig.op == Op::MEDIAN || sig.op == Op::STDV;
+  int side = 3;  // the window (or mask) side, for the cost entry
+  if (window_filter)
+    side = kernels::mask_side_from_scalar(arg[1].scalar);
+  else if (sig.op == Op::CONV)
+    side = p.masks[arg[1].scalar].side;
+  bool costly = false;  // worth keeping for reuse
+  if (sharing_) {
+    SharedSubtrees::Key key;
+    key.sig = p.nodes[i].sig;
+    for (int k = 0, m = 0, s = 0; k < sig.arity; ++k) {
+      if (sig.args[k] == Type::Matrix) key.in[m++] = arg[k].vn;
+      else if (sig.args[k] == Type::Mask) key.param[s++] = shared_->canonical_mask(arg[k].scalar);
+      else key.param[s++] = arg[k].scalar;
+    }
+    if (window_filter) key.param[0] = side;  // equal in value: every argument of one side is one window
+    costly = window_filter || sig.op == Op::CONV ||
+             (sig.op == Op::DIV && sig.args[0] == Type::Matrix && sig.args[1] == Type::Matrix);
+    out.vn = static_cast<std::int16_t>(shared_->value_number(key));
+    if (const SharedSubtrees::Kept* kept = shared_->kept(out.vn)) {  // read-only, like IMAGE
+      shared_->count_reuse();
+      out.data = kept->data;
+      out.w = kept->w;
+      out.h = kept->h;
+      charge(cost_entry(p.nodes[i].sig, side), std::int64_t{out.w} * out.h);
+      for (int k = 0; k < sig.arity; ++k) release(arg[k]);
+      return out;
+    }
+  }
   Elem* dst = acquire(out.slot);
   out.data = dst;
-  int side = 3;
   switch (sig.op) {
     case Op::ADD:
     case Op::SUB:
@@ -193,14 +228,12 @@ Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Si
     case Op::MEAN:
     case Op::MEDIAN:
     case Op::STDV:
-      side = kernels::mask_side_from_scalar(arg[1].scalar);
       out.w = arg[0].w;
       out.h = arg[0].h;
       kernels::filter(filter_of(sig.op), arg[0].data, out.w, out.h, side, dst, scratch_);
       break;
     case Op::CONV: {
       const Mask& mask = p.masks[arg[1].scalar];
-      side = mask.side;
       out.w = arg[0].w;
       out.h = arg[0].h;
       kernels::convolve(arg[0].data, out.w, out.h, mask.coef, side, dst, scratch_);
@@ -226,6 +259,7 @@ Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Si
       break;
   }
   charge(cost_entry(p.nodes[i].sig, side), std::int64_t{out.w} * out.h);
+  if (costly && !exhausted_) shared_->keep(out.vn, dst, out.w, out.h);
   for (int k = 0; k < sig.arity; ++k) release(arg[k]);
   return out;
 }

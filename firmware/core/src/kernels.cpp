@@ -149,6 +149,62 @@ KOREVO_INLINE void stdv_rows(const Elem* padded, int w, int h, Elem* out, std::i
   }
 }
 
+#if defined(__x86_64__)
+// The host's narrow STDV, the same integers as stdv_rows by another route
+// (tests/core/test_kernels_reference.cpp holds both to the definition): the
+// column sums carried down the image (a row in, a row out) instead of
+// summed again, and every square root taken bit by bit without a branch, so
+// that the whole row vectorises. With every |element| <= 255 (camera images
+// and most filters of them), 4 var <= 4 * 255^2 and the root has 9 bits, so
+// `Bits` = 9 steps do; 16 cover every narrow input. The robot keeps
+// stdv_rows, whose table is faster there and whose cost the profile was
+// estimated on.
+template <int K, int Bits>
+KOREVO_INLINE void stdv_rows_running(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1,
+                                     std::uint32_t* vs2) {
+  constexpr std::uint32_t n = K * K;
+  const int pw = w + K - 1;
+  for (int x = 0; x < pw; ++x) {
+    std::int32_t s1 = 0;
+    std::uint32_t s2 = 0;
+    for (int d = 0; d < K; ++d) {
+      const std::int32_t v = padded[d * pw + x];
+      s1 += v;
+      s2 += static_cast<std::uint32_t>(v * v);
+    }
+    vs1[x] = s1;
+    vs2[x] = s2;
+  }
+  for (int y = 0; y < h; ++y) {
+    if (y > 0) {  // the window moves down a row: row y + K - 1 in, row y - 1 out
+      const Elem* in = padded + (y + K - 1) * pw;
+      const Elem* gone = padded + (y - 1) * pw;
+      for (int x = 0; x < pw; ++x) {
+        const std::int32_t a = in[x], b = gone[x];
+        vs1[x] += a - b;
+        vs2[x] += static_cast<std::uint32_t>(a * a) - static_cast<std::uint32_t>(b * b);
+      }
+    }
+    Elem* o = out + y * w;
+    for (int x = 0; x < w; ++x) {
+      std::int32_t s1 = 0;
+      std::uint32_t s2 = 0;
+      for (int d = 0; d < K; ++d) {
+        s1 += vs1[x + d];
+        s2 += vs2[x + d];
+      }
+      const std::uint32_t q = 4 * (n * s2 - static_cast<std::uint32_t>(s1 * s1)) / (n * n);
+      std::uint32_t root = 0;  // isqrt(q) < 2^Bits
+      for (int bit = Bits - 1; bit >= 0; --bit) {
+        const std::uint32_t candidate = root | (std::uint32_t{1} << bit);
+        root = candidate * candidate <= q ? candidate : root;
+      }
+      o[x] = static_cast<Elem>(std::min<std::uint32_t>((root + 1) / 2, kElemMax));
+    }
+  }
+}
+#endif
+
 template <int K>
 KOREVO_INLINE void stdv(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1, std::uint64_t* vs2_wide,
                         std::uint32_t* vs2_narrow) {
@@ -156,7 +212,16 @@ KOREVO_INLINE void stdv(const Elem* padded, int w, int h, Elem* out, std::int32_
   int largest = 0;
   for (int i = 0; i < n; ++i) largest = std::max(largest, std::abs(static_cast<int>(padded[i])));
   if (largest < 32768 / (K * K))
+#if defined(__x86_64__)
+  {
+    if (largest <= 255)
+      stdv_rows_running<K, 9>(padded, w, h, out, vs1, vs2_narrow);
+    else
+      stdv_rows_running<K, 16>(padded, w, h, out, vs1, vs2_narrow);
+  }
+#else
     stdv_rows<K>(padded, w, h, out, vs1, vs2_narrow);
+#endif
   else
     stdv_rows<K>(padded, w, h, out, vs1, vs2_wide);
 }

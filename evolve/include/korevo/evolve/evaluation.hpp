@@ -11,6 +11,7 @@
 
 #include "korevo/config/config.hpp"
 #include "korevo/core/interpreter.hpp"
+#include "korevo/core/shared_subtrees.hpp"
 #include "korevo/desktop/run.hpp"
 #include "korevo/evolve/evolution_config.hpp"
 
@@ -40,15 +41,23 @@ struct Evaluation {
   std::string failure;         // why the individual could not be evaluated (it then has fitness 0)
 };
 
+// Exact speed levers: each changes how fast an evaluation runs, never its
+// result (tests/commands/evolve.sh compares the checkpoints with each on and
+// off), so they are switches of the command, not of the run's configuration.
+struct EvaluationLevers {
+  bool shared_subtrees = true;  // repeated matrix subtrees computed once a frame (core/shared_subtrees.hpp)
+};
+
 // One worker's own interpreter and cameras.
 class Worker {
  public:
-  Worker(const EvolutionConfig& config, const config::RobotSetup& setup);
+  Worker(const EvolutionConfig& config, const config::RobotSetup& setup, const EvaluationLevers& levers = {});
   Evaluation evaluate(const Program& program, const GenerationWork& work);
 
  private:
   const EvolutionConfig& config_;
   std::unique_ptr<Interpreter> interpreter_;
+  std::unique_ptr<SharedSubtrees> shared_;
   int cameras_generation_ = -1;
   std::vector<std::unique_ptr<desktop::ViewCamera>> own_cameras_;  // OSMesa: one context per worker
 };
@@ -65,7 +74,8 @@ class Evaluator {
 // counter (0: the machine's hardware threads).
 class ThreadEvaluator final : public Evaluator {
  public:
-  ThreadEvaluator(const EvolutionConfig& config, const config::RobotSetup& setup, int threads);
+  ThreadEvaluator(const EvolutionConfig& config, const config::RobotSetup& setup, int threads,
+                  const EvaluationLevers& levers = {});
   void evaluate(const std::vector<const Program*>& programs, int generation, std::vector<Evaluation>& out) override;
   std::string describe() const override;
 

@@ -37,6 +37,7 @@ class MpiSession {
 std::unique_ptr<Evaluator> make_mpi_evaluator(const EvolutionConfig& config, const config::RobotSetup& setup,
                                               MpiSession& session);
 // The other ranks: evaluate what rank 0 sends until it says stop.
-void serve_mpi_evaluations(const EvolutionConfig& config, const config::RobotSetup& setup, MpiSession& session);
+void serve_mpi_evaluations(const EvolutionConfig& config, const config::RobotSetup& setup, MpiSession& session,
+                           const EvaluationLevers& levers = {});
 
 }  // namespace korevo::evolve

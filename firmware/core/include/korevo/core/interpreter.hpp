@@ -15,6 +15,8 @@
 
 namespace korevo {
 
+class SharedSubtrees;
+
 struct EvalResult {
   Fixed omega = 0;          // ROOT's first argument, rad/s (Q16.16), unclamped
   Fixed v = 0;              // ROOT's second argument, m/s (Q16.16), unclamped
@@ -48,6 +50,11 @@ class Interpreter {
   // (ok false, interrupted true). Null, the default: never checked.
   void set_interrupt(const volatile std::sig_atomic_t* flag) { interrupt_ = flag; }
 
+  // The desktop's lever (shared_subtrees.hpp): repeated matrix subtrees
+  // computed once a frame, each occurrence charged as if computed. Null, the
+  // default (and on the robot): every node is computed.
+  void share_subtrees(SharedSubtrees* shared) { shared_ = shared; }
+
   const CostProfile& profile() const { return profile_; }
   static constexpr std::size_t storage_bytes();
 
@@ -57,6 +64,7 @@ class Interpreter {
     const Elem* data = nullptr;
     std::int16_t w = 0, h = 0;
     std::int8_t slot = -1;  // matrix slot owned by this value, -1 for none
+    std::int16_t vn = -1;   // its value number when sharing (shared_subtrees.hpp), -1 for none
   };
 
   Value eval(const Program& p, int i);
@@ -76,6 +84,8 @@ class Interpreter {
   bool exhausted_ = false;
   bool interrupted_ = false;
   const volatile std::sig_atomic_t* interrupt_ = nullptr;
+  SharedSubtrees* shared_ = nullptr;
+  bool sharing_ = false;  // shared_ in use for this run (not while tallying)
   int image_w_ = 0, image_h_ = 0;
   Elem image_[kMaxPixels];
   Elem slots_[kMatrixSlots][kMaxPixels];

@@ -1,0 +1,86 @@
+#pragma once
+// A speed lever for the desktop: within one frame, a matrix operation whose
+// operator, parameters and inputs equal one already computed is not computed
+// again; its result is reused. Equal means equal in value, not only in
+// writing: two STDV of IMAGE whose window arguments differ but give the same
+// window side are one computation, as are repeated subtrees, and CONV masks
+// are compared by their coefficients. Every operation is still charged its
+// cycles, because the robot runs the program as written: omega, V and robot
+// time are bit-identical with the lever on or off
+// (tests/core/test_shared_subtrees.cpp, and the evolution's checkpoints in
+// tests/commands/evolve.sh).
+//
+// How: each matrix value of the frame gets a value number, the index of its
+// key (operator signature, parameters, the value numbers of its matrix
+// inputs) in a table of the frame's keys; the results of the costly
+// operators (window filters, CONV, matrix-by-matrix DIV) are kept for reuse
+// in kMaxKept buffers, first come first kept. Cheap ones (elementwise,
+// THRESH, EXTRACT) cost about what a copy would and are recomputed.
+//
+// The memory is sized once (about 0.33 MB); the interpreter uses it only when
+// given one (Interpreter::share_subtrees), and never while it tallies costs.
+#include <cstdint>
+
+#include "korevo/core/fixed.hpp"
+#include "korevo/core/kernels.hpp"
+#include "korevo/core/limits.hpp"
+#include "korevo/core/program.hpp"
+
+namespace korevo {
+
+class SharedSubtrees {
+ public:
+  static constexpr int kMaxKept = 8;   // results kept a frame
+  static constexpr int kUnused = -2;   // an input slot the operator does not have
+  static constexpr int kNone = -1;     // no value number (not sharing)
+  static constexpr int kImage = 0;     // IMAGE's value number
+
+  // What identifies a matrix operation's result.
+  struct Key {
+    std::uint8_t sig = 0;
+    std::int16_t in[2] = {kUnused, kUnused};  // the matrix inputs' value numbers
+    Fixed param[4] = {0, 0, 0, 0};        // scalars, the window side, or the mask's canonical index
+    bool operator==(const Key& o) const {
+      return sig == o.sig && in[0] == o.in[0] && in[1] == o.in[1] && param[0] == o.param[0] &&
+             param[1] == o.param[1] && param[2] == o.param[2] && param[3] == o.param[3];
+    }
+  };
+
+  struct Kept {
+    std::int16_t w = 0, h = 0;
+    Elem data[kMaxPixels];
+  };
+
+  // Before each evaluation of `p`: forgets the last frame's values, and
+  // reads p's masks again when p is not the program last seen (compared
+  // node by node, so a reused Program buffer cannot be mistaken).
+  void begin(const Program& p);
+
+  // The value number of `key` in this frame (a new one if it is new).
+  int value_number(const Key& key);
+  // The kept result of value number vn, or null.
+  const Kept* kept(int vn) const { return vn > kImage ? kept_of_[vn] : nullptr; }
+  // Keeps a copy of vn's result if a buffer is free.
+  void keep(int vn, const Elem* data, int w, int h);
+
+  // The mask index all masks with p.masks[m]'s coefficients share.
+  int canonical_mask(int m) const { return canonical_mask_[m]; }
+
+  std::uint64_t reuses() const { return reuses_; }  // operations served from a kept result, since construction
+  void count_reuse() { ++reuses_; }
+
+ private:
+  bool same_program(const Program& p) const;
+
+  bool seen_ = false;
+  std::uint64_t reuses_ = 0;
+  int keys_ = 1;  // value number 0 is IMAGE
+  int kept_count_ = 0;
+  Key key_[kMaxNodes + 1];
+  Kept* kept_of_[kMaxNodes + 1] = {};
+  std::int8_t canonical_mask_[kMaxMasks] = {};
+  Program program_;  // the program last seen
+  Kept buffers_[kMaxKept];
+};
+
+}  // namespace korevo

@@ -1,0 +1,52 @@
+#include "korevo/core/shared_subtrees.hpp"
+
+#include <cstring>
+
+namespace korevo {
+
+bool SharedSubtrees::same_program(const Program& p) const {
+  return seen_ && p.count == program_.count && p.mask_count == program_.mask_count &&
+         std::memcmp(p.nodes, program_.nodes, sizeof(Node) * p.count) == 0 &&
+         std::memcmp(p.masks, program_.masks, sizeof(Mask) * p.mask_count) == 0;
+}
+
+void SharedSubtrees::begin(const Program& p) {
+  if (!same_program(p)) {
+    program_.count = p.count;
+    program_.mask_count = p.mask_count;
+    std::memcpy(program_.nodes, p.nodes, sizeof(Node) * p.count);
+    std::memcpy(program_.masks, p.masks, sizeof(Mask) * p.mask_count);
+    seen_ = true;
+    for (int m = 0; m < p.mask_count; ++m) {
+      int first = m;
+      for (int k = 0; k < m && first == m; ++k)
+        if (p.masks[k].side == p.masks[m].side && std::memcmp(p.masks[k].coef, p.masks[m].coef, sizeof p.masks[m].coef) == 0)
+          first = k;
+      canonical_mask_[m] = static_cast<std::int8_t>(first);
+    }
+  }
+  for (int vn = 1; vn < keys_; ++vn) kept_of_[vn] = nullptr;
+  keys_ = 1;
+  kept_count_ = 0;
+}
+
+int SharedSubtrees::value_number(const Key& key) {
+  // An input without a number is unknown: its result cannot be matched.
+  if (key.in[0] == kNone || key.in[1] == kNone) return kNone;
+  for (int vn = 1; vn < keys_; ++vn)
+    if (key_[vn] == key) return vn;
+  if (keys_ == kMaxNodes + 1) return kNone;  // unreachable: one key a node at most
+  key_[keys_] = key;
+  return keys_++;
+}
+
+void SharedSubtrees::keep(int vn, const Elem* data, int w, int h) {
+  if (vn <= kImage || kept_of_[vn] || kept_count_ == kMaxKept) return;
+  Kept& k = buffers_[kept_count_++];
+  std::memcpy(k.data, data, sizeof(Elem) * static_cast<std::size_t>(w) * h);
+  k.w = static_cast<std::int16_t>(w);
+  k.h = static_cast<std::int16_t>(h);
+  kept_of_[vn] = &k;
+}
+
+}  // namespace korevo
