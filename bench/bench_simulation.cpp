@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "korevo/config/config.hpp"
@@ -123,7 +124,11 @@ void BM_late_programs(benchmark::State& st) {
   const auto n = static_cast<std::int64_t>(programs.size());
   st.SetItemsProcessed(st.iterations() * n);
   st.counters["frames_per_run"] = static_cast<double>(frames) / static_cast<double>(st.iterations() * n);
-  st.counters["reused_subtrees"] = static_cast<double>(shared->reuses()) / static_cast<double>(frames);
+  st.counters["realtime_factor"] =
+      benchmark::Counter(20.0 * static_cast<double>(st.iterations() * n), benchmark::Counter::kIsRate);
+  // A label, not a counter: the CSV reporter wants one set of counters for every benchmark.
+  st.SetLabel("reused operations a frame: " +
+              std::to_string(static_cast<double>(shared->reuses()) / static_cast<double>(frames)));
 }
 
 // The physics and fitness alone: the oracle's 20 s (no camera, no program).

@@ -16,6 +16,11 @@ jobs=$(nproc 2>/dev/null || echo 2)
 git cat-file -e "$baseline^{commit}" 2>/dev/null || { echo "bench-baseline: commit $baseline is not in this clone"; exit 1; }
 tree=$root/build/baseline-src
 if [ ! -d "$tree" ]; then git worktree add --detach "$tree" "$baseline" > /dev/null; fi
+# The late-programs benchmark, written against the baseline's interfaces,
+# goes into the baseline's benchmark binary (the worktree is a measuring copy).
+cp "$root/bench/baseline/bench_late_programs.cpp" "$tree/bench/"
+grep -q bench_late_programs.cpp "$tree/bench/CMakeLists.txt" ||
+  sed -i 's/bench_simulation.cpp)/bench_simulation.cpp bench_late_programs.cpp)/' "$tree/bench/CMakeLists.txt"
 cmake -S "$tree" -B "$root/build/baseline" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O3 -g -DNDEBUG" > /dev/null
 cmake --build "$root/build/baseline" --target korevo-bench -j "$jobs" > /dev/null
@@ -23,7 +28,7 @@ cmake --preset host > /dev/null
 cmake --build --preset host --target korevo-bench -j "$jobs" > /dev/null
 
 # The benchmarks of the pinned workload that exist in both binaries.
-filter='run20s/reference|run20s/oracle-physics-only|scenario/setup'
+filter='run20s/reference|run20s/oracle-physics-only|scenario/setup|run20s/late-programs'
 out=$root/build/bench-baseline
 mkdir -p "$out"
 for binary in baseline host; do
@@ -40,6 +45,11 @@ awk -F, '
           same = (bf[k] == nf[k]) ? "" : "  (frames a run differ: " bf[k] " against " nf[k] ": not the same workload)"
           printf "%s, %.3f %s, %.3f %s, %.2fx%s\n", k, b[k], unit[k], n[k], unit[k], b[k] / n[k], same } }
 ' "$out/baseline.csv" "$out/host.csv" | sort
-# The late-generation benchmark of issue 12 is not written yet: say so
-# rather than print a ratio that was not measured.
-echo "late generation: not measured (no late-generation benchmark in either binary yet)"
+# The late generation: the late programs with this tree's defaults (the
+# levers on, late-programs/1) against the baseline (no levers, late-programs/0).
+awk -F, '
+  $1 ~ /late-programs\/0_median/ && FNR == NR { b = $3 }
+  $1 ~ /late-programs\/1_median/ && FNR != NR { n = $3 }
+  END { if (b > 0 && n > 0) printf "late generation: %.2fx faster than the baseline\n", b / n
+        else print "late generation: not measured (a late-programs benchmark is missing)" }
+' "$out/baseline.csv" "$out/host.csv"
