@@ -138,8 +138,9 @@ void Simulation::capture(std::uint32_t sequence) {
 }
 
 void Simulation::render(std::uint32_t sequence, std::uint8_t* yuv) {
-  camera_.render_yuv420(captured_[sequence % kCaptureHistory], view_, yuv);
   ++stats_.frames_used;
+  if (!draw_frames_) return;
+  camera_.render_yuv420(captured_[sequence % kCaptureHistory], view_, yuv);
   if (!config_.noise.enabled || view_.camera_noise_sd <= 0) return;
   // Triangular noise from two uniform bytes: a + b - 255 has sd 255 / sqrt(6).
   // The frame's own stream, so a frame's noise does not depend on which

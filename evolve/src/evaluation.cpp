@@ -36,6 +36,7 @@ GenerationWork make_generation_work(const EvolutionConfig& c, const config::Robo
 
 Worker::Worker(const EvolutionConfig& config, const config::RobotSetup& setup, const EvaluationLevers& levers)
     : config_(config),
+      levers_(levers),
       interpreter_(std::make_unique<Interpreter>(setup.profile)) {
   if (levers.shared_subtrees) {
     shared_ = std::make_unique<SharedSubtrees>();
@@ -56,6 +57,7 @@ Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) 
         own_cameras_.push_back(work.twin.camera(s.world));
       cameras_generation_ = work.generation;
     }
+    const bool draw = !levers_.unread_frames || reads_image(program);
     const FitnessWeights& w = config_.fitness;
     double sum = 0, visited = 0;
     e.cases.reserve(work.scenarios.size());
@@ -63,6 +65,7 @@ Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) 
       const desktop::Scenario& s = work.scenarios[k];
       desktop::ViewCamera& camera = work.shared_cameras.empty() ? *own_cameras_[k] : *work.shared_cameras[k];
       desktop::Simulation sim = work.twin.new_simulation(s, camera);
+      sim.draw_frames(draw);
       const desktop::RunResult r = desktop::run_program(sim, program, *interpreter_);
       const double near = r.seconds > 0 ? r.time_near_s / r.seconds : 0;
       double score = w.visited * r.fitness + w.near * near + w.collinearity * r.collinearity * near;

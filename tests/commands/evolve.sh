@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # korevo evolve end to end: results do not depend on how the work is spread
 # (1 thread, 2 threads, MPI with 3 ranks give bit-identical populations) or
-# on the speed levers (shared subtrees on and off), a
+# on the speed levers (shared subtrees, unread frames: on and off), a
 # run killed with SIGKILL and resumed equals one never interrupted, a damaged
 # or mismatched checkpoint is refused, and the outputs are there.
 # usage: evolve.sh KOREVO SOURCE_DIR WORK_DIR [MPIRUN]
@@ -49,9 +49,10 @@ if [ -z "$skip_repeats" ]; then
 fi
 
 # The exact speed levers change the speed, never the result.
-"$korevo" evolve --config $config --out "$work/unshared" --workers 1 --shared-subtrees false --no-assess > /dev/null
-same "$work/one" "$work/unshared"
-echo "shared subtrees on = off"
+"$korevo" evolve --config $config --out "$work/levers-off" --workers 1 --shared-subtrees false --unread-frames false \
+  --no-assess > /dev/null
+same "$work/one" "$work/levers-off"
+echo "the levers on = off"
 
 if [ -n "$mpirun" ]; then
   "$mpirun" --allow-run-as-root --oversubscribe -np 3 "$korevo" evolve --mpi --no-assess --config $config --out "$work/mpi" \

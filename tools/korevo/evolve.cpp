@@ -136,6 +136,10 @@ void add_evolve_command(CLI::App& app) {
                   "compute a program's repeated matrix subtrees once a frame (true or false; the results are the "
                   "same either way, only the speed differs)")
       ->capture_default_str();
+  cmd->add_option("--unread-frames", o->levers.unread_frames,
+                  "skip drawing the camera's frames for programs that never read IMAGE (true or false; the same "
+                  "results either way)")
+      ->capture_default_str();
   cmd->add_option("--profile", o->profile, "cost profile (default: the configuration's, else the robot's)");
   cmd->add_flag("--no-assess", o->no_assess, "skip the assessment of the run's best on held-out lines at the end "
                                              "(korevo assess, without the transfer column; about half a minute)");

@@ -87,6 +87,12 @@ ProgramCheck check_program(const Program& p, ProgramShape* shape) {
   return {};
 }
 
+bool reads_image(const Program& p) {
+  for (int i = 0; i < p.count; ++i)
+    if (p.op(i) == Op::IMAGE) return true;
+  return false;
+}
+
 int find_signature(Op op, const Type* args, int arity) {
   for (int s = 0; s < kSignatureCount; ++s) {
     const Signature& sig = kSignatures[s];

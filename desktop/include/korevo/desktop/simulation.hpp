@@ -90,6 +90,12 @@ class Simulation final : public hal::SimulatedWorld {
   void command_wheels(std::int32_t left_q16, std::int32_t right_q16) override;
   hal::Odometry odometry() override;
 
+  // Off: frames are captured and counted but not drawn (the buffer keeps
+  // what it held), for a program that never reads IMAGE (reads_image): its
+  // run is the same either way, and the camera's time is saved. Each
+  // frame's noise has its own stream, so nothing later depends on it.
+  void draw_frames(bool on) { draw_frames_ = on; }
+
   // Commands in m/s (the oracle's way in).
   void command_wheels_mps(double left, double right);
 
@@ -121,6 +127,7 @@ class Simulation final : public hal::SimulatedWorld {
   std::array<Pose, hal::SimulatedWorld::kCaptureHistory> captured_{};
   std::vector<bool> visited_;
   RunResult stats_;
+  bool draw_frames_ = true;
   double collinearity_sum_ = 0;
   std::uint32_t near_steps_ = 0;
   std::vector<TrajectoryPoint> trajectory_;

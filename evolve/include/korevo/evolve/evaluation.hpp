@@ -46,6 +46,7 @@ struct Evaluation {
 // off), so they are switches of the command, not of the run's configuration.
 struct EvaluationLevers {
   bool shared_subtrees = true;  // repeated matrix subtrees computed once a frame (core/shared_subtrees.hpp)
+  bool unread_frames = true;    // no drawing of frames for programs that never read IMAGE (Simulation::draw_frames)
 };
 
 // One worker's own interpreter and cameras.
@@ -56,6 +57,7 @@ class Worker {
 
  private:
   const EvolutionConfig& config_;
+  EvaluationLevers levers_;
   std::unique_ptr<Interpreter> interpreter_;
   std::unique_ptr<SharedSubtrees> shared_;
   int cameras_generation_ = -1;

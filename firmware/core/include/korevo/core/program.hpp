@@ -53,6 +53,10 @@ ProgramCheck check_program(const Program& p, ProgramShape* shape = nullptr);
 // Signature index of (op, return type, argument types), or -1 if none matches.
 int find_signature(Op op, const Type* args, int arity);
 
+// True when some node of p is IMAGE: a program without one computes the same
+// whatever the camera shows.
+bool reads_image(const Program& p);
+
 // Index of the k-th child (k from 0) of node i.
 inline int child_index(const Program& p, int i, int k) {
   int c = i + 1;
