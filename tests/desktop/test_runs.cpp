@@ -77,6 +77,41 @@ TEST(Runs, SameProgramAndSeedGiveBitIdenticalRuns) {
   EXPECT_FALSE(identical(a, run_reference(12, 0, true)));  // and the seed matters
 }
 
+// The unread-frames lever (Simulation::draw_frames): a program that never
+// reads IMAGE runs the same without its frames drawn; one that reads it does
+// not (so the lever really skips the drawing), and reads_image tells them apart.
+TEST(Runs, FramesNeedNotBeDrawnForAProgramThatNeverReadsThem) {
+  const Fixture& s = fixture();
+  SimulationConfig c;
+  c.record_trajectory = true;
+  c.noise.enabled = true;
+  const Twin twin(s.robot.robot, WorldConfig{}, Stage::BlackFog, c);
+  const Scenario sn = twin.scenario(5, 1);
+  auto camera = twin.camera(sn.world);
+  auto interp = std::make_unique<Interpreter>(s.robot.profile);
+  auto run = [&](const Program& p, bool draw) {
+    Simulation sim = twin.new_simulation(sn, *camera);
+    sim.draw_frames(draw);
+    const RunResult r = run_program(sim, p, *interp);
+    return Outcome{r, sim.trajectory()};
+  };
+  Program blind;
+  Error err;
+  ASSERT_TRUE(parse_expression("(ROOT (MUL 0.4 (SUB 0.3 0.5)) (ADD 0.1 0.15))", blind, err)) << err.to_string();
+  ASSERT_FALSE(reads_image(blind));
+  ASSERT_TRUE(reads_image(s.reference));
+  const Outcome drawn = run(blind, true), undrawn = run(blind, false);
+  EXPECT_EQ(drawn.result.fitness, undrawn.result.fitness);
+  EXPECT_EQ(drawn.result.frames_used, undrawn.result.frames_used);
+  ASSERT_EQ(drawn.path.size(), undrawn.path.size());
+  for (std::size_t k = 0; k < drawn.path.size(); ++k) {
+    ASSERT_EQ(drawn.path[k].x, undrawn.path[k].x) << k;
+    ASSERT_EQ(drawn.path[k].y, undrawn.path[k].y) << k;
+  }
+  const Outcome seeing = run(s.reference, true), blindfolded = run(s.reference, false);
+  EXPECT_NE(seeing.path.back().x, blindfolded.path.back().x) << "the reference saw no frames and still drove the same";
+}
+
 TEST(Runs, ThreadsGiveTheSameRunsAsOneThread) {
   std::vector<Outcome> serial, parallel(4);
   for (int k = 0; k < 4; ++k) serial.push_back(run_reference(5, k, true));
