@@ -24,7 +24,7 @@ target_link_libraries(korevo_files PUBLIC korevo_core)
 
 # The configuration reader (robot description, cost profile) and program
 # provenance, shared by the robot program and the desktop: toml++ from
-# Debian, header-only.
+# Debian, header-only, its implementation compiled once here.
 find_path(KOREVO_TOMLPP_INCLUDE toml++/toml.h PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
 if(CMAKE_CROSSCOMPILING)
   # Never put the host's /usr/include on the cross compiler's path: expose only
@@ -34,7 +34,7 @@ if(CMAKE_CROSSCOMPILING)
   file(CREATE_LINK ${KOREVO_TOMLPP_INCLUDE}/toml++ ${_tomlpp_dir}/toml++ SYMBOLIC)
   set(KOREVO_TOMLPP_INCLUDE ${_tomlpp_dir})
 endif()
-add_library(korevo_config STATIC config/src/config.cpp config/src/provenance.cpp)
+add_library(korevo_config STATIC config/src/config.cpp config/src/provenance.cpp config/src/toml_implementation.cpp)
 target_include_directories(korevo_config PUBLIC config/include)
 target_include_directories(korevo_config SYSTEM PUBLIC ${KOREVO_TOMLPP_INCLUDE})
 target_link_libraries(korevo_config PUBLIC korevo_core korevo_files)

@@ -12,14 +12,27 @@ else()
 endif()
 include(GoogleTest)
 
-function(korevo_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE korevo_core ${KOREVO_GTEST_MAIN})
+# The tests' shared helpers (programs from text, test images, counting
+# profiles), compiled once; it also holds the precompiled GoogleTest header
+# that every test reuses (about 2.5 s a file saved, more under the sanitizers).
+add_library(korevo_test_support STATIC core/test_support.cpp core/test_images.cpp)
+target_link_libraries(korevo_test_support PUBLIC korevo_core ${KOREVO_GTEST_MAIN})
+target_precompile_headers(korevo_test_support PRIVATE <gtest/gtest.h>)
+
+function(korevo_tests_code_options name)
   # The code under test is built as it ships (-O3 on the host); the tests'
   # own code, GoogleTest's macros mostly, at -O1, which halves its build.
   if(CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
     target_compile_options(${name} PRIVATE -O1)
   endif()
+endfunction()
+korevo_tests_code_options(korevo_test_support)
+
+function(korevo_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE korevo_test_support)
+  target_precompile_headers(${name} REUSE_FROM korevo_test_support)
+  korevo_tests_code_options(${name})
   # Discovery at build time would run ARM binaries; list tests when ctest runs.
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -27,13 +40,13 @@ endfunction()
 # Core tests: both targets.
 korevo_test(test_fixed core/test_fixed.cpp)
 korevo_test(test_program_text core/test_program_text.cpp)
-korevo_test(test_interpreter core/test_interpreter.cpp core/test_support.cpp core/test_images.cpp)
-korevo_test(test_shared_subtrees core/test_shared_subtrees.cpp core/test_support.cpp core/test_images.cpp)
-korevo_test(test_kernels_reference core/test_kernels_reference.cpp core/test_support.cpp core/test_images.cpp)
-korevo_test(test_no_allocation core/test_no_allocation.cpp core/test_support.cpp core/test_images.cpp
+korevo_test(test_interpreter core/test_interpreter.cpp)
+korevo_test(test_shared_subtrees core/test_shared_subtrees.cpp)
+korevo_test(test_kernels_reference core/test_kernels_reference.cpp)
+korevo_test(test_no_allocation core/test_no_allocation.cpp
   support/counting_allocator.cpp)
 target_link_libraries(test_no_allocation PRIVATE korevo_controller)
-korevo_test(test_controller controller/test_controller.cpp core/test_support.cpp core/test_images.cpp)
+korevo_test(test_controller controller/test_controller.cpp)
 target_link_libraries(test_controller PRIVATE korevo_controller)
 korevo_test(test_v4l2_camera hal/test_v4l2_camera.cpp)
 target_link_libraries(test_v4l2_camera PRIVATE korevo_hal_linux korevo_robot_run)
@@ -46,7 +59,7 @@ korevo_test(test_hil_protocol hil/test_protocol.cpp)
 target_link_libraries(test_hil_protocol PRIVATE korevo_hil_protocol)
 korevo_test(test_hil_auth hil/test_message_auth.cpp)
 target_link_libraries(test_hil_auth PRIVATE korevo_hil)
-korevo_test(test_simulated_board controller/test_simulated_board.cpp core/test_support.cpp core/test_images.cpp)
+korevo_test(test_simulated_board controller/test_simulated_board.cpp)
 target_link_libraries(test_simulated_board PRIVATE korevo_controller korevo_hal_sim)
 
 if(CMAKE_CROSSCOMPILING)
@@ -58,7 +71,7 @@ if(CMAKE_CROSSCOMPILING)
 endif()
 
 # Host only: OpenCV oracles, the generator, the configuration and the commands.
-korevo_test(test_kernels_opencv core/test_kernels_opencv.cpp core/test_support.cpp core/test_images.cpp)
+korevo_test(test_kernels_opencv core/test_kernels_opencv.cpp)
 target_link_libraries(test_kernels_opencv PRIVATE OpenCV::core OpenCV::imgproc)
 korevo_test(test_generator evolve/test_generator.cpp)
 target_link_libraries(test_generator PRIVATE korevo_evolve)

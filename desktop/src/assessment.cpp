@@ -42,6 +42,7 @@ double probe_response(const Program& program, Interpreter& interp, const Twin& t
       const Pose pose{at.x(), at.y(), std::atan2(t.y(), t.x())};
       camera->render_yuv420(pose, view, frame.data());
       interp.set_image(frame.data(), g.width, g.height, g.width);
+      interp.reset_state();  // the response of a fresh run to this view
       const double omega = interp.run(program).omega / 65536.0;
       (side > 0 ? right : left) += omega;
     }

@@ -17,10 +17,9 @@ namespace korevo::desktop {
 namespace {
 
 bool is_leaf_entry(int e) {
-  char name[24];
-  cost_entry_name(e, name);
-  const std::string n = name;
-  return n == "IMAGE" || n == "CONST" || n == "MASK";
+  for (int s = 0; s < kSignatureCount; ++s)
+    if (cost_entry(s) == e) return is_free_leaf(kSignatures[s].op);
+  return false;
 }
 
 double median(std::vector<double> v) {

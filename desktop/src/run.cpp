@@ -41,6 +41,7 @@ RunResult run_program(Simulation& sim, const Program& program, Interpreter& inte
   cc.limits = sim.robot().limits;
   controller::LocalEvaluator local(interpreter);
   controller::Controller loop(board.board(), local, cc);
+  interpreter.reset_state();  // every run starts with the state primitives' registers at zero
   while (!sim.finished()) {
     const controller::StepReport r = loop.step(program);
     if (steps) steps->push_back(r);

@@ -88,6 +88,9 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("gain_share", c.generator.gain_share);
     s.get("gain_min", c.generator.gain_min);
     s.get("gain_max", c.generator.gain_max);
+    s.get("state_registers", c.generator.state_registers);
+    range(s, c.generator.state_registers >= 0 && c.generator.state_registers <= kStateRegisters,
+          "initialisation.state_registers: must be in [0, 4]");
     range(s, c.generator.gain_share >= 0 && c.generator.gain_share <= 1, "initialisation.gain_share: must be in [0, 1]");
     range(s, c.generator.gain_min > 0 && c.generator.gain_min <= c.generator.gain_max && c.generator.gain_max <= 1000,
           "initialisation: 0 < gain_min <= gain_max <= 1000 is required");

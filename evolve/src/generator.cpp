@@ -1,5 +1,6 @@
 #include "korevo/evolve/generator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace korevo::evolve {
@@ -18,23 +19,31 @@ constexpr bool returns(Op op, Type t) {
   return false;
 }
 
-constexpr Choices make_choices(Type t, bool terminals, bool functions) {
+constexpr Choices make_choices(Type t, bool terminals, bool functions, bool state) {
   Choices c;
   for (int k = 0; k < kOpCount; ++k) {
     const Op op = static_cast<Op>(k);
-    if (op == Op::ROOT || !returns(op, t)) continue;
-    const bool terminal = op == Op::IMAGE || op == Op::Constant || op == Op::MaskConstant;
+    if (op == Op::ROOT || !returns(op, t) || (is_state_op(op) && !state)) continue;
+    const bool terminal = op == Op::IMAGE || op == Op::Constant || op == Op::MaskConstant || op == Op::READ;
     if ((terminal && terminals) || (!terminal && functions)) c.ops[c.count++] = op;
   }
   return c;
 }
 
-const Choices kFunctions[3] = {make_choices(Type::Scalar, false, true), make_choices(Type::Matrix, false, true),
-                               make_choices(Type::Mask, false, true)};
-const Choices kAny[3] = {make_choices(Type::Scalar, true, true), make_choices(Type::Matrix, true, true),
-                         make_choices(Type::Mask, true, true)};
-const Choices kTerminals[3] = {make_choices(Type::Scalar, true, false), make_choices(Type::Matrix, true, false),
-                               make_choices(Type::Mask, true, false)};
+// The primitive set by result type, without [0] and with [1] the state primitives.
+struct ChoiceSet {
+  Choices functions[3], any[3], terminals[3];
+};
+constexpr ChoiceSet make_choice_set(bool state) {
+  ChoiceSet s;
+  for (int t = 0; t < 3; ++t) {
+    s.functions[t] = make_choices(static_cast<Type>(t), false, true, state);
+    s.any[t] = make_choices(static_cast<Type>(t), true, true, state);
+    s.terminals[t] = make_choices(static_cast<Type>(t), true, false, state);
+  }
+  return s;
+}
+const ChoiceSet kChoices[2] = {make_choice_set(false), make_choice_set(true)};
 
 int pick_signature(Rng& rng, Op op, Type t) {
   int candidates[8], n = 0;
@@ -45,7 +54,9 @@ int pick_signature(Rng& rng, Op op, Type t) {
 
 bool grow(Rng& rng, const GeneratorConfig& cfg, Type type, int depth, bool full, Program& p) {
   const int ti = static_cast<int>(type);
-  const Choices& from = depth <= 1 ? kTerminals[ti] : (full && kFunctions[ti].count > 0 ? kFunctions[ti] : kAny[ti]);
+  const ChoiceSet& set = kChoices[cfg.state_registers > 0 ? 1 : 0];
+  const Choices& from =
+      depth <= 1 ? set.terminals[ti] : (full && set.functions[ti].count > 0 ? set.functions[ti] : set.any[ti]);
   const Op op = from.ops[rng.below(static_cast<std::uint32_t>(from.count))];
   if (p.count >= kMaxNodes) return false;
   const int i = p.count++;
@@ -57,6 +68,8 @@ bool grow(Rng& rng, const GeneratorConfig& cfg, Type type, int depth, bool full,
     if (p.mask_count >= kMaxMasks) return false;
     random_mask(rng, p.masks[p.mask_count]);
     p.nodes[i].value = p.mask_count++;
+  } else if (is_state_op(op)) {
+    p.nodes[i].value = random_register(rng, cfg);
   }
   const Signature& s = kSignatures[sig];
   for (int k = 0; k < s.arity; ++k)
@@ -75,6 +88,10 @@ Fixed random_constant(Rng& rng, const GeneratorConfig& cfg) {
   }
   if (rng.chance(cfg.unit_constant_share)) return static_cast<Fixed>(rng.between(-kOne, kOne));
   return fixed_from_int(static_cast<std::int32_t>(rng.between(0, 255)));
+}
+
+std::int32_t random_register(Rng& rng, const GeneratorConfig& cfg) {
+  return static_cast<std::int32_t>(rng.below(static_cast<std::uint32_t>(std::max(cfg.state_registers, 1))));
 }
 
 void random_mask(Rng& rng, Mask& out) {

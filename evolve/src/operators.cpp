@@ -162,13 +162,18 @@ bool shrink_mutation(Rng& rng, const OperatorConfig& cfg, const Program& p, Prog
 }
 
 namespace {
+// Nodes whose value is part of their meaning (a constant, a mask, a register):
+// swapping their operator would misread it.
+bool carries_value(Op op) { return op == Op::Constant || op == Op::MaskConstant || is_state_op(op); }
+
 // The other signatures with the same result and argument types as `sig`.
 int alternatives(int sig, int* out) {
   const Signature& s = kSignatures[sig];
   int n = 0;
+  if (carries_value(s.op)) return 0;
   for (int t = 0; t < kSignatureCount; ++t) {
     const Signature& o = kSignatures[t];
-    if (o.op != s.op && o.op != Op::ROOT && o.ret == s.ret && o.arity == s.arity &&
+    if (o.op != s.op && o.op != Op::ROOT && !carries_value(o.op) && o.ret == s.ret && o.arity == s.arity &&
         std::equal(s.args, s.args + s.arity, o.args))
       out[n++] = t;
   }
@@ -189,14 +194,15 @@ bool swap_mutation(Rng& rng, const OperatorConfig& cfg, const Program& p, Progra
 
 bool ephemeral_mutation(Rng& rng, const OperatorConfig& cfg, const Program& p, Program& out) {
   const Span span = span_of(p, draw_branch(rng, cfg));
-  const int i =
-      pick(rng, p, 1, [&](int k) { return span.has(k) && (p.op(k) == Op::Constant || p.op(k) == Op::MaskConstant); });
+  const int i = pick(rng, p, 1, [&](int k) { return span.has(k) && carries_value(p.op(k)); });
   if (i < 0) return false;
   out = p;
   if (p.op(i) == Op::Constant)
     out.nodes[i].value = random_constant(rng, cfg.generator);
-  else
+  else if (p.op(i) == Op::MaskConstant)
     random_mask(rng, out.masks[out.nodes[i].value]);
+  else
+    out.nodes[i].value = random_register(rng, cfg.generator);  // another register
   return true;
 }
 

@@ -340,7 +340,7 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
 
   GuardedMotors guarded(motors);
   RobotClock clock(sys);
-  auto interpreter = std::make_unique<Interpreter>(setup.profile);
+  auto interpreter = std::make_unique<Interpreter>(setup.profile);  // its state registers start at zero
   controller::ControllerConfig cc;
   cc.limits = rd.drive_limits();
   cc.frame_timeout_us = opt.watchdog_us * 3 / 4;  // a silent camera is a fault before the watchdog's deadline

@@ -31,7 +31,7 @@ TEST(TextExcerpt, KeepsPrintableTextAndEscapesTheRest) {
   EXPECT_EQ(text_excerpt("\xff\xfe"), "\\xff\\xfe");
   const std::string long_name(1 << 20, 'A');
   const std::string e = text_excerpt(long_name);
-  EXPECT_EQ(e, std::string(40, 'A') + "... (1048576 bytes)");
+  EXPECT_EQ(e, std::string(40, 'A').append("... (1048576 bytes)"));
 }
 
 TEST(TextExcerpt, AMegabyteIdentifierCostsOneShortLine) {
@@ -71,7 +71,7 @@ TEST(BoundedRead, DevZeroAndFilesOverTheLimitAreRefusedNotRead) {
 TEST(BoundedRead, AProgramListIsReadAsProgramFormatSays) {
   config::RobotSetup setup;
   Error ce;
-  ASSERT_TRUE(config::load_setup(std::string(KOREVO_SOURCE_DIR) + "/configs/korebot.toml", "", setup, ce)) << ce.to_string();
+  ASSERT_TRUE(config::load_setup(std::string(KOREVO_SOURCE_DIR "/configs/korebot.toml"), "", setup, ce)) << ce.to_string();
   eval::EvalRequest req;
   GrayImage g;
   g.width = 8, g.height = 6;
@@ -103,7 +103,7 @@ TEST(BoundedRead, APngIsSizedFromItsHeaderBeforeDecoding) {
   EXPECT_NE(err.to_string().find("a PNG of 20000x20000 pixels (at most 4096x4096)"), std::string::npos) << err.to_string();
   EXPECT_FALSE(desktop::load_gray_image(temp("not.png", "GIF89a..."), 160, 120, g, err));
   EXPECT_NE(err.to_string().find("not a PNG"), std::string::npos) << err.to_string();
-  ASSERT_TRUE(desktop::load_gray_image(std::string(KOREVO_SOURCE_DIR) + "/examples/line.pgm", 160, 120, g, err)) << err.to_string();
+  ASSERT_TRUE(desktop::load_gray_image(std::string(KOREVO_SOURCE_DIR "/examples/line.pgm"), 160, 120, g, err)) << err.to_string();
 }
 
 }  // namespace

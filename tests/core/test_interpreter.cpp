@@ -209,6 +209,61 @@ TEST_F(InterpreterTest, HonoursTheRowStride) {
   EXPECT_EQ(omega("(MMEAN IMAGE)"), 45 * kOne);
 }
 
+// The state primitives: READ gives the register as the frame began, WRITE
+// sets it for the next frame (the last write of a frame wins, reads never see
+// the frame's own writes), a failed run commits nothing, and reset_state and
+// set_state put the registers where they are told.
+TEST_F(InterpreterTest, StateRegistersCarryValuesFromOneFrameToTheNext) {
+  const auto counter = program("(ROOT (WRITE 0 (ADD (READ 0) 1)) (READ 0))");
+  EXPECT_EQ(interp->state(), ProgramState{});
+  for (int frame = 0; frame < 4; ++frame) {
+    const EvalResult r = interp->run(*counter);
+    ASSERT_TRUE(r.ok);
+    EXPECT_EQ(r.omega, (frame + 1) * kOne);  // WRITE returns what it stores
+    EXPECT_EQ(r.v, frame * kOne);            // READ: the value as the frame began
+  }
+  EXPECT_EQ(interp->state().reg[0], 4 * kOne);
+  interp->reset_state();
+  EXPECT_EQ(interp->run(*counter).v, 0);
+
+  // Two writes to one register: the later in evaluation order (V after omega) wins.
+  interp->reset_state();
+  interp->run(*program("(ROOT (WRITE 2 5) (WRITE 2 7))"));
+  EXPECT_EQ(interp->state().reg[2], 7 * kOne);
+  EXPECT_EQ(interp->state().reg[1], 0);
+  // A write in the branch not taken does not happen.
+  interp->run(*program("(ROOT (IfThenElse 1 0 (WRITE 2 9) 3) (READ 2))"));
+  EXPECT_EQ(interp->state().reg[2], 7 * kOne);
+
+  ProgramState s;
+  s.reg[1] = -3 * kOne;
+  interp->set_state(s);
+  EXPECT_EQ(interp->run(*program("(ROOT (READ 1) 0)")).omega, -3 * kOne);
+}
+
+TEST_F(InterpreterTest, AFailedRunLeavesTheStateAsItWas) {
+  const auto p = program("(ROOT (WRITE 1 (MMEAN (MEDIAN IMAGE 0.9))) (WRITE 0 4))");
+  volatile std::sig_atomic_t flag = 1;
+  interp->set_interrupt(&flag);
+  EXPECT_FALSE(interp->run(*p).ok);
+  EXPECT_EQ(interp->state(), ProgramState{});
+  flag = 0;
+  EXPECT_TRUE(interp->run(*p).ok);
+  EXPECT_EQ(interp->state().reg[0], 4 * kOne);
+  EXPECT_EQ(interp->state().reg[1], 100 * kOne);
+  interp->set_interrupt(nullptr);
+}
+
+TEST_F(InterpreterTest, StatePrimitivesAreCharged) {
+  const CostProfile c = test::counting_profile();
+  const std::int64_t root = c.op[cost_entry(first_signature(Op::ROOT))].cycles(0);
+  const std::int64_t constant = c.op[cost_entry(first_signature(Op::Constant))].cycles(0);
+  const std::int64_t read = c.op[cost_entry(first_signature(Op::READ))].cycles(0);
+  const std::int64_t write = c.op[cost_entry(first_signature(Op::WRITE))].cycles(0);
+  EXPECT_NE(read, write);
+  EXPECT_EQ(run("(ROOT (WRITE 0 1) (READ 0))").cycles, root + write + constant + read);
+}
+
 TEST(Kinematics, Equation3WithClamping) {
   const Fixed b = kOne / 8, vmax = 19660;  // B = 0.125 m, 0.3 m/s
   const DriveLimits lim{b, vmax, 4 * kOne, vmax};

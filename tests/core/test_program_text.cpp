@@ -118,9 +118,11 @@ TEST(ProgramText, ParsesDecimalsExactly) {
 
 TEST(ProgramText, RefusesBadHeaders) {
   EXPECT_FALSE(parse_file_text("(ROOT 1 2)").ok);
-  const Parsed v2 = parse_file_text(";; korevo-program 2\n(ROOT 1 2)\n");
-  EXPECT_FALSE(v2.ok);
-  EXPECT_NE(v2.err.message.find("version 2"), std::string::npos) << v2.err.message;
+  const Parsed v3 = parse_file_text(";; korevo-program 3\n(ROOT 1 2)\n");
+  EXPECT_FALSE(v3.ok);
+  EXPECT_NE(v3.err.message.find("version 3 (this build reads 1 to 2)"), std::string::npos) << v3.err.message;
+  EXPECT_FALSE(parse_file_text(";; korevo-program 0\n(ROOT 1 2)\n").ok);
+  EXPECT_TRUE(parse_file_text(";; korevo-program 2\n(ROOT 1 2)\n").ok);
   EXPECT_FALSE(parse_file_text(";; korevo-program\n(ROOT 1 2)\n").ok);
   EXPECT_FALSE(parse_file_text("").ok);
   EXPECT_FALSE(parse_file_text(";; korevo-program1\n(ROOT 1 2)\n").ok);
@@ -235,6 +237,51 @@ TEST(ProgramText, CountsMatrixTemporaries) {
   ASSERT_TRUE(ite.ok);
   ASSERT_TRUE(check_program(*ite.p, &shape).ok);
   EXPECT_EQ(shape.matrix_slots, 1);
+}
+
+// Format 2 adds the state primitives; a program without them is still
+// written as format 1, which older robot programs read.
+TEST(ProgramText, StatePrimitivesNeedFormatTwoAndRoundTrip) {
+  const std::string e = "(ROOT (WRITE 1 (ADD (READ 1) (CoGH IMAGE))) (READ 3))";
+  const Parsed r = parse_file_text(";; korevo-program 2\n" + e + "\n");
+  ASSERT_TRUE(r.ok) << r.err.to_string();
+  EXPECT_TRUE(uses_state(*r.p));
+  EXPECT_EQ(r.p->op(1), Op::WRITE);
+  EXPECT_EQ(r.p->nodes[1].value, 1);
+  EXPECT_EQ(r.p->nodes[6].value, 3);
+  EXPECT_EQ(format_expression(*r.p), e);
+  const std::string file = format_program(*r.p);
+  EXPECT_EQ(file.rfind(";; korevo-program 2\n", 0), 0u) << file;
+  const Parsed back = parse_file_text(file);
+  ASSERT_TRUE(back.ok);
+  EXPECT_EQ(format_expression(*back.p), e);
+
+  const Parsed plain = parse_expr("(ROOT (CoGH IMAGE) 0.2)");
+  ASSERT_TRUE(plain.ok);
+  EXPECT_FALSE(uses_state(*plain.p));
+  EXPECT_EQ(format_program(*plain.p).rfind(";; korevo-program 1\n", 0), 0u);
+
+  const Parsed v1 = parse_file_text(";; korevo-program 1\n" + e + "\n");
+  EXPECT_FALSE(v1.ok);
+  EXPECT_NE(v1.err.message.find("WRITE needs program format 2"), std::string::npos) << v1.err.message;
+  EXPECT_EQ(v1.err.line, 2);
+}
+
+TEST(ProgramText, RefusesBadStateRegisters) {
+  expect_refused("(ROOT (READ 4) 0)", "READ needs a register 0 to 3 first, got '4'", 13);
+  expect_refused("(ROOT (READ) 0)", "READ needs a register");
+  expect_refused("(ROOT (READ 0.5) 0)", "got '0.5'");
+  expect_refused("(ROOT (READ -1) 0)", "got '-1'");
+  expect_refused("(ROOT (WRITE 0) 0)", "WRITE takes (Scalar), got ()");
+  expect_refused("(ROOT (WRITE 0 IMAGE) 0)", "WRITE takes (Scalar), got (Matrix)");
+  expect_refused("(ROOT (READ 0 1) 0)", "READ takes (), got (Scalar)");
+  expect_refused("(ROOT READ 0)", "READ takes arguments");
+  Parsed r = parse_expr("(ROOT (READ 2) 0)");
+  ASSERT_TRUE(r.ok);
+  r.p->nodes[1].value = kStateRegisters;
+  EXPECT_FALSE(check_program(*r.p).ok);
+  r.p->nodes[1].value = -1;
+  EXPECT_STREQ(check_program(*r.p).reason, "state register out of range");
 }
 
 TEST(ProgramText, CheckRefusesCorruptedNodeArrays) {

@@ -20,7 +20,7 @@ std::string refusal(const std::string& text) {
 TEST(EvolutionConfig, PaperConfigurationIsTableOne) {
   EvolutionConfig c;
   Error err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR) + "/configs/paper.toml", c, err)) << err.to_string();
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/configs/paper.toml"), c, err)) << err.to_string();
   EXPECT_EQ(c.population, 100);
   EXPECT_EQ(c.generations, 50);
   EXPECT_EQ(c.children(), 600);  // oversize ratio 7, parents counted
@@ -33,7 +33,7 @@ TEST(EvolutionConfig, PaperConfigurationIsTableOne) {
   EXPECT_EQ(c.generator.min_depth, 2);
   EXPECT_EQ(c.generator.max_depth, 5);
   EXPECT_EQ(c.breeding.operators.max_depth, 17);
-  EXPECT_EQ(c.robot, std::string(KOREVO_SOURCE_DIR) + "/configs/korebot.toml");  // relative to the project
+  EXPECT_EQ(c.robot, std::string(KOREVO_SOURCE_DIR "/configs/korebot.toml"));  // relative to the project
   // The defaults are the same setup: an empty file is the paper too.
   EvolutionConfig d;
   ASSERT_TRUE(parse_evolution_config(kHeader, "empty.toml", d, err)) << err.to_string();

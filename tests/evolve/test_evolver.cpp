@@ -36,7 +36,7 @@ class TextEvaluator final : public Evaluator {
 TEST(Evolver, IdenticalProgramsAreEvaluatedOnceAndShareTheirScore) {
   EvolutionConfig c;
   Error err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR) + "/tests/evolve/tiny.toml", c, err)) << err.to_string();
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err)) << err.to_string();
   TextEvaluator ev;
   Evolver evolver(c, ev);
   EvolutionState s;

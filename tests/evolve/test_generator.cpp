@@ -13,9 +13,12 @@
 namespace korevo::evolve {
 namespace {
 
-TEST(Generator, ProgramsAreWellTypedWithinLimitsAndRoundTrip) {
+// Every primitive and signature drawn (the state primitives only when on),
+// every program well typed, within the limits, and read back as written.
+void expect_whole_primitive_set(int state_registers) {
   Rng rng(42);
   GeneratorConfig cfg;
+  cfg.state_registers = state_registers;
   auto p = std::make_unique<Program>();
   auto back = std::make_unique<Program>();
   int op_seen[kOpCount] = {};
@@ -39,9 +42,36 @@ TEST(Generator, ProgramsAreWellTypedWithinLimitsAndRoundTrip) {
     ASSERT_EQ(format_expression(*back), text);
     ASSERT_EQ(back->count, p->count);
   }
-  for (int k = 0; k < kOpCount; ++k) EXPECT_GT(op_seen[k], 0) << op_name(static_cast<Op>(k));
-  for (int s = 0; s < kSignatureCount; ++s) EXPECT_GT(sig_seen[s], 0) << "signature " << s;
+  for (int k = 0; k < kOpCount; ++k) {
+    if (is_state_op(static_cast<Op>(k)) && state_registers == 0)
+      EXPECT_EQ(op_seen[k], 0) << op_name(static_cast<Op>(k));
+    else
+      EXPECT_GT(op_seen[k], 0) << op_name(static_cast<Op>(k));
+  }
+  for (int s = 0; s < kSignatureCount; ++s)
+    if (!is_state_op(kSignatures[s].op) || state_registers > 0) {
+      EXPECT_GT(sig_seen[s], 0) << "signature " << s;
+    }
   for (int d = 2; d <= cfg.max_depth; ++d) EXPECT_GT(depth_seen[d], 0) << "depth " << d;
+}
+
+TEST(Generator, ProgramsAreWellTypedWithinLimitsAndRoundTrip) { expect_whole_primitive_set(0); }
+TEST(Generator, StatePrimitivesAreDrawnWhenOn) { expect_whole_primitive_set(kStateRegisters); }
+
+TEST(Generator, StatePrimitivesUseOnlyTheRegistersAllowed) {
+  Rng rng(3);
+  GeneratorConfig cfg;
+  cfg.state_registers = 2;
+  auto p = std::make_unique<Program>();
+  int used[kStateRegisters] = {};
+  for (int i = 0; i < 2000; ++i) {
+    ASSERT_TRUE(ramped_program(rng, cfg, *p));
+    for (int n = 0; n < p->count; ++n)
+      if (is_state_op(p->op(n))) ++used[p->nodes[n].value];
+  }
+  EXPECT_GT(used[0], 0);
+  EXPECT_GT(used[1], 0);
+  EXPECT_EQ(used[2] + used[3], 0);
 }
 
 TEST(Generator, FullTreesReachTheirDepthOnEveryBranch) {

@@ -21,7 +21,7 @@ namespace {
 config::RobotDescription description() {
   config::RobotDescription d;
   Error err;
-  EXPECT_TRUE(config::load_robot(std::string(KOREVO_SOURCE_DIR) + "/configs/korebot.toml", d, err)) << err.to_string();
+  EXPECT_TRUE(config::load_robot(std::string(KOREVO_SOURCE_DIR "/configs/korebot.toml"), d, err)) << err.to_string();
   return d;
 }
 
@@ -111,7 +111,7 @@ TEST(TimingCalibration, QuickSamplesOnThisMachineFitIntoAProfileThatLoads) {
   CostProfile prior;
   config::ProfileInfo info;
   Error cerr;
-  ASSERT_TRUE(config::load_profile(std::string(KOREVO_SOURCE_DIR) + "/profiles/pxa255-estimated.toml", prior, info, cerr));
+  ASSERT_TRUE(config::load_profile(std::string(KOREVO_SOURCE_DIR "/profiles/pxa255-estimated.toml"), prior, info, cerr));
   calibration::TimingSamples s;
   std::FILE* log = std::tmpfile();
   ASSERT_TRUE(robot::measure_timing(prior, o, nullptr, s, log));
@@ -133,7 +133,7 @@ TEST(TimingCalibration, QuickSamplesOnThisMachineFitIntoAProfileThatLoads) {
     char name[24];
     cost_entry_name(e, name);
     const std::string n = name;
-    EXPECT_EQ(fit.ops[e].measured, n != "IMAGE" && n != "CONST" && n != "MASK") << n;
+    EXPECT_EQ(fit.ops[e].measured, n != "IMAGE" && n != "CONST" && n != "MASK" && n != "READ") << n;
   }
   EXPECT_TRUE(fit.readout.measured);
   EXPECT_TRUE(fit.loop.measured);

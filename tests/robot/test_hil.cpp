@@ -32,7 +32,7 @@ struct HilTest : ::testing::Test {
 
   void SetUp() override {
     Error err;
-    ASSERT_TRUE(config::load_setup(std::string(KOREVO_SOURCE_DIR) + "/configs/korebot.toml", "", setup, err));
+    ASSERT_TRUE(config::load_setup(std::string(KOREVO_SOURCE_DIR "/configs/korebot.toml"), "", setup, err));
     Error e;
     ASSERT_TRUE(hil::parse_endpoint("127.0.0.1:0", at, e));
     ASSERT_TRUE(listener.open(at, e)) << e.to_string();
@@ -94,7 +94,7 @@ struct HilTest : ::testing::Test {
     desktop::Simulation sim = twin.new_simulation(sn, *camera);
     Program program;
     Error le;
-    EXPECT_TRUE(load_program_file(std::string(KOREVO_SOURCE_DIR) + "/examples/reference-line-follower.kvp", program, le));
+    EXPECT_TRUE(load_program_file(std::string(KOREVO_SOURCE_DIR "/examples/reference-line-follower.kvp"), program, le));
     auto interp = std::make_unique<Interpreter>(setup.profile);
     return desktop::run_hil(c, sim, program, *interp, {});
   }
@@ -122,7 +122,7 @@ TEST_F(HilTest, AWholeClosedLoopRunAgreesBitForBit) {
   desktop::Simulation sim = twin.new_simulation(sn, *camera);
   Program program;
   Error le;
-  ASSERT_TRUE(load_program_file(std::string(KOREVO_SOURCE_DIR) + "/examples/reference-line-follower.kvp", program, le));
+  ASSERT_TRUE(load_program_file(std::string(KOREVO_SOURCE_DIR "/examples/reference-line-follower.kvp"), program, le));
   auto interp = std::make_unique<Interpreter>(setup.profile);
   const desktop::HilReport r = desktop::run_hil(c, sim, program, *interp, {});
   ASSERT_TRUE(r.completed) << r.error;

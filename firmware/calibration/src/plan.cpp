@@ -22,13 +22,14 @@ std::vector<CostPlan> cost_plans() {
   const std::string base_matrix = "(ROOT (MMEAN IMAGE) 0)";
   for (int sig = 0; sig < kSignatureCount; ++sig) {
     const Signature& s = kSignatures[sig];
+    if (is_free_leaf(s.op)) continue;
     const std::string name = op_name(s.op);
     auto add = [&](int entry, const std::string& with, const std::string& without, bool pp) {
       out.push_back({entry, with, without, pp});
     };
     switch (s.op) {
       case Op::ROOT: add(cost_entry(sig), base_scalar, "", false); break;
-      case Op::IMAGE: case Op::Constant: case Op::MaskConstant: break;  // leaves are free
+      case Op::WRITE: add(cost_entry(sig), "(ROOT (WRITE 0 0.75) 0)", base_scalar, false); break;
       case Op::CoGH: case Op::CoGV: case Op::MMEAN:
         add(cost_entry(sig), "(ROOT (" + name + " IMAGE) 0)", base_scalar, true);
         break;

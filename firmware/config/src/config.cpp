@@ -1,6 +1,7 @@
 #include "korevo/config/config.hpp"
 
 #include "korevo/core/limits.hpp"
+#include "korevo/core/program.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -151,6 +152,13 @@ std::string profile_path(const std::string& robot_path, const RobotDescription& 
   return resolve_path(robot_path, robot.profile);
 }
 
+namespace {
+constexpr Type kScalarPair[2] = {Type::Scalar, Type::Scalar};
+bool is_state_entry(int e) {
+  return e == cost_entry(first_signature(Op::READ)) || e == cost_entry(first_signature(Op::WRITE));
+}
+}  // namespace
+
 bool parse_profile(const std::string& text, const std::string& path, CostProfile& p, ProfileInfo& info, Error& err) {
   toml::table root;
   if (!parse_text(text, path, root, err)) return false;
@@ -163,8 +171,8 @@ bool parse_profile(const std::string& text, const std::string& path, CostProfile
   t.check("cpu_hz", p.cpu_hz >= 1'000'000, "must be at least 1000000");
   if (!t.ok()) return false;
 
-  auto term = [&](Table& tab, const char* key, CostTerm& out) {
-    const toml::table* e = tab.sub(key, true);
+  auto term = [&](Table& tab, const char* key, CostTerm& out, bool required = true) {
+    const toml::table* e = tab.sub(key, required);
     if (!e) return;
     Table s(path, *e, tab.name(key), err);
     double base = 0, per_pixel = 0;
@@ -195,9 +203,14 @@ bool parse_profile(const std::string& text, const std::string& path, CostProfile
     for (int e = 0; e < kCostEntryCount; ++e) {
       char name[24];
       cost_entry_name(e, name);
-      term(s, name, p.op[e]);
+      term(s, name, p.op[e], !is_state_entry(e));
       if (!s.ok()) return false;
     }
+    // Profiles from before the state primitives: READ, a leaf, costs what a
+    // constant does; WRITE what a scalar ADD does (a call, a load and a store).
+    const int read = cost_entry(first_signature(Op::READ)), write = cost_entry(first_signature(Op::WRITE));
+    if (!o->contains("READ")) p.op[read] = p.op[cost_entry(first_signature(Op::Constant))];
+    if (!o->contains("WRITE")) p.op[write] = p.op[cost_entry(find_signature(Op::ADD, kScalarPair, 2))];
     s.finish();
     if (!s.ok()) return false;
   }

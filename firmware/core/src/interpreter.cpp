@@ -78,6 +78,7 @@ EvalResult Interpreter::run(const Program& p, CostTally* tally) {
   // A tally counts every occurrence's work, so it sees the program as written.
   sharing_ = shared_ && !tally_;
   if (sharing_) shared_->begin(p);
+  next_state_ = state_;
   const int c1 = 1, c2 = 1 + p.nodes[1].size;
   r.omega = eval(p, c1).scalar;
   r.v = eval(p, c2).scalar;
@@ -85,7 +86,10 @@ EvalResult Interpreter::run(const Program& p, CostTally* tally) {
   r.cycles = cycles_;
   r.interrupted = interrupted_;
   r.ok = !exhausted_ && !interrupted_;
-  if (!r.ok) r.omega = r.v = 0;
+  if (r.ok)
+    state_ = next_state_;
+  else
+    r.omega = r.v = 0;
   return r;
 }
 
@@ -105,6 +109,15 @@ Interpreter::Value Interpreter::eval(const Program& p, int i) {
       out.data = image_;
       out.w = static_cast<std::int16_t>(image_w_);
       out.h = static_cast<std::int16_t>(image_h_);
+      return out;
+    case Op::READ:
+      charge(cost_entry(n.sig), 0);
+      out.scalar = state_.reg[n.value];
+      return out;
+    case Op::WRITE:
+      out.scalar = eval(p, i + 1).scalar;
+      charge(cost_entry(n.sig), 0);
+      next_state_.reg[n.value] = out.scalar;
       return out;
     case Op::IfThenElse: {
       const int c0 = i + 1, c1 = c0 + p.nodes[c0].size;

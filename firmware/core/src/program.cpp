@@ -35,6 +35,8 @@ struct Walk {
       for (int k = 0; k < m.side * m.side; ++k)
         if (m.coef[k] < kMaskCoefMin || m.coef[k] > kMaskCoefMax) return fail(i, "mask coefficient out of range");
     }
+    if (is_state_op(sig.op) && (n.value < 0 || n.value >= kStateRegisters))
+      return fail(i, "state register out of range");
     int c = i + 1, held = 0, peak = 0, max_depth = 0;
     int child_slots[kMaxArity] = {};
     for (int k = 0; k < sig.arity; ++k) {
@@ -90,6 +92,12 @@ ProgramCheck check_program(const Program& p, ProgramShape* shape) {
 bool reads_image(const Program& p) {
   for (int i = 0; i < p.count; ++i)
     if (p.op(i) == Op::IMAGE) return true;
+  return false;
+}
+
+bool uses_state(const Program& p) {
+  for (int i = 0; i < p.count; ++i)
+    if (is_state_op(p.op(i))) return true;
   return false;
 }
 

@@ -43,11 +43,12 @@ class Parser {
     if (pos_ == start || s_[start - 1] != ' ') return fail("the header must read ';; korevo-program 1'");
     if (pos_ < s_.size() && s_[pos_] != '\n' && s_[pos_] != '\r')
       return fail("unexpected text after the header's version");
-    if (version != kProgramFormatVersion) {
+    if (version < 1 || version > kProgramFormatVersion) {
       pos_ = start;
-      return fail("unsupported program format version " + std::to_string(version) + " (this build reads " +
+      return fail("unsupported program format version " + std::to_string(version) + " (this build reads 1 to " +
                   std::to_string(kProgramFormatVersion) + ")");
     }
+    version_ = version;
     return true;
   }
 
@@ -204,6 +205,7 @@ class Parser {
     if (op != Op::ROOT && level == 1) return fail_at(name_at, "the program must be a ROOT expression");
     const int i = add_node(at);
     if (i < 0) return false;
+    if (is_state_op(op) && !state_register(op, i)) return false;
     Type args[kMaxArity];
     int arity = 0;
     for (;;) {
@@ -218,6 +220,22 @@ class Parser {
     if (!set_sig(i, op, args, arity, name_at)) return false;
     p_.nodes[i].size = static_cast<std::uint16_t>(p_.count - i);
     type = kSignatures[p_.nodes[i].sig].ret;
+    return true;
+  }
+
+  // The register a state primitive names, right after its name.
+  bool state_register(Op op, int i) {
+    if (version_ < kProgramFormatStateVersion)
+      return fail(std::string(op_name(op)) + " needs program format " + std::to_string(kProgramFormatStateVersion) +
+                  " (the header ';; korevo-program " + std::to_string(kProgramFormatStateVersion) + "')");
+    skip_space_and_comments();
+    const std::size_t reg_at = pos_;
+    const std::string_view text = word();
+    const bool digit = text.size() == 1 && text[0] >= '0' && text[0] <= '9';
+    if (!digit || text[0] - '0' >= kStateRegisters)
+      return fail_at(reg_at, std::string(op_name(op)) + " needs a register 0 to " + std::to_string(kStateRegisters - 1) +
+                                 " first, got '" + text_excerpt(text) + "'");
+    p_.nodes[i].value = text[0] - '0';
     return true;
   }
 
@@ -269,6 +287,7 @@ class Parser {
   Program& p_;
   Error& err_;
   std::size_t pos_ = 0;
+  int version_ = kProgramFormatVersion;  // a list's expressions have no header: the newest
   std::size_t node_pos_[kMaxNodes] = {};
 };
 
@@ -291,6 +310,10 @@ void format_node(const Program& p, int i, std::string& out) {
   }
   out += '(';
   out += op_name(sig.op);
+  if (is_state_op(sig.op)) {
+    out += ' ';
+    out += std::to_string(p.nodes[i].value);
+  }
   for (int k = 0, c = i + 1; k < sig.arity; ++k, c += p.nodes[c].size) {
     out += ' ';
     format_node(p, c, out);
@@ -302,6 +325,8 @@ constexpr std::int64_t kPow10[13] = {1,         10,         100,         1000,  
                                      10000000,  100000000,  1000000000,  10000000000,  100000000000,  1000000000000};
 
 }  // namespace
+
+int program_format_version(const Program& p) { return uses_state(p) ? kProgramFormatStateVersion : 1; }
 
 bool parse_fixed(std::string_view t, Fixed& out) {
   std::size_t k = 0;
@@ -399,7 +424,7 @@ std::string format_expression(const Program& p) {
 }
 
 std::string format_program(const Program& p, std::string_view comments) {
-  std::string out = ";; korevo-program " + std::to_string(kProgramFormatVersion) + "\n";
+  std::string out = ";; korevo-program " + std::to_string(program_format_version(p)) + "\n";
   while (!comments.empty()) {
     const std::size_t nl = comments.find('\n');
     out += "; ";

@@ -75,6 +75,7 @@ bool run_eval(const config::RobotSetup& setup, const EvalRequest& req, std::FILE
       err = le;
       return false;
     }
+    interp->reset_state();  // each program's frames in order, from zero registers
     for (std::size_t k = 0; k < req.frames.size(); ++k) {
       if (!set_frame(k)) return false;
       std::fputs(format_eval_line(index, static_cast<int>(k), interp->run(*program)).c_str(), out);

@@ -20,6 +20,9 @@ struct GeneratorConfig {
   // gain of -4 is out of reach of [-1, 1]). 0: off (the paper).
   double gain_share = 0.0;
   double gain_min = 0.01, gain_max = 30.0;
+  // The state primitives (READ k, WRITE k x) on registers 0 .. state_registers
+  // - 1, drawn like any other primitive; 0 leaves them out (the paper).
+  int state_registers = 0;
 };
 
 // Appends a random subtree of type `type` to p (prefix order), at most `depth`
@@ -38,8 +41,9 @@ bool random_program(Rng& rng, const GeneratorConfig& cfg, int depth, bool full, 
 // with even odds.
 bool ramped_program(Rng& rng, const GeneratorConfig& cfg, Program& out);
 
-// A random ephemeral scalar, and a random CONV mask.
+// A random ephemeral scalar, a random CONV mask, a random state register.
 Fixed random_constant(Rng& rng, const GeneratorConfig& cfg);
 void random_mask(Rng& rng, Mask& out);
+std::int32_t random_register(Rng& rng, const GeneratorConfig& cfg);
 
 }  // namespace korevo::evolve

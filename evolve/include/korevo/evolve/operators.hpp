@@ -51,7 +51,7 @@ bool shrink_mutation(Rng& rng, const OperatorConfig& cfg, const Program& p, Prog
 // result types (ADD for SUB, MEAN for MEDIAN...). In this primitive set only
 // functions have such alternatives, so only functions are swapped.
 bool swap_mutation(Rng& rng, const OperatorConfig& cfg, const Program& p, Program& out);
-// Redraws one ephemeral constant (a scalar or a CONV mask).
+// Redraws one ephemeral constant (a scalar or a CONV mask) or a state primitive's register.
 bool ephemeral_mutation(Rng& rng, const OperatorConfig& cfg, const Program& p, Program& out);
 
 // True when p passes check_program and is within cfg's depth limit.

@@ -16,7 +16,7 @@ struct CostPlan {
   bool per_pixel;         // measured at several image sizes
 };
 
-// Every entry except the leaves (IMAGE, constants, masks), which cost nothing
+// Every entry except the leaves (IMAGE, constants, masks, READ), which cost nothing
 // by convention (docs/cost-profile.md), in entry order.
 std::vector<CostPlan> cost_plans();
 

@@ -27,6 +27,12 @@ constexpr bool is_windowed(Op op) {
          op == Op::CONV;
 }
 
+// Leaves cost nothing by convention: their parent's base includes fetching
+// them (docs/cost-profile.md). Calibration measures every other entry.
+constexpr bool is_free_leaf(Op op) {
+  return op == Op::IMAGE || op == Op::Constant || op == Op::MaskConstant || op == Op::READ;
+}
+
 struct CostEntries {
   std::uint8_t first[kSignatureCount]{};  // first entry of each signature
   int count = 0;

@@ -25,6 +25,13 @@ struct EvalResult {
   bool interrupted = false; // abandoned because the interrupt flag was set
 };
 
+// The registers of the state primitives (READ, WRITE), as the next frame
+// will read them.
+struct ProgramState {
+  Fixed reg[kStateRegisters] = {};
+  bool operator==(const ProgramState&) const = default;
+};
+
 class Interpreter {
  public:
   explicit Interpreter(const CostProfile& profile) : profile_(profile) {}
@@ -54,6 +61,15 @@ class Interpreter {
   // computed once a frame, each occurrence charged as if computed. Null, the
   // default (and on the robot): every node is computed.
   void share_subtrees(SharedSubtrees* shared) { shared_ = shared; }
+
+  // The state primitives' registers: zero at construction and after
+  // reset_state(), which every run of a program begins with (a simulated run,
+  // `korevo-robot run`, each program of an eval list). A run() that succeeds
+  // commits its writes; one that fails leaves the state as it was. HIL repeats
+  // of one frame restore the state before each repeat.
+  void reset_state() { state_ = ProgramState{}; }
+  const ProgramState& state() const { return state_; }
+  void set_state(const ProgramState& s) { state_ = s; }
 
   const CostProfile& profile() const { return profile_; }
   static constexpr std::size_t storage_bytes();
@@ -86,6 +102,8 @@ class Interpreter {
   const volatile std::sig_atomic_t* interrupt_ = nullptr;
   SharedSubtrees* shared_ = nullptr;
   bool sharing_ = false;  // shared_ in use for this run (not while tallying)
+  ProgramState state_;       // what READ gives during a run
+  ProgramState next_state_;  // what WRITE sets, committed when the run succeeds
   int image_w_ = 0, image_h_ = 0;
   Elem image_[kMaxPixels];
   Elem slots_[kMatrixSlots][kMaxPixels];

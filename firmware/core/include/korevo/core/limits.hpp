@@ -25,6 +25,9 @@ inline constexpr int kMaxMasks = 32;      // CONV mask constants of one program
 // and refuses more; the worst case we know within the depth limit, a chain of
 // matrix ADDs whose arguments are both computed, needs 15 (see tests).
 inline constexpr int kMatrixSlots = 20;
+// Scalar registers a program keeps between frames (READ, WRITE), zero at the
+// start of every run.
+inline constexpr int kStateRegisters = 4;
 inline constexpr int kMaxMaskSide = 7;    // masks are 3x3, 5x5 or 7x7
 inline constexpr int kMaxFilterPad = kMaxMaskSide / 2;
 

@@ -13,6 +13,7 @@ enum class Op : std::uint8_t {
   MAX, MIN, MEAN, MEDIAN, STDV, CONV, THRESH,
   CoGH, CoGV, MMEAN, EXTRACT,
   IMAGE, Constant, MaskConstant, ROOT,
+  READ, WRITE,  // state primitives (program format 2): registers kept between frames
   Count_
 };
 inline constexpr int kOpCount = static_cast<int>(Op::Count_);
@@ -64,6 +65,12 @@ inline constexpr Signature kSignatures[] = {
     {Op::Constant, Type::Scalar, 0, {}},
     {Op::MaskConstant, Type::Mask, 0, {}},
     {Op::ROOT, Type::Root, 2, {Type::Scalar, Type::Scalar}},
+    // The node's value is the register (0 .. kStateRegisters - 1). READ gives
+    // the register as the frame began; WRITE stores its argument for the next
+    // frame and returns it. Within a frame, the order of evaluation does not
+    // matter: reads never see the frame's own writes (the last write wins).
+    {Op::READ, Type::Scalar, 0, {}},
+    {Op::WRITE, Type::Scalar, 1, {Type::Scalar}},
 };
 inline constexpr int kSignatureCount = sizeof(kSignatures) / sizeof(kSignatures[0]);
 
@@ -73,7 +80,9 @@ inline constexpr const char* kOpNames[kOpCount] = {
     "ADD", "SUB", "MUL", "DIV", "IfThenElse",
     "MAX", "MIN", "MEAN", "MEDIAN", "STDV", "CONV", "THRESH",
     "CoGH", "CoGV", "MMEAN", "EXTRACT",
-    "IMAGE", "<constant>", "<mask>", "ROOT"};
+    "IMAGE", "<constant>", "<mask>", "ROOT", "READ", "WRITE"};
+
+constexpr bool is_state_op(Op op) { return op == Op::READ || op == Op::WRITE; }
 
 constexpr const char* op_name(Op op) { return kOpNames[static_cast<int>(op)]; }
 constexpr const char* type_name(Type t) {

@@ -57,6 +57,10 @@ int find_signature(Op op, const Type* args, int arity);
 // whatever the camera shows.
 bool reads_image(const Program& p);
 
+// True when some node of p is READ or WRITE: its outputs depend on the frames
+// before, and it needs program format 2.
+bool uses_state(const Program& p);
+
 // Index of the k-th child (k from 0) of node i.
 inline int child_index(const Program& p, int i, int k) {
   int c = i + 1;

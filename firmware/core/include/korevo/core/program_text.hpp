@@ -5,6 +5,7 @@
 //   ; generation: 12          (any number of ';' comment lines: provenance)
 //   (ROOT (CoGH (THRESH IMAGE 60)) 0.2)
 //
+// A state primitive names its register first: (READ 0), (WRITE 1 (CoGH IMAGE)).
 // Scalars are decimal numbers, converted to Q16.16 exactly (integer parsing,
 // the same on every machine); CONV masks are [..] lists of 9, 25 or 49
 // coefficients in sixteenths. docs/program-format.md has the grammar.
@@ -18,7 +19,12 @@
 
 namespace korevo {
 
-inline constexpr int kProgramFormatVersion = 1;
+// Version 2 adds the state primitives, (READ k) and (WRITE k x); a program
+// without them is written as version 1, which every build reads.
+inline constexpr int kProgramFormatVersion = 2;  // the newest this build reads
+inline constexpr int kProgramFormatStateVersion = 2;
+// The version a file holding p is written as.
+int program_format_version(const Program& p);
 inline constexpr std::size_t kMaxProgramFileBytes = 1 << 20;
 
 // A whole program file: header line, comments, one expression. `source`
