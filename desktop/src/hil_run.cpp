@@ -133,7 +133,9 @@ HilReport run_hil(hil::Connection& c, Simulation& sim, const Program& program, I
   r.robot = m.ready;
   if (c.auth()) c.auth()->set_peer_nonce(m.ready.nonce);
 
-  // The robot's own loop, with the robot as its evaluator.
+  // The robot's own loop, with the robot as its evaluator. The state
+  // primitives' registers start at zero here and, for the session, on the robot.
+  interp.reset_state();
   hal::SimulatedBoard board(sim, camera_timing(robot));
   RobotEvaluator remote(c, interp, board, o, r);
   controller::ControllerConfig cc;

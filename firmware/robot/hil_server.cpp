@@ -69,6 +69,7 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
   auto program = std::make_unique<Program>();
   Error le;
   if (!parse_expression(hello.program, *program, le, "Hello")) return refuse(c, r, "program: " + le.to_string());
+  interp.reset_state();  // the state primitives' registers live on the robot for the session
 
   std::vector<std::uint8_t> out;
   hil::Ready ready{interp.profile().cpu_hz, o.clock_resolution_ns, o.robot_text,
@@ -123,7 +124,11 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
     std::uint64_t readout = 0, evaluation = 0;
     int done = 0;
     start_frame_budget(o.frame_budget_ms);
+    // Repeats time one frame: each starts from the state the frame found, so
+    // that the session's state advances by one evaluation, as it would on the road.
+    const ProgramState before = interp.state();
     for (; done < hello.repeats && !*interrupt_flag(); ++done) {
+      interp.set_state(before);
       const std::uint64_t t0 = now_ns();
       interp.set_image(f.gray, f.width, f.height, f.width);
       const std::uint64_t t1 = now_ns();

@@ -8,7 +8,11 @@ korevo=$1 robot=$2 emulator=$3 frames_tool=$4 src=$5 work=$6
 rm -rf "$work" && mkdir -p "$work"
 "$frames_tool" "$work"
 config="$src/configs/korebot.toml"
-"$korevo" generate --count 1000 --seed 2026 --min-depth 2 --max-depth 6 --out "$work/programs.txt"
+# Half without the state primitives, half with them: the frames run in order
+# from zero registers, so a state program's outputs depend on the frames before.
+"$korevo" generate --count 500 --seed 2026 --min-depth 2 --max-depth 6 --out "$work/programs.txt"
+"$korevo" generate --count 500 --seed 2027 --min-depth 2 --max-depth 6 --state-registers 4 | grep -v '^;' >> "$work/programs.txt"
+grep -q '(WRITE ' "$work/programs.txt" || { echo "no state primitive among the programs"; exit 1; }
 images=()
 for f in "$work"/*.pgm "$work"/*.yuv; do images+=(--image "$f"); done
 "$korevo" eval --list "$work/programs.txt" "${images[@]}" --config "$config" > "$work/desktop.txt"

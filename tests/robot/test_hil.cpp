@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <set>
 #include <thread>
 
 #include "hil_server.hpp"
@@ -139,6 +140,57 @@ TEST_F(HilTest, AWholeClosedLoopRunAgreesBitForBit) {
   }
   EXPECT_TRUE(turned) << "the closed loop changed what the camera saw";
   EXPECT_EQ(r.robot.cpu_hz, setup.profile.cpu_hz);
+}
+
+// The state primitives' registers live on the robot for the session: each
+// frame advances them once, however many repeats time it.
+TEST_F(HilTest, StateAdvancesOnceAFrameWhateverTheRepeats) {
+  serve();
+  hil::Connection c = connect();
+  hello(c, "(ROOT (WRITE 0 (ADD (READ 0) 1)) (READ 0))", 3);
+  EXPECT_EQ(receive(c).type, hil::Type::Ready);
+  for (std::uint32_t k = 1; k <= 3; ++k) {
+    frame(c, k);
+    const hil::Message m = receive(c);
+    ASSERT_EQ(m.type, hil::Type::Answer);
+    EXPECT_EQ(m.answer.omega_q16, static_cast<std::int32_t>(k) * kOne) << "frame " << k;
+    EXPECT_EQ(m.answer.v_q16, static_cast<std::int32_t>(k - 1) * kOne) << "frame " << k;
+  }
+  std::vector<std::uint8_t> b;
+  hil::encode_bye(b);
+  send(c, b);
+  EXPECT_EQ(receive(c).type, hil::Type::Bye);
+  server.join();
+  EXPECT_TRUE(served.completed) << served.ended_by;
+}
+
+TEST_F(HilTest, AClosedLoopRunOfAStateProgramAgreesBitForBit) {
+  serve();
+  hil::Connection c = connect();
+  desktop::SimulationConfig sc;
+  sc.seconds = 1;
+  const desktop::Twin twin(setup.robot, desktop::WorldConfig{}, desktop::Stage::Gray, sc);
+  const desktop::Scenario sn = twin.scenario(3, 0);
+  auto camera = twin.camera(sn.world);
+  desktop::Simulation sim = twin.new_simulation(sn, *camera);
+  // A low-pass filtered steering: omega depends on every frame before.
+  Program program;
+  Error le;
+  ASSERT_TRUE(parse_expression("(ROOT (WRITE 1 (ADD (MUL (READ 1) 0.75) (MUL -0.5 (SUB (CoGH (THRESH IMAGE 90)) 0.5)))) 0.1)",
+                               program, le)) << le.to_string();
+  auto interp = std::make_unique<Interpreter>(setup.profile);
+  desktop::HilOptions o;
+  o.repeats = 2;
+  const desktop::HilReport r = desktop::run_hil(c, sim, program, *interp, o);
+  ASSERT_TRUE(r.completed) << r.error;
+  server.join();
+  ASSERT_GE(r.steps.size(), 20u);
+  std::set<std::int32_t> omegas;
+  for (const desktop::HilStep& s : r.steps) {
+    EXPECT_TRUE(s.identical) << "frame " << s.sequence;
+    omegas.insert(s.omega_q16);
+  }
+  EXPECT_GT(omegas.size(), 5u);
 }
 
 TEST_F(HilTest, AMalformedMessageMidRunIsRefusedAndTheSessionEnds) {

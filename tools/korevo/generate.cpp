@@ -15,6 +15,7 @@ void add_generate_command(CLI::App& app) {
     int count = 100;
     std::uint64_t seed = 1;
     int min_depth = 2, max_depth = 5;
+    int state_registers = 0;
     std::string out;
   };
   auto o = std::make_shared<Options>();
@@ -24,12 +25,17 @@ void add_generate_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
   cmd->add_option("--min-depth", o->min_depth, "smallest tree depth")->check(CLI::Range(2, 17))->capture_default_str();
   cmd->add_option("--max-depth", o->max_depth, "largest tree depth")->check(CLI::Range(2, 17))->capture_default_str();
+  cmd->add_option("--state-registers", o->state_registers,
+                  "draw the state primitives READ and WRITE on this many registers (0: leave them out)")
+      ->check(CLI::Range(0, kStateRegisters))
+      ->capture_default_str();
   cmd->add_option("--out", o->out, "output file (default: standard output)");
   cmd->callback([o] {
     if (o->min_depth > o->max_depth) throw CommandError("generate: --min-depth exceeds --max-depth");
     evolve::GeneratorConfig cfg;
     cfg.min_depth = o->min_depth;
     cfg.max_depth = o->max_depth;
+    cfg.state_registers = o->state_registers;
     Rng rng(o->seed);
     auto p = std::make_unique<Program>();
     std::ofstream file;
@@ -39,7 +45,7 @@ void add_generate_command(CLI::App& app) {
     }
     std::ostream& out = o->out.empty() ? std::cout : file;
     out << "; korevo program list: " << o->count << " ramped half-and-half programs, seed " << o->seed << ", depths "
-        << o->min_depth << ".." << o->max_depth << "\n";
+        << o->min_depth << ".." << o->max_depth << ", state registers " << o->state_registers << "\n";
     for (int i = 0; i < o->count; ++i) {
       if (!evolve::ramped_program(rng, cfg, *p)) throw CommandError("generate: no program fits the limits");
       out << format_expression(*p) << "\n";
