@@ -60,6 +60,7 @@ class RobotEvaluator final : public controller::FrameEvaluator {
     s.predicted_cycles = interp_.image_cycles() + e.cycles;
     const CostProfile& cost = interp_.profile();
     s.predicted_us = static_cast<double>(s.predicted_cycles) * 1e6 / cost.cpu_hz;
+    out.state = interp_.state();  // the robot's too, when the answers are identical
     s.desktop_omega_q16 = e.omega;
     s.desktop_v_q16 = e.v;
 

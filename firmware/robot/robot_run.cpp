@@ -370,6 +370,7 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
       rec.right_q16 = r.command.right;
       rec.odometry_left = odo.left;
       rec.odometry_right = odo.right;
+      for (int k = 0; k < kStateRegisters; ++k) rec.state_q16[k] = r.state.reg[k];
       telemetry.append(rec);
       ++report.steps;
       if (opt.on_step) opt.on_step(opt.context, report.steps);

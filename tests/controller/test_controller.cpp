@@ -165,6 +165,8 @@ TEST(Controller, ChargesWhatItsEvaluatorMeasured) {
 }  // namespace korevo
 
 #include "korevo/controller/telemetry.hpp"
+#include "korevo/core/program_text.hpp"
+#include <cstring>
 
 namespace korevo::controller {
 namespace {
@@ -194,6 +196,66 @@ TEST(Telemetry, RingWrapsAndReadsBackInOrder) {
   other[0] = 'X';
   EXPECT_FALSE(read_telemetry(other, h, recs, err));
   EXPECT_EQ(err.to_string(), "not a korevo telemetry file");
+}
+
+// Format 2 keeps the state registers; a format 1 file (64-byte records,
+// from before them) still reads, its registers zero.
+TEST(Telemetry, StateRegistersAreKeptAndFormatOneStillReads) {
+  std::string file(telemetry_bytes(2), '\0');
+  TelemetryRing ring(file.data(), 2, 400'000'000);
+  TelemetryRecord r{};
+  r.sequence = 7;
+  r.end_us = 5;
+  r.omega_q16 = -3;
+  r.odometry_right = 11;
+  r.state_q16[0] = kOne;
+  r.state_q16[3] = -2 * kOne;
+  ring.append(r);
+  TelemetryHeader h;
+  std::vector<TelemetryRecord> recs;
+  Error err;
+  ASSERT_TRUE(read_telemetry(file, h, recs, err)) << err.to_string();
+  ASSERT_EQ(recs.size(), 1u);
+  EXPECT_EQ(recs[0].state_q16[0], kOne);
+  EXPECT_EQ(recs[0].state_q16[3], -2 * kOne);
+
+  // The same record as format 1 wrote it: the first 64 bytes.
+  std::string v1(sizeof(TelemetryHeader) + 2 * kTelemetryRecordSizeV1, '\0');
+  TelemetryHeader h1 = h;
+  std::memcpy(h1.magic, kTelemetryMagicV1, sizeof h1.magic);
+  h1.record_size = kTelemetryRecordSizeV1;
+  std::memcpy(v1.data(), &h1, sizeof h1);
+  std::memcpy(v1.data() + sizeof h1, &r, kTelemetryRecordSizeV1);
+  ASSERT_TRUE(read_telemetry(v1, h, recs, err)) << err.to_string();
+  ASSERT_EQ(recs.size(), 1u);
+  EXPECT_EQ(recs[0].sequence, 7u);
+  EXPECT_EQ(recs[0].omega_q16, -3);
+  EXPECT_EQ(recs[0].odometry_right, 11);
+  EXPECT_EQ(recs[0].state_q16[0], 0);
+  EXPECT_EQ(recs[0].state_q16[3], 0);
+  // A format 1 header with format 2's record size is refused, and named.
+  h1.record_size = sizeof(TelemetryRecord);
+  std::memcpy(v1.data(), &h1, sizeof h1);
+  EXPECT_FALSE(read_telemetry(v1, h, recs, err));
+  EXPECT_EQ(err.message, "record size 80, expected 64 (format 1)");
+}
+
+// A controller step reports the registers its evaluation left.
+TEST(Controller, ReportsTheStateRegisters) {
+  auto interp = std::make_unique<Interpreter>(CostProfile{});
+  std::vector<std::uint8_t> gray(16 * 12, 50);
+  ASSERT_TRUE(interp->set_image(gray.data(), 16, 12, 16));
+  LocalEvaluator local(*interp);
+  Program p;
+  Error err;
+  ASSERT_TRUE(parse_expression("(ROOT (WRITE 2 (ADD (READ 2) 0.5)) 0)", p, err)) << err.to_string();
+  hal::Frame f{};
+  f.data = gray.data();
+  f.width = 16;
+  f.height = 12;
+  f.bytes_per_line = 16;
+  EXPECT_EQ(local.evaluate(p, f).state.reg[2], kOne / 2);
+  EXPECT_EQ(local.evaluate(p, f).state.reg[2], kOne);
 }
 
 // What no robot run writes is refused before any reader subtracts or

@@ -24,7 +24,13 @@ namespace {
 
 struct Series {
   double t_s, x, y, heading, omega, v, step_us, predicted_us;
+  std::int32_t state_q16[kStateRegisters];  // the state primitives' registers after the step
 };
+
+template <typename Registers>
+void copy_state(const Registers& from, std::int32_t* to) {
+  for (int k = 0; k < kStateRegisters; ++k) to[k] = from[k];
+}
 
 }  // namespace
 
@@ -78,16 +84,18 @@ void add_replay_command(CLI::App& app) {
               cost.cpu_hz + cost.motor_command_us;
       robot_series.push_back({static_cast<double>(r.start_us - recs[0].start_us) * 1e-6, x, y, heading,
                               r.omega_q16 / 65536.0, r.v_q16 / 65536.0, static_cast<double>(r.end_us - r.start_us),
-                              predicted});
+                              predicted, {}});
+      copy_state(r.state_q16, robot_series.back().state_q16);
     }
     const double span = robot_series.back().t_s;
     auto write = [&](const std::string& name, const std::vector<Series>& s) {
       std::ofstream c(o->out + "/" + name);
-      c << "t_s,x_m,y_m,heading_rad,omega,v,step_us,predicted_us\n";
-      char line[256];
+      c << "t_s,x_m,y_m,heading_rad,omega,v,step_us,predicted_us,state0,state1,state2,state3\n";
+      char line[320];
       for (const Series& p : s) {
-        std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.1f,%.1f\n", p.t_s, p.x, p.y, p.heading,
-                      p.omega, p.v, p.step_us, p.predicted_us);
+        std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.1f,%.1f,%.5f,%.5f,%.5f,%.5f\n", p.t_s, p.x,
+                      p.y, p.heading, p.omega, p.v, p.step_us, p.predicted_us, p.state_q16[0] / 65536.0,
+                      p.state_q16[1] / 65536.0, p.state_q16[2] / 65536.0, p.state_q16[3] / 65536.0);
         c << line;
       }
       if (!c) throw CommandError(o->out + "/" + name + ": cannot write");
@@ -102,6 +110,15 @@ void add_replay_command(CLI::App& app) {
     std::printf("robot: %zu steps over %.2f s; step %.0f us measured, %.0f us predicted from its cycles (mean "
                 "absolute error %.1f%%)\n",
                 recs.size(), span, measured / n, predicted / n, 100 * ape / n);
+    // The state primitives' registers (robot.csv and twin.csv have them all).
+    bool stateful = false;
+    for (const Series& p : robot_series)
+      for (const std::int32_t r : p.state_q16) stateful = stateful || r != 0;
+    if (stateful) {
+      const Series& last = robot_series.back();
+      std::printf("robot: state registers at the last step %.4f %.4f %.4f %.4f\n", last.state_q16[0] / 65536.0,
+                  last.state_q16[1] / 65536.0, last.state_q16[2] / 65536.0, last.state_q16[3] / 65536.0);
+    }
 
     bool twin = false;
     if (!o->program.empty()) {
@@ -124,7 +141,9 @@ void add_replay_command(CLI::App& app) {
         while (k + 1 < path.size() && path[k + 1].t <= static_cast<double>(s.start_us) * 1e-6) ++k;
         const desktop::TrajectoryPoint& p = path.empty() ? desktop::TrajectoryPoint{} : path[k];
         twin_series.push_back({t, p.x, p.y, p.heading, s.command.omega / 65536.0, s.command.v / 65536.0,
-                               static_cast<double>(s.end_us - s.start_us), static_cast<double>(s.end_us - s.start_us)});
+                               static_cast<double>(s.end_us - s.start_us), static_cast<double>(s.end_us - s.start_us),
+                               {}});
+        copy_state(s.state.reg, twin_series.back().state_q16);
       }
       write("twin.csv", twin_series);
       // Where they part: the first robot step whose command is far from the

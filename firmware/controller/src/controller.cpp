@@ -26,6 +26,7 @@ FrameOutputs LocalEvaluator::evaluate(const Program& program, const hal::Frame& 
   o.omega = e.omega;
   o.v = e.v;
   o.program_cycles = e.cycles;
+  o.state = interp_.state();
   return o;
 }
 
@@ -57,6 +58,7 @@ StepReport Controller::step(const Program& program) {
   if (!e.frame_ok) return stop(r, StepStatus::BadFrame);
   board_.clock.elapse(e.readout_cycles, cost.cpu_hz);
   r.program_cycles = e.program_cycles;
+  r.state = e.state;
   board_.clock.elapse(e.program_cycles + cost.loop_overhead_cycles, cost.cpu_hz);
   if (!e.ok) return stop(r, StepStatus::EvalFailed);
 

@@ -38,6 +38,7 @@ struct StepReport {
   std::int64_t end_us = 0;        // robot time after the motor command
   std::int64_t program_cycles = 0;
   DriveCommand command;           // what was sent (zero when stopped)
+  ProgramState state;             // the state registers after the evaluation
 };
 
 // A camera silent this long is a fault (the robot's loop sets its own,
@@ -56,6 +57,7 @@ struct FrameOutputs {
   Fixed omega = 0, v = 0;
   std::int64_t readout_cycles = 0;   // the frame's read-out into the interpreter
   std::int64_t program_cycles = 0;   // the evaluation
+  ProgramState state;                // the state primitives' registers after it
 };
 
 class FrameEvaluator {

@@ -3,7 +3,7 @@
 // `capacity` records behind a small header, all in one memory region (on
 // the robot, a file mapped shared, so the records reach the file even if the
 // loop crashes). Little-endian, as both the XScale and x86-64 are. The
-// desktop reads the same layout (docs/telemetry.md).
+// desktop reads the same layout (docs/robot.md, "Telemetry").
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -11,10 +11,15 @@
 #include <vector>
 
 #include "korevo/core/error.hpp"
+#include "korevo/core/limits.hpp"
 
 namespace korevo::controller {
 
-inline constexpr char kTelemetryMagic[8] = {'K', 'V', 'T', 'L', 'M', '1', 0, 0};
+// Format 2 added the state registers (80-byte records); format 1 files (64
+// bytes, no state) still read, their registers zero.
+inline constexpr char kTelemetryMagic[8] = {'K', 'V', 'T', 'L', 'M', '2', 0, 0};
+inline constexpr char kTelemetryMagicV1[8] = {'K', 'V', 'T', 'L', 'M', '1', 0, 0};
+inline constexpr std::uint32_t kTelemetryRecordSizeV1 = 64;
 
 struct TelemetryHeader {
   char magic[8];
@@ -36,8 +41,10 @@ struct TelemetryRecord {
   std::int64_t program_cycles; // the evaluation's cycles under the cost profile
   std::int32_t omega_q16, v_q16, left_q16, right_q16;  // the command sent
   std::int32_t odometry_left, odometry_right;          // position registers after the command
+  std::int32_t state_q16[4];   // the state primitives' registers after the evaluation (format 2)
 };
-static_assert(sizeof(TelemetryRecord) == 64);
+static_assert(sizeof(TelemetryRecord) == 80);
+static_assert(sizeof(TelemetryRecord::state_q16) / sizeof(std::int32_t) == kStateRegisters);
 
 inline std::size_t telemetry_bytes(std::uint32_t capacity) {
   return sizeof(TelemetryHeader) + std::size_t{capacity} * sizeof(TelemetryRecord);
@@ -81,9 +88,14 @@ inline bool read_telemetry(const std::string& bytes, TelemetryHeader& header, st
                            Error& err) {
   if (bytes.size() < sizeof(TelemetryHeader)) return failure(err, {"", 0, 0, "too short for a telemetry header"});
   std::memcpy(&header, bytes.data(), sizeof header);
-  if (std::memcmp(header.magic, kTelemetryMagic, sizeof header.magic) != 0) return failure(err, {"", 0, 0, "not a korevo telemetry file"});
-  if (header.record_size != sizeof(TelemetryRecord)) return failure(err, {"", 0, 0, "record size " + std::to_string(header.record_size) + ", expected 64"});
-  if (header.capacity == 0 || bytes.size() < telemetry_bytes(header.capacity))
+  const bool v2 = std::memcmp(header.magic, kTelemetryMagic, sizeof header.magic) == 0;
+  const bool v1 = std::memcmp(header.magic, kTelemetryMagicV1, sizeof header.magic) == 0;
+  if (!v1 && !v2) return failure(err, {"", 0, 0, "not a korevo telemetry file"});
+  const std::uint32_t record_size = v2 ? sizeof(TelemetryRecord) : kTelemetryRecordSizeV1;
+  if (header.record_size != record_size)
+    return failure(err, {"", 0, 0, "record size " + std::to_string(header.record_size) + ", expected " +
+                                       std::to_string(record_size) + " (format " + (v2 ? "2" : "1") + ")"});
+  if (header.capacity == 0 || bytes.size() < sizeof(TelemetryHeader) + std::size_t{header.capacity} * record_size)
     return failure(err, {"", 0, 0, "truncated: the header promises " + std::to_string(header.capacity) + " records"});
   if (header.cpu_hz <= 0) return failure(err, {"", 0, 0, "clock rate " + std::to_string(header.cpu_hz) + " Hz: not a robot's"});
   const std::uint64_t n = header.written < header.capacity ? header.written : header.capacity;
@@ -92,8 +104,8 @@ inline bool read_telemetry(const std::string& bytes, TelemetryHeader& header, st
   // years), each step ending after it starts.
   constexpr std::int64_t kMaxUs = std::int64_t{1} << 52;
   for (std::uint64_t k = header.written - n; k < header.written; ++k) {
-    TelemetryRecord r;
-    std::memcpy(&r, bytes.data() + sizeof(TelemetryHeader) + (k % header.capacity) * sizeof(TelemetryRecord), sizeof r);
+    TelemetryRecord r{};
+    std::memcpy(&r, bytes.data() + sizeof(TelemetryHeader) + (k % header.capacity) * record_size, record_size);
     if (r.start_us < 0 || r.start_us > kMaxUs || r.end_us < r.start_us || r.end_us > kMaxUs || r.capture_us < 0 ||
         r.capture_us > kMaxUs || r.program_cycles < 0 || r.program_cycles > kMaxUs)
       return failure(err, {"", 0, 0, "record " + std::to_string(out.size()) + ": times or cycles no robot run can have written"});
