@@ -78,7 +78,7 @@ EvalResult Interpreter::run(const Program& p, CostTally* tally) {
   // A tally counts every occurrence's work, so it sees the program as written.
   sharing_ = shared_ && !tally_;
   if (sharing_) shared_->begin(p);
-  next_state_ = state_;
+  state_written_ = false;
   const int c1 = 1, c2 = 1 + p.nodes[1].size;
   r.omega = eval(p, c1).scalar;
   r.v = eval(p, c2).scalar;
@@ -86,9 +86,9 @@ EvalResult Interpreter::run(const Program& p, CostTally* tally) {
   r.cycles = cycles_;
   r.interrupted = interrupted_;
   r.ok = !exhausted_ && !interrupted_;
-  if (r.ok)
+  if (r.ok && state_written_)
     state_ = next_state_;
-  else
+  else if (!r.ok)
     r.omega = r.v = 0;
   return r;
 }
@@ -111,14 +111,8 @@ Interpreter::Value Interpreter::eval(const Program& p, int i) {
       out.h = static_cast<std::int16_t>(image_h_);
       return out;
     case Op::READ:
-      charge(cost_entry(n.sig), 0);
-      out.scalar = state_.reg[n.value];
-      return out;
     case Op::WRITE:
-      out.scalar = eval(p, i + 1).scalar;
-      charge(cost_entry(n.sig), 0);
-      next_state_.reg[n.value] = out.scalar;
-      return out;
+      return eval_state_op(p, i);
     case Op::IfThenElse: {
       const int c0 = i + 1, c1 = c0 + p.nodes[c0].size;
       const int c2 = c1 + p.nodes[c1].size, c3 = c2 + p.nodes[c2].size;
@@ -156,6 +150,23 @@ Interpreter::Value Interpreter::eval(const Program& p, int i) {
     return out;
   }
   return eval_matrix_op(p, i, sig);
+}
+
+// Out of eval's line, so that programs without state pay nothing for it in
+// eval's own frame.
+Interpreter::Value Interpreter::eval_state_op(const Program& p, int i) {
+  const Node& n = p.nodes[i];
+  Value out;
+  if (kSignatures[n.sig].op == Op::READ) {
+    out.scalar = state_.reg[n.value];
+  } else {
+    out.scalar = eval(p, i + 1).scalar;
+    if (!state_written_) next_state_ = state_;  // the first write of the frame
+    state_written_ = true;
+    next_state_.reg[n.value] = out.scalar;
+  }
+  charge(cost_entry(n.sig), 0);
+  return out;
 }
 
 Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Signature& sig) {

@@ -85,6 +85,7 @@ class Interpreter {
 
   Value eval(const Program& p, int i);
   Value eval_matrix_op(const Program& p, int i, const Signature& sig);
+  [[gnu::noinline]] Value eval_state_op(const Program& p, int i);
   Elem* acquire(std::int8_t& slot);
   void charge(int entry, std::int64_t pixels) {
     cycles_ += profile_.op[entry].cycles(pixels);
@@ -102,12 +103,14 @@ class Interpreter {
   const volatile std::sig_atomic_t* interrupt_ = nullptr;
   SharedSubtrees* shared_ = nullptr;
   bool sharing_ = false;  // shared_ in use for this run (not while tallying)
-  ProgramState state_;       // what READ gives during a run
-  ProgramState next_state_;  // what WRITE sets, committed when the run succeeds
   int image_w_ = 0, image_h_ = 0;
   Elem image_[kMaxPixels];
   Elem slots_[kMatrixSlots][kMaxPixels];
   kernels::FilterScratch scratch_;
+  // After the buffers, so that the hot members keep their offsets.
+  ProgramState state_;       // what READ gives during a run
+  ProgramState next_state_;  // what WRITE sets, committed when the run succeeds
+  bool state_written_ = false;  // next_state_ holds this run's writes
 };
 
 constexpr std::size_t Interpreter::storage_bytes() { return sizeof(Interpreter); }
