@@ -85,19 +85,24 @@ struct HilTest : ::testing::Test {
       robot::run_hil_server(listener, *interp, o, sessions, stderr);
     });
   }
-  // A closed-loop run of the reference controller for `seconds` of robot time.
-  desktop::HilReport closed_loop(hil::Connection& c, double seconds = 1) {
+  // A closed-loop run of `program` (default: the reference controller) for
+  // `seconds` of robot time.
+  desktop::HilReport closed_loop(hil::Connection& c, double seconds = 1, const Program* program = nullptr,
+                                 const desktop::HilOptions& o = {}) {
     desktop::SimulationConfig sc;
     sc.seconds = seconds;
     const desktop::Twin twin(setup.robot, desktop::WorldConfig{}, desktop::Stage::Gray, sc);
     const desktop::Scenario sn = twin.scenario(3, 0);
     auto camera = twin.camera(sn.world);
     desktop::Simulation sim = twin.new_simulation(sn, *camera);
-    Program program;
+    Program reference;
     Error le;
-    EXPECT_TRUE(load_program_file(std::string(KOREVO_SOURCE_DIR "/examples/reference-line-follower.kvp"), program, le));
+    if (!program) {
+      EXPECT_TRUE(load_program_file(std::string(KOREVO_SOURCE_DIR "/examples/reference-line-follower.kvp"), reference, le));
+      program = &reference;
+    }
     auto interp = std::make_unique<Interpreter>(setup.profile);
-    return desktop::run_hil(c, sim, program, *interp, {});
+    return desktop::run_hil(c, sim, *program, *interp, o);
   }
   static hil::SharedKey key_of(std::uint8_t fill) {
     hil::SharedKey k;
@@ -115,17 +120,7 @@ struct HilTest : ::testing::Test {
 TEST_F(HilTest, AWholeClosedLoopRunAgreesBitForBit) {
   serve();
   hil::Connection c = connect();
-  desktop::SimulationConfig sc;
-  sc.seconds = 2;
-  const desktop::Twin twin(setup.robot, desktop::WorldConfig{}, desktop::Stage::Gray, sc);
-  const desktop::Scenario sn = twin.scenario(3, 0);
-  auto camera = twin.camera(sn.world);
-  desktop::Simulation sim = twin.new_simulation(sn, *camera);
-  Program program;
-  Error le;
-  ASSERT_TRUE(load_program_file(std::string(KOREVO_SOURCE_DIR "/examples/reference-line-follower.kvp"), program, le));
-  auto interp = std::make_unique<Interpreter>(setup.profile);
-  const desktop::HilReport r = desktop::run_hil(c, sim, program, *interp, {});
+  const desktop::HilReport r = closed_loop(c, 2);
   ASSERT_TRUE(r.completed) << r.error;
   server.join();
   EXPECT_TRUE(served.completed) << served.ended_by;
@@ -167,21 +162,14 @@ TEST_F(HilTest, StateAdvancesOnceAFrameWhateverTheRepeats) {
 TEST_F(HilTest, AClosedLoopRunOfAStateProgramAgreesBitForBit) {
   serve();
   hil::Connection c = connect();
-  desktop::SimulationConfig sc;
-  sc.seconds = 1;
-  const desktop::Twin twin(setup.robot, desktop::WorldConfig{}, desktop::Stage::Gray, sc);
-  const desktop::Scenario sn = twin.scenario(3, 0);
-  auto camera = twin.camera(sn.world);
-  desktop::Simulation sim = twin.new_simulation(sn, *camera);
   // A low-pass filtered steering: omega depends on every frame before.
   Program program;
   Error le;
   ASSERT_TRUE(parse_expression("(ROOT (WRITE 1 (ADD (MUL (READ 1) 0.75) (MUL -0.5 (SUB (CoGH (THRESH IMAGE 90)) 0.5)))) 0.1)",
                                program, le)) << le.to_string();
-  auto interp = std::make_unique<Interpreter>(setup.profile);
   desktop::HilOptions o;
   o.repeats = 2;
-  const desktop::HilReport r = desktop::run_hil(c, sim, program, *interp, o);
+  const desktop::HilReport r = closed_loop(c, 1, &program, o);
   ASSERT_TRUE(r.completed) << r.error;
   server.join();
   ASSERT_GE(r.steps.size(), 20u);
