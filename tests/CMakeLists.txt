@@ -183,6 +183,12 @@ if(KOREVO_XSCALE_BUILD_DIR AND EXISTS ${KOREVO_XSCALE_BUILD_DIR}/firmware/korevo
                    ${KOREVO_XSCALE_BUILD_DIR}/firmware/korevo-robot "${KOREVO_QEMU_ARM} -cpu pxa255"
                    $<TARGET_FILE:korevo-test-telemetry> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/calibration-arm)
   set_tests_properties(calibration_hil_arm PROPERTIES TIMEOUT 900)
+  # The committed cost profile follows the committed ARM code: the robot time
+  # of every simulated run comes from it (scripts/estimate-profile.sh).
+  add_test(NAME profile_matches_arm_code
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/profile_check.sh $<TARGET_FILE:korevo-estimate-profile>
+                   ${KOREVO_XSCALE_BUILD_DIR}/tools/korevo-cost-harness ${KOREVO_QEMU_ARM} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/profile-check)
   add_test(NAME deploy_local_then_run_under_qemu
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/deploy.sh ${PROJECT_SOURCE_DIR} ${KOREVO_XSCALE_BUILD_DIR}
                    "${KOREVO_QEMU_ARM} -cpu pxa255" ${CMAKE_CURRENT_BINARY_DIR}/deploy)

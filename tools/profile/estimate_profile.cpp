@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -200,24 +201,74 @@ Fit measure(Runner& r, const std::string& with, const std::string& without, bool
 }  // namespace
 }  // namespace korevo::profile
 
+namespace korevo::profile {
+namespace {
+
+// --check: the committed profile against what the code executes, entry by
+// entry. The estimate is deterministic (instruction counts), so a difference
+// beyond rounding and the fit's residual means the code changed and the
+// profile was not re-estimated.
+bool agrees(const CostTerm& committed, const Fit& f, const char* name) {
+  const double base_tol = std::max(8.0, 0.02 * f.base);
+  const double pp_tol = std::max(0.05, (0.02 + f.residual) * f.per_pixel);
+  const double pp = committed.per_pixel_q8 / 256.0;
+  if (std::abs(committed.base - f.base) <= base_tol && std::abs(pp - f.per_pixel) <= pp_tol) return true;
+  std::fprintf(stderr, "%s: the profile says base %d, per_pixel %.2f; the code executes base %.0f, per_pixel %.2f\n",
+               name, committed.base, pp, f.base, f.per_pixel);
+  return false;
+}
+
+}  // namespace
+}  // namespace korevo::profile
+
 int main(int argc, char** argv) {
   using namespace korevo;
   using namespace korevo::profile;
-  CLI::App app{"Estimate the PXA255 cost profile from instructions executed under qemu-arm -cpu pxa255"};
-  std::string harness, qemu = "qemu-arm", out, report;
+  CLI::App app{"Estimate the PXA255 cost profile from instructions executed under qemu-arm -cpu pxa255, or check "
+               "a committed profile against the code"};
+  std::string harness, qemu = "qemu-arm", out, report, check;
+  std::vector<std::string> entries;
   app.add_option("--harness", harness, "korevo-cost-harness of the XScale build")->required();
   app.add_option("--qemu", qemu, "user-mode emulator")->capture_default_str();
-  app.add_option("--out", out, "profile to write (TOML)")->required();
+  auto* out_opt = app.add_option("--out", out, "profile to write (TOML)");
   app.add_option("--report", report, "Markdown table of instructions and cycles per entry");
+  app.add_option("--check", check,
+                 "instead of writing a profile, compare this one with the code's estimate (exit 1, naming each "
+                 "entry that differs by more than 2% or 8 cycles beyond the fit's residual)")
+      ->excludes(out_opt);
+  app.add_option("--entries", entries, "with --check: only these entries (names as in the profile: ROOT ADD.SM ...)")
+      ->delimiter(',');
   CLI11_PARSE(app, argc, argv);
+  if (out.empty() == check.empty()) {
+    std::fprintf(stderr, "korevo-estimate-profile: give --out (estimate) or --check (compare)\n");
+    return 2;
+  }
 
   try {
     Runner r{qemu, harness};
     CostProfile p{};
+    CostProfile committed{};
+    if (!check.empty()) {
+      config::ProfileInfo info;
+      Error err;
+      if (!config::load_profile(check, committed, info, err)) throw std::runtime_error(err.to_string());
+    }
+    const std::set<std::string> selected(entries.begin(), entries.end());
+    std::set<std::string> unmeasured = selected;
+    int checked = 0, differing = 0;
     std::ostringstream table;
     table << "| entry | base cycles | cycles / pixel | instructions / pixel | fit residual |\n|---|---|---|---|---|\n";
     for (const calibration::CostPlan& plan : calibration::cost_plans()) {
+      char entry_name[24];
+      cost_entry_name(plan.entry, entry_name);
+      if (!check.empty() && !selected.empty() && !selected.count(entry_name)) continue;
+      unmeasured.erase(entry_name);
       const Fit f = measure(r, plan.with, plan.without, plan.per_pixel);
+      if (!check.empty()) {
+        ++checked;
+        differing += agrees(committed.op[plan.entry], f, entry_name) ? 0 : 1;
+        continue;
+      }
       p.op[plan.entry].base = static_cast<std::int32_t>(std::lround(f.base));
       p.op[plan.entry].per_pixel_q8 = static_cast<std::int32_t>(std::lround(f.per_pixel * 256));
       char name[24];
@@ -227,6 +278,17 @@ int main(int argc, char** argv) {
                     f.insn_per_pixel, 100 * f.residual);
       table << row;
       std::fprintf(stderr, "%s", row);
+    }
+    if (!check.empty()) {
+      if (!selected.empty())
+        for (const std::string& unknown : unmeasured) throw std::runtime_error("no measured cost entry " + unknown);
+      if (differing > 0) {
+        std::fprintf(stderr, "%s disagrees with the code in %d of %d entries: re-run scripts/estimate-profile.sh\n",
+                     check.c_str(), differing, checked);
+        return 1;
+      }
+      std::printf("%s agrees with the code in the %d entries checked (%d qemu runs)\n", check.c_str(), checked, r.runs);
+      return 0;
     }
     // The frame read-out: set_image, per pixel.
     std::vector<double> px, cyc;
