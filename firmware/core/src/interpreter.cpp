@@ -152,8 +152,7 @@ Interpreter::Value Interpreter::eval(const Program& p, int i) {
   return eval_matrix_op(p, i, sig);
 }
 
-// Out of eval's line, so that programs without state pay nothing for it in
-// eval's own frame.
+// Out of eval's line: eval is the hot path, the state primitives are rare.
 Interpreter::Value Interpreter::eval_state_op(const Program& p, int i) {
   const Node& n = p.nodes[i];
   Value out;

@@ -107,7 +107,7 @@ class Interpreter {
   Elem image_[kMaxPixels];
   Elem slots_[kMatrixSlots][kMaxPixels];
   kernels::FilterScratch scratch_;
-  // After the buffers, so that the hot members keep their offsets.
+  // The state primitives' registers (touched a few times a frame at most).
   ProgramState state_;       // what READ gives during a run
   ProgramState next_state_;  // what WRITE sets, committed when the run succeeds
   bool state_written_ = false;  // next_state_ holds this run's writes
