@@ -8,6 +8,7 @@
 
 #include "korevo/config/config.hpp"
 #include "korevo/config/toml_table.hpp"
+#include "korevo/core/program.hpp"
 
 namespace korevo::config {
 namespace {
@@ -64,6 +65,33 @@ TEST(Config, ProfilesRoundTripThroughTheirText) {
     EXPECT_EQ(again.op[e].per_pixel_q8, s.profile.op[e].per_pixel_q8);
   }
   EXPECT_EQ(info.description, s.profile_info.description);
+}
+
+// Profiles written before the state primitives have no READ or WRITE: they
+// still load, READ costing what a constant does and WRITE what a scalar ADD
+// does (docs/cost-profile.md).
+TEST(Config, ProfilesWithoutTheStateEntriesLoadWithTheStatedDefaults) {
+  RobotSetup s;
+  Error err;
+  ASSERT_TRUE(load_setup(kRoot + "/configs/korebot.toml", "", s, err)) << err.to_string();
+  const int read = cost_entry(first_signature(Op::READ)), write = cost_entry(first_signature(Op::WRITE));
+  const int constant = cost_entry(first_signature(Op::Constant));
+  const Type scalars[2] = {Type::Scalar, Type::Scalar};
+  const int add = cost_entry(find_signature(Op::ADD, scalars, 2));
+  s.profile.op[constant] = {7, 0};
+  ASSERT_NE(s.profile.op[write].base, s.profile.op[add].base);
+  std::string text = format_profile(s.profile, s.profile_info);
+  for (const char* key : {"\"READ\"", "\"WRITE\""}) {
+    const std::size_t at = text.find(key);
+    ASSERT_NE(at, std::string::npos) << key;
+    text.erase(at, text.find('\n', at) - at + 1);
+  }
+  CostProfile p;
+  ProfileInfo info;
+  ASSERT_TRUE(load_profile(write_temp("before-state.toml", text), p, info, err)) << err.to_string();
+  EXPECT_EQ(p.op[read].base, 7);
+  EXPECT_EQ(p.op[write].base, s.profile.op[add].base);
+  EXPECT_EQ(p.op[write].per_pixel_q8, s.profile.op[add].per_pixel_q8);
 }
 
 std::string robot_text(const std::string& drive_extra, const std::string& tail = "") {
