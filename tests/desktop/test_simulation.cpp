@@ -3,6 +3,7 @@
 // hand-made paths, the food variant and the noise envelope.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "korevo/core/yuv420.hpp"
@@ -267,6 +268,36 @@ TEST(Noise, CameraNoiseIsPerFrameAndBounded) {
   double sum2 = 0;
   for (int i = 0; i < 160 * 120; ++i) sum2 += (f0[i] - 128.0) * (f0[i] - 128.0);
   EXPECT_NEAR(std::sqrt(sum2 / (160 * 120)), view.camera_noise_sd, 0.3);
+}
+
+// The definition the vectorised loop must keep, pixel by pixel, as it was
+// first written: four pixels a draw, two bytes a pixel.
+void camera_noise_by_definition(std::uint8_t* luma, int pixels, int scale_q8, Rng& rng) {
+  for (int i = 0; i < pixels; i += 4) {
+    std::uint64_t bits = rng.next();
+    for (int j = 0; j < 4 && i + j < pixels; ++j, bits >>= 16) {
+      const int tri = static_cast<int>(bits & 0xFF) + static_cast<int>((bits >> 8) & 0xFF) - 255;
+      const int y = luma[i + j] + ((tri * scale_q8 + (tri >= 0 ? 128 : -128)) / 256);
+      luma[i + j] = static_cast<std::uint8_t>(std::clamp(y, 16, 235));
+    }
+  }
+}
+
+TEST(Noise, CameraNoiseKeepsItsDefinitionBitForBit) {
+  // Pixel counts that end inside a draw and inside a block; scales from
+  // none to one that saturates most pixels; every input level.
+  for (const int pixels : {1, 3, 255, 257, 1023, 160 * 120, 80 * 60 + 2}) {
+    for (const int scale_q8 : {0, 1, 5, 127, 128, 300, 4000}) {
+      std::vector<std::uint8_t> a(static_cast<std::size_t>(pixels));
+      for (int i = 0; i < pixels; ++i) a[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(i * 37);
+      std::vector<std::uint8_t> b = a;
+      Rng ra(static_cast<std::uint64_t>(pixels * 31 + scale_q8)), rb = ra;
+      add_camera_noise(a.data(), pixels, scale_q8, ra);
+      camera_noise_by_definition(b.data(), pixels, scale_q8, rb);
+      ASSERT_EQ(a, b) << pixels << " pixels, scale " << scale_q8;
+      EXPECT_EQ(ra.next(), rb.next()) << "the same number of draws";
+    }
+  }
 }
 
 }  // namespace
