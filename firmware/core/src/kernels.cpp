@@ -13,6 +13,10 @@
 #include "korevo/core/median_network.hpp"
 #include "korevo/core/primitives.hpp"
 
+#if defined(__ARM_FEATURE_DSP)
+#include <arm_acle.h>  // the compiler's own: ARMv5TE's 16 x 16 multiply-accumulate
+#endif
+
 // On x86-64 the hot kernels are compiled twice from this same source, for
 // AVX2 and for the baseline, and the loader picks one at start-up (an ifunc).
 // Everywhere else (the XScale) they are compiled once.
@@ -25,6 +29,15 @@
 
 namespace korevo::kernels {
 namespace {
+
+// Some kernels take one route where loops vectorise (the host) and another
+// on a core without a vector unit (the XScale): the same integers, each held
+// to the definition by the reference tests on its own target.
+#if defined(__SSE2__) || defined(__ARM_NEON) || defined(__AVX2__)
+inline constexpr bool kVectorUnit = true;
+#else
+inline constexpr bool kVectorUnit = false;
+#endif
 
 // Copies src into dst with a border of `pad` replicated pixels on every side.
 KOREVO_INLINE void pad_replicate(const Elem* src, int w, int h, int pad, Elem* dst) {
@@ -307,12 +320,12 @@ struct Median {
   }
 };
 
-// CONV: out = floor(sum / 16 + 1/2), saturated. 3x3 and 5x5 accumulate each
-// pixel in a register; 7x7 (49 terms, too many to unroll) accumulates whole
-// rows term by term, which vectorises for any size.
+// CONV: out = floor(sum / 16 + 1/2), saturated. With a vector unit, 3x3
+// and 5x5 accumulate each pixel in a register; 7x7 (49 terms, too many to
+// unroll) accumulates whole rows term by term, which vectorises for any size.
 template <int K>
-KOREVO_INLINE void convolve_k(const Elem* padded, int w, int h, const std::int8_t* coef, Elem* out,
-                              std::int32_t* acc) {
+KOREVO_INLINE void convolve_vector(const Elem* padded, int w, int h, const std::int8_t* coef, Elem* out,
+                                   std::int32_t* acc) {
   std::int32_t c[K * K];
   for (int i = 0; i < K * K; ++i) c[i] = coef[i];
   const int pw = w + K - 1;
@@ -338,6 +351,76 @@ KOREVO_INLINE void convolve_k(const Elem* padded, int w, int h, const std::int8_
   }
 }
 
+// acc + a * b on 16-bit operands: SMLABB where the core has it (one
+// instruction, one cycle on the XScale, against MLA's two), which gcc does
+// not always pick by itself.
+KOREVO_INLINE std::int32_t mac16(std::int32_t acc, std::int16_t a, std::int16_t b) {
+#if defined(__ARM_FEATURE_DSP)
+  return __smlabb(a, b, acc);
+#else
+  return acc + a * b;
+#endif
+}
+
+// Without a vector unit: four output pixels at a time in registers, so that
+// each pixel of a row and each coefficient is loaded once for the four, and
+// every product is a 16 x 16 multiply-accumulate. 49 products of int16 by
+// int8 stay within 32 bits.
+template <int K>
+KOREVO_INLINE void convolve_scalar(const Elem* padded, int w, int h, const std::int8_t* coef, Elem* out) {
+  std::int16_t c[K * K];
+  for (int i = 0; i < K * K; ++i) c[i] = coef[i];
+  const int pw = w + K - 1;
+  for (int y = 0; y < h; ++y) {
+    Elem* o = out + y * w;
+    const Elem* top = padded + y * pw;
+    int x = 0;
+    for (; x + 4 <= w; x += 4) {
+      std::int32_t a0 = 8, a1 = 8, a2 = 8, a3 = 8;
+      for (int dy = 0; dy < K; ++dy) {
+        const Elem* r = top + dy * pw + x;
+        const std::int16_t* k = c + dy * K;
+        Elem p0 = r[0], p1 = r[1], p2 = r[2];
+#pragma GCC unroll 7
+        for (int dx = 0; dx < K; ++dx) {
+          const Elem p3 = r[dx + 3];
+          const std::int16_t kk = k[dx];
+          a0 = mac16(a0, kk, p0);
+          a1 = mac16(a1, kk, p1);
+          a2 = mac16(a2, kk, p2);
+          a3 = mac16(a3, kk, p3);
+          p0 = p1;
+          p1 = p2;
+          p2 = p3;
+        }
+      }
+      o[x] = sat_elem(a0 >> kMaskCoefShift);
+      o[x + 1] = sat_elem(a1 >> kMaskCoefShift);
+      o[x + 2] = sat_elem(a2 >> kMaskCoefShift);
+      o[x + 3] = sat_elem(a3 >> kMaskCoefShift);
+    }
+    for (; x < w; ++x) {
+      std::int32_t a = 8;
+      for (int dy = 0; dy < K; ++dy) {
+        const Elem* r = top + dy * pw + x;
+        const std::int16_t* k = c + dy * K;
+#pragma GCC unroll 7
+        for (int dx = 0; dx < K; ++dx) a = mac16(a, k[dx], r[dx]);
+      }
+      o[x] = sat_elem(a >> kMaskCoefShift);
+    }
+  }
+}
+
+template <int K>
+KOREVO_INLINE void convolve_k(const Elem* padded, int w, int h, const std::int8_t* coef, Elem* out,
+                              std::int32_t* acc) {
+  if constexpr (kVectorUnit)
+    convolve_vector<K>(padded, w, h, coef, out, acc);
+  else
+    convolve_scalar<K>(padded, w, h, coef, out);
+}
+
 template <int K>
 KOREVO_INLINE void filter_k(Filter f, const Elem* src, int w, int h, Elem* out, FilterScratch& s) {
   pad_replicate(src, w, h, K / 2, s.padded);
@@ -359,12 +442,7 @@ KOREVO_INLINE std::int64_t round_q16(std::int64_t p) {
 // the overflow from the signs), which vectorises to twice as many lanes as the
 // widening form. Equal to sat_elem(a + b) and sat_elem(a - b); a core without
 // a vector unit (the XScale) is faster with those, so the choice is the
-// target's (same results, tested on both).
-#if defined(__SSE2__) || defined(__ARM_NEON) || defined(__AVX2__)
-inline constexpr bool kVectorUnit = true;
-#else
-inline constexpr bool kVectorUnit = false;
-#endif
+// target's (same results, tested on both; kVectorUnit above).
 KOREVO_INLINE Elem sat_add16(Elem a, Elem b) {
   const std::uint16_t ua = static_cast<std::uint16_t>(a), ub = static_cast<std::uint16_t>(b);
   const std::uint16_t r = static_cast<std::uint16_t>(ua + ub);
