@@ -94,6 +94,33 @@ TEST(Config, ProfilesWithoutTheStateEntriesLoadWithTheStatedDefaults) {
   EXPECT_EQ(p.op[write].per_pixel_q8, s.profile.op[add].per_pixel_q8);
 }
 
+TEST(Config, ProfilesWithoutTheWideMedianEntriesChargeTheirNetworkForBoth) {
+  RobotSetup s;
+  Error err;
+  ASSERT_TRUE(load_setup(kRoot + "/configs/korebot.toml", "", s, err)) << err.to_string();
+  const int median = first_signature(Op::MEDIAN);
+  std::string text = format_profile(s.profile, s.profile_info);
+  for (const char* key : {"\"MEDIAN.5.wide\"", "\"MEDIAN.7.wide\""}) {
+    const std::size_t at = text.find(key);
+    ASSERT_NE(at, std::string::npos) << key;
+    text.erase(at, text.find('\n', at) - at + 1);
+  }
+  CostProfile p;
+  ProfileInfo info;
+  ASSERT_TRUE(load_profile(write_temp("before-histogram.toml", text), p, info, err)) << err.to_string();
+  for (int side : {5, 7}) {
+    EXPECT_NE(s.profile.op[cost_entry(median, side, true)].base, s.profile.op[cost_entry(median, side)].base);
+    EXPECT_EQ(p.op[cost_entry(median, side, true)].base, p.op[cost_entry(median, side)].base) << side;
+    EXPECT_EQ(p.op[cost_entry(median, side, true)].per_pixel_q8, p.op[cost_entry(median, side)].per_pixel_q8);
+  }
+  // Any other entry missing is still an error.
+  const std::size_t at = text.find("\"MEDIAN.5\"");
+  ASSERT_NE(at, std::string::npos);
+  text.erase(at, text.find('\n', at) - at + 1);
+  EXPECT_FALSE(load_profile(write_temp("no-median5.toml", text), p, info, err));
+  EXPECT_NE(err.to_string().find("MEDIAN.5"), std::string::npos) << err.to_string();
+}
+
 std::string robot_text(const std::string& drive_extra, const std::string& tail = "") {
   return "format = \"korevo-robot 1\"\n[drive]\nwheelbase_m = 0.1\nmax_wheel_speed_mps = 0.3\n"
          "max_forward_speed_mps = 0.3\nmax_angular_speed_radps = 5\n" +

@@ -321,5 +321,35 @@ TEST(Interpreter, TheCostTallyAccountsForEveryCycle) {
   EXPECT_EQ(t.calls[cost_entry(first_signature(Op::Constant))], 2);
 }
 
+// MEDIAN 5x5 and 7x7 are charged the entry of the kernel the robot runs on
+// their input: the histogram's when its values span at most 256, the
+// network's otherwise (a camera image times 4 spans more).
+TEST(Interpreter, AMedianOfAWideInputIsChargedTheWideEntry) {
+  auto interp = std::make_unique<Interpreter>(test::counting_profile());
+  test::TestRng rng(3);
+  const std::vector<std::uint8_t> img = test::line_image(rng, 40, 30);
+  ASSERT_TRUE(interp->set_image(img.data(), 40, 30, 40));
+  const int median = first_signature(Op::MEDIAN);
+  CostTally t;
+  for (const auto& [side, arg] : {std::pair{5, "0.4"}, std::pair{7, "0.9"}}) {
+    const std::string narrow = std::string("(ROOT (MMEAN (MEDIAN IMAGE ") + arg + ")) 0)";
+    const std::string wide = std::string("(ROOT (MMEAN (MEDIAN (MUL IMAGE 4) ") + arg + ")) 0)";
+    ASSERT_TRUE(interp->run(*program(narrow), &t).ok);
+    EXPECT_EQ(t.calls[cost_entry(median, side)], 1) << narrow;
+    EXPECT_EQ(t.calls[cost_entry(median, side, true)], 0) << narrow;
+    ASSERT_TRUE(interp->run(*program(wide), &t).ok);
+    EXPECT_EQ(t.calls[cost_entry(median, side)], 0) << wide;
+    EXPECT_EQ(t.calls[cost_entry(median, side, true)], 1) << wide;
+    EXPECT_NE(cost_entry(median, side), cost_entry(median, side, true));
+  }
+  // 3x3 has one kernel, hence one entry.
+  EXPECT_EQ(cost_entry(median, 3, true), cost_entry(median, 3));
+  char name[24];
+  cost_entry_name(cost_entry(median, 7, true), name);
+  EXPECT_STREQ(name, "MEDIAN.7.wide");
+  cost_entry_name(cost_entry(median, 7), name);
+  EXPECT_STREQ(name, "MEDIAN.7");
+}
+
 }  // namespace
 }  // namespace korevo

@@ -68,7 +68,31 @@ struct Case {
 const Case kCases[] = {{1, 1, 0, 255},    {2, 3, 0, 255},       {7, 1, -50, 50},       {1, 9, 0, 255},
                        {13, 9, 0, 255},   {13, 9, -32768, 32767}, {40, 30, -32768, 32767}, {160, 120, 0, 255},
                        // STDV's bounds: |x| <= 255 (9-bit roots), up to 32768 / 49 (16-bit), 0/1 edges
-                       {30, 20, -255, 255}, {30, 20, -668, 668}, {30, 20, 0, 1}};
+                       {30, 20, -255, 255}, {30, 20, -668, 668}, {30, 20, 0, 1},
+                       // MEDIAN's routes: spans of exactly 256 values (a histogram on the robot) anywhere
+                       // in the range, and one more (a network)
+                       {21, 17, -300, -45}, {19, 23, 32512, 32767}, {25, 15, -32768, -32513}, {23, 11, 10, 266}};
+
+// A random matrix that holds both ends of its range, so that a span is
+// exactly the case's.
+Matrix spanning(TestRng& rng, const Case& c) {
+  Matrix m = test::random_matrix(rng, c.w, c.h, c.lo, c.hi);
+  m.v.front() = static_cast<Elem>(c.lo);
+  m.v.back() = static_cast<Elem>(c.hi);
+  return m;
+}
+
+// A THRESH output: 0 and 255 in blobs, where the median jumps across the
+// whole histogram.
+Matrix binary_blobs(TestRng& rng, int w, int h) {
+  Matrix m = test::random_matrix(rng, w, h, 0, 0);
+  const int cx = rng.range(0, w), cy = rng.range(0, h), r = rng.range(2, 9);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      m.v[static_cast<std::size_t>(y * w + x)] =
+          (x - cx) * (x - cx) + (y - cy) * (y - cy) < r * r || (x / 5 + y / 7) % 3 == 0 ? 255 : 0;
+  return m;
+}
 
 TEST(KernelsReference, FiltersMatchTheirDefinitions) {
   auto scratch = std::make_unique<kernels::FilterScratch>();
@@ -76,7 +100,7 @@ TEST(KernelsReference, FiltersMatchTheirDefinitions) {
   const kernels::Filter filters[] = {kernels::Filter::Max, kernels::Filter::Min, kernels::Filter::Mean,
                                      kernels::Filter::Median, kernels::Filter::Stdv};
   for (const Case& c : kCases) {
-    const Matrix m = test::random_matrix(rng, c.w, c.h, c.lo, c.hi);
+    const Matrix m = spanning(rng, c);
     std::vector<Elem> out(m.v.size());
     for (kernels::Filter f : filters)
       for (int k : {3, 5, 7}) {
@@ -88,6 +112,35 @@ TEST(KernelsReference, FiltersMatchTheirDefinitions) {
               ADD_FAILURE() << "filter " << static_cast<int>(f) << " k=" << k << " " << m.w << "x" << m.h << " at (" << x
                             << "," << y << "): " << out[y * m.w + x] << " vs " << reference(f, m, x, y, k);
       }
+  }
+}
+
+TEST(KernelsReference, MedianReportsTheRouteTheRobotRunsAndIsExactOnBinaryImages) {
+  auto scratch = std::make_unique<kernels::FilterScratch>();
+  TestRng rng(13);
+  for (const Case& c : kCases) {
+    const Matrix m = spanning(rng, c);
+    const kernels::FilterRoute wide_if_5_or_7 =
+        c.hi - c.lo <= 255 ? kernels::FilterRoute::Narrow : kernels::FilterRoute::Wide;
+    std::vector<Elem> out(m.v.size());
+    for (int k : {3, 5, 7}) {
+      EXPECT_EQ(kernels::filter(kernels::Filter::Median, m.v.data(), m.w, m.h, k, out.data(), *scratch),
+                k == 3 ? kernels::FilterRoute::Narrow : wide_if_5_or_7)
+          << m.w << "x" << m.h << " in [" << c.lo << ", " << c.hi << "]";
+      EXPECT_EQ(kernels::filter(kernels::Filter::Mean, m.v.data(), m.w, m.h, k, out.data(), *scratch),
+                kernels::FilterRoute::Narrow);
+    }
+  }
+  for (int trial = 0; trial < 20; ++trial) {
+    const Matrix m = binary_blobs(rng, rng.range(1, 60), rng.range(1, 40));
+    std::vector<Elem> out(m.v.size());
+    for (int k : {3, 5, 7}) {
+      kernels::filter(kernels::Filter::Median, m.v.data(), m.w, m.h, k, out.data(), *scratch);
+      for (int y = 0; y < m.h; ++y)
+        for (int x = 0; x < m.w; ++x)
+          ASSERT_EQ(out[y * m.w + x], reference(kernels::Filter::Median, m, x, y, k))
+              << "k=" << k << " " << m.w << "x" << m.h << " at " << x << "," << y;
+    }
   }
 }
 

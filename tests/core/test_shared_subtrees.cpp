@@ -65,6 +65,12 @@ TEST(SharedSubtrees, ARepeatedFilterIsComputedOnceAndChargedTwice) {
   EXPECT_EQ(reuses_a_frame(t, "(ROOT (CoGH (STDV IMAGE 0.5)) (MMEAN (MAX (STDV IMAGE 0.5) 0.1)))"), 1);
 }
 
+TEST(SharedSubtrees, AReusedWideMedianIsChargedAsWide) {
+  Pair t;
+  EXPECT_EQ(reuses_a_frame(t, "(ROOT (CoGH (MEDIAN (MUL IMAGE 4) 0.9)) (MMEAN (MEDIAN (MUL IMAGE 4) 0.9)))"), 1);
+  EXPECT_EQ(reuses_a_frame(t, "(ROOT (CoGH (MEDIAN IMAGE 0.4)) (MMEAN (MEDIAN IMAGE 0.4)))"), 1);
+}
+
 TEST(SharedSubtrees, EqualInValueIsEqual) {
   Pair t;
   EXPECT_EQ(reuses_a_frame(t, "(ROOT (CoGH (STDV IMAGE 0.2)) (MMEAN (STDV IMAGE 1.2)))"), 1)

@@ -47,6 +47,11 @@ std::vector<CostPlan> cost_plans() {
         for (int side : {3, 5, 7})
           add(cost_entry(sig, side), "(ROOT (MMEAN (" + name + " IMAGE " + filter_arg(side) + ")) 0)", base_matrix,
               true);
+        // MEDIAN of a wide input: the camera-like image times 4 spans about 670 values.
+        if (s.op == Op::MEDIAN)
+          for (int side : {5, 7})
+            add(cost_entry(sig, side, true), "(ROOT (MMEAN (" + name + " (MUL IMAGE 4) " + filter_arg(side) + ")) 0)",
+                "(ROOT (MMEAN (MUL IMAGE 4)) 0)", true);
         break;
       case Op::IfThenElse:
         if (s.ret == Type::Scalar)

@@ -208,13 +208,14 @@ Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Si
       out.data = kept->data;
       out.w = kept->w;
       out.h = kept->h;
-      charge(cost_entry(p.nodes[i].sig, side), std::int64_t{out.w} * out.h);
+      charge(cost_entry(p.nodes[i].sig, side, kept->wide), std::int64_t{out.w} * out.h);
       for (int k = 0; k < sig.arity; ++k) release(arg[k]);
       return out;
     }
   }
   Elem* dst = acquire(out.slot);
   out.data = dst;
+  bool wide = false;  // MEDIAN's input spans more than 256 values: the robot's slower kernel
   switch (sig.op) {
     case Op::ADD:
     case Op::SUB:
@@ -253,7 +254,8 @@ Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Si
     case Op::STDV:
       out.w = arg[0].w;
       out.h = arg[0].h;
-      kernels::filter(filter_of(sig.op), arg[0].data, out.w, out.h, side, dst, scratch_);
+      wide = kernels::filter(filter_of(sig.op), arg[0].data, out.w, out.h, side, dst, scratch_) ==
+             kernels::FilterRoute::Wide;
       break;
     case Op::CONV: {
       const Mask& mask = p.masks[arg[1].scalar];
@@ -281,8 +283,8 @@ Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Si
     default:
       break;
   }
-  charge(cost_entry(p.nodes[i].sig, side), std::int64_t{out.w} * out.h);
-  if (costly && !exhausted_) shared_->keep(out.vn, dst, out.w, out.h);
+  charge(cost_entry(p.nodes[i].sig, side, wide), std::int64_t{out.w} * out.h);
+  if (costly && !exhausted_) shared_->keep(out.vn, dst, out.w, out.h, wide);
   for (int k = 0; k < sig.arity; ++k) release(arg[k]);
   return out;
 }

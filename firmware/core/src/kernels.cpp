@@ -421,16 +421,102 @@ KOREVO_INLINE void convolve_k(const Elem* padded, int w, int h, const std::int8_
     convolve_scalar<K>(padded, w, h, coef, out);
 }
 
+// MEDIAN without a vector unit, 5x5 and 7x7, on an input spanning at most
+// 256 values (camera images, THRESH outputs, most filters of them): Huang's
+// sliding histogram, about a tenth of the network's instructions on the
+// XScale. Each output row starts from its first window; each step right
+// removes the leaving column's K values and adds the entering column's. Two
+// levels, coarse bins of kFine fine ones: the coarse bin that holds the
+// median is tracked from the last pixel (with the count of values below it,
+// kept as values come and go), the fine bin found by a scan of fixed length.
+// The time depends on the data only through the coarse steps: none on most
+// pixels of a smooth image, up to 31 where a THRESH output's median jumps
+// from 0 to 255.
+// The counts live in the scratch, not on the stack, so that the XScale
+// addresses them from one register.
 template <int K>
-KOREVO_INLINE void filter_k(Filter f, const Elem* src, int w, int h, Elem* out, FilterScratch& s) {
+KOREVO_INLINE void median_histogram(const Elem* padded, int w, int h, Elem lo, Elem* out, std::uint8_t* bytes,
+                                    std::uint8_t* counts) {
+  constexpr int kFine = kMedianFineBins, kShift = 3;
+  static_assert(1 << kShift == kFine);
+  constexpr int half = K * K / 2;  // the median is the value with `half` values below it
+  const int pw = w + K - 1, ph = h + K - 1;
+  for (int i = 0; i < pw * ph; ++i) bytes[i] = static_cast<std::uint8_t>(padded[i] - lo);
+  std::uint8_t* const fine = counts;
+  std::uint8_t* const coarse = counts + kMedianHistogramSpan;
+  for (int y = 0; y < h; ++y) {
+    std::fill(counts, counts + kMedianCounts, std::uint8_t{0});
+    const std::uint8_t* top = bytes + y * pw;
+    for (int dy = 0; dy < K; ++dy)
+      for (int dx = 0; dx < K; ++dx) {
+        const int b = top[dy * pw + dx];
+        ++fine[b];
+        ++coarse[b >> kShift];
+      }
+    int cb = 0, below = 0;  // below: the values in coarse bins under cb
+    Elem* o = out + y * w;
+    for (int x = 0;;) {
+      while (below + coarse[cb] <= half) below += coarse[cb++];
+      while (below > half) below -= coarse[--cb];
+      const std::uint8_t* f = fine + cb * kFine;
+      int t = below, steps = 0;
+#pragma GCC unroll 8
+      for (int j = 0; j < kFine; ++j) {
+        t += f[j];
+        steps += t <= half;
+      }
+      o[x] = static_cast<Elem>(lo + cb * kFine + steps);
+      if (++x == w) break;
+      const std::uint8_t* leave = top + x - 1;
+      const std::uint8_t* enter = top + x + K - 1;
+      const int cb_first = cb * kFine;  // a value is below bin cb when it is below cb_first
+#pragma GCC unroll 7
+      for (int dy = 0; dy < K; ++dy) {
+        const int a = leave[dy * pw], b = enter[dy * pw];
+        --fine[a];
+        --coarse[a >> kShift];
+        below -= a < cb_first;
+        ++fine[b];
+        ++coarse[b >> kShift];
+        below += b < cb_first;
+      }
+    }
+  }
+}
+
+template <int K>
+KOREVO_INLINE FilterRoute median_k(const Elem* src, int w, int h, Elem* out, FilterScratch& s) {
+  if constexpr (K == 3) {  // one kernel for every input
+    Median<K>::run(s.padded, w, h, out, s.tmp16);
+    return FilterRoute::Narrow;
+  }
+  Elem lo = src[0], hi = src[0];
+  for (int i = 1; i < w * h; ++i) {
+    lo = std::min(lo, src[i]);
+    hi = std::max(hi, src[i]);
+  }
+  const bool narrow = int{hi} - int{lo} < kMedianHistogramSpan;
+  if constexpr (!kVectorUnit) {
+    if (narrow) {
+      median_histogram<K>(s.padded, w, h, lo, out, s.bytes, s.counts);
+      return FilterRoute::Narrow;
+    }
+  }
+  Median<K>::run(s.padded, w, h, out, s.tmp16);
+  return narrow ? FilterRoute::Narrow : FilterRoute::Wide;
+}
+
+template <int K>
+KOREVO_INLINE FilterRoute filter_k(Filter f, const Elem* src, int w, int h, Elem* out, FilterScratch& s) {
   pad_replicate(src, w, h, K / 2, s.padded);
   switch (f) {
     case Filter::Max: max_min<K, true>(s.padded, w, h, out, s.tmp16); break;
     case Filter::Min: max_min<K, false>(s.padded, w, h, out, s.tmp16); break;
     case Filter::Mean: mean<K>(s.padded, w, h, out, s.sum32); break;
-    case Filter::Median: Median<K>::run(s.padded, w, h, out, s.tmp16); break;
+    case Filter::Median: return median_k<K>(src, w, h, out, s);
     case Filter::Stdv: stdv<K>(s.padded, w, h, out, s.sum32, s.sum64, s.sum32b); break;
   }
+  return FilterRoute::Narrow;
 }
 
 // Nearest integer of p / 65536, ties away from zero.
@@ -476,11 +562,12 @@ KOREVO_INLINE Elem div_elem(std::int32_t a, std::int32_t b) {
 
 }  // namespace
 
-KOREVO_VECTOR_CLONES void filter(Filter f, const Elem* src, int w, int h, int side, Elem* out, FilterScratch& s) {
+KOREVO_VECTOR_CLONES FilterRoute filter(Filter f, const Elem* src, int w, int h, int side, Elem* out,
+                                         FilterScratch& s) {
   switch (side) {
-    case 3: filter_k<3>(f, src, w, h, out, s); break;
-    case 5: filter_k<5>(f, src, w, h, out, s); break;
-    default: filter_k<7>(f, src, w, h, out, s); break;
+    case 3: return filter_k<3>(f, src, w, h, out, s);
+    case 5: return filter_k<5>(f, src, w, h, out, s);
+    default: return filter_k<7>(f, src, w, h, out, s);
   }
 }
 

@@ -116,10 +116,14 @@ void cost_entry_name(int entry, char* out) {
   for (int s = 0; s < kSignatureCount; ++s) {
     const Signature& sig = kSignatures[s];
     const int first = kCostEntries.first[s];
-    const int n = is_windowed(sig.op) ? 3 : 1;
+    const int n = cost_entries_of(sig.op);
     if (entry < first || entry >= first + n) continue;
     if (is_windowed(sig.op)) {
-      std::snprintf(out, 24, "%s.%d", op_name(sig.op), 3 + 2 * (entry - first));
+      const int k = entry - first;
+      if (k < 3)
+        std::snprintf(out, 24, "%s.%d", op_name(sig.op), 3 + 2 * k);
+      else  // MEDIAN's wide entries, 5 and 7
+        std::snprintf(out, 24, "%s.%d.wide", op_name(sig.op), 5 + 2 * (k - 3));
     } else if (sig.op == Op::ADD || sig.op == Op::SUB || sig.op == Op::MUL || sig.op == Op::DIV ||
                sig.op == Op::IfThenElse) {
       // Letters of the arguments that tell the signatures apart.

@@ -33,6 +33,13 @@ constexpr bool is_free_leaf(Op op) {
   return op == Op::IMAGE || op == Op::Constant || op == Op::MaskConstant || op == Op::READ;
 }
 
+// MEDIAN 5x5 and 7x7 have two entries each, because the robot's kernel
+// depends on the input (kernels.hpp, kernels::FilterRoute): "MEDIAN.5" for
+// inputs whose values span at most 256 (a histogram), "MEDIAN.5.wide" for
+// the others (a sorting network). 3x3 runs its network on every input. The
+// interpreter charges the one the robot runs.
+constexpr int cost_entries_of(Op op) { return op == Op::MEDIAN ? 5 : is_windowed(op) ? 3 : 1; }
+
 struct CostEntries {
   std::uint8_t first[kSignatureCount]{};  // first entry of each signature
   int count = 0;
@@ -41,19 +48,23 @@ constexpr CostEntries make_cost_entries() {
   CostEntries e;
   for (int s = 0; s < kSignatureCount; ++s) {
     e.first[s] = static_cast<std::uint8_t>(e.count);
-    e.count += is_windowed(kSignatures[s].op) ? 3 : 1;
+    e.count += cost_entries_of(kSignatures[s].op);
   }
   return e;
 }
 inline constexpr CostEntries kCostEntries = make_cost_entries();
 inline constexpr int kCostEntryCount = kCostEntries.count;
 
-// Entry of signature `sig`; `side` (3, 5, 7) selects the filters' variant.
-constexpr int cost_entry(int sig, int side = 3) {
-  return kCostEntries.first[sig] + (is_windowed(kSignatures[sig].op) ? (side - 3) / 2 : 0);
+// Entry of signature `sig`; `side` (3, 5, 7) selects the filters' variant,
+// `wide` MEDIAN's on an input spanning more than 256 values (5 and 7).
+constexpr int cost_entry(int sig, int side = 3, bool wide = false) {
+  const Op op = kSignatures[sig].op;
+  if (!is_windowed(op)) return kCostEntries.first[sig];
+  if (op == Op::MEDIAN && wide && side > 3) return kCostEntries.first[sig] + 3 + (side - 5) / 2;
+  return kCostEntries.first[sig] + (side - 3) / 2;
 }
 
-// Writes the entry's name ("MEDIAN.5") into out (at least 24 bytes).
+// Writes the entry's name ("MEDIAN.5", "MEDIAN.7.wide") into out (at least 24 bytes).
 void cost_entry_name(int entry, char* out);
 
 // What one evaluation was charged for, entry by entry: the number of times

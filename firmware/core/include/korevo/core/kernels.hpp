@@ -12,6 +12,10 @@ namespace korevo::kernels {
 
 inline constexpr int kPaddedRow = kMaxWidth + 2 * kMaxFilterPad;
 inline constexpr int kPaddedPixels = kPaddedRow * (kMaxHeight + 2 * kMaxFilterPad);
+// MEDIAN's histogram: 256 fine bins, then coarse bins of kMedianFineBins.
+inline constexpr int kMedianHistogramSpan = 256;
+inline constexpr int kMedianFineBins = 8;
+inline constexpr int kMedianCounts = kMedianHistogramSpan + kMedianHistogramSpan / kMedianFineBins;
 
 // Scratch memory for the filters, sized once for the largest image and mask:
 // the padded copy and a separable pass's output span the image, the running
@@ -22,12 +26,21 @@ struct FilterScratch {
   std::int32_t sum32[kPaddedRow];
   std::uint32_t sum32b[kPaddedRow];
   std::uint64_t sum64[kPaddedRow];
+  std::uint8_t bytes[kPaddedPixels];  // MEDIAN's histogram route: the padded input less its minimum
+  std::uint8_t counts[kMedianCounts];  // and its counts, fine then coarse
 };
 
 enum class Filter : std::uint8_t { Max, Min, Mean, Median, Stdv };
 
+// Which kernel the robot runs for a filter where that changes its time:
+// MEDIAN 5x5 or 7x7 of an input whose values span more than 256 (max - min >
+// 255) runs a sorting network (Wide), of any other input a histogram
+// (Narrow; MEDIAN 3x3 and every other filter are Narrow). filter() says which on every target, whatever
+// kernel it ran itself, so that the desktop charges what the robot runs.
+enum class FilterRoute : std::uint8_t { Narrow, Wide };
+
 // MAX / MIN / MEAN / MEDIAN / STDV over a side x side window (3, 5 or 7).
-void filter(Filter f, const Elem* src, int w, int h, int side, Elem* out, FilterScratch& s);
+FilterRoute filter(Filter f, const Elem* src, int w, int h, int side, Elem* out, FilterScratch& s);
 // CONV: out = round(sum(coef * pixel) / 16), coef row-major side x side.
 void convolve(const Elem* src, int w, int h, const std::int8_t* coef, int side, Elem* out,
               FilterScratch& s);

@@ -48,6 +48,7 @@ class SharedSubtrees {
 
   struct Kept {
     std::int16_t w = 0, h = 0;
+    bool wide = false;  // charged as MEDIAN's wide entry (cost_profile.hpp)
     Elem data[kMaxPixels];
   };
 
@@ -61,7 +62,7 @@ class SharedSubtrees {
   // The kept result of value number vn, or null.
   const Kept* kept(int vn) const { return vn > kImage ? kept_of_[vn] : nullptr; }
   // Keeps a copy of vn's result if a buffer is free.
-  void keep(int vn, const Elem* data, int w, int h);
+  void keep(int vn, const Elem* data, int w, int h, bool wide);
 
   // The mask index all masks with p.masks[m]'s coefficients share.
   int canonical_mask(int m) const { return canonical_mask_[m]; }
