@@ -26,4 +26,4 @@ target_link_libraries(korevo PRIVATE korevo_core korevo_config korevo_eval korev
 add_library(korevo_xscale_model STATIC profile/xscale_model.cpp)
 target_include_directories(korevo_xscale_model PUBLIC profile)
 add_executable(korevo-estimate-profile profile/estimate_profile.cpp)
-target_link_libraries(korevo-estimate-profile PRIVATE korevo_xscale_model korevo_config korevo_calibration CLI11::CLI11)
+target_link_libraries(korevo-estimate-profile PRIVATE korevo_xscale_model korevo_core korevo_config korevo_calibration CLI11::CLI11)

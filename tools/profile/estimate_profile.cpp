@@ -16,14 +16,18 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "korevo/calibration/camera_like_frame.hpp"
 #include "korevo/calibration/plan.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/core/cost_profile.hpp"
+#include "korevo/core/interpreter.hpp"
+#include "korevo/core/program_text.hpp"
 #include "xscale_model.hpp"
 
 namespace korevo::profile {
@@ -218,6 +222,40 @@ bool agrees(const CostTerm& committed, const Fit& f, const char* name) {
   return false;
 }
 
+// --measure: one program against its baseline at one image size, on the
+// harness's camera-like frame: what the ARM code executes (instructions and
+// modelled cycles) beside what a profile charges for it, so that a kernel
+// whose time depends on the data can be compared with its charge.
+int measure_one(Runner& r, const std::string& with, const std::string& without, int w, int h,
+                const std::string& profile_path) {
+  const Counts c = r.per_run(with, w, h) - r.per_run(without, w, h);
+  const double pixels = static_cast<double>(w) * h;
+  const double cycles = static_cast<double>(c.cycles_x10) / 10.0;
+  std::printf("%s less %s at %dx%d: %lld instructions (%.1f a pixel), %.0f modelled cycles (%.1f a pixel)\n",
+              with.c_str(), without.c_str(), w, h, static_cast<long long>(c.total()),
+              static_cast<double>(c.total()) / pixels, cycles, cycles / pixels);
+  if (profile_path.empty()) return 0;
+  CostProfile profile{};
+  config::ProfileInfo info;
+  Error err;
+  if (!config::load_profile(profile_path, profile, info, err)) throw std::runtime_error(err.to_string());
+  const std::vector<std::uint8_t> img = calibration::camera_like_frame(w, h, 12345);
+  auto interp = std::make_unique<Interpreter>(profile);
+  if (!interp->set_image(img.data(), w, h, w)) throw std::runtime_error("image size out of range");
+  std::int64_t charged = 0;
+  for (const std::string* e : {&with, &without}) {
+    auto p = std::make_unique<Program>();
+    if (!parse_expression(*e, *p, err, "expression")) throw std::runtime_error(err.to_string());
+    const EvalResult res = interp->run(*p);
+    if (!res.ok) throw std::runtime_error(*e + " does not run");
+    charged += e == &with ? res.cycles : -res.cycles;
+  }
+  std::printf("charged by %s: %lld cycles (%.1f a pixel), %.2f times the modelled cycles\n", profile_path.c_str(),
+              static_cast<long long>(charged), static_cast<double>(charged) / pixels,
+              static_cast<double>(charged) / std::max(1.0, cycles));
+  return 0;
+}
+
 }  // namespace
 }  // namespace korevo::profile
 
@@ -238,9 +276,32 @@ int main(int argc, char** argv) {
       ->excludes(out_opt);
   app.add_option("--entries", entries, "with --check: only these entries (names as in the profile: ROOT ADD.SM ...)")
       ->delimiter(',');
+  std::string measured, baseline = "(ROOT (MMEAN IMAGE) 0)", size = "160x120", charged_by;
+  app.add_option("--measure", measured,
+                     "instead: count one program (an expression) less --baseline at --size on the camera-like frame, "
+                     "and with --profile what that profile charges for it")
+          ->excludes(out_opt);
+  app.add_option("--baseline", baseline, "with --measure: the program subtracted")->capture_default_str();
+  app.add_option("--size", size, "with --measure: the image, WxH")->capture_default_str();
+  app.add_option("--profile", charged_by, "with --measure: the profile whose charge is printed beside the count");
   CLI11_PARSE(app, argc, argv);
+  if (!measured.empty()) {
+    int w = 0, h = 0;
+    char tail = 0;
+    if (std::sscanf(size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 1 || h < 1) {
+      std::fprintf(stderr, "korevo-estimate-profile: --size %s: expected WxH, e.g. 160x120\n", size.c_str());
+      return 2;
+    }
+    try {
+      Runner r{qemu, harness};
+      return measure_one(r, measured, baseline, w, h, charged_by);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "korevo-estimate-profile: %s\n", e.what());
+      return 1;
+    }
+  }
   if (out.empty() == check.empty()) {
-    std::fprintf(stderr, "korevo-estimate-profile: give --out (estimate) or --check (compare)\n");
+    std::fprintf(stderr, "korevo-estimate-profile: give --out (estimate), --check (compare) or --measure\n");
     return 2;
   }
 

@@ -162,6 +162,73 @@ KOREVO_INLINE void stdv_rows(const Elem* padded, int w, int h, Elem* out, std::i
   }
 }
 
+// The robot's narrow STDV (every |element| < 32768 / n), the same integers
+// as stdv_rows: the column sums carried down the image (a row in, a row
+// out) and the window's sums carried along the row (a column in, a column
+// out), so that a pixel costs about the same at every side; the root from
+// the table (deviations up to 63 directly, up to 127 from a quarter of the
+// argument), beyond by bits.
+template <int K>
+KOREVO_INLINE void stdv_rows_sliding(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1,
+                                     std::uint32_t* vs2) {
+  constexpr std::uint32_t n = K * K;
+  const int pw = w + K - 1;
+  // Column sums of rows 0, 0, 1, ..., K - 2: row 0 twice, so that row 0's
+  // step (row K - 1 in, "row -1" = row 0 out) is the same as every other's.
+  for (int x = 0; x < pw; ++x) {
+    const std::int32_t first = padded[x];
+    std::int32_t s1 = first;
+    std::uint32_t s2 = static_cast<std::uint32_t>(first * first);
+    for (int d = 0; d < K - 1; ++d) {
+      const std::int32_t v = padded[d * pw + x];
+      s1 += v;
+      s2 += static_cast<std::uint32_t>(v * v);
+    }
+    vs1[x] = s1;
+    vs2[x] = s2;
+  }
+  for (int y = 0; y < h; ++y) {
+    // Row y + K - 1 in, row y - 1 out: each column's sums are brought down
+    // just before the window reaches it, in the same loop.
+    const Elem* in = padded + (y + K - 1) * pw;
+    const Elem* gone = padded + (y > 0 ? y - 1 : 0) * pw;
+    auto bring_down = [&](int x) {
+      const std::int32_t a = in[x], b = gone[x];
+      vs1[x] += a - b;
+      vs2[x] += static_cast<std::uint32_t>((a - b) * (a + b));  // a^2 - b^2, modulo 2^32
+    };
+    std::int32_t s1 = 0;
+    std::uint32_t s2 = 0;
+    for (int d = 0; d < K - 1; ++d) {
+      bring_down(d);
+      s1 += vs1[d];
+      s2 += vs2[d];
+    }
+    Elem* o = out + y * w;
+    for (int x = 0; x < w; ++x) {
+      bring_down(x + K - 1);
+      s1 += vs1[x + K - 1];
+      s2 += vs2[x + K - 1];
+      const std::uint32_t q = 4 * (n * s2 - static_cast<std::uint32_t>(s1 * s1)) / (n * n);
+      std::uint32_t root = 0;  // isqrt(q)
+      if (q < kSqrtTableSize) {
+        root = kSqrtTable.root[q];
+      } else if (q < 4 * kSqrtTableSize) {  // isqrt(q) is 2 isqrt(q / 4) or one more (deviations 64 to 127)
+        root = 2 * kSqrtTable.root[q >> 2];
+        root += (root + 1) * (root + 1) <= q;
+      } else {
+        for (int bit = 15; bit >= 0; --bit) {
+          const std::uint32_t candidate = root | (std::uint32_t{1} << bit);
+          if (candidate * candidate <= q) root = candidate;
+        }
+      }
+      o[x] = static_cast<Elem>(std::min<std::uint32_t>((root + 1) / 2, kElemMax));
+      s1 -= vs1[x];
+      s2 -= vs2[x];
+    }
+  }
+}
+
 #if defined(__x86_64__)
 // The host's narrow STDV, the same integers as stdv_rows by another route
 // (tests/core/test_kernels_reference.cpp holds both to the definition): the
@@ -219,11 +286,16 @@ KOREVO_INLINE void stdv_rows_running(const Elem* padded, int w, int h, Elem* out
 #endif
 
 template <int K>
-KOREVO_INLINE void stdv(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1, std::uint64_t* vs2_wide,
-                        std::uint32_t* vs2_narrow) {
-  const int n = (w + K - 1) * (h + K - 1);
-  int largest = 0;
-  for (int i = 0; i < n; ++i) largest = std::max(largest, std::abs(static_cast<int>(padded[i])));
+KOREVO_INLINE void stdv(const Elem* src, const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1,
+                        std::uint64_t* vs2_wide, std::uint32_t* vs2_narrow) {
+  // The padding repeats src's values: its extremes are src's.
+  int lo = 0, hi = 0;
+#pragma GCC unroll 4
+  for (int i = 0; i < w * h; ++i) {
+    lo = std::min(lo, static_cast<int>(src[i]));
+    hi = std::max(hi, static_cast<int>(src[i]));
+  }
+  const int largest = std::max(hi, -lo);
   if (largest < 32768 / (K * K))
 #if defined(__x86_64__)
   {
@@ -233,7 +305,7 @@ KOREVO_INLINE void stdv(const Elem* padded, int w, int h, Elem* out, std::int32_
       stdv_rows_running<K, 16>(padded, w, h, out, vs1, vs2_narrow);
   }
 #else
-    stdv_rows<K>(padded, w, h, out, vs1, vs2_narrow);
+    stdv_rows_sliding<K>(padded, w, h, out, vs1, vs2_narrow);
 #endif
   else
     stdv_rows<K>(padded, w, h, out, vs1, vs2_wide);
@@ -514,7 +586,7 @@ KOREVO_INLINE FilterRoute filter_k(Filter f, const Elem* src, int w, int h, Elem
     case Filter::Min: max_min<K, false>(s.padded, w, h, out, s.tmp16); break;
     case Filter::Mean: mean<K>(s.padded, w, h, out, s.sum32); break;
     case Filter::Median: return median_k<K>(src, w, h, out, s);
-    case Filter::Stdv: stdv<K>(s.padded, w, h, out, s.sum32, s.sum64, s.sum32b); break;
+    case Filter::Stdv: stdv<K>(src, s.padded, w, h, out, s.sum32, s.sum64, s.sum32b); break;
   }
   return FilterRoute::Narrow;
 }
