@@ -232,5 +232,36 @@ TEST(KernelsReference, ArithmeticOnTheWholeRange) {
   }
 }
 
+// DIV matrix by matrix against its definition on every dividend, for the
+// divisors where a route could go wrong: the smallest, both sides of the
+// table's end (1024), powers of two and their neighbours, the largest, and
+// random ones; and on every divisor for a few dividends.
+TEST(KernelsReference, DivisionOfEveryDividendByTheDivisorsAtEveryEdge) {
+  std::vector<Elem> divisors = {0, 1, 2, 3, 5, 7, 255, 256, 257, 1000, 1023, 1024, 1025, 1026, 2047, 2048,
+                                2049, 16383, 16384, 32767, -32768};
+  TestRng rng(14);
+  for (int i = 0; i < 12; ++i) divisors.push_back(static_cast<Elem>(rng.range(-32768, 32767)));
+  const std::size_t n = 65536;
+  std::vector<Elem> a(n), b(n), out(n);
+  for (std::size_t i = 0; i < n; ++i) a[i] = static_cast<Elem>(static_cast<int>(i) - 32768);
+  auto expect_definition = [&](const char* what) {
+    kernels::arith_mm(kernels::Arith::Div, a.data(), b.data(), static_cast<int>(n), out.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      const Elem want = b[i] == 0 ? Elem{1} : sat_elem64(div_round(a[i], b[i]));
+      ASSERT_EQ(out[i], want) << what << ": " << a[i] << " / " << b[i];
+    }
+  };
+  for (const Elem d : divisors)
+    for (const int sign : {1, -1}) {
+      std::fill(b.begin(), b.end(), static_cast<Elem>(std::clamp(sign * int{d}, -32768, 32767)));
+      expect_definition("every dividend");
+    }
+  for (const int dividend : {-32768, -32767, -1025, -3, -1, 0, 1, 2, 511, 512, 513, 32767}) {
+    std::fill(a.begin(), a.end(), static_cast<Elem>(dividend));
+    for (std::size_t i = 0; i < n; ++i) b[i] = static_cast<Elem>(static_cast<int>(i) - 32768);
+    expect_definition("every divisor");
+  }
+}
+
 }  // namespace
 }  // namespace korevo

@@ -632,6 +632,53 @@ KOREVO_INLINE Elem div_elem(std::int32_t a, std::int32_t b) {
   return sat_elem(static_cast<std::int32_t>(div_round(a, b)));
 }
 
+// div_elem without a division, for the XScale (no divide instruction; the
+// 64-bit one is a library call of about 80 instructions): floor(x / d) for
+// divisors up to 1024 from an exact reciprocal in a 4 KB table, x * m >> 32
+// with m = floor(2^32 / d) + 1, exact while x * d < 2^32 (here x <= 2^15,
+// d <= 2^10); beyond, the quotient is under 32 and five restoring steps
+// find it. The remainder then rounds it, ties away from zero. For d = 1 the
+// table holds 2^32 - 1, which gives x - 1 with remainder 1, and the rounding
+// adds the 1 back. Camera-like divisors take the table; the profile is
+// estimated on them.
+inline constexpr std::uint32_t kReciprocalDivisors = 1024;
+struct ReciprocalTable {
+  std::uint32_t m[kReciprocalDivisors + 1];
+};
+constexpr ReciprocalTable make_reciprocals() {
+  ReciprocalTable t{};
+  t.m[1] = 0xFFFFFFFFu;
+  for (std::uint32_t d = 2; d <= kReciprocalDivisors; ++d)
+    t.m[d] = static_cast<std::uint32_t>((std::uint64_t{1} << 32) / d + 1);
+  return t;
+}
+constexpr ReciprocalTable kReciprocals = make_reciprocals();
+
+KOREVO_INLINE Elem div_elem_by_reciprocal(std::int32_t a, std::int32_t b) {
+  // b = 0 goes through (m[0] = 0) and is replaced by 1 at the end, without a branch.
+  const std::int32_t sa = a >> 31, sb = b >> 31;  // -1 where negative
+  const std::uint32_t x = static_cast<std::uint32_t>((a ^ sa) - sa), d = static_cast<std::uint32_t>((b ^ sb) - sb);
+  std::uint32_t q, r;
+  if (d <= kReciprocalDivisors) {
+    q = static_cast<std::uint32_t>((std::uint64_t{x} * kReciprocals.m[d]) >> 32);
+    r = x - q * d;
+  } else {
+    q = 0;
+    r = x;
+    for (int k = 4; k >= 0; --k) {
+      const std::uint32_t t = d << k;
+      if (r >= t) {
+        r -= t;
+        q |= 1u << k;
+      }
+    }
+  }
+  q += 2 * r >= d;
+  const std::int32_t sign = sa ^ sb;
+  const std::int32_t v = (static_cast<std::int32_t>(q) ^ sign) - sign;  // in [-32768, 32768]
+  return static_cast<Elem>(b == 0 ? 1 : std::min(v, std::int32_t{kElemMax}));
+}
+
 }  // namespace
 
 KOREVO_VECTOR_CLONES FilterRoute filter(Filter f, const Elem* src, int w, int h, int side, Elem* out,
@@ -689,7 +736,10 @@ KOREVO_VECTOR_CLONES void arith_mm(Arith op, const Elem* a, const Elem* b, int n
         for (int i = 0; i < n; ++i) out[i] = sat_elem(a[i] * b[i]);
       break;
     case Arith::Div:
-      for (int i = 0; i < n; ++i) out[i] = div_elem(a[i], b[i]);
+      if constexpr (kVectorUnit)
+        for (int i = 0; i < n; ++i) out[i] = div_elem(a[i], b[i]);
+      else
+        for (int i = 0; i < n; ++i) out[i] = div_elem_by_reciprocal(a[i], b[i]);
       break;
   }
 }
