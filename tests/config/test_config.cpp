@@ -94,13 +94,14 @@ TEST(Config, ProfilesWithoutTheStateEntriesLoadWithTheStatedDefaults) {
   EXPECT_EQ(p.op[write].per_pixel_q8, s.profile.op[add].per_pixel_q8);
 }
 
-TEST(Config, ProfilesWithoutTheWideMedianEntriesChargeTheirNetworkForBoth) {
+TEST(Config, ProfilesWithoutTheWideEntriesChargeTheNarrowOnesForBoth) {
   RobotSetup s;
   Error err;
   ASSERT_TRUE(load_setup(kRoot + "/configs/korebot.toml", "", s, err)) << err.to_string();
   const int median = first_signature(Op::MEDIAN);
   std::string text = format_profile(s.profile, s.profile_info);
-  for (const char* key : {"\"MEDIAN.5.wide\"", "\"MEDIAN.7.wide\""}) {
+  for (const char* key : {"\"MEDIAN.5.wide\"", "\"MEDIAN.7.wide\"", "\"STDV.3.wide\"", "\"STDV.5.wide\"",
+                          "\"STDV.7.wide\""}) {
     const std::size_t at = text.find(key);
     ASSERT_NE(at, std::string::npos) << key;
     text.erase(at, text.find('\n', at) - at + 1);
@@ -112,6 +113,11 @@ TEST(Config, ProfilesWithoutTheWideMedianEntriesChargeTheirNetworkForBoth) {
     EXPECT_NE(s.profile.op[cost_entry(median, side, true)].base, s.profile.op[cost_entry(median, side)].base);
     EXPECT_EQ(p.op[cost_entry(median, side, true)].base, p.op[cost_entry(median, side)].base) << side;
     EXPECT_EQ(p.op[cost_entry(median, side, true)].per_pixel_q8, p.op[cost_entry(median, side)].per_pixel_q8);
+  }
+  const int stdv = first_signature(Op::STDV);
+  for (int side : {3, 5, 7}) {
+    EXPECT_NE(s.profile.op[cost_entry(stdv, side, true)].base, s.profile.op[cost_entry(stdv, side)].base);
+    EXPECT_EQ(p.op[cost_entry(stdv, side, true)].base, p.op[cost_entry(stdv, side)].base) << side;
   }
   // Any other entry missing is still an error.
   const std::size_t at = text.find("\"MEDIAN.5\"");

@@ -321,10 +321,11 @@ TEST(Interpreter, TheCostTallyAccountsForEveryCycle) {
   EXPECT_EQ(t.calls[cost_entry(first_signature(Op::Constant))], 2);
 }
 
-// MEDIAN 5x5 and 7x7 are charged the entry of the kernel the robot runs on
-// their input: the histogram's when its values span at most 256, the
-// network's otherwise (a camera image times 4 spans more).
-TEST(Interpreter, AMedianOfAWideInputIsChargedTheWideEntry) {
+// MEDIAN 5x5 and 7x7, and STDV, are charged the entry of the kernel the
+// robot runs on their input: for MEDIAN the histogram's when its values span
+// at most 256, the network's otherwise (a camera image times 4 spans more);
+// for STDV the 32-bit one while every |element| < 32768 / n.
+TEST(Interpreter, AMedianOrStdvOfAWideInputIsChargedTheWideEntry) {
   auto interp = std::make_unique<Interpreter>(test::counting_profile());
   test::TestRng rng(3);
   const std::vector<std::uint8_t> img = test::line_image(rng, 40, 30);
@@ -344,11 +345,22 @@ TEST(Interpreter, AMedianOfAWideInputIsChargedTheWideEntry) {
   }
   // 3x3 has one kernel, hence one entry.
   EXPECT_EQ(cost_entry(median, 3, true), cost_entry(median, 3));
+  // STDV in 64 bits from |element| >= 32768 / 9 at 3x3: a camera image times 40.
+  const int stdv = first_signature(Op::STDV);
+  ASSERT_TRUE(interp->run(*program("(ROOT (MMEAN (STDV (MUL IMAGE 40) 0)) 0)"), &t).ok);
+  EXPECT_EQ(t.calls[cost_entry(stdv, 3, true)], 1);
+  EXPECT_EQ(t.calls[cost_entry(stdv, 3)], 0);
+  ASSERT_TRUE(interp->run(*program("(ROOT (MMEAN (STDV (MUL IMAGE 4) 0)) 0)"), &t).ok);
+  EXPECT_EQ(t.calls[cost_entry(stdv, 3)], 1) << "under 3641 at 3x3";
+  ASSERT_TRUE(interp->run(*program("(ROOT (MMEAN (STDV (MUL IMAGE 40) 0.9)) 0)"), &t).ok);
+  EXPECT_EQ(t.calls[cost_entry(stdv, 7, true)], 1) << "over 668 at 7x7";
   char name[24];
   cost_entry_name(cost_entry(median, 7, true), name);
   EXPECT_STREQ(name, "MEDIAN.7.wide");
   cost_entry_name(cost_entry(median, 7), name);
   EXPECT_STREQ(name, "MEDIAN.7");
+  cost_entry_name(cost_entry(stdv, 3, true), name);
+  EXPECT_STREQ(name, "STDV.3.wide");
 }
 
 }  // namespace

@@ -115,7 +115,7 @@ TEST(KernelsReference, FiltersMatchTheirDefinitions) {
   }
 }
 
-TEST(KernelsReference, MedianReportsTheRouteTheRobotRunsAndIsExactOnBinaryImages) {
+TEST(KernelsReference, MedianAndStdvReportTheRouteTheRobotRunsAndMedianIsExactOnBinaryImages) {
   auto scratch = std::make_unique<kernels::FilterScratch>();
   TestRng rng(13);
   for (const Case& c : kCases) {
@@ -126,6 +126,10 @@ TEST(KernelsReference, MedianReportsTheRouteTheRobotRunsAndIsExactOnBinaryImages
     for (int k : {3, 5, 7}) {
       EXPECT_EQ(kernels::filter(kernels::Filter::Median, m.v.data(), m.w, m.h, k, out.data(), *scratch),
                 k == 3 ? kernels::FilterRoute::Narrow : wide_if_5_or_7)
+          << m.w << "x" << m.h << " in [" << c.lo << ", " << c.hi << "]";
+      const bool stdv_wide = std::max(c.hi, -c.lo) >= 32768 / (k * k);
+      EXPECT_EQ(kernels::filter(kernels::Filter::Stdv, m.v.data(), m.w, m.h, k, out.data(), *scratch),
+                stdv_wide ? kernels::FilterRoute::Wide : kernels::FilterRoute::Narrow)
           << m.w << "x" << m.h << " in [" << c.lo << ", " << c.hi << "]";
       EXPECT_EQ(kernels::filter(kernels::Filter::Mean, m.v.data(), m.w, m.h, k, out.data(), *scratch),
                 kernels::FilterRoute::Narrow);

@@ -47,11 +47,13 @@ std::vector<CostPlan> cost_plans() {
         for (int side : {3, 5, 7})
           add(cost_entry(sig, side), "(ROOT (MMEAN (" + name + " IMAGE " + filter_arg(side) + ")) 0)", base_matrix,
               true);
-        // MEDIAN of a wide input: the camera-like image times 4 spans about 670 values.
-        if (s.op == Op::MEDIAN)
-          for (int side : {5, 7})
-            add(cost_entry(sig, side, true), "(ROOT (MMEAN (" + name + " (MUL IMAGE 4) " + filter_arg(side) + ")) 0)",
-                "(ROOT (MMEAN (MUL IMAGE 4)) 0)", true);
+        // A wide input: the camera-like image times 40 (about 1000 to 7700)
+        // spans more than 256 values and exceeds 32768 / 9.
+        for (int side : {3, 5, 7})
+          if (has_wide_entry(s.op, side))
+            add(cost_entry(sig, side, true),
+                "(ROOT (MMEAN (" + name + " (MUL IMAGE 40) " + filter_arg(side) + ")) 0)",
+                "(ROOT (MMEAN (MUL IMAGE 40)) 0)", true);
         break;
       case Op::IfThenElse:
         if (s.ret == Type::Scalar)

@@ -157,10 +157,20 @@ constexpr Type kScalarPair[2] = {Type::Scalar, Type::Scalar};
 bool is_state_entry(int e) {
   return e == cost_entry(first_signature(Op::READ)) || e == cost_entry(first_signature(Op::WRITE));
 }
-// MEDIAN's entries for wide inputs (cost_profile.hpp), sides 5 and 7.
-bool is_wide_median_entry(int e) {
-  const int sig = first_signature(Op::MEDIAN);
-  return e == cost_entry(sig, 5, true) || e == cost_entry(sig, 7, true);
+// The entries for wide inputs (cost_profile.hpp: MEDIAN 5 and 7, STDV) and
+// the narrow entry of the same side.
+bool is_wide_entry(int e) {
+  for (Op op : {Op::MEDIAN, Op::STDV})
+    for (int side : {3, 5, 7})
+      if (has_wide_entry(op, side) && e == cost_entry(first_signature(op), side, true)) return true;
+  return false;
+}
+int narrow_entry(int wide) {
+  for (Op op : {Op::MEDIAN, Op::STDV})
+    for (int side : {3, 5, 7})
+      if (has_wide_entry(op, side) && wide == cost_entry(first_signature(op), side, true))
+        return cost_entry(first_signature(op), side);
+  return wide;
 }
 }  // namespace
 
@@ -208,7 +218,7 @@ bool parse_profile(const std::string& text, const std::string& path, CostProfile
     for (int e = 0; e < kCostEntryCount; ++e) {
       char name[24];
       cost_entry_name(e, name);
-      term(s, name, p.op[e], !is_state_entry(e) && !is_wide_median_entry(e));
+      term(s, name, p.op[e], !is_state_entry(e) && !is_wide_entry(e));
       if (!s.ok()) return false;
     }
     // Profiles from before the state primitives: READ, a leaf, costs what a
@@ -216,23 +226,16 @@ bool parse_profile(const std::string& text, const std::string& path, CostProfile
     const int read = cost_entry(first_signature(Op::READ)), write = cost_entry(first_signature(Op::WRITE));
     if (!o->contains("READ")) p.op[read] = p.op[cost_entry(first_signature(Op::Constant))];
     if (!o->contains("WRITE")) p.op[write] = p.op[cost_entry(find_signature(Op::ADD, kScalarPair, 2))];
-    // Profiles from before MEDIAN's two kernels measured the network, which
-    // the robot still runs on wide inputs: MEDIAN.K.wide costs what MEDIAN.K
-    // says (and narrow inputs are overcharged until re-measured).
-    for (int side : {5, 7}) {
-      const int sig = first_signature(Op::MEDIAN);
+    // Profiles from before the wide entries: each costs what its narrow
+    // entry says. For MEDIAN that is the network such profiles measured,
+    // which the robot still runs on wide inputs (narrow ones are overcharged
+    // until re-measured); for STDV the narrow kernel (wide inputs are
+    // undercharged).
+    for (int e = 0; e < kCostEntryCount; ++e) {
+      if (!is_wide_entry(e)) continue;
       char name[24];
-      cost_entry_name(cost_entry(sig, side, true), name);
-      if (!o->contains(name)) p.op[cost_entry(sig, side, true)] = p.op[cost_entry(sig, side)];
-    }
-    // Profiles from before MEDIAN's two kernels measured the network, which
-    // the robot still runs on wide inputs: MEDIAN.K.wide costs what MEDIAN.K
-    // says (and narrow inputs are overcharged until re-measured).
-    for (int side : {5, 7}) {
-      const int sig = first_signature(Op::MEDIAN);
-      char name[24];
-      cost_entry_name(cost_entry(sig, side, true), name);
-      if (!o->contains(name)) p.op[cost_entry(sig, side, true)] = p.op[cost_entry(sig, side)];
+      cost_entry_name(e, name);
+      if (!o->contains(name)) p.op[e] = p.op[narrow_entry(e)];
     }
     s.finish();
     if (!s.ok()) return false;

@@ -215,7 +215,7 @@ Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Si
   }
   Elem* dst = acquire(out.slot);
   out.data = dst;
-  bool wide = false;  // MEDIAN's input spans more than 256 values: the robot's slower kernel
+  bool wide = false;  // the robot runs its kernel for wide inputs (kernels::FilterRoute)
   switch (sig.op) {
     case Op::ADD:
     case Op::SUB:

@@ -229,6 +229,53 @@ KOREVO_INLINE void stdv_rows_sliding(const Elem* padded, int w, int h, Elem* out
   }
 }
 
+// The robot's wide STDV (some |element| >= 32768 / n): the same integers as
+// stdv_rows in 64 bits, without its 64-bit division, a library call on the
+// XScale whose time depends on the operands. With X = n S2 - S1^2,
+// isqrt(floor(4X / n^2)) = floor(isqrt(4X) / n), so the root is taken of 4X
+// (below 2^44) in 23 fixed steps and the division is by n, in 32 bits: the
+// time does not depend on the data.
+template <int K>
+KOREVO_INLINE void stdv_rows_wide_nodiv(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1,
+                                        std::uint64_t* vs2) {
+  constexpr std::uint32_t n = K * K;
+  const int pw = w + K - 1;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < pw; ++x) {
+      std::int32_t s1 = 0;
+      std::uint64_t s2 = 0;
+      for (int d = 0; d < K; ++d) {
+        const std::int32_t v = padded[(y + d) * pw + x];
+        s1 += v;
+        s2 += static_cast<std::uint64_t>(v * v);
+      }
+      vs1[x] = s1;
+      vs2[x] = s2;
+    }
+    Elem* o = out + y * w;
+    for (int x = 0; x < w; ++x) {
+      std::int32_t s1 = 0;
+      std::uint64_t s2 = 0;
+      for (int d = 0; d < K; ++d) {
+        s1 += vs1[x + d];
+        s2 += vs2[x + d];
+      }
+      std::uint64_t rest = 4 * (n * s2 - static_cast<std::uint64_t>(std::int64_t{s1} * s1));
+      std::uint64_t root = 0;  // isqrt(4X) by the remainder method
+      for (std::uint64_t one = std::uint64_t{1} << 44; one != 0; one >>= 2) {
+        if (rest >= root + one) {
+          rest -= root + one;
+          root = (root >> 1) + one;
+        } else {
+          root >>= 1;
+        }
+      }
+      const std::uint32_t r = (static_cast<std::uint32_t>(root) / n + 1) / 2;
+      o[x] = static_cast<Elem>(std::min<std::uint32_t>(r, kElemMax));
+    }
+  }
+}
+
 #if defined(__x86_64__)
 // The host's narrow STDV, the same integers as stdv_rows by another route
 // (tests/core/test_kernels_reference.cpp holds both to the definition): the
@@ -286,8 +333,8 @@ KOREVO_INLINE void stdv_rows_running(const Elem* padded, int w, int h, Elem* out
 #endif
 
 template <int K>
-KOREVO_INLINE void stdv(const Elem* src, const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1,
-                        std::uint64_t* vs2_wide, std::uint32_t* vs2_narrow) {
+KOREVO_INLINE FilterRoute stdv(const Elem* src, const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1,
+                               std::uint64_t* vs2_wide, std::uint32_t* vs2_narrow) {
   // The padding repeats src's values: its extremes are src's.
   int lo = 0, hi = 0;
 #pragma GCC unroll 4
@@ -296,19 +343,22 @@ KOREVO_INLINE void stdv(const Elem* src, const Elem* padded, int w, int h, Elem*
     hi = std::max(hi, static_cast<int>(src[i]));
   }
   const int largest = std::max(hi, -lo);
-  if (largest < 32768 / (K * K))
-#if defined(__x86_64__)
-  {
-    if (largest <= 255)
-      stdv_rows_running<K, 9>(padded, w, h, out, vs1, vs2_narrow);
+  if (largest >= 32768 / (K * K)) {  // 64 bits on every target
+    if constexpr (kVectorUnit)
+      stdv_rows<K>(padded, w, h, out, vs1, vs2_wide);
     else
-      stdv_rows_running<K, 16>(padded, w, h, out, vs1, vs2_narrow);
+      stdv_rows_wide_nodiv<K>(padded, w, h, out, vs1, vs2_wide);
+    return FilterRoute::Wide;
   }
-#else
-    stdv_rows_sliding<K>(padded, w, h, out, vs1, vs2_narrow);
-#endif
+#if defined(__x86_64__)
+  if (largest <= 255)
+    stdv_rows_running<K, 9>(padded, w, h, out, vs1, vs2_narrow);
   else
-    stdv_rows<K>(padded, w, h, out, vs1, vs2_wide);
+    stdv_rows_running<K, 16>(padded, w, h, out, vs1, vs2_narrow);
+#else
+  stdv_rows_sliding<K>(padded, w, h, out, vs1, vs2_narrow);
+#endif
+  return FilterRoute::Narrow;
 }
 
 // Runs a compile-time network on v as straight-line min/max code. Everything
@@ -586,7 +636,7 @@ KOREVO_INLINE FilterRoute filter_k(Filter f, const Elem* src, int w, int h, Elem
     case Filter::Min: max_min<K, false>(s.padded, w, h, out, s.tmp16); break;
     case Filter::Mean: mean<K>(s.padded, w, h, out, s.sum32); break;
     case Filter::Median: return median_k<K>(src, w, h, out, s);
-    case Filter::Stdv: stdv<K>(src, s.padded, w, h, out, s.sum32, s.sum64, s.sum32b); break;
+    case Filter::Stdv: return stdv<K>(src, s.padded, w, h, out, s.sum32, s.sum64, s.sum32b);
   }
   return FilterRoute::Narrow;
 }

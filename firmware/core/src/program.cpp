@@ -122,8 +122,8 @@ void cost_entry_name(int entry, char* out) {
       const int k = entry - first;
       if (k < 3)
         std::snprintf(out, 24, "%s.%d", op_name(sig.op), 3 + 2 * k);
-      else  // MEDIAN's wide entries, 5 and 7
-        std::snprintf(out, 24, "%s.%d.wide", op_name(sig.op), 5 + 2 * (k - 3));
+      else  // the wide entries (cost_profile.hpp)
+        std::snprintf(out, 24, "%s.%d.wide", op_name(sig.op), first_wide_side(sig.op) + 2 * (k - 3));
     } else if (sig.op == Op::ADD || sig.op == Op::SUB || sig.op == Op::MUL || sig.op == Op::DIV ||
                sig.op == Op::IfThenElse) {
       // Letters of the arguments that tell the signatures apart.

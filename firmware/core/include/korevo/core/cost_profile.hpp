@@ -33,12 +33,20 @@ constexpr bool is_free_leaf(Op op) {
   return op == Op::IMAGE || op == Op::Constant || op == Op::MaskConstant || op == Op::READ;
 }
 
-// MEDIAN 5x5 and 7x7 have two entries each, because the robot's kernel
-// depends on the input (kernels.hpp, kernels::FilterRoute): "MEDIAN.5" for
-// inputs whose values span at most 256 (a histogram), "MEDIAN.5.wide" for
-// the others (a sorting network). 3x3 runs its network on every input. The
-// interpreter charges the one the robot runs.
-constexpr int cost_entries_of(Op op) { return op == Op::MEDIAN ? 5 : is_windowed(op) ? 3 : 1; }
+// Some filters have a second entry a side, because the robot's kernel
+// depends on the input (kernels.hpp, kernels::FilterRoute): MEDIAN 5x5 and
+// 7x7 run a histogram on inputs whose values span at most 256 and a sorting
+// network on wider ones ("MEDIAN.5", "MEDIAN.5.wide"); STDV runs in 32 bits
+// while every |element| < 32768 / n and in 64 bits beyond ("STDV.3",
+// "STDV.3.wide"). The interpreter charges the one the robot runs.
+constexpr bool has_wide_entry(Op op, int side) { return (op == Op::MEDIAN && side > 3) || op == Op::STDV; }
+constexpr int first_wide_side(Op op) { return op == Op::MEDIAN ? 5 : 3; }
+constexpr int cost_entries_of(Op op) {
+  if (!is_windowed(op)) return 1;
+  int n = 3;
+  for (int side = 3; side <= 7; side += 2) n += has_wide_entry(op, side) ? 1 : 0;
+  return n;
+}
 
 struct CostEntries {
   std::uint8_t first[kSignatureCount]{};  // first entry of each signature
@@ -56,15 +64,15 @@ inline constexpr CostEntries kCostEntries = make_cost_entries();
 inline constexpr int kCostEntryCount = kCostEntries.count;
 
 // Entry of signature `sig`; `side` (3, 5, 7) selects the filters' variant,
-// `wide` MEDIAN's on an input spanning more than 256 values (5 and 7).
+// `wide` the wide-input entry where there is one (has_wide_entry).
 constexpr int cost_entry(int sig, int side = 3, bool wide = false) {
   const Op op = kSignatures[sig].op;
   if (!is_windowed(op)) return kCostEntries.first[sig];
-  if (op == Op::MEDIAN && wide && side > 3) return kCostEntries.first[sig] + 3 + (side - 5) / 2;
+  if (wide && has_wide_entry(op, side)) return kCostEntries.first[sig] + 3 + (side - first_wide_side(op)) / 2;
   return kCostEntries.first[sig] + (side - 3) / 2;
 }
 
-// Writes the entry's name ("MEDIAN.5", "MEDIAN.7.wide") into out (at least 24 bytes).
+// Writes the entry's name ("MEDIAN.5", "STDV.7.wide") into out (at least 24 bytes).
 void cost_entry_name(int entry, char* out);
 
 // What one evaluation was charged for, entry by entry: the number of times

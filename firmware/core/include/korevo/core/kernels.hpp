@@ -32,11 +32,13 @@ struct FilterScratch {
 
 enum class Filter : std::uint8_t { Max, Min, Mean, Median, Stdv };
 
-// Which kernel the robot runs for a filter where that changes its time:
-// MEDIAN 5x5 or 7x7 of an input whose values span more than 256 (max - min >
-// 255) runs a sorting network (Wide), of any other input a histogram
-// (Narrow; MEDIAN 3x3 and every other filter are Narrow). filter() says which on every target, whatever
-// kernel it ran itself, so that the desktop charges what the robot runs.
+// Which kernel the robot runs for a filter where that changes its time
+// (cost_profile.hpp's wide entries): MEDIAN 5x5 or 7x7 of an input whose
+// values span more than 256 (max - min > 255) runs a sorting network
+// instead of a histogram; STDV of an input with some |element| >= 32768 / n
+// (n = side^2) runs in 64 bits instead of 32. Those are Wide; everything
+// else is Narrow. filter() says which on every target, whatever kernel it
+// ran itself, so that the desktop charges what the robot runs.
 enum class FilterRoute : std::uint8_t { Narrow, Wide };
 
 // MAX / MIN / MEAN / MEDIAN / STDV over a side x side window (3, 5 or 7).

@@ -48,7 +48,7 @@ class SharedSubtrees {
 
   struct Kept {
     std::int16_t w = 0, h = 0;
-    bool wide = false;  // charged as MEDIAN's wide entry (cost_profile.hpp)
+    bool wide = false;  // charged as its wide entry (cost_profile.hpp)
     Elem data[kMaxPixels];
   };
 
