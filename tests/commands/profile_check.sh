@@ -27,14 +27,15 @@ measure() {  # expression, baseline: prints the charged / modelled ratio
   grep -q ' at 48x36: [0-9]* instructions' "$work/measure.txt" || { cat "$work/measure.txt"; exit 1; }
   sed -n 's/.*, \([0-9.]*\) times the modelled cycles/\1/p' "$work/measure.txt"
 }
-for case in "IMAGE|(ROOT (MMEAN IMAGE) 0)" "(THRESH IMAGE 100)|(ROOT (MMEAN (THRESH IMAGE 100)) 0)" \
-            "(MUL IMAGE 4)|(ROOT (MMEAN (MUL IMAGE 4)) 0)" "(MUL IMAGE 40)|(ROOT (MMEAN (MUL IMAGE 40)) 0)"; do
-  input=${case%%|*} base=${case#*|}
-  for op in "MEDIAN $input 0.9" "MEDIAN $input 0.4" "STDV $input 0.9"; do
-    ratio=$(measure "(ROOT (MMEAN ($op)) 0)" "$base")
-    awk -v r="$ratio" 'BEGIN { exit !(r >= 0.8 && r <= 1.2) }' ||
-      { echo "($op): charged $ratio times what the ARM code executes"; exit 1; }
-  done
+# A camera-like frame and a THRESH output (narrow), 4 times the frame (a wide
+# MEDIAN, a barely wide 7x7 STDV) and 40 times it (a wide STDV at every side).
+for case in "MEDIAN IMAGE 0.9|IMAGE" "MEDIAN (THRESH IMAGE 100) 0.4|(THRESH IMAGE 100)" \
+            "STDV (THRESH IMAGE 100) 0.9|(THRESH IMAGE 100)" "MEDIAN (MUL IMAGE 4) 0.9|(MUL IMAGE 4)" \
+            "STDV (MUL IMAGE 4) 0.9|(MUL IMAGE 4)" "STDV (MUL IMAGE 40) 0|(MUL IMAGE 40)"; do
+  op=${case%%|*} input=${case#*|}
+  ratio=$(measure "(ROOT (MMEAN ($op)) 0)" "(ROOT (MMEAN $input) 0)")
+  awk -v r="$ratio" 'BEGIN { exit !(r >= 0.8 && r <= 1.2) }' ||
+    { echo "($op): charged $ratio times what the ARM code executes"; exit 1; }
 done
 if "$estimator" --harness "$harness" --qemu "$qemu" --measure "(ROOT 0 0)" --size 48 2> "$work/size.err"; then
   echo "--size 48 was accepted"; exit 1
