@@ -611,21 +611,22 @@ KOREVO_INLINE FilterRoute median_k(const Elem* src, int w, int h, Elem* out, Fil
   if constexpr (K == 3) {  // one kernel for every input
     Median<K>::run(s.padded, w, h, out, s.tmp16);
     return FilterRoute::Narrow;
-  }
-  Elem lo = src[0], hi = src[0];
-  for (int i = 1; i < w * h; ++i) {
-    lo = std::min(lo, src[i]);
-    hi = std::max(hi, src[i]);
-  }
-  const bool narrow = int{hi} - int{lo} < kMedianHistogramSpan;
-  if constexpr (!kVectorUnit) {
-    if (narrow) {
-      median_histogram<K>(s.padded, w, h, lo, out, s.bytes, s.counts);
-      return FilterRoute::Narrow;
+  } else {
+    Elem lo = src[0], hi = src[0];
+    for (int i = 1; i < w * h; ++i) {
+      lo = std::min(lo, src[i]);
+      hi = std::max(hi, src[i]);
     }
+    const bool narrow = int{hi} - int{lo} < kMedianHistogramSpan;
+    if constexpr (!kVectorUnit) {
+      if (narrow) {
+        median_histogram<K>(s.padded, w, h, lo, out, s.bytes, s.counts);
+        return FilterRoute::Narrow;
+      }
+    }
+    Median<K>::run(s.padded, w, h, out, s.tmp16);
+    return narrow ? FilterRoute::Narrow : FilterRoute::Wide;
   }
-  Median<K>::run(s.padded, w, h, out, s.tmp16);
-  return narrow ? FilterRoute::Narrow : FilterRoute::Wide;
 }
 
 template <int K>
