@@ -7,7 +7,9 @@
 // (xscale_model.hpp), and takes the difference between a program with the
 // entry and its baseline without it, and between 3 and 1 repetitions (which
 // removes start-up). Matrix entries are measured at three image sizes and
-// fitted as base + per_pixel * pixels by least squares.
+// fitted as base + per_pixel * pixels by least squares. --check compares a
+// committed profile with that estimate; --measure counts one program at one
+// size beside what a profile charges for it (data-dependent kernels).
 // Convention: leaves (constants, IMAGE, masks) cost nothing; each primitive's
 // base includes the dispatch of its arguments, which is exact for whole trees.
 #include <CLI/CLI.hpp>
@@ -262,15 +264,15 @@ int measure_one(Runner& r, const std::string& with, const std::string& without, 
 int main(int argc, char** argv) {
   using namespace korevo;
   using namespace korevo::profile;
-  CLI::App app{"Estimate the PXA255 cost profile from instructions executed under qemu-arm -cpu pxa255, or check "
-               "a committed profile against the code"};
+  CLI::App app{"Estimate the PXA255 cost profile from instructions executed under qemu-arm -cpu pxa255, check "
+               "a committed profile against the code, or measure one program against a profile's charge"};
   std::string harness, qemu = "qemu-arm", out, report, check;
   std::vector<std::string> entries;
   app.add_option("--harness", harness, "korevo-cost-harness of the XScale build")->required();
   app.add_option("--qemu", qemu, "user-mode emulator")->capture_default_str();
   auto* out_opt = app.add_option("--out", out, "profile to write (TOML)");
   app.add_option("--report", report, "Markdown table of instructions and cycles per entry");
-  app.add_option("--check", check,
+  auto* check_opt = app.add_option("--check", check,
                  "instead of writing a profile, compare this one with the code's estimate (exit 1, naming each "
                  "entry that differs by more than 2% or 8 cycles beyond the fit's residual)")
       ->excludes(out_opt);
@@ -278,9 +280,10 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   std::string measured, baseline = "(ROOT (MMEAN IMAGE) 0)", size = "160x120", charged_by;
   app.add_option("--measure", measured,
-                     "instead: count one program (an expression) less --baseline at --size on the camera-like frame, "
-                     "and with --profile what that profile charges for it")
-          ->excludes(out_opt);
+                 "instead: count one program (an expression) less --baseline at --size on the camera-like frame, "
+                 "and with --profile what that profile charges for it")
+      ->excludes(out_opt)
+      ->excludes(check_opt);
   app.add_option("--baseline", baseline, "with --measure: the program subtracted")->capture_default_str();
   app.add_option("--size", size, "with --measure: the image, WxH")->capture_default_str();
   app.add_option("--profile", charged_by, "with --measure: the profile whose charge is printed beside the count");
