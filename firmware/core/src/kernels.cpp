@@ -122,23 +122,29 @@ constexpr SqrtTable make_sqrt_table() {
 }
 constexpr SqrtTable kSqrtTable = make_sqrt_table();
 
+// The sums of each padded column over the K rows of output row y's windows.
+template <int K, typename U>
+KOREVO_INLINE void column_sums(const Elem* padded, int pw, int y, std::int32_t* vs1, U* vs2) {
+  for (int x = 0; x < pw; ++x) {
+    std::int32_t s1 = 0;
+    U s2 = 0;
+    for (int d = 0; d < K; ++d) {
+      const std::int32_t v = padded[(y + d) * pw + x];
+      s1 += v;
+      s2 += static_cast<U>(v * v);
+    }
+    vs1[x] = s1;
+    vs2[x] = s2;
+  }
+}
+
 template <int K, typename U>  // U: std::uint32_t (narrow inputs) or std::uint64_t
 KOREVO_INLINE void stdv_rows(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1, U* vs2) {
   using S = std::make_signed_t<U>;
   constexpr U n = K * K;
   const int pw = w + K - 1;
   for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < pw; ++x) {
-      std::int32_t s1 = 0;
-      U s2 = 0;
-      for (int d = 0; d < K; ++d) {
-        const std::int32_t v = padded[(y + d) * pw + x];
-        s1 += v;
-        s2 += static_cast<U>(v * v);
-      }
-      vs1[x] = s1;
-      vs2[x] = s2;
-    }
+    column_sums<K>(padded, pw, y, vs1, vs2);
     Elem* o = out + y * w;
     for (int x = 0; x < w; ++x) {
       S s1 = 0;
@@ -241,17 +247,7 @@ KOREVO_INLINE void stdv_rows_wide_nodiv(const Elem* padded, int w, int h, Elem* 
   constexpr std::uint32_t n = K * K;
   const int pw = w + K - 1;
   for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < pw; ++x) {
-      std::int32_t s1 = 0;
-      std::uint64_t s2 = 0;
-      for (int d = 0; d < K; ++d) {
-        const std::int32_t v = padded[(y + d) * pw + x];
-        s1 += v;
-        s2 += static_cast<std::uint64_t>(v * v);
-      }
-      vs1[x] = s1;
-      vs2[x] = s2;
-    }
+    column_sums<K>(padded, pw, y, vs1, vs2);
     Elem* o = out + y * w;
     for (int x = 0; x < w; ++x) {
       std::int32_t s1 = 0;
