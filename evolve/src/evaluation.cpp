@@ -17,7 +17,7 @@ int line_epoch(const EvolutionConfig& c, int generation) { return generation / s
 GenerationWork make_generation_work(const EvolutionConfig& c, const config::RobotSetup& setup, int generation) {
   const bool validation = generation < 0;
   const int stage_generation = validation ? -1 - generation : generation;
-  GenerationWork w{generation, generation_twin(c, setup.robot, stage_generation), {}, {}, {}};
+  GenerationWork w{generation, {}, {}, {}, {}};
   const std::uint64_t seed =
       validation ? desktop::domain_seed(desktop::LineDomain::Validation, c.seed)
                  : desktop::domain_seed(desktop::LineDomain::Training,
@@ -25,12 +25,16 @@ GenerationWork make_generation_work(const EvolutionConfig& c, const config::Robo
                                                     static_cast<std::uint64_t>(line_epoch(c, generation)))
                                             .next());
   const int runs = validation ? c.validation_lines : c.runs;
-  for (int k = 0; k < runs; ++k) w.scenarios.push_back(w.twin.scenario(seed, k));
-  const desktop::Twin planar = w.twin.with_camera(desktop::kPlanarCamera);
-  if (w.twin.camera_name() == desktop::kPlanarCamera)
-    for (const desktop::Scenario& s : w.scenarios) w.shared_cameras.push_back(planar.camera(s.world));
-  if (c.fitness.oracle_share)
-    for (const desktop::Scenario& s : w.scenarios) w.oracle.push_back(planar.oracle(s, *planar.camera(s.world)).fitness);
+  for (int k = 0; k < runs; ++k) {
+    w.twins.push_back(run_twin(c, setup.robot, stage_generation, k));
+    w.scenarios.push_back(w.twins.back().scenario(seed, k));
+  }
+  for (std::size_t k = 0; k < w.scenarios.size(); ++k) {
+    const desktop::Twin planar = w.twins[k].with_camera(desktop::kPlanarCamera);
+    if (c.camera == desktop::kPlanarCamera) w.shared_cameras.push_back(planar.camera(w.scenarios[k].world));
+    if (c.fitness.oracle_share)
+      w.oracle.push_back(planar.oracle(w.scenarios[k], *planar.camera(w.scenarios[k].world)).fitness);
+  }
   return w;
 }
 
@@ -54,7 +58,7 @@ Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) 
     if (work.shared_cameras.empty() && cameras_generation_ != work.generation) {
       own_cameras_.clear();
       for (const desktop::Scenario& s : work.scenarios)
-        own_cameras_.push_back(work.twin.camera(s.world));
+        own_cameras_.push_back(work.twins.front().camera(s.world));
       cameras_generation_ = work.generation;
     }
     const bool draw = !levers_.unread_frames || reads_image(program);
@@ -64,7 +68,7 @@ Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) 
     for (std::size_t k = 0; k < work.scenarios.size(); ++k) {
       const desktop::Scenario& s = work.scenarios[k];
       desktop::ViewCamera& camera = work.shared_cameras.empty() ? *own_cameras_[k] : *work.shared_cameras[k];
-      desktop::Simulation sim = work.twin.new_simulation(s, camera);
+      desktop::Simulation sim = work.twins[k].new_simulation(s, camera);
       sim.draw_frames(draw);
       const desktop::RunResult r = desktop::run_program(sim, program, *interpreter_);
       const double near = r.seconds > 0 ? r.time_near_s / r.seconds : 0;

@@ -40,8 +40,20 @@ desktop::Stage stage_of(const EvolutionConfig& c, int g) {
   return g >= c.fog_from ? desktop::Stage::BlackFog : desktop::Stage::Black;
 }
 
-desktop::Twin generation_twin(const EvolutionConfig& c, const config::RobotDescription& robot, int g) {
-  return desktop::Twin(robot, c.world, stage_of(c, g), c.simulation, c.camera);
+desktop::Stage run_stage(const EvolutionConfig& c, int g, int run) {
+  const desktop::Stage now = stage_of(c, g);
+  if (!c.keep_earlier) return now;
+  // The stages some generation up to g was in, newest first.
+  desktop::Stage met[3];
+  int n = 0;
+  met[n++] = now;
+  if (now == desktop::Stage::BlackFog && c.fog_from > c.black_background_from) met[n++] = desktop::Stage::Black;
+  if (now != desktop::Stage::Gray && c.black_background_from > 0) met[n++] = desktop::Stage::Gray;
+  return met[run % n];
+}
+
+desktop::Twin run_twin(const EvolutionConfig& c, const config::RobotDescription& robot, int g, int run) {
+  return desktop::Twin(robot, c.world, run_stage(c, g, run), c.simulation, c.camera);
 }
 
 namespace {
@@ -180,6 +192,7 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
   section("stages", [&](Table& s) {
     s.get("black_background_from", c.black_background_from);
     s.get("fog_from", c.fog_from);
+    s.get("keep_earlier", c.keep_earlier);
     range(s, c.black_background_from >= 0 && c.fog_from >= c.black_background_from,
           "stages: 0 <= black_background_from <= fog_from is required (the paper's gray, black, black + fog)");
   });

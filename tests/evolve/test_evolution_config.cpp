@@ -49,11 +49,40 @@ TEST(EvolutionConfig, StagesSwitchAtFifteenAndThirty) {
   EXPECT_STREQ(desktop::stage_name(stage_of(c, 15)), "black");
   EXPECT_STREQ(desktop::stage_name(stage_of(c, 29)), "black");
   EXPECT_STREQ(desktop::stage_name(stage_of(c, 30)), "black+fog");
-  EXPECT_EQ(generation_twin(c, {}, 14).view().background_gray, w.background_gray_medium);
-  EXPECT_EQ(generation_twin(c, {}, 15).view().background_gray, w.background_gray_black);
-  EXPECT_FALSE(generation_twin(c, {}, 29).view().fog);
-  EXPECT_TRUE(generation_twin(c, {}, 30).view().fog);
-  EXPECT_EQ(generation_twin(c, {}, 30).view().fog_end_m, w.fog_end_m);
+  EXPECT_EQ(run_twin(c, {}, 14, 0).view().background_gray, w.background_gray_medium);
+  EXPECT_EQ(run_twin(c, {}, 15, 0).view().background_gray, w.background_gray_black);
+  EXPECT_FALSE(run_twin(c, {}, 29, 0).view().fog);
+  EXPECT_TRUE(run_twin(c, {}, 30, 0).view().fog);
+  EXPECT_EQ(run_twin(c, {}, 30, 0).view().fog_end_m, w.fog_end_m);
+}
+
+TEST(EvolutionConfig, KeepingTheEarlierStagesSpreadsTheRunsOverEveryStageMetNewestFirst) {
+  EvolutionConfig c;
+  c.black_background_from = 3;
+  c.fog_from = 6;
+  for (int run = 0; run < 6; ++run) EXPECT_EQ(run_stage(c, 7, run), desktop::Stage::BlackFog) << "off: the paper's";
+  c.keep_earlier = true;
+  const desktop::Stage fog = desktop::Stage::BlackFog, black = desktop::Stage::Black, gray = desktop::Stage::Gray;
+  const desktop::Stage at7[] = {fog, black, gray, fog, black, gray};
+  for (int run = 0; run < 6; ++run) EXPECT_EQ(run_stage(c, 7, run), at7[run]) << "run " << run;
+  EXPECT_EQ(run_stage(c, 4, 0), black);
+  EXPECT_EQ(run_stage(c, 4, 1), gray);
+  EXPECT_EQ(run_stage(c, 4, 2), black);
+  for (int run = 0; run < 3; ++run) EXPECT_EQ(run_stage(c, 2, run), gray);
+  EXPECT_FALSE(run_twin(c, {}, 7, 2).view().fog);
+  EXPECT_TRUE(run_twin(c, {}, 7, 3).view().fog);
+  // A stage no generation was in alone is not met: fog with the black background at once.
+  c.fog_from = 3;
+  EXPECT_EQ(run_stage(c, 5, 1), gray);
+  EXPECT_EQ(run_stage(c, 5, 2), fog);
+  c.black_background_from = c.fog_from = 0;
+  EXPECT_EQ(run_stage(c, 0, 1), fog);
+  // The key is read.
+  EvolutionConfig d;
+  Error err;
+  ASSERT_TRUE(parse_evolution_config(std::string(kHeader) + "[stages]\nkeep_earlier = true\n", "s.toml", d, err))
+      << err.to_string();
+  EXPECT_TRUE(d.keep_earlier);
 }
 
 TEST(EvolutionConfig, ChildrenCountIsAParameter) {

@@ -11,6 +11,7 @@
 
 #include "korevo/core/program_text.hpp"
 #include "korevo/evolve/checkpoint.hpp"
+#include "korevo/evolve/evaluation.hpp"
 #include "korevo/evolve/evolution_config.hpp"
 #include "korevo/evolve/evolver.hpp"
 
@@ -61,6 +62,36 @@ TEST(Evolver, IdenticalProgramsAreEvaluatedOnceAndShareTheirScore) {
     }
   }
   EXPECT_GT(duplicates, 0) << "breeding makes some clones (failed operations pass the parent on)";
+}
+
+// With stages.keep_earlier a generation's runs, and its validation lines,
+// meet every stage met so far on the same lines as without it: only the
+// view changes, run by run.
+TEST(GenerationWork, KeepingTheEarlierStagesGivesEachRunItsStageOnTheSameLines) {
+  EvolutionConfig c;
+  Error err;
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err)) << err.to_string();
+  c.runs = 4;
+  c.validation_lines = 3;
+  config::RobotSetup setup;
+  ASSERT_TRUE(config::load_setup(c.robot, c.profile, setup, err)) << err.to_string();
+  const GenerationWork paper = make_generation_work(c, setup, 2);
+  c.keep_earlier = true;
+  const GenerationWork kept = make_generation_work(c, setup, 2);
+  const desktop::Stage fog = desktop::Stage::BlackFog, black = desktop::Stage::Black, gray = desktop::Stage::Gray;
+  const desktop::Stage expected[] = {fog, black, gray, fog};
+  ASSERT_EQ(kept.twins.size(), 4u);
+  ASSERT_EQ(kept.scenarios.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(paper.twins[k].stage(), fog);
+    EXPECT_EQ(kept.twins[k].stage(), expected[k]) << "run " << k;
+    EXPECT_EQ(kept.scenarios[k].seed, paper.scenarios[k].seed);
+    EXPECT_EQ(kept.scenarios[k].start.x, paper.scenarios[k].start.x);
+  }
+  EXPECT_EQ(kept.shared_cameras.size(), 4u);
+  const GenerationWork validation = make_generation_work(c, setup, validation_generation(2));
+  ASSERT_EQ(validation.twins.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(validation.twins[k].stage(), expected[k]) << "validation line " << k;
 }
 
 }  // namespace

@@ -109,7 +109,7 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
   // Figure 6: the best individual on three lines it never met.
   fs::create_directories(dir_ + "/paths");
   auto interpreter = std::make_unique<Interpreter>(setup_.profile);
-  const desktop::Twin last = evolve::generation_twin(config_, setup_.robot, s.generation);
+  const desktop::Twin last = evolve::run_twin(config_, setup_.robot, s.generation, 0);
   desktop::SimulationConfig with_path = config_.simulation;
   with_path.record_trajectory = true;
   const desktop::Twin twin = last.with_simulation(with_path);

@@ -17,14 +17,14 @@
 
 namespace korevo::evolve {
 
-// The generation's twin (its stage), lines and starts, the oracle's fitness
-// on each line when the fitness is a share of it, and the planar cameras
-// over them (read-only, shared by every worker). A negative generation
-// -1 - g names the validation lines met in generation g's stage
+// The generation's lines and starts, each run's twin (its stage), the
+// oracle's fitness on each line when the fitness is a share of it, and the
+// planar cameras over them (read-only, shared by every worker). A negative
+// generation -1 - g names the validation lines met in generation g's stages
 // (LineDomain::Validation).
 struct GenerationWork {
   int generation = 0;
-  desktop::Twin twin;
+  std::vector<desktop::Twin> twins;  // per scenario
   std::vector<desktop::Scenario> scenarios;
   std::vector<double> oracle;  // per scenario; empty unless fitness.oracle_share
   std::vector<std::unique_ptr<desktop::ViewCamera>> shared_cameras;  // planar only; OSMesa cameras are per worker

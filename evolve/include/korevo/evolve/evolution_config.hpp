@@ -53,6 +53,12 @@ struct EvolutionConfig {
   // [stages] the paper's incremental realism
   int black_background_from = 15;    // medium gray background before this generation, black from it
   int fog_from = 30;                 // linear fog from this generation (not before the black background)
+  // True: once a later stage is reached the runs keep meeting the earlier
+  // ones (run k of a generation in the k-th stage met so far, newest first),
+  // and so do the validation lines, so that what is bred and picked for the
+  // final stage still works in the first. False: every run in the
+  // generation's stage (the paper's).
+  bool keep_earlier = false;
   // [world]
   std::string world_file;            // world file (configs/worlds/*.toml); empty: the built-in paper world
   desktop::WorldConfig world;        // read from world_file
@@ -71,6 +77,9 @@ bool parse_evolution_config(const std::string& text, const std::string& source_n
 
 // The visual stage of a generation, and what the camera sees in it.
 desktop::Stage stage_of(const EvolutionConfig& c, int generation);
+// The stage run `run` of a generation meets: the generation's, or with
+// stages.keep_earlier the run-th of the stages met so far, newest first.
+desktop::Stage run_stage(const EvolutionConfig& c, int generation, int run);
 
 // What a run of `c` with `workers` evaluation threads holds in memory at
 // its peak, from above: the programs of the population and the children
@@ -80,8 +89,8 @@ desktop::Stage stage_of(const EvolutionConfig& c, int generation);
 std::uint64_t estimated_memory_bytes(const EvolutionConfig& c, int workers);
 // The machine's physical memory in bytes (0 when unknown).
 std::uint64_t physical_memory_bytes();
-// The twin a generation's individuals run in: the robot, the run's world,
-// simulation settings and camera, in the generation's stage.
-desktop::Twin generation_twin(const EvolutionConfig& c, const config::RobotDescription& robot, int generation);
+// The twin a generation's run `run` is made in: the robot, the run's world,
+// simulation settings and camera, in the run's stage.
+desktop::Twin run_twin(const EvolutionConfig& c, const config::RobotDescription& robot, int generation, int run);
 
 }  // namespace korevo::evolve
