@@ -169,6 +169,33 @@ TEST(KernelsReference, ConvolutionMatchesItsDefinition) {
     }
 }
 
+// The extreme masks on extreme pixels: the sums that saturate, both ways,
+// on every route (the host's 16-pixel blocks and their tails).
+TEST(KernelsReference, ConvolutionSaturatesAtTheExtremeMasks) {
+  auto scratch = std::make_unique<kernels::FilterScratch>();
+  TestRng rng(13);
+  for (int k : {3, 5, 7})
+    for (int sign : {1, -1}) {
+      Matrix m = test::random_matrix(rng, 37, 9, -32768, 32767);
+      for (int x = 0; x < 20; ++x) m.v[static_cast<std::size_t>(x)] = sign > 0 ? 32767 : -32768;  // a saturated run
+      std::int8_t coef[49];
+      for (int i = 0; i < k * k; ++i) coef[i] = static_cast<std::int8_t>(i % 3 == 1 ? -16 * sign : 16 * sign);
+      std::vector<Elem> out(m.v.size());
+      kernels::convolve(m.v.data(), m.w, m.h, coef, k, out.data(), *scratch);
+      int saturated = 0;
+      for (int y = 0; y < m.h; ++y)
+        for (int x = 0; x < m.w; ++x) {
+          const std::vector<std::int32_t> v = window(m, x, y, k);
+          std::int64_t s = 0;
+          for (int i = 0; i < k * k; ++i) s += std::int64_t{coef[i]} * v[i];
+          const Elem want = sat_elem64(floor_div(s + 8, 16));
+          saturated += want == 32767 || want == -32768;
+          ASSERT_EQ(out[y * m.w + x], want) << "k=" << k << " sign " << sign << " at " << x << "," << y;
+        }
+      EXPECT_GT(saturated, 0) << "the case saturates somewhere";
+    }
+}
+
 template <int N>
 void run_network(const median_net::Network<N>& net, Elem* v) {
   for (int s = 0; s < net.count; ++s) {

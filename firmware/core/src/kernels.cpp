@@ -22,6 +22,8 @@
 // Everywhere else (the XScale) they are compiled once.
 #if defined(__x86_64__) && defined(__linux__) && !defined(KOREVO_NO_CLONES)
 #define KOREVO_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#define KOREVO_AVX2_DISPATCH 1  // a few kernels written for AVX2 by hand, chosen at run time
+#include <immintrin.h>          // the compiler's own
 #else
 #define KOREVO_VECTOR_CLONES
 #endif
@@ -530,9 +532,72 @@ KOREVO_INLINE void convolve_scalar(const Elem* padded, int w, int h, const std::
   }
 }
 
+#if defined(KOREVO_AVX2_DISPATCH)
+// CONV with AVX2's 16 x 16 -> 32 multiply-add of pairs (VPMADDWD), which
+// gcc does not find by itself: two neighbouring taps of a mask row for 16
+// output pixels in two instructions, the row's odd last tap paired with a
+// zero. Exact: a pair's sum and the 49 terms fit 32 bits (|p| <= 2^15,
+// |k| <= 2^7), so the order of the additions does not matter. Columns past
+// the last multiple of 16 take the portable route.
+template <int K>
+__attribute__((target("avx2"))) void convolve_pairs_avx2(const Elem* padded, int w, int h, const std::int8_t* coef,
+                                                         Elem* out) {
+  constexpr int kPairs = (K + 1) / 2;
+  __m256i taps[K][kPairs];
+  for (int dy = 0; dy < K; ++dy)
+    for (int j = 0; j < kPairs; ++j) {
+      const int dx = 2 * j;
+      const std::uint32_t lo = static_cast<std::uint16_t>(std::int16_t{coef[dy * K + dx]});
+      const std::uint32_t hi = dx + 1 < K ? static_cast<std::uint16_t>(std::int16_t{coef[dy * K + dx + 1]}) : 0u;
+      taps[dy][j] = _mm256_set1_epi32(static_cast<int>(lo | hi << 16));
+    }
+  const int pw = w + K - 1;
+  const int blocked = w / 16 * 16;
+  const __m256i half = _mm256_set1_epi32(8);
+  for (int y = 0; y < h; ++y) {
+    Elem* o = out + y * w;
+    for (int x = 0; x < blocked; x += 16) {
+      __m256i acc_lo = half, acc_hi = half;  // pixels 0-3 and 8-11; 4-7 and 12-15 (the unpacks' lanes)
+      for (int dy = 0; dy < K; ++dy) {
+        const Elem* r = padded + (y + dy) * pw + x;
+        for (int j = 0; j < kPairs; ++j) {
+          const int dx = 2 * j;
+          const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r + dx));
+          const __m256i b = dx + 1 < K ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r + dx + 1))
+                                       : _mm256_setzero_si256();
+          acc_lo = _mm256_add_epi32(acc_lo, _mm256_madd_epi16(_mm256_unpacklo_epi16(a, b), taps[dy][j]));
+          acc_hi = _mm256_add_epi32(acc_hi, _mm256_madd_epi16(_mm256_unpackhi_epi16(a, b), taps[dy][j]));
+        }
+      }
+      // floor(sum / 16 + 1/2), saturated to 16 bits, back in pixel order.
+      const __m256i packed = _mm256_packs_epi32(_mm256_srai_epi32(acc_lo, kMaskCoefShift),
+                                                _mm256_srai_epi32(acc_hi, kMaskCoefShift));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + x), packed);
+    }
+    for (int x = blocked; x < w; ++x) {
+      std::int32_t a = 8;
+      for (int dy = 0; dy < K; ++dy)
+        for (int dx = 0; dx < K; ++dx) a += coef[dy * K + dx] * padded[(y + dy) * pw + x + dx];
+      o[x] = sat_elem(a >> kMaskCoefShift);
+    }
+  }
+}
+
+bool has_avx2() {
+  static const bool yes = __builtin_cpu_supports("avx2");
+  return yes;
+}
+#endif
+
 template <int K>
 KOREVO_INLINE void convolve_k(const Elem* padded, int w, int h, const std::int8_t* coef, Elem* out,
                               std::int32_t* acc) {
+#if defined(KOREVO_AVX2_DISPATCH)
+  if (w >= 16 && has_avx2()) {
+    convolve_pairs_avx2<K>(padded, w, h, coef, out);
+    return;
+  }
+#endif
   if constexpr (kVectorUnit)
     convolve_vector<K>(padded, w, h, coef, out, acc);
   else
