@@ -148,6 +148,24 @@ TEST(KernelsReference, MedianAndStdvReportTheRouteTheRobotRunsAndMedianIsExactOn
   }
 }
 
+// CONV of m against its definition; the count of saturated outputs.
+int expect_convolution_matches(const Matrix& m, const std::int8_t* coef, int k, kernels::FilterScratch& scratch) {
+  std::vector<Elem> out(m.v.size());
+  kernels::convolve(m.v.data(), m.w, m.h, coef, k, out.data(), scratch);
+  int saturated = 0;
+  for (int y = 0; y < m.h; ++y)
+    for (int x = 0; x < m.w; ++x) {
+      const std::vector<std::int32_t> v = window(m, x, y, k);
+      std::int64_t s = 0;
+      for (int i = 0; i < k * k; ++i) s += std::int64_t{coef[i]} * v[i];
+      const Elem want = sat_elem64(floor_div(s + 8, 16));
+      saturated += want == 32767 || want == -32768;
+      EXPECT_EQ(out[y * m.w + x], want) << "k=" << k << " " << m.w << "x" << m.h << " at " << x << "," << y;
+      if (out[y * m.w + x] != want) return saturated;  // one report a case
+    }
+  return saturated;
+}
+
 TEST(KernelsReference, ConvolutionMatchesItsDefinition) {
   auto scratch = std::make_unique<kernels::FilterScratch>();
   TestRng rng(12);
@@ -156,16 +174,7 @@ TEST(KernelsReference, ConvolutionMatchesItsDefinition) {
       const Matrix m = test::random_matrix(rng, c.w, c.h, c.lo, c.hi);
       std::int8_t coef[49];
       for (int i = 0; i < k * k; ++i) coef[i] = static_cast<std::int8_t>(rng.range(-16, 16));
-      std::vector<Elem> out(m.v.size());
-      kernels::convolve(m.v.data(), m.w, m.h, coef, k, out.data(), *scratch);
-      for (int y = 0; y < m.h; ++y)
-        for (int x = 0; x < m.w; ++x) {
-          const std::vector<std::int32_t> v = window(m, x, y, k);
-          std::int64_t s = 0;
-          for (int i = 0; i < k * k; ++i) s += std::int64_t{coef[i]} * v[i];
-          const Elem want = sat_elem64(floor_div(s + 8, 16));
-          ASSERT_EQ(out[y * m.w + x], want) << "k=" << k << " at " << x << "," << y;
-        }
+      expect_convolution_matches(m, coef, k, *scratch);
     }
 }
 
@@ -180,19 +189,7 @@ TEST(KernelsReference, ConvolutionSaturatesAtTheExtremeMasks) {
       for (int x = 0; x < 20; ++x) m.v[static_cast<std::size_t>(x)] = sign > 0 ? 32767 : -32768;  // a saturated run
       std::int8_t coef[49];
       for (int i = 0; i < k * k; ++i) coef[i] = static_cast<std::int8_t>(i % 3 == 1 ? -16 * sign : 16 * sign);
-      std::vector<Elem> out(m.v.size());
-      kernels::convolve(m.v.data(), m.w, m.h, coef, k, out.data(), *scratch);
-      int saturated = 0;
-      for (int y = 0; y < m.h; ++y)
-        for (int x = 0; x < m.w; ++x) {
-          const std::vector<std::int32_t> v = window(m, x, y, k);
-          std::int64_t s = 0;
-          for (int i = 0; i < k * k; ++i) s += std::int64_t{coef[i]} * v[i];
-          const Elem want = sat_elem64(floor_div(s + 8, 16));
-          saturated += want == 32767 || want == -32768;
-          ASSERT_EQ(out[y * m.w + x], want) << "k=" << k << " sign " << sign << " at " << x << "," << y;
-        }
-      EXPECT_GT(saturated, 0) << "the case saturates somewhere";
+      EXPECT_GT(expect_convolution_matches(m, coef, k, *scratch), 0) << "k=" << k << " sign " << sign << " saturates";
     }
 }
 
