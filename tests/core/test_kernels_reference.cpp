@@ -291,5 +291,35 @@ TEST(KernelsReference, DivisionOfEveryDividendByTheDivisorsAtEveryEdge) {
   }
 }
 
+// Every divisor of the reciprocal table and past its end, mixed in every
+// lane with random dividends, and random pairs over the whole range: each
+// route (the host's eight lanes at a time, the robot's table) against the
+// definition.
+TEST(KernelsReference, DivisionOfMixedPairsAcrossTheTableAndBeyond) {
+  TestRng rng(15);
+  std::vector<Elem> a, b;
+  for (int d = -1100; d <= 1100; ++d)
+    for (int k = 0; k < 2048; ++k) {
+      a.push_back(static_cast<Elem>(k < 4 ? (k < 2 ? -32768 + k : 32766 + k - 2) : rng.range(-32768, 32767)));
+      b.push_back(static_cast<Elem>(d));
+    }
+  for (int k = 0; k < (1 << 20); ++k) {
+    a.push_back(static_cast<Elem>(rng.range(-32768, 32767)));
+    b.push_back(static_cast<Elem>(rng.range(-32768, 32767)));
+  }
+  // Neighbouring lanes on different routes: shuffle the pairs together.
+  for (std::size_t i = a.size() - 1; i > 0; --i) {
+    const auto j = static_cast<std::size_t>(rng.range(0, static_cast<int>(i)));
+    std::swap(a[i], a[j]);
+    std::swap(b[i], b[j]);
+  }
+  std::vector<Elem> out(a.size());
+  kernels::arith_mm(kernels::Arith::Div, a.data(), b.data(), static_cast<int>(a.size()) - 3, out.data());  // a tail
+  for (std::size_t i = 0; i + 3 < a.size(); ++i) {
+    const Elem want = b[i] == 0 ? Elem{1} : sat_elem64(div_round(a[i], b[i]));
+    ASSERT_EQ(out[i], want) << a[i] << " / " << b[i] << " at " << i;
+  }
+}
+
 }  // namespace
 }  // namespace korevo

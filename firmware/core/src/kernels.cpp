@@ -791,6 +791,50 @@ KOREVO_INLINE Elem div_elem_by_reciprocal(std::int32_t a, std::int32_t b) {
   return static_cast<Elem>(b == 0 ? 1 : std::min(v, std::int32_t{kElemMax}));
 }
 
+#if defined(KOREVO_AVX2_DISPATCH)
+// div_elem_by_reciprocal eight elements at a time: the reciprocals by a
+// gather, x * m >> 32 by two 32 x 32 -> 64 multiplies (even and odd lanes),
+// the five restoring steps where some lane's divisor is past the table,
+// each lane keeping the route its divisor takes. The scalar route finishes
+// the tail.
+__attribute__((target("avx2"))) void divide_avx2(const Elem* a, const Elem* b, int n, Elem* out) {
+  const __m256i last = _mm256_set1_epi32(kReciprocalDivisors), one = _mm256_set1_epi32(1);
+  const __m256i zero = _mm256_setzero_si256(), all = _mm256_set1_epi32(-1), max = _mm256_set1_epi32(kElemMax);
+  const auto* table = reinterpret_cast<const int*>(kReciprocals.m);
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m256i av = _mm256_cvtepi16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(a + i)));
+    const __m256i bv = _mm256_cvtepi16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(b + i)));
+    const __m256i x = _mm256_abs_epi32(av), d = _mm256_abs_epi32(bv);
+    const __m256i in_table = _mm256_cmpgt_epi32(_mm256_add_epi32(last, one), d);
+    const __m256i m = _mm256_i32gather_epi32(table, _mm256_min_epi32(d, last), 4);
+    const __m256i even = _mm256_srli_epi64(_mm256_mul_epu32(x, m), 32);
+    const __m256i odd = _mm256_mul_epu32(_mm256_srli_epi64(x, 32), _mm256_srli_epi64(m, 32));
+    const __m256i q_table = _mm256_blend_epi32(even, odd, 0xAA);
+    const __m256i r_table = _mm256_sub_epi32(x, _mm256_mullo_epi32(q_table, d));
+    __m256i q = q_table, r = r_table;
+    if (_mm256_movemask_epi8(in_table) != -1) {  // some divisor past the table
+      __m256i rs = x, qs = zero;
+      for (int k = 4; k >= 0; --k) {
+        const __m256i t = _mm256_slli_epi32(d, k);
+        const __m256i take = _mm256_xor_si256(_mm256_cmpgt_epi32(t, rs), all);  // rs >= t
+        rs = _mm256_sub_epi32(rs, _mm256_and_si256(t, take));
+        qs = _mm256_or_si256(qs, _mm256_and_si256(_mm256_set1_epi32(1 << k), take));
+      }
+      q = _mm256_blendv_epi8(qs, q_table, in_table);
+      r = _mm256_blendv_epi8(rs, r_table, in_table);
+    }
+    q = _mm256_sub_epi32(q, _mm256_xor_si256(_mm256_cmpgt_epi32(d, _mm256_add_epi32(r, r)), all));  // 2r >= d
+    const __m256i sign = _mm256_xor_si256(_mm256_srai_epi32(av, 31), _mm256_srai_epi32(bv, 31));
+    __m256i v = _mm256_min_epi32(_mm256_sub_epi32(_mm256_xor_si256(q, sign), sign), max);
+    v = _mm256_blendv_epi8(v, one, _mm256_cmpeq_epi32(bv, zero));
+    const __m128i packed = _mm_packs_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), packed);
+  }
+  for (; i < n; ++i) out[i] = div_elem_by_reciprocal(a[i], b[i]);
+}
+#endif
+
 }  // namespace
 
 KOREVO_VECTOR_CLONES FilterRoute filter(Filter f, const Elem* src, int w, int h, int side, Elem* out,
@@ -848,6 +892,12 @@ KOREVO_VECTOR_CLONES void arith_mm(Arith op, const Elem* a, const Elem* b, int n
         for (int i = 0; i < n; ++i) out[i] = sat_elem(a[i] * b[i]);
       break;
     case Arith::Div:
+#if defined(KOREVO_AVX2_DISPATCH)
+      if (has_avx2()) {
+        divide_avx2(a, b, n, out);
+        break;
+      }
+#endif
       if constexpr (kVectorUnit)
         for (int i = 0; i < n; ++i) out[i] = div_elem(a[i], b[i]);
       else
