@@ -43,13 +43,16 @@ desktop::Stage stage_of(const EvolutionConfig& c, int g) {
 desktop::Stage run_stage(const EvolutionConfig& c, int g, int run) {
   const desktop::Stage now = stage_of(c, g);
   if (!c.keep_earlier) return now;
-  // The stages some generation up to g was in, newest first.
-  desktop::Stage met[3];
-  int n = 0;
-  met[n++] = now;
-  if (now == desktop::Stage::BlackFog && c.fog_from > c.black_background_from) met[n++] = desktop::Stage::Black;
-  if (now != desktop::Stage::Gray && c.black_background_from > 0) met[n++] = desktop::Stage::Gray;
-  return met[run % n];
+  // The stages some generation up to g was in, newest first, the newest
+  // newest_weight times.
+  const int earlier = (now == desktop::Stage::BlackFog && c.fog_from > c.black_background_from) +
+                      (now != desktop::Stage::Gray && c.black_background_from > 0);
+  if (earlier == 0) return now;
+  const int k = run % (c.newest_weight + earlier);
+  if (k < c.newest_weight) return now;
+  if (k == c.newest_weight && now == desktop::Stage::BlackFog && c.fog_from > c.black_background_from)
+    return desktop::Stage::Black;
+  return desktop::Stage::Gray;
 }
 
 desktop::Twin run_twin(const EvolutionConfig& c, const config::RobotDescription& robot, int g, int run) {
@@ -193,6 +196,8 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("black_background_from", c.black_background_from);
     s.get("fog_from", c.fog_from);
     s.get("keep_earlier", c.keep_earlier);
+    s.get("newest_weight", c.newest_weight);
+    range(s, c.newest_weight >= 1 && c.newest_weight <= 100, "stages.newest_weight: must be in [1, 100]");
     range(s, c.black_background_from >= 0 && c.fog_from >= c.black_background_from,
           "stages: 0 <= black_background_from <= fog_from is required (the paper's gray, black, black + fog)");
   });

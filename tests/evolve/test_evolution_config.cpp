@@ -77,12 +77,24 @@ TEST(EvolutionConfig, KeepingTheEarlierStagesSpreadsTheRunsOverEveryStageMetNewe
   EXPECT_EQ(run_stage(c, 5, 2), fog);
   c.black_background_from = c.fog_from = 0;
   EXPECT_EQ(run_stage(c, 0, 1), fog);
+  // The newest stage weighted: twice in each cycle of four.
+  c.black_background_from = 3;
+  c.fog_from = 6;
+  c.newest_weight = 2;
+  const desktop::Stage weighted[] = {fog, fog, black, gray, fog, fog};
+  for (int run = 0; run < 6; ++run) EXPECT_EQ(run_stage(c, 7, run), weighted[run]) << "run " << run;
+  EXPECT_EQ(run_stage(c, 4, 2), gray);
+  EXPECT_EQ(run_stage(c, 4, 3), black);
   // The key is read.
   EvolutionConfig d;
   Error err;
-  ASSERT_TRUE(parse_evolution_config(std::string(kHeader) + "[stages]\nkeep_earlier = true\n", "s.toml", d, err))
+  ASSERT_TRUE(parse_evolution_config(std::string(kHeader) + "[stages]\nkeep_earlier = true\nnewest_weight = 3\n",
+                                     "s.toml", d, err))
       << err.to_string();
   EXPECT_TRUE(d.keep_earlier);
+  EXPECT_EQ(d.newest_weight, 3);
+  EXPECT_FALSE(parse_evolution_config(std::string(kHeader) + "[stages]\nnewest_weight = 0\n", "s.toml", d, err));
+  EXPECT_NE(err.to_string().find("newest_weight"), std::string::npos) << err.to_string();
 }
 
 TEST(EvolutionConfig, ChildrenCountIsAParameter) {

@@ -54,11 +54,13 @@ struct EvolutionConfig {
   int black_background_from = 15;    // medium gray background before this generation, black from it
   int fog_from = 30;                 // linear fog from this generation (not before the black background)
   // True: once a later stage is reached the runs keep meeting the earlier
-  // ones (run k of a generation in the k-th stage met so far, newest first),
-  // and so do the validation lines, so that what is bred and picked for the
-  // final stage still works in the first. False: every run in the
-  // generation's stage (the paper's).
+  // ones, and so do the validation lines, so that what is bred and picked
+  // for the final stage still works in the first. Run k takes the k-th
+  // entry (cyclically) of: the newest stage `newest_weight` times, then each
+  // earlier stage met, newest first. False: every run in the generation's
+  // stage (the paper's).
   bool keep_earlier = false;
+  int newest_weight = 1;
   // [world]
   std::string world_file;            // world file (configs/worlds/*.toml); empty: the built-in paper world
   desktop::WorldConfig world;        // read from world_file
@@ -78,7 +80,7 @@ bool parse_evolution_config(const std::string& text, const std::string& source_n
 // The visual stage of a generation, and what the camera sees in it.
 desktop::Stage stage_of(const EvolutionConfig& c, int generation);
 // The stage run `run` of a generation meets: the generation's, or with
-// stages.keep_earlier the run-th of the stages met so far, newest first.
+// stages.keep_earlier the run-th of the cycle over the stages met so far.
 desktop::Stage run_stage(const EvolutionConfig& c, int generation, int run);
 
 // What a run of `c` with `workers` evaluation threads holds in memory at
