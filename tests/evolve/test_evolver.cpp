@@ -73,6 +73,7 @@ TEST(GenerationWork, KeepingTheEarlierStagesGivesEachRunItsStageOnTheSameLines) 
   ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err)) << err.to_string();
   c.runs = 4;
   c.validation_lines = 3;
+  c.keep_earlier = false;  // tiny.toml keeps them: first the paper's
   config::RobotSetup setup;
   ASSERT_TRUE(config::load_setup(c.robot, c.profile, setup, err)) << err.to_string();
   const GenerationWork paper = make_generation_work(c, setup, 2);
