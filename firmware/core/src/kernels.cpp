@@ -473,8 +473,8 @@ KOREVO_INLINE void convolve_vector(const Elem* padded, int w, int h, const std::
 
 // acc + a * b on 16-bit operands: SMLABB where the core has it (one
 // instruction, one cycle on the XScale, against MLA's two), which gcc does
-// not always pick by itself.
-KOREVO_INLINE std::int32_t mac16(std::int32_t acc, std::int16_t a, std::int16_t b) {
+// not always pick by itself. Unused where the vector route is taken.
+[[maybe_unused]] KOREVO_INLINE std::int32_t mac16(std::int32_t acc, std::int16_t a, std::int16_t b) {
 #if defined(__ARM_FEATURE_DSP)
   return __smlabb(a, b, acc);
 #else
