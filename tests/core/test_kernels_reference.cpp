@@ -71,7 +71,9 @@ const Case kCases[] = {{1, 1, 0, 255},    {2, 3, 0, 255},       {7, 1, -50, 50},
                        {30, 20, -255, 255}, {30, 20, -668, 668}, {30, 20, 0, 1},
                        // MEDIAN's routes: spans of exactly 256 values (a histogram on the robot) anywhere
                        // in the range, and one more (a network)
-                       {21, 17, -300, -45}, {19, 23, 32512, 32767}, {25, 15, -32768, -32513}, {23, 11, 10, 266}};
+                       {21, 17, -300, -45}, {19, 23, 32512, 32767}, {25, 15, -32768, -32513}, {23, 11, 10, 266},
+                       // the same on the host's vector routes: whole blocks of 16 and 32 pixels and a tail
+                       {37, 9, 32512, 32767}, {45, 7, -32768, -32513}, {33, 8, -128, 127}, {50, 6, -129, 127}};
 
 // A random matrix that holds both ends of its range, so that a span is
 // exactly the case's.

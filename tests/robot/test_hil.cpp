@@ -297,10 +297,12 @@ TEST_F(HilTest, ALostRobotEndsTheDesktopsRunWithAReason) {
   EXPECT_TRUE(r.steps.empty());
 }
 
-// Chained 7x7 medians: slow enough a frame, with many repeats, to be stopped
-// or abandoned mid-frame.
+// Twelve chained 7x7 medians of an input wider than a byte (the 16-bit
+// route), repeated kSlowRepeats times: slow enough a frame to be stopped or
+// abandoned mid-frame (about 2 s on a 2026 desktop; minutes on the ARM).
 const char* const kSlowProgram =
-    "(ROOT (MMEAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN IMAGE 0.9) 0.9) 0.9) 0.9)) 0)";
+    "(ROOT (MMEAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MUL IMAGE 300) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9)) 0)";
+constexpr int kSlowRepeats = hil::kMaxRepeats;
 
 TEST_F(HilTest, ASecondClientIsToldAtOnceThatTheRobotIsBusy) {
   run_server({}, 1);
@@ -348,7 +350,7 @@ TEST_F(HilTest, AFrameOverItsBudgetIsAbandonedAndAnsweredAsSuch) {
   o.frame_budget_ms = 100;
   serve(o);
   hil::Connection c = connect();
-  hello(c, kSlowProgram, 1000, 160, 120);
+  hello(c, kSlowProgram, kSlowRepeats, 160, 120);
   EXPECT_EQ(receive(c).ready.frame_budget_ms, 100u);
   const auto t0 = std::chrono::steady_clock::now();
   frame(c, 1, 160, 120);
@@ -373,7 +375,7 @@ TEST_F(HilTest, AStopSignalMidFrameAndMidRepeatEndsTheSessionWithinHalfASecond) 
   robot::install_stop_handlers();
   serve();
   hil::Connection c = connect();
-  hello(c, kSlowProgram, 1000, 160, 120);  // seconds of work, a minute on the ARM
+  hello(c, kSlowProgram, kSlowRepeats, 160, 120);
   receive(c);
   frame(c, 1, 160, 120);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));

@@ -363,26 +363,26 @@ KOREVO_INLINE FilterRoute stdv(const Elem* src, const Elem* padded, int w, int h
 // is forced inline: a call would leave the AVX2 clone.
 template <const auto& Net>
 struct NetworkCode {
-  template <int I>
-  [[gnu::always_inline]] static inline void step(Elem* v) {
+  template <int I, typename T>
+  [[gnu::always_inline]] static inline void step(T* v) {
     constexpr median_net::Step s = Net.steps[I];
     if constexpr (s.kind == median_net::Kind::MinOnly) {
       v[s.a] = std::min(v[s.a], v[s.b]);
     } else if constexpr (s.kind == median_net::Kind::MaxOnly) {
       v[s.b] = std::max(v[s.a], v[s.b]);
     } else {
-      const Elem lo = std::min(v[s.a], v[s.b]);
+      const T lo = std::min(v[s.a], v[s.b]);
       v[s.b] = std::max(v[s.a], v[s.b]);
       v[s.a] = lo;
     }
   }
-  template <int Start, std::size_t... I>
-  [[gnu::always_inline]] static inline void chunk(Elem* v, std::index_sequence<I...>) {
+  template <int Start, typename T, std::size_t... I>
+  [[gnu::always_inline]] static inline void chunk(T* v, std::index_sequence<I...>) {
     (step<Start + static_cast<int>(I)>(v), ...);
   }
   // In chunks of 128 steps: compilers limit the length of one fold.
-  template <int Start = 0>
-  [[gnu::always_inline]] static inline void run(Elem* v) {
+  template <int Start = 0, typename T>
+  [[gnu::always_inline]] static inline void run(T* v) {
     constexpr int n = Net.count - Start < 128 ? Net.count - Start : 128;
     chunk<Start>(v, std::make_index_sequence<n>{});
     if constexpr (Start + n < Net.count) run<Start + n>(v);
@@ -418,25 +418,32 @@ struct Median {
       return;
     }
     for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < pw; ++x) {  // columns[r * pw + x]: r-th smallest of column x
-        Elem c[K];
-#pragma GCC unroll 8
-        for (int r = 0; r < K; ++r) c[r] = padded[(y + r) * pw + x];
-        NetworkCode<column_sort>::run(c);
-#pragma GCC unroll 8
-        for (int r = 0; r < K; ++r) columns[r * pw + x] = c[column_sort.rank_slot[r]];
-      }
+      for (int x = 0; x < pw; ++x) sort_column(padded, pw, y, x, columns);
       Elem* o = out + y * w;
-      for (int x = 0; x < w; ++x) {
-        Elem v[K * K];
-#pragma GCC unroll 8
-        for (int c = 0; c < K; ++c)
-#pragma GCC unroll 8
-          for (int r = 0; r < K; ++r) v[c * K + r] = columns[r * pw + x + c];
-        NetworkCode<merge>::run(v);
-        o[x] = v[merge.out];
-      }
+      for (int x = 0; x < w; ++x) o[x] = merge_columns(columns, pw, x);
     }
+  }
+  // columns[r * pw + x]: the r-th smallest of column x of the K rows from y.
+  template <typename T>
+  [[gnu::always_inline]] static inline void sort_column(const T* __restrict padded, int pw, int y, int x,
+                                                        T* __restrict columns) {
+    T c[K];
+#pragma GCC unroll 8
+    for (int r = 0; r < K; ++r) c[r] = padded[(y + r) * pw + x];
+    NetworkCode<column_sort>::run(c);
+#pragma GCC unroll 8
+    for (int r = 0; r < K; ++r) columns[r * pw + x] = c[column_sort.rank_slot[r]];
+  }
+  // The median of the window whose sorted columns are x .. x + K - 1.
+  template <typename T>
+  [[gnu::always_inline]] static inline T merge_columns(const T* __restrict columns, int pw, int x) {
+    T v[K * K];
+#pragma GCC unroll 8
+    for (int c = 0; c < K; ++c)
+#pragma GCC unroll 8
+      for (int r = 0; r < K; ++r) v[c * K + r] = columns[r * pw + x + c];
+    NetworkCode<merge>::run(v);
+    return v[merge.out];
   }
 };
 
@@ -667,10 +674,144 @@ KOREVO_INLINE void median_histogram(const Elem* padded, int w, int h, Elem lo, E
   }
 }
 
+#if defined(KOREVO_AVX2_DISPATCH)
+// The lanes of the vector networks: 16-bit for any input, 8-bit (32 pixels a
+// step) for an input less its minimum when it spans at most 256 values.
+struct Lanes16 {
+  using T = Elem;
+  static constexpr int kLanes = 16;
+  __attribute__((always_inline, target("avx2"))) static inline __m256i min(__m256i a, __m256i b) {
+    return _mm256_min_epi16(a, b);
+  }
+  __attribute__((always_inline, target("avx2"))) static inline __m256i max(__m256i a, __m256i b) {
+    return _mm256_max_epi16(a, b);
+  }
+};
+struct Lanes8 {
+  using T = std::uint8_t;
+  static constexpr int kLanes = 32;
+  __attribute__((always_inline, target("avx2"))) static inline __m256i min(__m256i a, __m256i b) {
+    return _mm256_min_epu8(a, b);
+  }
+  __attribute__((always_inline, target("avx2"))) static inline __m256i max(__m256i a, __m256i b) {
+    return _mm256_max_epu8(a, b);
+  }
+};
+
+// NetworkCode a vector of pixels at a time: lane j of slot i holds what
+// pixel x + j puts in slot i. Its own copy of the steps, because intrinsics
+// inline only into functions compiled for AVX2.
+template <const auto& Net, typename L>
+struct NetworkCodeAvx2 {
+  template <int I>
+  __attribute__((always_inline, target("avx2"))) static inline void step(__m256i* v) {
+    constexpr median_net::Step s = Net.steps[I];
+    if constexpr (s.kind == median_net::Kind::MinOnly) {
+      v[s.a] = L::min(v[s.a], v[s.b]);
+    } else if constexpr (s.kind == median_net::Kind::MaxOnly) {
+      v[s.b] = L::max(v[s.a], v[s.b]);
+    } else {
+      const __m256i lo = L::min(v[s.a], v[s.b]);
+      v[s.b] = L::max(v[s.a], v[s.b]);
+      v[s.a] = lo;
+    }
+  }
+  template <int Start, std::size_t... I>
+  __attribute__((always_inline, target("avx2"))) static inline void chunk(__m256i* v, std::index_sequence<I...>) {
+    (step<Start + static_cast<int>(I)>(v), ...);
+  }
+  template <int Start = 0>
+  __attribute__((always_inline, target("avx2"))) static inline void run(__m256i* v) {
+    constexpr int n = Net.count - Start < 128 ? Net.count - Start : 128;
+    chunk<Start>(v, std::make_index_sequence<n>{});
+    if constexpr (Start + n < Net.count) run<Start + n>(v);
+  }
+};
+
+template <typename T>
+__attribute__((always_inline, target("avx2"))) inline __m256i load256(const T* p) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+}
+
+// Median<K>::run with both networks a vector of pixels a step: the column
+// sort across columns, the merge across output pixels (for 7x7 too: in
+// vectors the merge's spills cost less than the direct network's 220 more
+// operations). The scalar networks finish each row's last columns. `put`
+// stores a vector of medians, `put_one` a single one.
+template <int K, typename L, typename Put, typename PutOne>
+__attribute__((always_inline, target("avx2"))) inline void median_avx2_rows(const typename L::T* padded, int w, int h,
+                                                                           typename L::T* columns, Put put,
+                                                                           PutOne put_one) {
+  using M = Median<K>;
+  constexpr int n = L::kLanes;
+  const int pw = w + K - 1;
+  for (int y = 0; y < h; ++y) {
+    int x = 0;
+    for (; x + n <= pw; x += n) {
+      __m256i c[K];
+      for (int r = 0; r < K; ++r) c[r] = load256(padded + (y + r) * pw + x);
+      NetworkCodeAvx2<M::column_sort, L>::run(c);
+      for (int r = 0; r < K; ++r)
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(columns + r * pw + x), c[M::column_sort.rank_slot[r]]);
+    }
+    for (; x < pw; ++x) M::sort_column(padded, pw, y, x, columns);
+    for (x = 0; x + n <= w; x += n) {
+      __m256i v[K * K];
+      for (int c = 0; c < K; ++c)
+        for (int r = 0; r < K; ++r) v[c * K + r] = load256(columns + r * pw + x + c);
+      NetworkCodeAvx2<M::merge, L>::run(v);
+      put(y * w + x, v[M::merge.out]);
+    }
+    for (; x < w; ++x) put_one(y * w + x, M::merge_columns(columns, pw, x));
+  }
+}
+
+// Any input, 16-bit lanes.
+template <int K>
+__attribute__((target("avx2"))) void median_avx2(const Elem* padded, int w, int h, Elem* out, Elem* columns) {
+  median_avx2_rows<K, Lanes16>(
+      padded, w, h, columns,
+      [out](int i, __m256i m) __attribute__((always_inline, target("avx2"))) {
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), m);
+      },
+      [out](int i, Elem m) { out[i] = m; });
+}
+
+// An input spanning at most 256 values, as bytes above its minimum lo: twice
+// the pixels a step. `bytes` holds the padded input, `columns` K padded rows.
+template <int K>
+__attribute__((target("avx2"))) void median_avx2_narrow(const Elem* padded, int w, int h, Elem lo, Elem* out,
+                                                        std::uint8_t* bytes, std::uint8_t* columns) {
+  const int pw = w + K - 1, ph = h + K - 1;
+  for (int i = 0; i < pw * ph; ++i) bytes[i] = static_cast<std::uint8_t>(padded[i] - lo);
+  const __m256i base = _mm256_set1_epi16(lo);
+  median_avx2_rows<K, Lanes8>(
+      bytes, w, h, columns,
+      [out, base](int i, __m256i m) __attribute__((always_inline, target("avx2"))) {
+        const __m256i first = _mm256_cvtepu8_epi16(_mm256_castsi256_si128(m));
+        const __m256i second = _mm256_cvtepu8_epi16(_mm256_extracti128_si256(m, 1));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), _mm256_add_epi16(first, base));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i + 16), _mm256_add_epi16(second, base));
+      },
+      [out, lo](int i, std::uint8_t m) { out[i] = static_cast<Elem>(lo + m); });
+}
+#endif
+
+template <int K>
+KOREVO_INLINE void median_network(const Elem* padded, int w, int h, Elem* out, Elem* columns) {
+#if defined(KOREVO_AVX2_DISPATCH)
+  if (w >= 16 && has_avx2()) {
+    median_avx2<K>(padded, w, h, out, columns);
+    return;
+  }
+#endif
+  Median<K>::run(padded, w, h, out, columns);
+}
+
 template <int K>
 KOREVO_INLINE FilterRoute median_k(const Elem* src, int w, int h, Elem* out, FilterScratch& s) {
   if constexpr (K == 3) {  // one kernel for every input
-    Median<K>::run(s.padded, w, h, out, s.tmp16);
+    median_network<K>(s.padded, w, h, out, s.tmp16);
     return FilterRoute::Narrow;
   } else {
     Elem lo = src[0], hi = src[0];
@@ -685,7 +826,14 @@ KOREVO_INLINE FilterRoute median_k(const Elem* src, int w, int h, Elem* out, Fil
         return FilterRoute::Narrow;
       }
     }
-    Median<K>::run(s.padded, w, h, out, s.tmp16);
+#if defined(KOREVO_AVX2_DISPATCH)
+    if (narrow && w >= 32 && has_avx2()) {
+      // tmp16 as bytes: K padded rows, well within it
+      median_avx2_narrow<K>(s.padded, w, h, lo, out, s.bytes, reinterpret_cast<std::uint8_t*>(s.tmp16));
+      return FilterRoute::Narrow;
+    }
+#endif
+    median_network<K>(s.padded, w, h, out, s.tmp16);
     return narrow ? FilterRoute::Narrow : FilterRoute::Wide;
   }
 }
