@@ -23,9 +23,9 @@ struct LineResult {
 };
 
 // Omega with the line on the left minus omega with it on the right, over
-// poses beside the line, heading along it.
+// poses `offset_m` beside the line, heading along it.
 double probe_response(const Program& program, Interpreter& interp, const Twin& twin, const Scenario& sn,
-                      const AssessmentConfig& c) {
+                      const AssessmentConfig& c, double offset_m) {
   std::unique_ptr<ViewCamera> camera = twin.camera(sn.world);
   const CameraGeometry& g = twin.robot().camera;
   const ViewSettings& view = twin.view();
@@ -38,7 +38,7 @@ double probe_response(const Program& program, Interpreter& interp, const Twin& t
     const Vec2 t = (line[i + 1] - line[i]).normalized(), normal(-t.y(), t.x());  // normal: the line's left
     for (const int side : {1, -1}) {
       // side +1: the robot on the line's left, so the line is on its right.
-      const Vec2 at = line[i] + side * c.probe_offset_m * normal;
+      const Vec2 at = line[i] + side * offset_m * normal;
       const Pose pose{at.x(), at.y(), std::atan2(t.y(), t.x())};
       camera->render_yuv420(pose, view, frame.data());
       interp.set_image(frame.data(), g.width, g.height, g.width);
@@ -127,9 +127,16 @@ Assessment assess(const Program& program, const CostProfile& profile, const Twin
   // The probe, on the paper scenario's lines (the line in view), final stage.
   const Twin probe = clean_twin.in_scenario(ScenarioKind::Paper).at_stage(Stage::BlackFog);
   auto interp = std::make_unique<Interpreter>(profile);
-  double response = 0;
-  for (int k = 0; k < c.probe_lines; ++k) response += probe_response(program, *interp, probe, probe.scenario(seed, k), c);
-  a.omega_response = c.probe_lines > 0 ? response / c.probe_lines : 0;
+  for (std::size_t j = 0; j < c.probe_offsets_m.size(); ++j) {
+    double response = 0;
+    for (int k = 0; k < c.probe_lines; ++k)
+      response += probe_response(program, *interp, probe, probe.scenario(seed, k), c, c.probe_offsets_m[j]);
+    response = c.probe_lines > 0 ? response / c.probe_lines : 0;
+    if (j == 0 || response > a.omega_response) {
+      a.omega_response = response;
+      a.omega_response_offset_m = c.probe_offsets_m[j];
+    }
+  }
   a.omega_responds = a.omega_response >= c.probe_min_response;
   return a;
 }
@@ -159,8 +166,10 @@ std::string format_assessment(const Assessment& a, const AssessmentConfig& c) {
                   100 * c.transfer_motor_gain, 1000 * c.transfer_extra_latency_s);
     out += b;
   }
-  std::snprintf(b, sizeof b, "omega response to the line: %+.3f rad/s (line on the left minus on the right; %s)\n",
-                a.omega_response,
+  std::snprintf(b, sizeof b,
+                "omega response to the line: %+.3f rad/s (line on the left minus on the right, %.0f cm off, the "
+                "largest of the probe's offsets; %s)\n",
+                a.omega_response, 100 * a.omega_response_offset_m,
                 a.omega_responds ? "omega follows the line"
                                  : "FLAG: omega does not respond to the line");
   out += b;

@@ -164,6 +164,33 @@ TEST(Runs, GoingStraightScoresAsFigureSevensAndIsFlagged) {
   EXPECT_FALSE(assess(blind, s.robot.profile, Twin(s.robot.robot, WorldConfig{}), c).omega_responds);
 }
 
+// A follower that steers only once the line's centre of gravity is past 0.85
+// of the half-width (it switches between branches, as evolved programs do):
+// 4 cm beside the line it does not turn, further off it does.
+TEST(Runs, TheProbeFindsAFollowerThatSteersOnlyWhenTheLineIsFarOffCentre) {
+  const Fixture& s = fixture();
+  const std::string c = "(CoGH (THRESH (SUB 255 (EXTRACT IMAGE 0 1 1 0.5)) 160))";
+  Program gated;
+  Error err;
+  ASSERT_TRUE(parse_expression("(ROOT (IfThenElse " + c + " -0.85 2 (IfThenElse 0.85 " + c + " -2 0)) 0.2)", gated, err))
+      << err.message;
+  AssessmentConfig cfg;
+  cfg.seed = 4;
+  cfg.lines = 1;
+  cfg.seconds = 0.1;
+  cfg.scenarios = {ScenarioKind::Paper};
+  cfg.transfer = false;
+  cfg.probe_lines = 3;
+  const Twin twin(s.robot.robot, WorldConfig{});
+  const Assessment a = assess(gated, s.robot.profile, twin, cfg);
+  EXPECT_TRUE(a.omega_responds) << a.omega_response;
+  EXPECT_GT(a.omega_response_offset_m, 0.04);
+  cfg.probe_offsets_m = {0.04};  // the probe before it took several offsets
+  const Assessment near = assess(gated, s.robot.profile, twin, cfg);
+  EXPECT_FALSE(near.omega_responds) << near.omega_response;
+  EXPECT_LT(near.omega_response, a.omega_response);
+}
+
 TEST(Runs, ASimulatedStepAllocatesNothing) {
   const Fixture& s = fixture();
   SimulationConfig c;

@@ -27,11 +27,15 @@ struct AssessmentConfig {
   double transfer_extra_latency_s = 0.033;  // one frame later
   int threads = 0;              // 0: all cores
   // The behavioural probe: poses on `probe_lines` lines, `probe_points` along
-  // each, the robot `probe_offset_m` to either side of the line, heading
-  // along it; omega must differ by `probe_min_response` rad/s between the
-  // line on its left and the line on its right.
+  // each, the robot at each of `probe_offsets_m` to either side of the line,
+  // heading along it; at some offset, omega must differ by
+  // `probe_min_response` rad/s on average between the line on its left and
+  // the line on its right. Several offsets, because a follower that switches
+  // between branches (on a comparison of two centres of gravity, say) may
+  // steer only once the line is far enough off centre.
   int probe_lines = 10, probe_points = 10;
-  double probe_offset_m = 0.04, probe_min_response = 0.1;
+  std::vector<double> probe_offsets_m{0.02, 0.04, 0.08, 0.12};
+  double probe_min_response = 0.1;
 };
 
 struct StageResult {
@@ -46,9 +50,10 @@ struct StageResult {
 struct Assessment {
   std::vector<StageResult> stages;  // scenario-major, stages in order gray, black, black+fog
   // omega with the line on the robot's left minus omega with it on the
-  // right, rad/s, in the final stage (black + fog): a follower turns
-  // towards the line (> 0).
+  // right, rad/s, in the final stage (black + fog), at the probe's offset
+  // where it is largest: a follower turns towards the line (> 0).
   double omega_response = 0;
+  double omega_response_offset_m = 0;  // that offset
   bool omega_responds = false;
   int lines = 0;
   std::uint64_t seed = 0;
