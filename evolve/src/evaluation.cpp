@@ -26,7 +26,8 @@ GenerationWork make_generation_work(const EvolutionConfig& c, const config::Robo
                                             .next());
   const int runs = validation ? c.validation_lines : c.runs;
   for (int k = 0; k < runs; ++k) {
-    w.twins.push_back(run_twin(c, setup.robot, stage_generation, k));
+    w.twins.push_back(validation ? stage_twin(c, setup.robot, validation_stage(c, stage_generation, k))
+                                 : run_twin(c, setup.robot, generation, k));
     w.scenarios.push_back(w.twins.back().scenario(seed, k));
   }
   for (std::size_t k = 0; k < w.scenarios.size(); ++k) {

@@ -55,8 +55,17 @@ desktop::Stage run_stage(const EvolutionConfig& c, int g, int run) {
   return desktop::Stage::Gray;
 }
 
+desktop::Stage validation_stage(const EvolutionConfig& c, int g, int line) {
+  if (!c.validate_every_stage) return run_stage(c, g, line);
+  return desktop::kStages[line % 3];
+}
+
+desktop::Twin stage_twin(const EvolutionConfig& c, const config::RobotDescription& robot, desktop::Stage stage) {
+  return desktop::Twin(robot, c.world, stage, c.simulation, c.camera);
+}
+
 desktop::Twin run_twin(const EvolutionConfig& c, const config::RobotDescription& robot, int g, int run) {
-  return desktop::Twin(robot, c.world, run_stage(c, g, run), c.simulation, c.camera);
+  return stage_twin(c, robot, run_stage(c, g, run));
 }
 
 namespace {
@@ -158,6 +167,11 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("lines_every", c.lines_every);
     s.get("validation_lines", c.validation_lines);
     s.get("validation_candidates", c.validation_candidates);
+    std::string validation_stages = c.validate_every_stage ? "every" : "newest";
+    s.get("validation_stages", validation_stages);
+    range(s, validation_stages == "newest" || validation_stages == "every",
+          "evaluation.validation_stages: must be \"newest\" or \"every\"");
+    c.validate_every_stage = validation_stages == "every";
     range(s, c.lines_every >= 1 && c.lines_every <= 100000, "evaluation.lines_every: must be in [1, 100000]");
     range(s, c.validation_lines >= 0 && c.validation_lines <= 1000, "evaluation.validation_lines: must be in [0, 1000]");
     range(s, c.validation_candidates >= 1 && c.validation_candidates <= 100000,

@@ -115,9 +115,9 @@ if "$korevo" evolve --config "$work/bad.toml" --out "$work/bad" 2> "$work/bad.tx
 grep -q "bad.toml:3:13: evolution.populaton: unknown key" "$work/bad.txt" || { cat "$work/bad.txt"; exit 1; }
 
 # The improved settings (lexicase parents and survivors, branch-first
-# variation, oracle shares, lines kept, validation): still a function of the
+# variation, oracle shares, lines kept, validation in every stage): still a function of the
 # configuration, however the work is spread.
-sed -e 's/^\[evaluation\]/[evaluation]\nlines_every = 2\nvalidation_lines = 2\nvalidation_candidates = 3/' \
+sed -e 's/^\[evaluation\]/[evaluation]\nlines_every = 2\nvalidation_lines = 3\nvalidation_candidates = 3\nvalidation_stages = "every"/' \
     -e 's/^\[evolution\]/[evolution]\nsurvival = "lexicase"/' \
     -e 's|^description = "../../configs/korebot.toml".*|description = "'"$src"'/configs/korebot.toml"|' $config > "$work/improved.toml"
 cat >> "$work/improved.toml" <<EOF

@@ -95,6 +95,40 @@ TEST(GenerationWork, KeepingTheEarlierStagesGivesEachRunItsStageOnTheSameLines) 
   for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(validation.twins[k].stage(), expected[k]) << "validation line " << k;
 }
 
+TEST(GenerationWork, ValidatingInEveryStageGivesTheValidationLinesEachStageInTurnAndLeavesTheRunsAlone) {
+  EvolutionConfig c;
+  Error err;
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err)) << err.to_string();
+  c.runs = 3;
+  c.validation_lines = 5;
+  c.keep_earlier = false;
+  config::RobotSetup setup;
+  ASSERT_TRUE(config::load_setup(c.robot, c.profile, setup, err)) << err.to_string();
+  const GenerationWork newest = make_generation_work(c, setup, validation_generation(2));
+  c.validate_every_stage = true;
+  const GenerationWork every = make_generation_work(c, setup, validation_generation(2));
+  const GenerationWork runs = make_generation_work(c, setup, 2);
+  const desktop::Stage fog = desktop::Stage::BlackFog, black = desktop::Stage::Black, gray = desktop::Stage::Gray;
+  const desktop::Stage expected[] = {gray, black, fog, gray, black};
+  ASSERT_EQ(every.twins.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(newest.twins[k].stage(), fog) << "validation line " << k;
+    EXPECT_EQ(every.twins[k].stage(), expected[k]) << "validation line " << k;
+    EXPECT_EQ(every.scenarios[k].seed, newest.scenarios[k].seed);  // the same lines, another view
+    EXPECT_EQ(every.twins[k].view().fog, expected[k] == fog);
+  }
+  for (const desktop::Twin& t : runs.twins) EXPECT_EQ(t.stage(), fog) << "the training runs keep their stage";
+  // The key is read, and a wrong value named.
+  EvolutionConfig d;
+  ASSERT_TRUE(parse_evolution_config(std::string("format = \"korevo-evolution 1\"\n[evaluation]\nvalidation_stages = \"every\"\n"),
+                                     "v.toml", d, err))
+      << err.to_string();
+  EXPECT_TRUE(d.validate_every_stage);
+  EXPECT_FALSE(parse_evolution_config(std::string("format = \"korevo-evolution 1\"\n[evaluation]\nvalidation_stages = \"all\"\n"),
+                                      "v.toml", d, err));
+  EXPECT_NE(err.to_string().find("evaluation.validation_stages"), std::string::npos) << err.to_string();
+}
+
 }  // namespace
 }  // namespace korevo::evolve
 

@@ -47,6 +47,12 @@ struct EvolutionConfig {
   int lines_every = 1;               // new training lines every this many generations (1: the paper's, new each generation)
   int validation_lines = 0;          // > 0: the run's best is the one of validation_candidates best on this many validation lines
   int validation_candidates = 10;
+  // The stages of the validation lines. False ("newest"): the last
+  // generation's, as its runs met them. True ("every"): gray, black and
+  // black + fog in turn, line k in the k-th (mod 3), so that the run's best
+  // is the candidate that does best in every stage its user will meet, not
+  // a specialist of the stage it was last selected in.
+  bool validate_every_stage = false;
   std::string camera = "planar";     // planar or osmesa
   desktop::SimulationConfig simulation;  // test time 20 s, physics step, visit distance, food, noise
   FitnessWeights fitness;
@@ -82,6 +88,9 @@ desktop::Stage stage_of(const EvolutionConfig& c, int generation);
 // The stage run `run` of a generation meets: the generation's, or with
 // stages.keep_earlier the run-th of the cycle over the stages met so far.
 desktop::Stage run_stage(const EvolutionConfig& c, int generation, int run);
+// The stage validation line `line` meets after `generation`: run_stage's, or
+// with evaluation.validation_stages = "every" each stage in turn.
+desktop::Stage validation_stage(const EvolutionConfig& c, int generation, int line);
 
 // What a run of `c` with `workers` evaluation threads holds in memory at
 // its peak, from above: the programs of the population and the children
@@ -94,5 +103,7 @@ std::uint64_t physical_memory_bytes();
 // The twin a generation's run `run` is made in: the robot, the run's world,
 // simulation settings and camera, in the run's stage.
 desktop::Twin run_twin(const EvolutionConfig& c, const config::RobotDescription& robot, int generation, int run);
+// The same in a given stage.
+desktop::Twin stage_twin(const EvolutionConfig& c, const config::RobotDescription& robot, desktop::Stage stage);
 
 }  // namespace korevo::evolve
