@@ -19,6 +19,7 @@ constexpr int kStageCount = 3;
 struct LineResult {
   double oracle = 0;
   double fitness[kStageCount] = {0, 0, 0};
+  double noisy[kStageCount] = {0, 0, 0};
   double transfer[kStageCount] = {-1, -1, -1};
 };
 
@@ -66,12 +67,14 @@ Assessment assess(const Program& program, const CostProfile& profile, const Twin
   SimulationConfig clean;
   clean.seconds = c.seconds;
   clean.max_seconds = std::max(clean.max_seconds, c.seconds);
-  SimulationConfig transfer = clean;
-  transfer.noise.enabled = true;
+  SimulationConfig noisy = clean;
+  noisy.noise.enabled = true;
+  SimulationConfig transfer = noisy;
   transfer.motor_gain = c.transfer_motor_gain;
   RobotModel late = twin.robot();
   late.camera_latency_s += c.transfer_extra_latency_s;
   const Twin clean_twin = twin.with_simulation(clean).with_camera(kPlanarCamera);
+  const Twin noisy_twin = clean_twin.with_simulation(noisy);
   const Twin transfer_twin = twin.with_simulation(transfer).with_robot(late).with_camera(kOsmesaCamera);
 
   std::atomic<std::size_t> next{0};
@@ -83,9 +86,12 @@ Assessment assess(const Program& program, const CostProfile& profile, const Twin
       std::unique_ptr<ViewCamera> planar = here.camera(sn.world);
       LineResult& r = results[i];
       r.oracle = here.at_stage(Stage::Gray).oracle(sn, *planar).fitness;
+      const Twin noisy_here = noisy_twin.in_scenario(c.scenarios[items[i].scenario]);
       for (int s = 0; s < kStageCount; ++s) {
         Simulation sim = here.at_stage(kStages[s]).new_simulation(sn, *planar);
         r.fitness[s] = run_program(sim, program, *interp).fitness;
+        Simulation with_noise = noisy_here.at_stage(kStages[s]).new_simulation(sn, *planar);
+        r.noisy[s] = run_program(with_noise, program, *interp).fitness;
       }
       if (c.transfer) {
         const Twin there = transfer_twin.in_scenario(c.scenarios[items[i].scenario]);
@@ -117,6 +123,7 @@ Assessment assess(const Program& program, const CostProfile& profile, const Twin
       for (std::size_t i = 0; i < items.size(); ++i) {
         if (items[i].scenario != s) continue;
         sr.fitness += results[i].fitness[st] / c.lines;
+        sr.noisy_fitness += results[i].noisy[st] / c.lines;
         sr.oracle += results[i].oracle / c.lines;
         transfer_sum += results[i].transfer[st] / c.lines;
       }
@@ -148,18 +155,22 @@ std::string format_assessment(const Assessment& a, const AssessmentConfig& c) {
                              "%.0f s runs\n",
                 a.lines, static_cast<unsigned long long>(a.seed), c.seconds);
   out += b;
-  std::snprintf(b, sizeof b, "%-8s %-10s %8s %8s %7s %9s\n", "scenario", "stage", "fitness", "oracle", "share",
-                c.transfer ? "transfer" : "");
+  std::snprintf(b, sizeof b, "%-8s %-10s %8s %8s %7s %7s %9s\n", "scenario", "stage", "fitness", "oracle", "share",
+                "noisy", c.transfer ? "transfer" : "");
   out += b;
   for (const StageResult& s : a.stages) {
     if (c.transfer)
-      std::snprintf(b, sizeof b, "%-8s %-10s %8.3f %8.3f %6.1f%% %8.1f%%\n", scenario_name(s.scenario),
-                    stage_name(s.stage), s.fitness, s.oracle, 100 * s.share(), 100 * s.transfer_share());
+      std::snprintf(b, sizeof b, "%-8s %-10s %8.3f %8.3f %6.1f%% %6.1f%% %8.1f%%\n", scenario_name(s.scenario),
+                    stage_name(s.stage), s.fitness, s.oracle, 100 * s.share(), 100 * s.noisy_share(),
+                    100 * s.transfer_share());
     else
-      std::snprintf(b, sizeof b, "%-8s %-10s %8.3f %8.3f %6.1f%%\n", scenario_name(s.scenario), stage_name(s.stage),
-                    s.fitness, s.oracle, 100 * s.share());
+      std::snprintf(b, sizeof b, "%-8s %-10s %8.3f %8.3f %6.1f%% %6.1f%%\n", scenario_name(s.scenario),
+                    stage_name(s.stage), s.fitness, s.oracle, 100 * s.share(), 100 * s.noisy_share());
     out += b;
   }
+  std::snprintf(b, sizeof b, "noisy: the same runs with the noise envelope on (motor gains, camera noise, pose "
+                             "jitter), as evolution met them\n");
+  out += b;
   if (c.transfer) {
     std::snprintf(b, sizeof b, "transfer: noise envelope on, OSMesa camera, wheels at %.0f%% of their set point, "
                                "camera %.0f ms later\n",

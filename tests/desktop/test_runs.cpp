@@ -121,20 +121,29 @@ TEST(Runs, ThreadsGiveTheSameRunsAsOneThread) {
   for (int k = 0; k < 4; ++k) EXPECT_TRUE(identical(serial[k], parallel[k])) << "run " << k;
 }
 
-TEST(Runs, ReferenceControllerReachesEightyPercentOfTheOracleInEveryStage) {
-  const Fixture& s = fixture();
+// An assessment of the paper scenario without the transfer column (the
+// tests' own seeds, lines and probe).
+AssessmentConfig paper_assessment(std::uint64_t seed, int lines, int probe_lines) {
   AssessmentConfig c;
-  c.seed = 3;  // held out: the reference was tuned on assessment seed 900
-  c.lines = 12;
+  c.seed = seed;
+  c.lines = lines;
   c.scenarios = {ScenarioKind::Paper};
   c.transfer = false;
-  c.probe_lines = 3;
+  c.probe_lines = probe_lines;
+  return c;
+}
+
+TEST(Runs, ReferenceControllerReachesEightyPercentOfTheOracleInEveryStage) {
+  const Fixture& s = fixture();
+  const AssessmentConfig c = paper_assessment(3, 12, 3);  // held out: the reference was tuned on assessment seed 900
   const Assessment a = assess(s.reference, s.robot.profile, Twin(s.robot.robot, WorldConfig{}), c);
   std::printf("%s", format_assessment(a, c).c_str());
   ASSERT_EQ(a.stages.size(), 3u);
   for (const StageResult& r : a.stages) {
     EXPECT_GT(r.oracle, 0.9) << stage_name(r.stage);  // the line begins at the robot: the oracle visits most of it
     EXPECT_GE(r.share(), 0.8) << stage_name(r.stage);
+    EXPECT_GE(r.noisy_share(), 0.7) << stage_name(r.stage);  // it does not lean on clean images
+    EXPECT_NE(r.noisy_fitness, r.fitness) << stage_name(r.stage);  // the noisy runs are runs of their own
   }
   EXPECT_TRUE(a.omega_responds);
   EXPECT_GT(a.omega_response, 1.0);
@@ -146,12 +155,7 @@ TEST(Runs, GoingStraightScoresAsFigureSevensAndIsFlagged) {
   Error err;
   ASSERT_TRUE(parse_expression("(ROOT 0 0.3)", straight, err));
   ASSERT_TRUE(parse_expression("(ROOT (MUL 0 (CoGH IMAGE)) (ADD 0.2 (MUL 0.1 (CoGH IMAGE))))", blind, err));
-  AssessmentConfig c;
-  c.seed = 4;
-  c.lines = 30;
-  c.scenarios = {ScenarioKind::Paper};
-  c.transfer = false;
-  c.probe_lines = 3;
+  AssessmentConfig c = paper_assessment(4, 30, 3);
   const Assessment a = assess(straight, s.robot.profile, Twin(s.robot.robot, WorldConfig{}), c);
   // The paper scenario is calibrated on figure 7: going straight scores
   // between 0.15 and 0.45 (the paper's scored 0.40 on its three lines).
@@ -164,6 +168,24 @@ TEST(Runs, GoingStraightScoresAsFigureSevensAndIsFlagged) {
   EXPECT_FALSE(assess(blind, s.robot.profile, Twin(s.robot.robot, WorldConfig{}), c).omega_responds);
 }
 
+// A program that drives only when most 3x3 windows vary (THRESH of STDV):
+// on a clean image the flat floor does not, under the camera noise of the
+// envelope it does. The noisy column shows what the clean one cannot.
+TEST(Runs, TheNoisyColumnShowsAProgramThatLeansOnCameraNoise) {
+  const Fixture& s = fixture();
+  Program leaning;
+  Error err;
+  ASSERT_TRUE(parse_expression("(ROOT 0 (IfThenElse (MMEAN (THRESH (STDV IMAGE 0.9) 1.5)) 120 0 0.3))", leaning, err))
+      << err.message;
+  const AssessmentConfig cfg = paper_assessment(6, 3, 1);
+  const Assessment a = assess(leaning, s.robot.profile, Twin(s.robot.robot, WorldConfig{}), cfg);
+  ASSERT_EQ(a.stages.size(), 3u);
+  for (const StageResult& r : a.stages) {
+    EXPECT_LT(r.share(), 0.05) << stage_name(r.stage);        // it stands still
+    EXPECT_GT(r.noisy_share(), 0.1) << stage_name(r.stage);   // it drives (straight)
+  }
+}
+
 // A follower that steers only once the line's centre of gravity is past 0.85
 // of the half-width (it switches between branches, as evolved programs do):
 // 4 cm beside the line it does not turn, further off it does.
@@ -174,13 +196,8 @@ TEST(Runs, TheProbeFindsAFollowerThatSteersOnlyWhenTheLineIsFarOffCentre) {
   Error err;
   ASSERT_TRUE(parse_expression("(ROOT (IfThenElse " + c + " -0.85 2 (IfThenElse 0.85 " + c + " -2 0)) 0.2)", gated, err))
       << err.message;
-  AssessmentConfig cfg;
-  cfg.seed = 4;
-  cfg.lines = 1;
+  AssessmentConfig cfg = paper_assessment(4, 1, 3);
   cfg.seconds = 0.1;
-  cfg.scenarios = {ScenarioKind::Paper};
-  cfg.transfer = false;
-  cfg.probe_lines = 3;
   const Twin twin(s.robot.robot, WorldConfig{});
   const Assessment a = assess(gated, s.robot.profile, twin, cfg);
   EXPECT_TRUE(a.omega_responds) << a.omega_response;

@@ -1,11 +1,12 @@
 #pragma once
 // Assessing a program as its user would meet it: its share of the oracle on
 // lines that evolution never draws (LineDomain::Assessment), in every stage
-// (gray, black, black + fog) of each scenario; a transfer column with what
-// the real robot changes (the noise envelope, the OSMesa camera, slower
-// wheels, a later frame); and a behavioural probe of whether omega answers
-// the line at all, which no syntactic check can tell ((MUL 0 (CoGH IMAGE))
-// reads the image and never steers).
+// (gray, black, black + fog) of each scenario, clean and with the noise
+// envelope evolution met; a transfer column with what the real robot
+// changes (the noise envelope, the OSMesa camera, slower wheels, a later
+// frame); and a behavioural probe of whether omega answers the line at all,
+// which no syntactic check can tell ((MUL 0 (CoGH IMAGE)) reads the image
+// and never steers).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -42,8 +43,12 @@ struct StageResult {
   ScenarioKind scenario;
   Stage stage;
   double fitness = 0, oracle = 0;   // means over the lines
+  // The same runs with the noise envelope on: a program that leans on the
+  // noise evolution met (STDV of a flat floor, say) scores far apart.
+  double noisy_fitness = 0;
   double transfer_fitness = -1;     // < 0: not measured
   double share() const { return oracle > 0 ? fitness / oracle : 0; }
+  double noisy_share() const { return oracle > 0 ? noisy_fitness / oracle : 0; }
   double transfer_share() const { return oracle > 0 && transfer_fitness >= 0 ? transfer_fitness / oracle : -1; }
 };
 
