@@ -11,7 +11,7 @@ namespace {
 std::int64_t to_ns(double s) { return std::llround(s * 1e9); }
 
 // Random-stream purposes, derived from the run's seed.
-enum Stream : std::uint64_t { kMotorStream = 1, kCameraStream = 2, kJitterStream = 3 };
+enum Stream : std::uint64_t { kMotorStream = 1, kCameraStream = 2, kJitterStream = 3, kCameraSdStream = 4 };
 
 }  // namespace
 
@@ -74,6 +74,10 @@ Simulation::Simulation(const LineIndex& index, ViewCamera& camera, const RobotMo
   if (n.enabled) {
     gain_left_ *= 1 + n.motor_gain_run_sd * gaussian(motor_rng_);
     gain_right_ *= 1 + n.motor_gain_run_sd * gaussian(motor_rng_);
+    if (n.camera_sd_run_spread > 0) {  // a stream of its own: without a spread every draw stays as it was
+      Rng sd_rng = Rng::derive(seed, kCameraSdStream);
+      view_.camera_noise_sd *= 1 + n.camera_sd_run_spread * (2 * sd_rng.unit() - 1);
+    }
   }
   if (config.record_trajectory)
     trajectory_.reserve(static_cast<std::size_t>(max_end_ns_ / std::max<std::int64_t>(step_ns_, 1)) + 2);

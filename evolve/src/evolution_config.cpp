@@ -202,9 +202,12 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("motor_gain_step_sd", n.motor_gain_step_sd);
     s.get("pose_jitter_m", n.pose_jitter_m);
     s.get("heading_jitter_deg", n.heading_jitter_deg);
+    s.get("camera_sd_run_spread", n.camera_sd_run_spread);
     range(s, n.motor_gain_run_sd >= 0 && n.motor_gain_step_sd >= 0 &&
                  n.pose_jitter_m >= 0 && n.heading_jitter_deg >= 0,
           "noise: deviations must not be negative");
+    range(s, n.camera_sd_run_spread >= 0 && n.camera_sd_run_spread <= 1,
+          "noise.camera_sd_run_spread: must be in [0, 1]");
   });
   section("stages", [&](Table& s) {
     s.get("black_background_from", c.black_background_from);

@@ -270,6 +270,39 @@ TEST(Noise, CameraNoiseIsPerFrameAndBounded) {
   EXPECT_NEAR(std::sqrt(sum2 / (160 * 120)), view.camera_noise_sd, 0.3);
 }
 
+// With a spread, each run (seed) has its own camera noise level, from none
+// to twice the world's; without, every run has the world's.
+TEST(Noise, ASpreadGivesEachRunItsOwnCameraNoiseLevel) {
+  const World w = test::straight_line_world();
+  const LineIndex index(w);
+  FlatCamera camera;
+  ViewSettings view;
+  view.camera_noise_sd = 2.0;
+  auto measured_sd = [&](double spread, std::uint64_t seed) {
+    SimulationConfig c;
+    c.noise.enabled = true;
+    c.noise.camera_sd_run_spread = spread;
+    Simulation sim(index, camera, RobotModel{}, view, c, Pose{}, seed);
+    std::vector<std::uint8_t> f(yuv420_bytes(160, 120, 160));
+    sim.capture(0);
+    sim.render(0, f.data());
+    double sum2 = 0;
+    for (int i = 0; i < 160 * 120; ++i) sum2 += (f[i] - 128.0) * (f[i] - 128.0);
+    return std::sqrt(sum2 / (160 * 120));
+  };
+  double lo = 1e9, hi = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    EXPECT_NEAR(measured_sd(0.0, seed), 2.0, 0.3) << "seed " << seed;
+    const double sd = measured_sd(1.0, seed);
+    EXPECT_LE(sd, 4.3) << "seed " << seed;
+    lo = std::min(lo, sd);
+    hi = std::max(hi, sd);
+  }
+  EXPECT_LT(lo, 1.0);  // some runs nearly clean
+  EXPECT_GT(hi, 3.0);  // some nearly twice as noisy
+  EXPECT_EQ(measured_sd(1.0, 7), measured_sd(1.0, 7));  // a function of the run's seed
+}
+
 // The definition the vectorised loop must keep, pixel by pixel, as it was
 // first written: four pixels a draw, two bytes a pixel.
 void camera_noise_by_definition(std::uint8_t* luma, int pixels, int scale_q8, Rng& rng) {

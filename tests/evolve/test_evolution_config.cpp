@@ -97,6 +97,18 @@ TEST(EvolutionConfig, KeepingTheEarlierStagesSpreadsTheRunsOverEveryStageMetNewe
   EXPECT_NE(err.to_string().find("newest_weight"), std::string::npos) << err.to_string();
 }
 
+TEST(EvolutionConfig, TheCameraNoiseSpreadIsReadAndBounded) {
+  EvolutionConfig d;
+  Error err;
+  ASSERT_TRUE(parse_evolution_config(std::string(kHeader) + "[noise]\nenabled = true\ncamera_sd_run_spread = 1.0\n",
+                                     "n.toml", d, err))
+      << err.to_string();
+  EXPECT_EQ(d.simulation.noise.camera_sd_run_spread, 1.0);
+  EXPECT_EQ(EvolutionConfig{}.simulation.noise.camera_sd_run_spread, 0.0);  // off: runs as before
+  EXPECT_FALSE(parse_evolution_config(std::string(kHeader) + "[noise]\ncamera_sd_run_spread = 1.5\n", "n.toml", d, err));
+  EXPECT_NE(err.to_string().find("noise.camera_sd_run_spread"), std::string::npos) << err.to_string();
+}
+
 TEST(EvolutionConfig, ChildrenCountIsAParameter) {
   EvolutionConfig c;
   Error err;

@@ -24,7 +24,12 @@ struct NoiseConfig {
   bool enabled = false;
   double motor_gain_run_sd = 0.05;   // per run and wheel: the wheel's gain is 1 + N(0, sd)
   double motor_gain_step_sd = 0.02;  // per physics step and wheel, on top
-  // camera noise: the world's (ViewSettings::camera_noise_sd), triangular
+  // camera noise: the world's (ViewSettings::camera_noise_sd), triangular,
+  // scaled for each run by a factor drawn uniformly in [1 - spread, 1 + spread]
+  // (0: the world's every run; 1: anywhere from none to twice), so that a
+  // controller cannot come to lean on the noise being there (Jakobi's
+  // envelope varies what the robot must not depend on)
+  double camera_sd_run_spread = 0.0;
   double pose_jitter_m = 0.002;      // per frame: the camera's position, sd on each axis
   double heading_jitter_deg = 0.5;   // per frame: the camera's heading, sd
 };
