@@ -24,32 +24,38 @@ struct LineResult {
 };
 
 // Omega with the line on the left minus omega with it on the right, over
-// poses `offset_m` beside the line, heading along it.
-double probe_response(const Program& program, Interpreter& interp, const Twin& twin, const Scenario& sn,
-                      const AssessmentConfig& c, double offset_m) {
+// poses beside the line, heading along it, at each of the probe's offsets
+// (one camera for the line).
+std::vector<double> probe_responses(const Program& program, Interpreter& interp, const Twin& twin,
+                                    const Scenario& sn, const AssessmentConfig& c) {
   std::unique_ptr<ViewCamera> camera = twin.camera(sn.world);
   const CameraGeometry& g = twin.robot().camera;
   const ViewSettings& view = twin.view();
   std::vector<std::uint8_t> frame(yuv420_bytes(g.width, g.height, g.width));
   const std::vector<Vec2>& line = sn.world.polyline;
-  double left = 0, right = 0;
-  int n = 0;
-  for (int k = 0; k < c.probe_points; ++k) {
-    const std::size_t i = static_cast<std::size_t>((k + 0.5) / c.probe_points * static_cast<double>(line.size() - 2));
-    const Vec2 t = (line[i + 1] - line[i]).normalized(), normal(-t.y(), t.x());  // normal: the line's left
-    for (const int side : {1, -1}) {
-      // side +1: the robot on the line's left, so the line is on its right.
-      const Vec2 at = line[i] + side * offset_m * normal;
-      const Pose pose{at.x(), at.y(), std::atan2(t.y(), t.x())};
-      camera->render_yuv420(pose, view, frame.data());
-      interp.set_image(frame.data(), g.width, g.height, g.width);
-      interp.reset_state();  // the response of a fresh run to this view
-      const double omega = interp.run(program).omega / 65536.0;
-      (side > 0 ? right : left) += omega;
+  std::vector<double> responses;
+  for (const double offset_m : c.probe_offsets_m) {
+    double left = 0, right = 0;
+    int n = 0;
+    for (int k = 0; k < c.probe_points; ++k) {
+      const std::size_t i =
+          static_cast<std::size_t>((k + 0.5) / c.probe_points * static_cast<double>(line.size() - 2));
+      const Vec2 t = (line[i + 1] - line[i]).normalized(), normal(-t.y(), t.x());  // normal: the line's left
+      for (const int side : {1, -1}) {
+        // side +1: the robot on the line's left, so the line is on its right.
+        const Vec2 at = line[i] + side * offset_m * normal;
+        const Pose pose{at.x(), at.y(), std::atan2(t.y(), t.x())};
+        camera->render_yuv420(pose, view, frame.data());
+        interp.set_image(frame.data(), g.width, g.height, g.width);
+        interp.reset_state();  // the response of a fresh run to this view
+        const double omega = interp.run(program).omega / 65536.0;
+        (side > 0 ? right : left) += omega;
+      }
+      ++n;
     }
-    ++n;
+    responses.push_back(n > 0 ? (left - right) / n : 0);
   }
-  return n > 0 ? (left - right) / n : 0;
+  return responses;
 }
 
 }  // namespace
@@ -134,11 +140,13 @@ Assessment assess(const Program& program, const CostProfile& profile, const Twin
   // The probe, on the paper scenario's lines (the line in view), final stage.
   const Twin probe = clean_twin.in_scenario(ScenarioKind::Paper).at_stage(Stage::BlackFog);
   auto interp = std::make_unique<Interpreter>(profile);
-  for (std::size_t j = 0; j < c.probe_offsets_m.size(); ++j) {
-    double response = 0;
-    for (int k = 0; k < c.probe_lines; ++k)
-      response += probe_response(program, *interp, probe, probe.scenario(seed, k), c, c.probe_offsets_m[j]);
-    response = c.probe_lines > 0 ? response / c.probe_lines : 0;
+  std::vector<double> sums(c.probe_offsets_m.size(), 0.0);
+  for (int k = 0; k < c.probe_lines; ++k) {
+    const std::vector<double> r = probe_responses(program, *interp, probe, probe.scenario(seed, k), c);
+    for (std::size_t j = 0; j < sums.size(); ++j) sums[j] += r[j];
+  }
+  for (std::size_t j = 0; j < sums.size(); ++j) {
+    const double response = c.probe_lines > 0 ? sums[j] / c.probe_lines : 0;
     if (j == 0 || response > a.omega_response) {
       a.omega_response = response;
       a.omega_response_offset_m = c.probe_offsets_m[j];
@@ -168,9 +176,8 @@ std::string format_assessment(const Assessment& a, const AssessmentConfig& c) {
                     stage_name(s.stage), s.fitness, s.oracle, 100 * s.share(), 100 * s.noisy_share());
     out += b;
   }
-  std::snprintf(b, sizeof b, "noisy: the same runs with the noise envelope on (motor gains, camera noise, pose "
-                             "jitter), as evolution met them\n");
-  out += b;
+  out += "noisy: the same runs with the noise envelope on (motor gains, camera noise, pose jitter), as evolution "
+         "met them\n";
   if (c.transfer) {
     std::snprintf(b, sizeof b, "transfer: noise envelope on, OSMesa camera, wheels at %.0f%% of their set point, "
                                "camera %.0f ms later\n",

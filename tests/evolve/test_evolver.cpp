@@ -64,18 +64,24 @@ TEST(Evolver, IdenticalProgramsAreEvaluatedOnceAndShareTheirScore) {
   EXPECT_GT(duplicates, 0) << "breeding makes some clones (failed operations pass the parent on)";
 }
 
+// tests/evolve/tiny.toml with `runs` runs, `validation_lines` validation
+// lines and every run in its generation's stage, and its robot.
+void load_tiny(int runs, int validation_lines, EvolutionConfig& c, config::RobotSetup& setup) {
+  Error err;
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err)) << err.to_string();
+  c.runs = runs;
+  c.validation_lines = validation_lines;
+  c.keep_earlier = false;  // tiny.toml keeps them
+  ASSERT_TRUE(config::load_setup(c.robot, c.profile, setup, err)) << err.to_string();
+}
+
 // With stages.keep_earlier a generation's runs, and its validation lines,
 // meet every stage met so far on the same lines as without it: only the
 // view changes, run by run.
 TEST(GenerationWork, KeepingTheEarlierStagesGivesEachRunItsStageOnTheSameLines) {
   EvolutionConfig c;
-  Error err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err)) << err.to_string();
-  c.runs = 4;
-  c.validation_lines = 3;
-  c.keep_earlier = false;  // tiny.toml keeps them: first the paper's
   config::RobotSetup setup;
-  ASSERT_TRUE(config::load_setup(c.robot, c.profile, setup, err)) << err.to_string();
+  ASSERT_NO_FATAL_FAILURE(load_tiny(4, 3, c, setup));  // first the paper's
   const GenerationWork paper = make_generation_work(c, setup, 2);
   c.keep_earlier = true;
   const GenerationWork kept = make_generation_work(c, setup, 2);
@@ -97,13 +103,9 @@ TEST(GenerationWork, KeepingTheEarlierStagesGivesEachRunItsStageOnTheSameLines) 
 
 TEST(GenerationWork, ValidatingInEveryStageGivesTheValidationLinesEachStageInTurnAndLeavesTheRunsAlone) {
   EvolutionConfig c;
-  Error err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err)) << err.to_string();
-  c.runs = 3;
-  c.validation_lines = 5;
-  c.keep_earlier = false;
   config::RobotSetup setup;
-  ASSERT_TRUE(config::load_setup(c.robot, c.profile, setup, err)) << err.to_string();
+  ASSERT_NO_FATAL_FAILURE(load_tiny(3, 5, c, setup));
+  Error err;
   const GenerationWork newest = make_generation_work(c, setup, validation_generation(2));
   c.validate_every_stage = true;
   const GenerationWork every = make_generation_work(c, setup, validation_generation(2));
