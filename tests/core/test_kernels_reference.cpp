@@ -73,7 +73,11 @@ const Case kCases[] = {{1, 1, 0, 255},    {2, 3, 0, 255},       {7, 1, -50, 50},
                        // in the range, and one more (a network)
                        {21, 17, -300, -45}, {19, 23, 32512, 32767}, {25, 15, -32768, -32513}, {23, 11, 10, 266},
                        // the same on the host's vector routes: whole blocks of 16 and 32 pixels and a tail
-                       {37, 9, 32512, 32767}, {45, 7, -32768, -32513}, {33, 8, -128, 127}, {50, 6, -129, 127}};
+                       {37, 9, 32512, 32767}, {45, 7, -32768, -32513}, {33, 8, -128, 127}, {50, 6, -129, 127},
+                       // STDV's host vector route, 32 pixels a step and the last step overlapping: 16-bit
+                       // steps for |x| <= 255, 32-bit ones beyond, up to the narrow bound of 7x7, 5x5, 3x3
+                       {32, 5, -255, 255}, {71, 6, -255, 255}, {96, 4, 0, 1}, {40, 9, -256, 255},
+                       {45, 7, -667, 667}, {48, 5, -1309, 1309}, {64, 6, -3639, 3639}};
 
 // A random matrix that holds both ends of its range, so that a span is
 // exactly the case's.
@@ -148,6 +152,33 @@ TEST(KernelsReference, MedianAndStdvReportTheRouteTheRobotRunsAndMedianIsExactOn
               << "k=" << k << " " << m.w << "x" << m.h << " at " << x << "," << y;
     }
   }
+}
+
+// The largest deviations of narrow inputs (windows of -A and A alternating,
+// where the root needs all its bits: A = 255, the 16-bit steps' bound, and
+// the narrow bound of each window) and the smallest (flat windows beside
+// them), on widths either side of the host's 32-pixel steps.
+TEST(KernelsReference, StdvIsExactAtTheLargestDeviationsOfNarrowInputs) {
+  auto scratch = std::make_unique<kernels::FilterScratch>();
+  for (int k : {3, 5, 7})
+    for (int amplitude : {255, 32768 / (k * k) - 1})
+      for (int w : {31, 32, 33, 64, 77}) {
+        Matrix m{w, 9, std::vector<Elem>(static_cast<std::size_t>(w * 9))};
+        for (int y = 0; y < m.h; ++y)
+          for (int x = 0; x < m.w; ++x)
+            m.v[static_cast<std::size_t>(y * w + x)] =
+                static_cast<Elem>(x > w / 2 ? 17 : ((x + y) % 2 == 0 ? amplitude : -amplitude));
+        std::vector<Elem> out(m.v.size());
+        EXPECT_EQ(kernels::filter(kernels::Filter::Stdv, m.v.data(), m.w, m.h, k, out.data(), *scratch),
+                  kernels::FilterRoute::Narrow);
+        for (int y = 0; y < m.h; ++y)
+          for (int x = 0; x < m.w; ++x)
+            ASSERT_EQ(out[y * w + x], reference(kernels::Filter::Stdv, m, x, y, k))
+                << "k=" << k << " " << w << "x" << m.h << " at " << x << "," << y << ", amplitude " << amplitude;
+        // a checkerboard window deviates by amplitude (1 - 1/k^4)^(1/2)
+        EXPECT_EQ(out[4 * w + 4], std::lround(amplitude * std::sqrt(1.0 - 1.0 / (k * k * k * k))))
+            << "k=" << k << " " << w << ", amplitude " << amplitude;
+      }
 }
 
 // CONV of m against its definition; the count of saturated outputs.

@@ -284,11 +284,10 @@ KOREVO_INLINE void stdv_rows_wide_nodiv(const Elem* padded, int w, int h, Elem* 
 // `Bits` = 9 steps do; 16 cover every narrow input. The robot keeps
 // stdv_rows, whose table is faster there and whose cost the profile was
 // estimated on.
-template <int K, int Bits>
-KOREVO_INLINE void stdv_rows_running(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1,
-                                     std::uint32_t* vs2) {
-  constexpr std::uint32_t n = K * K;
-  const int pw = w + K - 1;
+// Column sums of the first K padded rows (y = 0), and the step that moves
+// them down a row: row y + K - 1 in, row y - 1 out.
+template <int K>
+KOREVO_INLINE void column_sums_first(const Elem* padded, int pw, std::int32_t* vs1, std::uint32_t* vs2) {
   for (int x = 0; x < pw; ++x) {
     std::int32_t s1 = 0;
     std::uint32_t s2 = 0;
@@ -300,16 +299,26 @@ KOREVO_INLINE void stdv_rows_running(const Elem* padded, int w, int h, Elem* out
     vs1[x] = s1;
     vs2[x] = s2;
   }
+}
+template <int K>
+KOREVO_INLINE void column_sums_down(const Elem* padded, int pw, int y, std::int32_t* vs1, std::uint32_t* vs2) {
+  const Elem* in = padded + (y + K - 1) * pw;
+  const Elem* gone = padded + (y - 1) * pw;
+  for (int x = 0; x < pw; ++x) {
+    const std::int32_t a = in[x], b = gone[x];
+    vs1[x] += a - b;
+    vs2[x] += static_cast<std::uint32_t>(a * a) - static_cast<std::uint32_t>(b * b);
+  }
+}
+
+template <int K, int Bits>
+KOREVO_INLINE void stdv_rows_running(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1,
+                                     std::uint32_t* vs2) {
+  constexpr std::uint32_t n = K * K;
+  const int pw = w + K - 1;
+  column_sums_first<K>(padded, pw, vs1, vs2);
   for (int y = 0; y < h; ++y) {
-    if (y > 0) {  // the window moves down a row: row y + K - 1 in, row y - 1 out
-      const Elem* in = padded + (y + K - 1) * pw;
-      const Elem* gone = padded + (y - 1) * pw;
-      for (int x = 0; x < pw; ++x) {
-        const std::int32_t a = in[x], b = gone[x];
-        vs1[x] += a - b;
-        vs2[x] += static_cast<std::uint32_t>(a * a) - static_cast<std::uint32_t>(b * b);
-      }
-    }
+    if (y > 0) column_sums_down<K>(padded, pw, y, vs1, vs2);
     Elem* o = out + y * w;
     for (int x = 0; x < w; ++x) {
       std::int32_t s1 = 0;
@@ -329,35 +338,6 @@ KOREVO_INLINE void stdv_rows_running(const Elem* padded, int w, int h, Elem* out
   }
 }
 #endif
-
-template <int K>
-KOREVO_INLINE FilterRoute stdv(const Elem* src, const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1,
-                               std::uint64_t* vs2_wide, std::uint32_t* vs2_narrow) {
-  // The padding repeats src's values: its extremes are src's.
-  int lo = 0, hi = 0;
-#pragma GCC unroll 4
-  for (int i = 0; i < w * h; ++i) {
-    lo = std::min(lo, static_cast<int>(src[i]));
-    hi = std::max(hi, static_cast<int>(src[i]));
-  }
-  const int largest = std::max(hi, -lo);
-  if (largest >= 32768 / (K * K)) {  // 64 bits on every target
-    if constexpr (kVectorUnit)
-      stdv_rows<K>(padded, w, h, out, vs1, vs2_wide);
-    else
-      stdv_rows_wide_nodiv<K>(padded, w, h, out, vs1, vs2_wide);
-    return FilterRoute::Wide;
-  }
-#if defined(__x86_64__)
-  if (largest <= 255)
-    stdv_rows_running<K, 9>(padded, w, h, out, vs1, vs2_narrow);
-  else
-    stdv_rows_running<K, 16>(padded, w, h, out, vs1, vs2_narrow);
-#else
-  stdv_rows_sliding<K>(padded, w, h, out, vs1, vs2_narrow);
-#endif
-  return FilterRoute::Narrow;
-}
 
 // Runs a compile-time network on v as straight-line min/max code. Everything
 // is forced inline: a call would leave the AVX2 clone.
@@ -795,6 +775,107 @@ __attribute__((target("avx2"))) void median_avx2_narrow(const Elem* padded, int 
       },
       [out, lo](int i, std::uint8_t m) { out[i] = static_cast<Elem>(lo + m); });
 }
+
+// The host's narrow STDV (every |element| <= largest < 32768 / n), the same
+// integers as stdv_rows_running, 32 pixels a step. With X = n S2 - S1^2 =
+// n^2 var (below 2^30 here), the rounded deviation r = (isqrt(q) + 1) / 2,
+// q = floor(4X / n^2), is the largest r with (2r - 1)^2 <= q, that is with
+// r (r - 1) < U = ceil(q / 4) = floor((X + floor(3 n^2 / 4)) / n^2), found
+// bit by bit; r <= largest. For inputs within +-255 (camera images and most
+// filters of them) r < 2^8 and U <= 65025: the steps take 16-bit lanes, 16
+// pixels a vector; otherwise 32-bit lanes and as many steps as largest has
+// bits. (gcc's vectorised stdv_rows_running took 9 or 16 steps of isqrt(q)
+// in 32-bit lanes, most of the kernel's time.) The division by n^2 is an
+// exact multiply.
+template <int K>
+__attribute__((target("avx2"))) void stdv_avx2_narrow(const Elem* padded, int w, int h, int largest, Elem* out,
+                                                      std::int32_t* vs1, std::uint32_t* vs2) {
+  constexpr std::uint32_t n = K * K;
+  // floor(x / n^2) = x m >> (32 + s) for every x < 2^31 (here x = X +
+  // floor(3 n^2 / 4) < 2^30 + 2^22): m = ceil(2^(32+s) / n^2) < 2^32 with
+  // 2^s <= n^2, and its excess e = m n^2 - 2^(32+s) holds x e < 2^(32+s).
+  constexpr std::uint64_t d = std::uint64_t{n} * n;
+  constexpr int s = [] {
+    int b = 0;
+    while ((std::uint64_t{2} << b) <= d) ++b;
+    return b;
+  }();
+  constexpr std::uint64_t m = ((std::uint64_t{1} << (32 + s)) + d - 1) / d;
+  static_assert(m < (std::uint64_t{1} << 32));
+  static_assert((m * d - (std::uint64_t{1} << (32 + s))) << 31 <= (std::uint64_t{1} << (32 + s)));
+  static_assert(32767ull * 32767 + 3 * d / 4 < (std::uint64_t{1} << 31));  // X <= (n largest)^2 <= 32767^2
+  constexpr int kStep = 32;
+  const __m256i magic = _mm256_set1_epi32(static_cast<int>(static_cast<std::uint32_t>(m)));
+  const __m256i nn = _mm256_set1_epi32(static_cast<int>(n));
+  const __m256i three_quarters = _mm256_set1_epi32(static_cast<int>(3 * d / 4));
+  // U for the eight pixels from s1p's first.
+  auto bound = [&](const std::int32_t* s1p, const std::uint32_t* s2p)
+                   __attribute__((always_inline, target("avx2"))) {
+                     __m256i s1 = _mm256_setzero_si256(), s2 = _mm256_setzero_si256();
+                     for (int k = 0; k < K; ++k) {
+                       s1 = _mm256_add_epi32(s1, load256(s1p + k));
+                       s2 = _mm256_add_epi32(s2, load256(s2p + k));
+                     }
+                     const __m256i x = _mm256_add_epi32(
+                         _mm256_sub_epi32(_mm256_mullo_epi32(nn, s2), _mm256_mullo_epi32(s1, s1)), three_quarters);
+                     const __m256i even = _mm256_srli_epi64(_mm256_mul_epu32(x, magic), 32 + s);
+                     const __m256i odd = _mm256_srli_epi64(_mm256_mul_epu32(_mm256_srli_epi64(x, 32), magic), s);
+                     return _mm256_blend_epi32(even, odd, 0xaa);  // odd's high halves
+                   };
+  const bool byte_range = largest <= 255;
+  int bits = 0;
+  while ((1 << bits) <= largest) ++bits;
+  const int pw = w + K - 1;
+  column_sums_first<K>(padded, pw, vs1, vs2);
+  for (int y = 0; y < h; ++y) {
+    if (y > 0) column_sums_down<K>(padded, pw, y, vs1, vs2);
+    Elem* o = out + y * w;
+    for (int x0 = 0; x0 < w; x0 += kStep) {
+      const int x = std::min(x0, w - kStep);  // the last step overlaps the one before: the same values again
+      __m256i u[4];
+#pragma GCC unroll 4
+      for (int v = 0; v < 4; ++v) u[v] = bound(vs1 + x + 8 * v, vs2 + x + 8 * v);
+      __m256i r[2];
+      if (byte_range) {
+        __m256i u16[2];
+#pragma GCC unroll 2
+        for (int v = 0; v < 2; ++v) {  // 16-bit lanes in pixel order (the pack interleaves 128-bit halves)
+          u16[v] = _mm256_permute4x64_epi64(_mm256_packus_epi32(u[2 * v], u[2 * v + 1]), 0xd8);
+          r[v] = _mm256_setzero_si256();
+        }
+#pragma GCC unroll 8
+        for (int b = 7; b >= 0; --b) {
+          const __m256i bit = _mm256_set1_epi16(static_cast<short>(1 << b));
+#pragma GCC unroll 2
+          for (int v = 0; v < 2; ++v) {
+            const __m256i c = _mm256_or_si256(r[v], bit);
+            const __m256i p = _mm256_mullo_epi16(c, _mm256_sub_epi16(c, _mm256_set1_epi16(1)));  // < 2^16
+            const __m256i fails = _mm256_cmpeq_epi16(_mm256_subs_epu16(u16[v], p), _mm256_setzero_si256());
+            r[v] = _mm256_sub_epi16(c, _mm256_and_si256(fails, bit));  // p >= U: the bit stays 0
+          }
+        }
+      } else {
+        __m256i r32[4];
+        for (int v = 0; v < 4; ++v) r32[v] = _mm256_setzero_si256();
+        for (int b = bits - 1; b >= 0; --b) {
+          const __m256i bit = _mm256_set1_epi32(1 << b);
+#pragma GCC unroll 4
+          for (int v = 0; v < 4; ++v) {
+            const __m256i c = _mm256_or_si256(r32[v], bit);
+            const __m256i p = _mm256_mullo_epi32(c, _mm256_sub_epi32(c, _mm256_set1_epi32(1)));  // < 2^24
+            const __m256i passes = _mm256_cmpgt_epi32(u[v], p);
+            r32[v] = _mm256_sub_epi32(c, _mm256_andnot_si256(passes, bit));
+          }
+        }
+#pragma GCC unroll 2
+        for (int v = 0; v < 2; ++v)
+          r[v] = _mm256_permute4x64_epi64(_mm256_packs_epi32(r32[2 * v], r32[2 * v + 1]), 0xd8);
+      }
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + x), r[0]);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + x + 16), r[1]);
+    }
+  }
+}
 #endif
 
 template <int K>
@@ -836,6 +917,42 @@ KOREVO_INLINE FilterRoute median_k(const Elem* src, int w, int h, Elem* out, Fil
     median_network<K>(s.padded, w, h, out, s.tmp16);
     return narrow ? FilterRoute::Narrow : FilterRoute::Wide;
   }
+}
+
+template <int K>
+KOREVO_INLINE FilterRoute stdv(const Elem* src, const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1,
+                               std::uint64_t* vs2_wide, std::uint32_t* vs2_narrow) {
+  // The padding repeats src's values: its extremes are src's (in Elem, so
+  // that the scan takes 16-bit lanes).
+  Elem lo = 0, hi = 0;
+#pragma GCC unroll 4
+  for (int i = 0; i < w * h; ++i) {
+    lo = std::min(lo, src[i]);
+    hi = std::max(hi, src[i]);
+  }
+  const int largest = std::max<int>(hi, -lo);
+  if (largest >= 32768 / (K * K)) {  // 64 bits on every target
+    if constexpr (kVectorUnit)
+      stdv_rows<K>(padded, w, h, out, vs1, vs2_wide);
+    else
+      stdv_rows_wide_nodiv<K>(padded, w, h, out, vs1, vs2_wide);
+    return FilterRoute::Wide;
+  }
+#if defined(__x86_64__)
+#if defined(KOREVO_AVX2_DISPATCH)
+  if (w >= 32 && has_avx2()) {
+    stdv_avx2_narrow<K>(padded, w, h, largest, out, vs1, vs2_narrow);
+    return FilterRoute::Narrow;
+  }
+#endif
+  if (largest <= 255)
+    stdv_rows_running<K, 9>(padded, w, h, out, vs1, vs2_narrow);
+  else
+    stdv_rows_running<K, 16>(padded, w, h, out, vs1, vs2_narrow);
+#else
+  stdv_rows_sliding<K>(padded, w, h, out, vs1, vs2_narrow);
+#endif
+  return FilterRoute::Narrow;
 }
 
 template <int K>
