@@ -275,15 +275,6 @@ KOREVO_INLINE void stdv_rows_wide_nodiv(const Elem* padded, int w, int h, Elem* 
 }
 
 #if defined(__x86_64__)
-// The host's narrow STDV, the same integers as stdv_rows by another route
-// (tests/core/test_kernels_reference.cpp holds both to the definition): the
-// column sums carried down the image (a row in, a row out) instead of
-// summed again, and every square root taken bit by bit without a branch, so
-// that the whole row vectorises. With every |element| <= 255 (camera images
-// and most filters of them), 4 var <= 4 * 255^2 and the root has 9 bits, so
-// `Bits` = 9 steps do; 16 cover every narrow input. The robot keeps
-// stdv_rows, whose table is faster there and whose cost the profile was
-// estimated on.
 // Column sums of the first K padded rows (y = 0), and the step that moves
 // them down a row: row y + K - 1 in, row y - 1 out.
 template <int K>
@@ -311,6 +302,16 @@ KOREVO_INLINE void column_sums_down(const Elem* padded, int pw, int y, std::int3
   }
 }
 
+// The host's portable narrow STDV (rows under 32 pixels, or no AVX2;
+// stdv_avx2_narrow below otherwise), the same integers as stdv_rows by
+// another route (tests/core/test_kernels_reference.cpp holds both to the
+// definition): the column sums carried down the image (a row in, a row out)
+// instead of summed again, and every square root taken bit by bit without a
+// branch, so that the whole row vectorises. With every |element| <= 255
+// (camera images and most filters of them), 4 var <= 4 * 255^2 and the root
+// has 9 bits, so `Bits` = 9 steps do; 16 cover every narrow input. The robot
+// keeps stdv_rows_sliding, whose table is faster there and whose cost the
+// profile was estimated on.
 template <int K, int Bits>
 KOREVO_INLINE void stdv_rows_running(const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1,
                                      std::uint32_t* vs2) {
