@@ -41,6 +41,21 @@ inline constexpr bool kVectorUnit = true;
 inline constexpr bool kVectorUnit = false;
 #endif
 
+// The smallest and largest of n >= 1 elements, which pick a filter's route
+// (in Elem, so that the scan takes 16-bit lanes where there are vectors).
+struct ValueRange {
+  Elem lo, hi;
+};
+KOREVO_INLINE ValueRange value_range(const Elem* src, int n) {
+  Elem lo = src[0], hi = src[0];
+#pragma GCC unroll 4
+  for (int i = 1; i < n; ++i) {
+    lo = std::min(lo, src[i]);
+    hi = std::max(hi, src[i]);
+  }
+  return {lo, hi};
+}
+
 // Copies src into dst with a border of `pad` replicated pixels on every side.
 KOREVO_INLINE void pad_replicate(const Elem* src, int w, int h, int pad, Elem* dst) {
   const int pw = w + 2 * pad;
@@ -896,11 +911,7 @@ KOREVO_INLINE FilterRoute median_k(const Elem* src, int w, int h, Elem* out, Fil
     median_network<K>(s.padded, w, h, out, s.tmp16);
     return FilterRoute::Narrow;
   } else {
-    Elem lo = src[0], hi = src[0];
-    for (int i = 1; i < w * h; ++i) {
-      lo = std::min(lo, src[i]);
-      hi = std::max(hi, src[i]);
-    }
+    const auto [lo, hi] = value_range(src, w * h);
     const bool narrow = int{hi} - int{lo} < kMedianHistogramSpan;
     if constexpr (!kVectorUnit) {
       if (narrow) {
@@ -923,14 +934,7 @@ KOREVO_INLINE FilterRoute median_k(const Elem* src, int w, int h, Elem* out, Fil
 template <int K>
 KOREVO_INLINE FilterRoute stdv(const Elem* src, const Elem* padded, int w, int h, Elem* out, std::int32_t* vs1,
                                std::uint64_t* vs2_wide, std::uint32_t* vs2_narrow) {
-  // The padding repeats src's values: its extremes are src's (in Elem, so
-  // that the scan takes 16-bit lanes).
-  Elem lo = 0, hi = 0;
-#pragma GCC unroll 4
-  for (int i = 0; i < w * h; ++i) {
-    lo = std::min(lo, src[i]);
-    hi = std::max(hi, src[i]);
-  }
+  const auto [lo, hi] = value_range(src, w * h);  // the padding repeats src's values: its extremes are src's
   const int largest = std::max<int>(hi, -lo);
   if (largest >= 32768 / (K * K)) {  // 64 bits on every target
     if constexpr (kVectorUnit)
