@@ -1,5 +1,6 @@
 // The two cameras: 160x120 YUV420 frames a second, one thread, from poses
-// that move across a seeded world (docs/benchmarks.md).
+// that move across a seeded world; and the camera noise the envelope adds
+// to a frame's luma (docs/benchmarks.md).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 #include "korevo/core/yuv420.hpp"
 #include "korevo/desktop/gl_camera.hpp"
 #include "korevo/desktop/planar_camera.hpp"
+#include "korevo/desktop/simulation.hpp"
 
 namespace {
 
@@ -46,8 +48,21 @@ void BM_osmesa_camera(benchmark::State& st) {
   render_loop(st, camera);
 }
 
+// The envelope's camera noise on a 160x120 luma plane at the paper world's
+// sd (2 gray levels: scale 5/256), one frame's stream an iteration.
+void BM_camera_noise(benchmark::State& st) {
+  std::vector<std::uint8_t> luma(160 * 120, 128);
+  std::uint64_t frame = 0;
+  for (auto _ : st) {
+    korevo::Rng rng = korevo::Rng::derive(7, 2, frame++);
+    korevo::desktop::add_camera_noise(luma.data(), 160 * 120, 5, rng);
+    benchmark::DoNotOptimize(luma.data());
+  }
+  st.SetItemsProcessed(st.iterations());
+}
 }  // namespace
 
 BENCHMARK(BM_planar_camera)->Name("camera/planar")->Arg(0)->Arg(1);
 BENCHMARK(BM_planar_camera_portable)->Name("camera/planar-portable")->Arg(0)->Arg(1);
+BENCHMARK(BM_camera_noise)->Name("camera/noise");
 BENCHMARK(BM_osmesa_camera)->Name("camera/osmesa")->Arg(0)->Arg(1);

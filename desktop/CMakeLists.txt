@@ -6,7 +6,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 add_library(korevo_desktop STATIC
   src/image_file.cpp src/nurbs.cpp src/world.cpp src/world_file.cpp src/planar_camera.cpp
-  src/motor_model.cpp src/line_index.cpp src/simulation.cpp src/run.cpp src/twin.cpp src/top_view.cpp src/view_camera.cpp
+  src/motor_model.cpp src/line_index.cpp src/simulation.cpp src/camera_noise.cpp src/run.cpp src/twin.cpp src/top_view.cpp src/view_camera.cpp
   src/gl_camera.cpp src/osmesa_context.cpp src/calibration_fit.cpp src/toml_patch.cpp src/hil_run.cpp src/frame_comparison.cpp
   src/assessment.cpp)
 target_include_directories(korevo_desktop PUBLIC include)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "korevo/core/yuv420.hpp"
@@ -17,6 +18,7 @@ namespace korevo::desktop {
 namespace {
 
 constexpr int kFrac = 16;  // texel coordinates in 16.16 fixed point
+constexpr int kTileShift = 4;  // uniform tiles of 16 x 16 texels (see Level::tile_gray)
 
 // Nearest integer, ties away from zero (std::lround without the call).
 inline std::int32_t round_int(double x) { return static_cast<std::int32_t>(x >= 0 ? x + 0.5 : x - 0.5); }
@@ -41,6 +43,8 @@ struct RowWalk {
   int stride;
   std::int32_t tx, ty, stx, sty;
   std::uint32_t fog_q8, bg_term;
+  const std::int16_t* tile_gray;  // the level's uniform tiles (Level::tile_gray)
+  int tiles;                      // tiles a side
 };
 
 // Bilinear as three lerps (gray * 256, then gray * 65536), then the fog, all
@@ -71,7 +75,26 @@ __attribute__((target("avx2"))) void sample_row_avx2(RowWalk w, std::uint8_t* ou
   const __m256i bias = _mm256_set1_epi32(static_cast<int>(w.bg_term + (1u << 23)));
   const auto* base = reinterpret_cast<const int*>(w.tex);
   int u = 0;
-  for (; u + 8 <= n; u += 8) {
+  for (std::int32_t sx = w.tx, sy = w.ty; u + 8 <= n; u += 8, sx += 8 * w.stx, sy += 8 * w.sty) {
+    // Eight pixels whose taps all lie in one uniform tile: the walk is a
+    // segment, so its ends decide, and every bilinear tap reads the tile's
+    // gray g, so value = g * 65536 exactly and the gathers are not needed.
+    // (Ends in two neighbouring tiles of one gray, or 8-texel tiles, were
+    // accepted more often and were slower: 57% and 71% of the groups against
+    // 48%, 21-23 us a frame against 19.8-20.6.)
+    const int x0 = (sx >> kFrac) >> kTileShift, y0 = (sy >> kFrac) >> kTileShift;
+    const int x7 = ((sx + 7 * w.stx) >> kFrac) >> kTileShift, y7 = ((sy + 7 * w.sty) >> kFrac) >> kTileShift;
+    if (x0 == x7 && y0 == y7 && static_cast<unsigned>(x0) < static_cast<unsigned>(w.tiles) &&
+        static_cast<unsigned>(y0) < static_cast<unsigned>(w.tiles)) {
+      const int g = w.tile_gray[y0 * w.tiles + x0];
+      if (g >= 0) {
+        const std::uint32_t value = static_cast<std::uint32_t>(g) << 16;
+        std::memset(out + u, static_cast<int>((value * w.fog_q8 + w.bg_term + (1u << 23)) >> 24), 8);
+        tx = _mm256_add_epi32(tx, step_x);
+        ty = _mm256_add_epi32(ty, step_y);
+        continue;
+      }
+    }
     const __m256i ix = _mm256_srai_epi32(tx, kFrac), iy = _mm256_srai_epi32(ty, kFrac);
     const __m256i fx = _mm256_and_si256(_mm256_srai_epi32(tx, 8), byte);
     const __m256i fy = _mm256_and_si256(_mm256_srai_epi32(ty, 8), byte);
@@ -92,6 +115,7 @@ __attribute__((target("avx2"))) void sample_row_avx2(RowWalk w, std::uint8_t* ou
   }
   w.tx += u * w.stx;
   w.ty += u * w.sty;
+  _mm256_zeroupper();  // GCC leaves it out before this tail call; SSE code follows
   sample_row(w, out + u, n - u);
 }
 #endif
@@ -119,6 +143,25 @@ PlanarCamera::PlanarCamera(const World& world, const CameraGeometry& g, double t
         const int rr = std::clamp(r, 0, size - 1), cc = std::clamp(c, 0, size - 1);
         l.texels[static_cast<std::size_t>(r + 1) * stride + c + 1] =
             static_cast<std::uint8_t>(std::lround(level[static_cast<std::size_t>(rr) * size + cc]));
+      }
+    // A tile holds the top-left taps of samples whose texel (bordered) lies
+    // in [16 i, 16 i + 16) across and down; its samples read texels up to
+    // 16 i + 16, so the tile is uniform when all of those share one gray.
+    l.tiles = (size >> kTileShift) + 1;
+    l.tile_gray.assign(static_cast<std::size_t>(l.tiles) * l.tiles, -1);
+    for (int ty = 0; ty < l.tiles; ++ty)
+      for (int tx = 0; tx < l.tiles; ++tx) {
+        const int r0 = ty << kTileShift, c0 = tx << kTileShift;
+        const int r1 = std::min(r0 + (1 << kTileShift), size + 1), c1 = std::min(c0 + (1 << kTileShift), size + 1);
+        const std::uint8_t first = l.texels[static_cast<std::size_t>(r0) * stride + c0];
+        bool uniform = true;
+        for (int r = r0; r <= r1 && uniform; ++r)
+          for (int c = c0; c <= c1; ++c)
+            if (l.texels[static_cast<std::size_t>(r) * stride + c] != first) {
+              uniform = false;
+              break;
+            }
+        if (uniform) l.tile_gray[static_cast<std::size_t>(ty) * l.tiles + tx] = first;
       }
     levels_.push_back(std::move(l));
     if (size == 1) break;
@@ -205,7 +248,8 @@ void PlanarCamera::render_gray(const Pose& pose, const ViewSettings& view, std::
     const std::uint8_t bg8 = static_cast<std::uint8_t>(bg);
     std::fill(out, out + lo, bg8);
     std::fill(out + hi, out + g.width, bg8);
-    const RowWalk walk{lv.texels.data(), stride, tx, ty, stx, sty, static_cast<std::uint32_t>(fog_q8), bg_term};
+    const RowWalk walk{lv.texels.data(), stride, tx, ty, stx, sty, static_cast<std::uint32_t>(fog_q8), bg_term,
+                       lv.tile_gray.data(), lv.tiles};
 #if KOREVO_PLANAR_AVX2
     if (avx2_) {
       sample_row_avx2(walk, out + lo, hi - lo);

@@ -154,32 +154,6 @@ void Simulation::render(std::uint32_t sequence, std::uint8_t* yuv) {
   add_camera_noise(yuv, robot_.camera.width * robot_.camera.height, scale_q8, rng);
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define KOREVO_NOISE_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define KOREVO_NOISE_CLONES
-#endif
-
-// The draws of a block first, then a loop over its pixels without a
-// dependency between them, which the compiler vectorises.
-KOREVO_NOISE_CLONES void add_camera_noise(std::uint8_t* luma, int pixels, int scale_q8, Rng& rng) {
-  constexpr int kBlock = 256;  // pixels; a multiple of 4, so the draws are those of 4 pixels at a time
-  std::uint8_t bytes[2 * kBlock];
-  for (int start = 0; start < pixels; start += kBlock) {
-    const int n = std::min(kBlock, pixels - start);
-    for (int d = 0; d < (n + 3) / 4; ++d) {
-      const std::uint64_t bits = rng.next();
-      for (int k = 0; k < 8; ++k) bytes[8 * d + k] = static_cast<std::uint8_t>(bits >> (8 * k));
-    }
-    std::uint8_t* y = luma + start;
-    for (int i = 0; i < n; ++i) {
-      const int tri = bytes[2 * i] + bytes[2 * i + 1] - 255;
-      const int offset = (tri * scale_q8 + (tri >= 0 ? 128 : -128)) / 256;
-      y[i] = static_cast<std::uint8_t>(std::clamp(y[i] + offset, 16, 235));
-    }
-  }
-}
-
 void Simulation::command_wheels(std::int32_t left_q16, std::int32_t right_q16) {
   command_wheels_mps(left_q16 / 65536.0, right_q16 / 65536.0);
 }

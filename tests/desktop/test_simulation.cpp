@@ -317,9 +317,10 @@ void camera_noise_by_definition(std::uint8_t* luma, int pixels, int scale_q8, Rn
 }
 
 TEST(Noise, CameraNoiseKeepsItsDefinitionBitForBit) {
-  // Pixel counts that end inside a draw and inside a block; scales from
-  // none to one that saturates most pixels; every input level.
-  for (const int pixels : {1, 3, 255, 257, 1023, 160 * 120, 80 * 60 + 2}) {
+  // Pixel counts that end inside a draw and inside a block, and that split
+  // into four lanes of draws evenly or not (63 draws and fewer: one lane);
+  // scales from none to one that saturates most pixels; every input level.
+  for (const int pixels : {1, 3, 249, 255, 257, 263, 1023, 2001, 160 * 120, 80 * 60 + 2}) {
     for (const int scale_q8 : {0, 1, 5, 127, 128, 300, 4000}) {
       std::vector<std::uint8_t> a(static_cast<std::size_t>(pixels));
       for (int i = 0; i < pixels; ++i) a[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(i * 37);

@@ -36,6 +36,11 @@ class PlanarCamera final : public ViewCamera {
   struct Level {
     int size = 0;                       // texels a side, without the border
     std::vector<std::uint8_t> texels;   // (size + 2)^2, texel (c, r) at (r + 1) * (size + 2) + c + 1
+    // Tiles of 16 x 16 bordered texels whose samples read one gray only (the
+    // open floor, a spot's inside): that gray, else -1. The vector kernel
+    // fills such stretches of a row without sampling; the frames are the same.
+    int tiles = 0;                      // a side
+    std::vector<std::int16_t> tile_gray;
   };
 
   // A row's depth along the optical axis, the forward part of its ray, and

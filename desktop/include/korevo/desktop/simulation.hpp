@@ -149,8 +149,9 @@ double gaussian(Rng& rng);
 // The camera's noise on a frame's luma: pixel i gets the triangular deviate
 // t = a + b - 255 from bytes 2i and 2i + 1 (little-endian) of the stream,
 // four pixels a draw, scaled by scale_q8 / 256 (rounded half away from zero)
-// and clamped to video range 16..235. The loop is vectorised; the test
-// holds it to this definition.
+// and clamped to video range 16..235. With AVX2 the draws are made in four
+// lanes from jumped states and the pixels 16 at a time
+// (desktop/src/camera_noise.cpp); the test holds it to this definition.
 void add_camera_noise(std::uint8_t* luma, int pixels, int scale_q8, Rng& rng);
 
 }  // namespace korevo::desktop
