@@ -226,6 +226,40 @@ TEST(KernelsReference, ConvolutionSaturatesAtTheExtremeMasks) {
     }
 }
 
+// The host's byte route (inputs spanning at most 256 values, 32 pixels a
+// step) at its bounds: the two ends of the span alternating, or its top
+// nearly everywhere, under masks of +-16 (the largest pair and row sums its
+// 16-bit lanes hold), sparse masks
+// (rows summed together), spans placed low, around zero and at the top (the
+// sums saturate there), at widths either side of its steps.
+TEST(KernelsReference, ConvolutionIsExactOnNarrowInputsAtTheBounds) {
+  auto scratch = std::make_unique<kernels::FilterScratch>();
+  TestRng rng(14);
+  for (int k : {3, 5, 7})
+    for (int lo : {-32768, -128, 0, 32512})
+      for (int w : {31, 32, 33, 64, 77})
+        for (bool flat : {false, true}) {  // a checkerboard of the span's ends, or its top with one low pixel
+          Matrix m{w, 9, std::vector<Elem>(static_cast<std::size_t>(w * 9))};
+          for (int y = 0; y < m.h; ++y)
+            for (int x = 0; x < m.w; ++x)
+              m.v[static_cast<std::size_t>(y * w + x)] =
+                  static_cast<Elem>(lo + (flat ? (x + y > 0 ? 255 : 0) : ((x + y) % 2 == 0 ? 255 : 0)));
+          std::int8_t all[49], checker[49], sparse[49], random[49];
+          for (int i = 0; i < k * k; ++i) {
+            all[i] = 16;
+            checker[i] = static_cast<std::int8_t>(i % 2 == 0 ? 16 : -16);
+            sparse[i] = static_cast<std::int8_t>(i % 5 == 0 ? -16 : 0);
+            random[i] = static_cast<std::int8_t>(rng.range(-16, 16));
+          }
+          for (const std::int8_t* coef : {all, checker, sparse, random}) {
+            const int saturated = expect_convolution_matches(m, coef, k, *scratch);
+            if (lo == 32512 && coef == all) {
+              EXPECT_GT(saturated, 0) << "k=" << k << " w=" << w;
+            }
+          }
+        }
+}
+
 template <int N>
 void run_network(const median_net::Network<N>& net, Elem* v) {
   for (int s = 0; s < net.count; ++s) {

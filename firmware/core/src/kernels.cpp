@@ -590,19 +590,114 @@ bool has_avx2() {
   static const bool yes = __builtin_cpu_supports("avx2");
   return yes;
 }
+
+// CONV of an input spanning at most 256 values, 32 pixels a step: with
+// m = lo + b (b a byte), S = sum c b + lo sum c, and the byte-by-byte
+// multiply-add of pairs (VPMADDUBSW, b unsigned, c signed) gives two taps for
+// 32 pixels in two instructions, twice VPMADDWD's pixels. Its 16-bit sums are
+// exact while they stay within +-32767: a pair is at most 2 * 16 * 255, and
+// mask rows are summed in 16 bits while the sum of their |c| * 255 does (one
+// row of 7 at most 28,560), then widened. The caller checks the mask's bounds.
+template <int K>
+__attribute__((target("avx2"))) void convolve_bytes_avx2(const Elem* padded, int w, int h, Elem lo,
+                                                         const std::int8_t* coef, std::uint8_t* bytes, Elem* out) {
+  constexpr int kPairs = (K + 1) / 2;
+  const int pw = w + K - 1, ph = h + K - 1;
+  for (int i = 0; i < pw * ph; ++i) bytes[i] = static_cast<std::uint8_t>(padded[i] - lo);
+  __m256i taps[K][kPairs];
+  int group_end[K];  // rows [start, group_end[start]) are summed in 16 bits
+  std::int32_t coef_sum = 0;
+  for (int dy = 0; dy < K; ++dy)
+    for (int j = 0; j < kPairs; ++j) {
+      const int dx = 2 * j;
+      const std::uint8_t c0 = static_cast<std::uint8_t>(coef[dy * K + dx]);
+      const std::uint8_t c1 = dx + 1 < K ? static_cast<std::uint8_t>(coef[dy * K + dx + 1]) : 0;
+      taps[dy][j] = _mm256_set1_epi16(static_cast<short>(c0 | c1 << 8));
+    }
+  for (int start = 0; start < K;) {
+    int end = start, bound = 0;
+    for (; end < K; ++end) {
+      int row = 0;
+      for (int dx = 0; dx < K; ++dx) row += std::abs(int{coef[end * K + dx]}) * 255;
+      if (end > start && bound + row > 32767) break;
+      bound += row;
+    }
+    group_end[start] = end;
+    start = end;
+  }
+  for (int i = 0; i < K * K; ++i) coef_sum += coef[i];
+  const __m256i bias = _mm256_set1_epi32(lo * coef_sum + 8), zero = _mm256_setzero_si256();
+  const int blocked = w / 32 * 32;
+  for (int y = 0; y < h; ++y) {
+    Elem* o = out + y * w;
+    for (int x = 0; x < blocked; x += 32) {
+      __m256i acc[4] = {bias, bias, bias, bias};  // pixels 0-7, 8-15, 16-23, 24-31
+      for (int start = 0; start < K; start = group_end[start]) {
+        __m256i sum_lo = zero, sum_hi = zero;  // pixels 0-7 and 16-23; 8-15 and 24-31 (the unpacks' lanes)
+        for (int dy = start; dy < group_end[start]; ++dy) {
+          const std::uint8_t* r = bytes + (y + dy) * pw + x;
+          for (int j = 0; j < kPairs; ++j) {
+            const int dx = 2 * j;
+            const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r + dx));
+            const __m256i b = dx + 1 < K ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r + dx + 1)) : zero;
+            sum_lo = _mm256_add_epi16(sum_lo, _mm256_maddubs_epi16(_mm256_unpacklo_epi8(a, b), taps[dy][j]));
+            sum_hi = _mm256_add_epi16(sum_hi, _mm256_maddubs_epi16(_mm256_unpackhi_epi8(a, b), taps[dy][j]));
+          }
+        }
+        acc[0] = _mm256_add_epi32(acc[0], _mm256_cvtepi16_epi32(_mm256_castsi256_si128(sum_lo)));
+        acc[1] = _mm256_add_epi32(acc[1], _mm256_cvtepi16_epi32(_mm256_castsi256_si128(sum_hi)));
+        acc[2] = _mm256_add_epi32(acc[2], _mm256_cvtepi16_epi32(_mm256_extracti128_si256(sum_lo, 1)));
+        acc[3] = _mm256_add_epi32(acc[3], _mm256_cvtepi16_epi32(_mm256_extracti128_si256(sum_hi, 1)));
+      }
+      // floor(S / 16 + 1/2), saturated to 16 bits, in pixel order.
+      for (int half = 0; half < 2; ++half) {
+        const __m256i packed = _mm256_packs_epi32(_mm256_srai_epi32(acc[2 * half], kMaskCoefShift),
+                                                  _mm256_srai_epi32(acc[2 * half + 1], kMaskCoefShift));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + x + 16 * half), _mm256_permute4x64_epi64(packed, 0xD8));
+      }
+    }
+    for (int x = blocked; x < w; ++x) {
+      std::int32_t a = 8;
+      for (int dy = 0; dy < K; ++dy)
+        for (int dx = 0; dx < K; ++dx) a += coef[dy * K + dx] * padded[(y + dy) * pw + x + dx];
+      o[x] = sat_elem(a >> kMaskCoefShift);
+    }
+  }
+}
+
+// Whether every pair and every mask row keeps convolve_bytes_avx2's 16-bit sums exact.
+template <int K>
+bool mask_fits_bytes(const std::int8_t* coef) {
+  for (int dy = 0; dy < K; ++dy) {
+    int row = 0;
+    for (int dx = 0; dx < K; ++dx) row += std::abs(int{coef[dy * K + dx]}) * 255;
+    if (row > 32767) return false;
+  }
+  return true;
+}
+
 #endif
 
 template <int K>
-KOREVO_INLINE void convolve_k(const Elem* padded, int w, int h, const std::int8_t* coef, Elem* out,
-                              std::int32_t* acc) {
+KOREVO_INLINE void convolve_k(const Elem* src, const Elem* padded, int w, int h, const std::int8_t* coef, Elem* out,
+                              FilterScratch& s) {
+  (void)src;  // picks the host's byte route only
 #if defined(KOREVO_AVX2_DISPATCH)
+  // 3x3 is no faster by bytes: the scan and the conversion eat its gain.
+  if (K > 3 && w >= 32 && has_avx2() && mask_fits_bytes<K>(coef)) {
+    const auto [lo, hi] = value_range(src, w * h);  // the padding repeats src's values
+    if (int{hi} - int{lo} <= 255) {
+      convolve_bytes_avx2<K>(padded, w, h, lo, coef, s.bytes, out);
+      return;
+    }
+  }
   if (w >= 16 && has_avx2()) {
     convolve_pairs_avx2<K>(padded, w, h, coef, out);
     return;
   }
 #endif
   if constexpr (kVectorUnit)
-    convolve_vector<K>(padded, w, h, coef, out, acc);
+    convolve_vector<K>(padded, w, h, coef, out, s.sum32);
   else
     convolve_scalar<K>(padded, w, h, coef, out);
 }
@@ -1120,9 +1215,9 @@ KOREVO_VECTOR_CLONES void convolve(const Elem* src, int w, int h, const std::int
               FilterScratch& s) {
   pad_replicate(src, w, h, side / 2, s.padded);
   switch (side) {
-    case 3: convolve_k<3>(s.padded, w, h, coef, out, s.sum32); break;
-    case 5: convolve_k<5>(s.padded, w, h, coef, out, s.sum32); break;
-    default: convolve_k<7>(s.padded, w, h, coef, out, s.sum32); break;
+    case 3: convolve_k<3>(src, s.padded, w, h, coef, out, s); break;
+    case 5: convolve_k<5>(src, s.padded, w, h, coef, out, s); break;
+    default: convolve_k<7>(src, s.padded, w, h, coef, out, s); break;
   }
 }
 
