@@ -56,6 +56,12 @@ KOREVO_INLINE ValueRange value_range(const Elem* src, int n) {
   return {lo, hi};
 }
 
+// An input spanning at most 256 values as bytes above its minimum lo (the
+// byte routes of MEDIAN and CONV).
+KOREVO_INLINE void bytes_above(const Elem* src, int n, Elem lo, std::uint8_t* bytes) {
+  for (int i = 0; i < n; ++i) bytes[i] = static_cast<std::uint8_t>(src[i] - lo);
+}
+
 // Copies src into dst with a border of `pad` replicated pixels on every side.
 KOREVO_INLINE void pad_replicate(const Elem* src, int w, int h, int pad, Elem* dst) {
   const int pw = w + 2 * pad;
@@ -542,6 +548,18 @@ KOREVO_INLINE void convolve_scalar(const Elem* padded, int w, int h, const std::
 // zero. Exact: a pair's sum and the 49 terms fit 32 bits (|p| <= 2^15,
 // |k| <= 2^7), so the order of the additions does not matter. Columns past
 // the last multiple of 16 take the portable route.
+// Output pixels [from, w) of row y by the definition: the vector routes' tails.
+template <int K>
+void convolve_columns(const Elem* padded, int w, int y, int from, const std::int8_t* coef, Elem* o) {
+  const int pw = w + K - 1;
+  for (int x = from; x < w; ++x) {
+    std::int32_t a = 8;
+    for (int dy = 0; dy < K; ++dy)
+      for (int dx = 0; dx < K; ++dx) a += coef[dy * K + dx] * padded[(y + dy) * pw + x + dx];
+    o[x] = sat_elem(a >> kMaskCoefShift);
+  }
+}
+
 template <int K>
 __attribute__((target("avx2"))) void convolve_pairs_avx2(const Elem* padded, int w, int h, const std::int8_t* coef,
                                                          Elem* out) {
@@ -577,18 +595,21 @@ __attribute__((target("avx2"))) void convolve_pairs_avx2(const Elem* padded, int
                                                 _mm256_srai_epi32(acc_hi, kMaskCoefShift));
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + x), packed);
     }
-    for (int x = blocked; x < w; ++x) {
-      std::int32_t a = 8;
-      for (int dy = 0; dy < K; ++dy)
-        for (int dx = 0; dx < K; ++dx) a += coef[dy * K + dx] * padded[(y + dy) * pw + x + dx];
-      o[x] = sat_elem(a >> kMaskCoefShift);
-    }
+    convolve_columns<K>(padded, w, y, blocked, coef, o);
   }
 }
 
 bool has_avx2() {
   static const bool yes = __builtin_cpu_supports("avx2");
   return yes;
+}
+
+// The largest |sum| of mask row dy's terms over bytes: sum |c| * 255.
+template <int K>
+int mask_row_bound(const std::int8_t* coef, int dy) {
+  int row = 0;
+  for (int dx = 0; dx < K; ++dx) row += std::abs(int{coef[dy * K + dx]}) * 255;
+  return row;
 }
 
 // CONV of an input spanning at most 256 values, 32 pixels a step: with
@@ -603,7 +624,7 @@ __attribute__((target("avx2"))) void convolve_bytes_avx2(const Elem* padded, int
                                                          const std::int8_t* coef, std::uint8_t* bytes, Elem* out) {
   constexpr int kPairs = (K + 1) / 2;
   const int pw = w + K - 1, ph = h + K - 1;
-  for (int i = 0; i < pw * ph; ++i) bytes[i] = static_cast<std::uint8_t>(padded[i] - lo);
+  bytes_above(padded, pw * ph, lo, bytes);
   __m256i taps[K][kPairs];
   int group_end[K];  // rows [start, group_end[start]) are summed in 16 bits
   std::int32_t coef_sum = 0;
@@ -617,8 +638,7 @@ __attribute__((target("avx2"))) void convolve_bytes_avx2(const Elem* padded, int
   for (int start = 0; start < K;) {
     int end = start, bound = 0;
     for (; end < K; ++end) {
-      int row = 0;
-      for (int dx = 0; dx < K; ++dx) row += std::abs(int{coef[end * K + dx]}) * 255;
+      const int row = mask_row_bound<K>(coef, end);
       if (end > start && bound + row > 32767) break;
       bound += row;
     }
@@ -656,23 +676,15 @@ __attribute__((target("avx2"))) void convolve_bytes_avx2(const Elem* padded, int
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + x + 16 * half), _mm256_permute4x64_epi64(packed, 0xD8));
       }
     }
-    for (int x = blocked; x < w; ++x) {
-      std::int32_t a = 8;
-      for (int dy = 0; dy < K; ++dy)
-        for (int dx = 0; dx < K; ++dx) a += coef[dy * K + dx] * padded[(y + dy) * pw + x + dx];
-      o[x] = sat_elem(a >> kMaskCoefShift);
-    }
+    convolve_columns<K>(padded, w, y, blocked, coef, o);
   }
 }
 
 // Whether every pair and every mask row keeps convolve_bytes_avx2's 16-bit sums exact.
 template <int K>
 bool mask_fits_bytes(const std::int8_t* coef) {
-  for (int dy = 0; dy < K; ++dy) {
-    int row = 0;
-    for (int dx = 0; dx < K; ++dx) row += std::abs(int{coef[dy * K + dx]}) * 255;
-    if (row > 32767) return false;
-  }
+  for (int dy = 0; dy < K; ++dy)
+    if (mask_row_bound<K>(coef, dy) > 32767) return false;
   return true;
 }
 
@@ -722,7 +734,7 @@ KOREVO_INLINE void median_histogram(const Elem* padded, int w, int h, Elem lo, E
   static_assert(1 << kShift == kFine);
   constexpr int half = K * K / 2;  // the median is the value with `half` values below it
   const int pw = w + K - 1, ph = h + K - 1;
-  for (int i = 0; i < pw * ph; ++i) bytes[i] = static_cast<std::uint8_t>(padded[i] - lo);
+  bytes_above(padded, pw * ph, lo, bytes);
   std::uint8_t* const fine = counts;
   std::uint8_t* const coarse = counts + kMedianHistogramSpan;
   for (int y = 0; y < h; ++y) {
@@ -874,7 +886,7 @@ template <int K>
 __attribute__((target("avx2"))) void median_avx2_narrow(const Elem* padded, int w, int h, Elem lo, Elem* out,
                                                         std::uint8_t* bytes, std::uint8_t* columns) {
   const int pw = w + K - 1, ph = h + K - 1;
-  for (int i = 0; i < pw * ph; ++i) bytes[i] = static_cast<std::uint8_t>(padded[i] - lo);
+  bytes_above(padded, pw * ph, lo, bytes);
   const __m256i base = _mm256_set1_epi16(lo);
   median_avx2_rows<K, Lanes8>(
       bytes, w, h, columns,
