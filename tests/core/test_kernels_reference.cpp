@@ -181,6 +181,36 @@ TEST(KernelsReference, StdvIsExactAtTheLargestDeviationsOfNarrowInputs) {
       }
 }
 
+// The host's STDV takes in each step of 32 pixels only the root bits its
+// largest deviation needs: blocks of two-valued noise whose amplitudes
+// differ from block to block (and row to row) put each block's largest root
+// on either side of every power of two, for the 16-bit and 32-bit steps.
+TEST(KernelsReference, StdvIsExactWhereEachBlockOfPixelsTakesItsOwnRootSteps) {
+  auto scratch = std::make_unique<kernels::FilterScratch>();
+  TestRng rng(17);
+  for (int k : {3, 5, 7})
+    for (int largest : {255, 32768 / (k * k) - 1})
+      for (int trial = 0; trial < 12; ++trial) {
+        Matrix m{96 + trial, 10, std::vector<Elem>(static_cast<std::size_t>((96 + trial) * 10))};
+        for (int y = 0; y < m.h; ++y)
+          for (int block = 0; block * 32 < m.w; ++block) {
+            const int amplitude = rng.range(0, 1 << rng.range(0, largest > 255 ? 12 : 9));
+            const int low = rng.range(-largest, largest - std::min(amplitude, 2 * largest));
+            for (int x = block * 32; x < std::min(m.w, block * 32 + 32); ++x)
+              m.v[static_cast<std::size_t>(y * m.w + x)] = static_cast<Elem>(
+                  std::clamp(low + (rng.range(0, 2) == 0 ? 0 : amplitude), -largest, largest));
+          }
+        m.v[0] = static_cast<Elem>(largest);  // the whole matrix's bound, for the lane width
+        std::vector<Elem> out(m.v.size());
+        EXPECT_EQ(kernels::filter(kernels::Filter::Stdv, m.v.data(), m.w, m.h, k, out.data(), *scratch),
+                  kernels::FilterRoute::Narrow);
+        for (int y = 0; y < m.h; ++y)
+          for (int x = 0; x < m.w; ++x)
+            ASSERT_EQ(out[y * m.w + x], reference(kernels::Filter::Stdv, m, x, y, k))
+                << "k=" << k << " " << m.w << "x" << m.h << " at " << x << "," << y << ", bound " << largest;
+      }
+}
+
 // CONV of m against its definition; the count of saturated outputs.
 int expect_convolution_matches(const Matrix& m, const std::int8_t* coef, int k, kernels::FilterScratch& scratch) {
   std::vector<Elem> out(m.v.size());

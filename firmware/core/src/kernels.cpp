@@ -5,6 +5,7 @@
 #include "korevo/core/kernels.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstdlib>
 #include <cstdint>
 #include <type_traits>
@@ -899,6 +900,42 @@ __attribute__((target("avx2"))) void median_avx2_narrow(const Elem* padded, int 
       [out, lo](int i, std::uint8_t m) { out[i] = static_cast<Elem>(lo + m); });
 }
 
+// The bits of the largest r with r (r - 1) < u: r < 2^b exactly when
+// u <= 4^b - 2^b. With L = bit_width(u), b = ceil(L / 2) or one more.
+constexpr int root_bits(std::uint32_t u) {
+  const int b = (std::bit_width(u) + 1) / 2;
+  return b + (((std::uint64_t{1} << (2 * b)) - (std::uint64_t{1} << b)) < u ? 1 : 0);
+}
+static_assert(root_bits(0) == 0 && root_bits(2) == 1 && root_bits(3) == 2 && root_bits(12) == 2 &&
+             root_bits(13) == 3 && root_bits(65280) == 8 && root_bits(65281) == 9);
+
+// One bit of the 16-bit root search: the bit stays set where
+// (r | bit) (r | bit - 1) < u.
+__attribute__((always_inline, target("avx2"))) inline __m256i root_step16(__m256i r, __m256i u, int bit) {
+  const __m256i b = _mm256_set1_epi16(static_cast<short>(1 << bit));
+  const __m256i c = _mm256_or_si256(r, b);
+  const __m256i p = _mm256_mullo_epi16(c, _mm256_sub_epi16(c, _mm256_set1_epi16(1)));  // < 2^16
+  const __m256i fails = _mm256_cmpeq_epi16(_mm256_subs_epu16(u, p), _mm256_setzero_si256());
+  return _mm256_sub_epi16(c, _mm256_and_si256(fails, b));  // p >= u: the bit stays 0
+}
+
+// The largest unsigned 16-bit lane of a and b.
+__attribute__((always_inline, target("avx2"))) inline std::uint32_t max_epu16(__m256i a, __m256i b) {
+  const __m256i m = _mm256_max_epu16(a, b);
+  const __m128i half = _mm_max_epu16(_mm256_castsi256_si128(m), _mm256_extracti128_si256(m, 1));
+  const __m128i low = _mm_minpos_epu16(_mm_xor_si128(half, _mm_set1_epi16(-1)));  // the complement's least
+  return 0xFFFFu ^ static_cast<std::uint32_t>(_mm_cvtsi128_si32(low) & 0xFFFF);
+}
+
+// The largest unsigned 32-bit lane of four vectors.
+__attribute__((always_inline, target("avx2"))) inline std::uint32_t max_epu32(const __m256i* v) {
+  const __m256i m = _mm256_max_epu32(_mm256_max_epu32(v[0], v[1]), _mm256_max_epu32(v[2], v[3]));
+  __m128i h = _mm_max_epu32(_mm256_castsi256_si128(m), _mm256_extracti128_si256(m, 1));
+  h = _mm_max_epu32(h, _mm_shuffle_epi32(h, 0x4e));
+  h = _mm_max_epu32(h, _mm_shuffle_epi32(h, 0xb1));
+  return static_cast<std::uint32_t>(_mm_cvtsi128_si32(h));
+}
+
 // The host's narrow STDV (every |element| <= largest < 32768 / n), the same
 // integers as stdv_rows_running, 32 pixels a step. With X = n S2 - S1^2 =
 // n^2 var (below 2^30 here), the rounded deviation r = (isqrt(q) + 1) / 2,
@@ -908,8 +945,10 @@ __attribute__((target("avx2"))) void median_avx2_narrow(const Elem* padded, int 
 // filters of them) r < 2^8 and U <= 65025: the steps take 16-bit lanes, 16
 // pixels a vector; otherwise 32-bit lanes and as many steps as largest has
 // bits. (gcc's vectorised stdv_rows_running took 9 or 16 steps of isqrt(q)
-// in 32-bit lanes, most of the kernel's time.) The division by n^2 is an
-// exact multiply.
+// in 32-bit lanes, most of the kernel's time.) Each step of 32 pixels takes
+// only the steps its largest U needs (root_bits): flat floors, THRESH
+// outputs away from their edges and noise-sized deviations need few of the
+// eight. The division by n^2 is an exact multiply.
 template <int K>
 __attribute__((target("avx2"))) void stdv_avx2_narrow(const Elem* padded, int w, int h, int largest, Elem* out,
                                                       std::int32_t* vs1, std::uint32_t* vs2) {
@@ -966,21 +1005,28 @@ __attribute__((target("avx2"))) void stdv_avx2_narrow(const Elem* padded, int w,
           u16[v] = _mm256_permute4x64_epi64(_mm256_packus_epi32(u[2 * v], u[2 * v + 1]), 0xd8);
           r[v] = _mm256_setzero_si256();
         }
-#pragma GCC unroll 8
-        for (int b = 7; b >= 0; --b) {
-          const __m256i bit = _mm256_set1_epi16(static_cast<short>(1 << b));
-#pragma GCC unroll 2
-          for (int v = 0; v < 2; ++v) {
-            const __m256i c = _mm256_or_si256(r[v], bit);
-            const __m256i p = _mm256_mullo_epi16(c, _mm256_sub_epi16(c, _mm256_set1_epi16(1)));  // < 2^16
-            const __m256i fails = _mm256_cmpeq_epi16(_mm256_subs_epu16(u16[v], p), _mm256_setzero_si256());
-            r[v] = _mm256_sub_epi16(c, _mm256_and_si256(fails, bit));  // p >= U: the bit stays 0
-          }
+        // Straight-line code from the first bit this step needs (U <= 65025: at most 8).
+#define KOREVO_ROOT_STEP(b)                        \
+  case (b) + 1:                                    \
+    r[0] = root_step16(r[0], u16[0], (b));         \
+    r[1] = root_step16(r[1], u16[1], (b));         \
+    [[fallthrough]];
+        switch (root_bits(max_epu16(u16[0], u16[1]))) {
+          KOREVO_ROOT_STEP(7)
+          KOREVO_ROOT_STEP(6)
+          KOREVO_ROOT_STEP(5)
+          KOREVO_ROOT_STEP(4)
+          KOREVO_ROOT_STEP(3)
+          KOREVO_ROOT_STEP(2)
+          KOREVO_ROOT_STEP(1)
+          KOREVO_ROOT_STEP(0)
+          default: break;
         }
+#undef KOREVO_ROOT_STEP
       } else {
         __m256i r32[4];
         for (int v = 0; v < 4; ++v) r32[v] = _mm256_setzero_si256();
-        for (int b = bits - 1; b >= 0; --b) {
+        for (int b = std::min(bits, root_bits(max_epu32(u))) - 1; b >= 0; --b) {
           const __m256i bit = _mm256_set1_epi32(1 << b);
 #pragma GCC unroll 4
           for (int v = 0; v < 4; ++v) {
