@@ -65,10 +65,13 @@ void report(benchmark::State& st, std::int64_t frames) {
       benchmark::Counter(20.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 
-void BM_reference_run(benchmark::State& st) {
+// The pinned reference as `korevo simulate` and `assess` run it (the shared
+// subtree lever on), and with every node computed.
+void reference_run(benchmark::State& st, bool shared) {
   const Bench& b = bench();
   auto camera = b.twin.camera(b.scenario.world);
-  auto interp = std::make_unique<Interpreter>(b.setup.profile);
+  DesktopInterpreter interp(b.setup.profile);
+  if (!shared) interp->share_subtrees(nullptr);
   std::int64_t frames = 0;
   for (auto _ : st) {
     Simulation sim = b.twin.new_simulation(b.scenario, *camera);
@@ -76,6 +79,8 @@ void BM_reference_run(benchmark::State& st) {
   }
   report(st, frames);
 }
+void BM_reference_run(benchmark::State& st) { reference_run(st, true); }
+void BM_reference_run_unshared(benchmark::State& st) { reference_run(st, false); }
 
 // 20 generated programs (ramped half-and-half, seed 1), one run each.
 void BM_generated_runs(benchmark::State& st) {
@@ -163,6 +168,7 @@ void BM_scenario_setup(benchmark::State& st) {
 }  // namespace
 
 BENCHMARK(BM_reference_run)->Name("run20s/reference")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_reference_run_unshared)->Name("run20s/reference-unshared")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_generated_runs)->Name("run20s/generated-20")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_late_programs)->Name("run20s/late-programs")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_oracle_run)->Name("run20s/oracle-physics-only")->Unit(benchmark::kMillisecond);

@@ -85,7 +85,7 @@ Assessment assess(const Program& program, const CostProfile& profile, const Twin
 
   std::atomic<std::size_t> next{0};
   auto work = [&] {
-    auto interp = std::make_unique<Interpreter>(profile);
+    DesktopInterpreter interp(profile);
     for (std::size_t i = next++; i < items.size(); i = next++) {
       const Twin here = clean_twin.in_scenario(c.scenarios[items[i].scenario]);
       const Scenario sn = here.scenario(seed, items[i].line);
@@ -139,7 +139,7 @@ Assessment assess(const Program& program, const CostProfile& profile, const Twin
 
   // The probe, on the paper scenario's lines (the line in view), final stage.
   const Twin probe = clean_twin.in_scenario(ScenarioKind::Paper).at_stage(Stage::BlackFog);
-  auto interp = std::make_unique<Interpreter>(profile);
+  DesktopInterpreter interp(profile);
   std::vector<double> sums(c.probe_offsets_m.size(), 0.0);
   for (int k = 0; k < c.probe_lines; ++k) {
     const std::vector<double> r = probe_responses(program, *interp, probe, probe.scenario(seed, k), c);

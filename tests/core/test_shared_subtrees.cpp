@@ -51,11 +51,13 @@ std::unique_ptr<Program> doubled_omega(const Program& p) {
   return q;
 }
 
-// Reuses of `expr` a frame.
-double reuses_a_frame(Pair& t, const std::string& expr) {
-  const std::uint64_t before = t.shared->reuses();
+// Reuses of `expr` a frame: of matrix operations, or with
+// &SharedSubtrees::scalar_reuses of scalar subtrees.
+double reuses_a_frame(Pair& t, const std::string& expr,
+                      std::uint64_t (SharedSubtrees::*count)() const = &SharedSubtrees::reuses) {
+  const std::uint64_t before = (t.shared.get()->*count)();
   t.expect_same(*program(expr), expr, 2);
-  return static_cast<double>(t.shared->reuses() - before) / 2;
+  return static_cast<double>((t.shared.get()->*count)() - before) / 2;
 }
 
 TEST(SharedSubtrees, ARepeatedFilterIsComputedOnceAndChargedTwice) {
@@ -106,7 +108,7 @@ TEST(SharedSubtrees, TheFirstOccurrenceMayBeInABranchNotTaken) {
 
 TEST(SharedSubtrees, EverySignatureRepeatedGivesTheSameResultsAndAChangedProgramIsPlannedAgain) {
   Pair t;  // one SharedSubtrees across all programs: each program's masks are read when it changes
-  const std::uint64_t before = t.shared->reuses();
+  const std::uint64_t scalars_before = t.shared->scalar_reuses();
   for (const std::string& e : test::every_signature_programs()) {
     const auto p = program(e);
     t.expect_same(*p, e, 2);
@@ -114,7 +116,51 @@ TEST(SharedSubtrees, EverySignatureRepeatedGivesTheSameResultsAndAChangedProgram
     ASSERT_TRUE(check_program(*q).ok) << e;
     t.expect_same(*q, "doubled " + e, 2);
   }
-  EXPECT_GT(t.shared->reuses(), before);
+  EXPECT_GT(t.shared->scalar_reuses(), scalars_before) << "(ROOT X X): the second X";
+}
+
+// Scalar subtrees shared by structure, a repeat taken from the first
+// occurrence evaluated in the frame.
+double scalar_reuses_a_frame(Pair& t, const std::string& expr) {
+  return reuses_a_frame(t, expr, &SharedSubtrees::scalar_reuses);
+}
+
+TEST(SharedSubtrees, ARepeatedScalarSubtreeIsEvaluatedOnceAndChargedEachTime) {
+  Pair t;
+  // The reference controller's shape: its test on the line's mean in both branches.
+  const char* reference =
+      "(ROOT (IfThenElse (MMEAN (THRESH (SUB 255 (EXTRACT IMAGE 0 1 1 0.7)) 160)) 0.1 3 "
+      "(MUL -4 (CoGH (THRESH (SUB 255 (EXTRACT IMAGE 0 1 1 0.7)) 160)))) "
+      "(IfThenElse (MMEAN (THRESH (SUB 255 (EXTRACT IMAGE 0 1 1 0.7)) 160)) 0.1 0.1 0.3))";
+  EXPECT_EQ(scalar_reuses_a_frame(t, reference), 1);
+  EXPECT_EQ(scalar_reuses_a_frame(t, "(ROOT (CoGH (STDV IMAGE 0.5)) (ADD 1 (CoGH (STDV IMAGE 0.5))))"), 1);
+  EXPECT_EQ(scalar_reuses_a_frame(t, "(ROOT (CoGH (STDV IMAGE 0.5)) (CoGH (STDV IMAGE 0.7)))"), 0)
+      << "by structure only: 0.5 and 0.7 are one window but not one writing";
+  EXPECT_EQ(scalar_reuses_a_frame(t, "(ROOT (ADD 1 2) (ADD 1 2))"), 0) << "reads no matrix: cheap";
+  EXPECT_EQ(scalar_reuses_a_frame(t, "(ROOT (IfThenElse 2 1 (CoGH IMAGE) 0) (CoGH IMAGE))"), 0)
+      << "the first occurrence is in the branch not taken, the second is evaluated";
+  EXPECT_EQ(scalar_reuses_a_frame(t, "(ROOT (IfThenElse 2 1 (CoGH IMAGE) (CoGH IMAGE)) (CoGH IMAGE))"), 1)
+      << "the second occurrence, evaluated first, serves the third";
+}
+
+TEST(SharedSubtrees, AScalarSubtreeThatWritesIsEvaluatedEveryTime) {
+  Pair t;
+  // The second WRITE to register 0 must come after the first: order matters.
+  const char* e = "(ROOT (ADD (WRITE 0 (CoGH IMAGE)) (WRITE 0 (MMEAN IMAGE))) (ADD (WRITE 0 (CoGH IMAGE)) (READ 0)))";
+  const auto p = program(e);
+  ASSERT_TRUE(check_program(*p).ok);
+  EXPECT_EQ(scalar_reuses_a_frame(t, e), 1) << "only (CoGH IMAGE), inside the writes";
+  t.plain->reset_state();
+  t.sharing->reset_state();
+  test::TestRng rng(5);
+  const std::vector<std::uint8_t> img = test::line_image(rng, 160, 120);
+  t.plain->set_image(img.data(), 160, 120, 160);
+  t.sharing->set_image(img.data(), 160, 120, 160);
+  for (int frame = 0; frame < 3; ++frame) {
+    const EvalResult a = t.plain->run(*p), b = t.sharing->run(*p);
+    EXPECT_EQ(a.v, b.v) << "frame " << frame << ": READ sees the last WRITE of the frame before";
+    EXPECT_EQ(a.cycles, b.cycles);
+  }
 }
 
 TEST(SharedSubtrees, ATallyCountsEveryOccurrence) {

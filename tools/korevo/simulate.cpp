@@ -95,7 +95,7 @@ void add_simulate_command(CLI::App& app) {
     warn_world_provenance(o->program, world);
     make_folder_or_throw(o->out);
 
-    auto interpreter = std::make_unique<Interpreter>(setup.profile);
+    desktop::DesktopInterpreter interpreter(setup.profile);
     std::printf("program %s, %d runs of %.1f s, %s scenario, camera %s, background %s%s%s, profile %s, world %s\n",
                 o->program.c_str(), o->runs, o->seconds, desktop::scenario_name(world.scenario), twin.camera_name().c_str(),
                 o->world.background.c_str(), o->world.fog ? ", fog" : "", o->noise ? ", noise" : "",

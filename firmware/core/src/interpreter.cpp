@@ -94,6 +94,30 @@ EvalResult Interpreter::run(const Program& p, CostTally* tally) {
 }
 
 Interpreter::Value Interpreter::eval(const Program& p, int i) {
+  if (sharing_) {
+    const int cls = shared_->scalar_class(i);
+    if (cls != SharedSubtrees::kNone) return eval_repeated_scalar(p, i, cls);
+  }
+  return eval_node(p, i);
+}
+
+// A repeated scalar subtree (shared_subtrees.hpp): evaluated once a frame,
+// every occurrence charged what that evaluation was.
+Interpreter::Value Interpreter::eval_repeated_scalar(const Program& p, int i, int cls) {
+  Value out;
+  if (const SharedSubtrees::KeptScalar* kept = shared_->kept_scalar(cls)) {
+    shared_->count_scalar_reuse();
+    cycles_ += kept->cycles;
+    out.scalar = kept->value;
+    return out;
+  }
+  const std::int64_t before = cycles_;
+  out = eval_node(p, i);
+  if (!exhausted_ && !interrupted_) shared_->keep_scalar(cls, out.scalar, cycles_ - before);
+  return out;
+}
+
+Interpreter::Value Interpreter::eval_node(const Program& p, int i) {
   const Node& n = p.nodes[i];
   const Signature& sig = kSignatures[n.sig];
   Value out;

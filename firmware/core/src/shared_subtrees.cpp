@@ -10,7 +10,40 @@ bool SharedSubtrees::same_program(const Program& p) const {
          std::memcmp(p.masks, program_.masks, sizeof(Mask) * p.mask_count) == 0;
 }
 
+void SharedSubtrees::find_repeated_scalars(const Program& p) {
+  // Per node: a scalar subtree (not ROOT) that reads a matrix and holds no
+  // WRITE, whose order among writes would matter. Programs are small.
+  bool candidate[kMaxNodes];
+  for (int i = 0; i < p.count; ++i) {
+    const Signature& sig = kSignatures[p.nodes[i].sig];
+    bool matrix = false, write = false;
+    for (int j = i; j < i + p.nodes[i].size; ++j) {
+      matrix = matrix || kSignatures[p.nodes[j].sig].ret == Type::Matrix;
+      write = write || kSignatures[p.nodes[j].sig].op == Op::WRITE;
+    }
+    candidate[i] = sig.ret == Type::Scalar && sig.op != Op::ROOT && matrix && !write;
+  }
+  for (int i = 0; i < p.count; ++i) scalar_class_[i] = kNone;
+  for (int i = 0; i < p.count; ++i) {
+    if (!candidate[i] || scalar_class_[i] != kNone) continue;
+    bool repeated = false;
+    for (int j = i + p.nodes[i].size; j < p.count; ++j)  // later subtrees outside i's
+      if (candidate[j] && scalar_class_[j] == kNone && p.nodes[j].size == p.nodes[i].size &&
+          std::memcmp(&p.nodes[j], &p.nodes[i], sizeof(Node) * p.nodes[i].size) == 0) {
+        scalar_class_[j] = static_cast<std::int16_t>(i);
+        repeated = true;
+      }
+    if (repeated) scalar_class_[i] = static_cast<std::int16_t>(i);
+  }
+}
+
 void SharedSubtrees::begin(const Program& p) {
+  // Every kept scalar is of an earlier frame now (and of an earlier program
+  // when p changes below).
+  if (++frame_ == 0) {  // wrapped
+    for (auto& k : scalar_kept_) k.frame = 0;
+    frame_ = 1;
+  }
   if (!same_program(p)) {
     program_.count = p.count;
     program_.mask_count = p.mask_count;
@@ -24,6 +57,7 @@ void SharedSubtrees::begin(const Program& p) {
           first = k;
       canonical_mask_[m] = static_cast<std::int8_t>(first);
     }
+    find_repeated_scalars(p);
   }
   for (int vn = 1; vn < keys_; ++vn) kept_of_[vn] = nullptr;
   keys_ = 1;

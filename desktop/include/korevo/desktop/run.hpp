@@ -10,6 +10,7 @@
 #include "korevo/hal/simulated_board.hpp"
 #include "korevo/core/kinematics.hpp"
 #include "korevo/core/program.hpp"
+#include "korevo/core/shared_subtrees.hpp"
 #include "korevo/desktop/simulation.hpp"
 #include "korevo/desktop/world.hpp"
 
@@ -37,6 +38,21 @@ LineDomain seed_domain(std::uint64_t seed);
 // The simulated board's camera timing for a robot: its image size, frame
 // rate and latency.
 hal::SimulatedCameraTiming camera_timing(const RobotModel& robot);
+
+// The interpreter the desktop's commands run programs with: the shared
+// subtree lever on (shared_subtrees.hpp; exact: the same omega, V and cycles
+// as computing every node). The evolver has its own, with a switch.
+struct DesktopInterpreter {
+  explicit DesktopInterpreter(const CostProfile& profile)
+      : interpreter(std::make_unique<Interpreter>(profile)), shared(std::make_unique<SharedSubtrees>()) {
+    interpreter->share_subtrees(shared.get());
+  }
+  Interpreter& operator*() { return *interpreter; }
+  Interpreter* operator->() { return interpreter.get(); }
+
+  std::unique_ptr<Interpreter> interpreter;
+  std::unique_ptr<SharedSubtrees> shared;
+};
 
 // `program` (checked) drives the robot for the run through
 // korevo::controller::Controller on a hal::SimulatedBoard; robot time

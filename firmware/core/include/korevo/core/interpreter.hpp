@@ -57,8 +57,9 @@ class Interpreter {
   // (ok false, interrupted true). Null, the default: never checked.
   void set_interrupt(const volatile std::sig_atomic_t* flag) { interrupt_ = flag; }
 
-  // The desktop's lever (shared_subtrees.hpp): repeated matrix subtrees
-  // computed once a frame, each occurrence charged as if computed. Null, the
+  // The desktop's lever (shared_subtrees.hpp): repeated matrix operations
+  // and repeated scalar subtrees computed once a frame, each occurrence
+  // charged as if computed. Null, the
   // default (and on the robot): every node is computed.
   void share_subtrees(SharedSubtrees* shared) { shared_ = shared; }
 
@@ -84,6 +85,8 @@ class Interpreter {
   };
 
   Value eval(const Program& p, int i);
+  Value eval_node(const Program& p, int i);
+  [[gnu::noinline]] Value eval_repeated_scalar(const Program& p, int i, int cls);
   Value eval_matrix_op(const Program& p, int i, const Signature& sig);
   [[gnu::noinline]] Value eval_state_op(const Program& p, int i);
   Elem* acquire(std::int8_t& slot);

@@ -17,7 +17,14 @@
 // in kMaxKept buffers, first come first kept. Cheap ones (elementwise,
 // THRESH, EXTRACT) cost about what a copy would and are recomputed.
 //
-// The memory is sized once (about 0.33 MB); the interpreter uses it only when
+// Scalar subtrees are shared by structure: a subtree that returns a scalar,
+// reads a matrix and holds no WRITE, written more than once in the program,
+// is evaluated at its first occurrence in the frame; the others take its
+// scalar and add the cycles that evaluation was charged (within a frame
+// equal subtrees compute equal values and are charged equally; READ gives
+// the register as the frame began). Found once a program, in begin().
+//
+// The memory is sized once (about 0.35 MB); the interpreter uses it only when
 // given one (Interpreter::share_subtrees), and never while it tallies costs.
 #include <cstdint>
 
@@ -70,11 +77,32 @@ class SharedSubtrees {
   std::uint64_t reuses() const { return reuses_; }  // operations served from a kept result, since construction
   void count_reuse() { ++reuses_; }
 
+  // A repeated scalar subtree's evaluation in this frame.
+  struct KeptScalar {
+    std::uint32_t frame = 0;  // the frame it was kept in (begin() counts them)
+    Fixed value = 0;
+    std::int64_t cycles = 0;  // charged for evaluating it once
+  };
+  // The class of node i (the first node of a subtree written like it), or
+  // kNone when node i is not a repeated scalar subtree.
+  int scalar_class(int node) const { return scalar_class_[node]; }
+  const KeptScalar* kept_scalar(int cls) const {
+    return scalar_kept_[cls].frame == frame_ ? &scalar_kept_[cls] : nullptr;
+  }
+  void keep_scalar(int cls, Fixed value, std::int64_t cycles) { scalar_kept_[cls] = {frame_, value, cycles}; }
+  // Scalar subtrees served from a kept evaluation, since construction.
+  std::uint64_t scalar_reuses() const { return scalar_reuses_; }
+  void count_scalar_reuse() { ++scalar_reuses_; }
+
  private:
   bool same_program(const Program& p) const;
+  void find_repeated_scalars(const Program& p);
 
   bool seen_ = false;
-  std::uint64_t reuses_ = 0;
+  std::uint64_t reuses_ = 0, scalar_reuses_ = 0;
+  std::uint32_t frame_ = 0;
+  std::int16_t scalar_class_[kMaxNodes] = {};
+  KeptScalar scalar_kept_[kMaxNodes];
   int keys_ = 1;  // value number 0 is IMAGE
   int kept_count_ = 0;
   Key key_[kMaxNodes + 1];
