@@ -52,22 +52,33 @@ LineIndex::LineIndex(const World& w, double reach_m, double cell_m)
   }
 }
 
+// piece_distance2's numbers without its division where the clamp decides:
+// along <= 0 gives t = 0 and along >= len2 gives t = 1 (a correctly rounded
+// quotient is at least 1 exactly when along >= len2), and a zero t of either
+// sign moves no coordinate. The run's fitness asks this at every physics
+// step, and most pieces it looks at project off their ends.
 LineDistance LineIndex::nearest_in(double x, double y, int first, int last) const {
   const Vec2 p(x, y);
   LineDistance out;
   double best = 1e300;
+  int best_piece = -1;
   const int i0 = std::max(first, 0) * per_segment_;
   const int i1 = std::min(last + 1, segments_) * per_segment_;
   for (int i = i0; i < i1; ++i) {
-    double t;
-    const double d2 = piece_distance2(p, polyline_[i], polyline_[i + 1], t);
+    const Vec2 a = polyline_[i], ab = polyline_[i + 1] - a;
+    const double len2 = ab.squaredNorm(), along = (p - a).dot(ab);
+    const double t = !(len2 > 0) || along <= 0 ? 0.0 : along >= len2 ? 1.0 : along / len2;
+    const double d2 = (a + t * ab - p).squaredNorm();
     if (d2 < best) {
       best = d2;
-      out.segment = i / per_segment_;
-      const Vec2 dir = (polyline_[i + 1] - polyline_[i]).normalized();
-      out.tangent_x = dir.x();
-      out.tangent_y = dir.y();
+      best_piece = i;
     }
+  }
+  if (best_piece >= 0) {
+    out.segment = best_piece / per_segment_;
+    const Vec2 dir = (polyline_[best_piece + 1] - polyline_[best_piece]).normalized();
+    out.tangent_x = dir.x();
+    out.tangent_y = dir.y();
   }
   out.distance = std::sqrt(best);
   return out;

@@ -146,10 +146,12 @@ TEST(SharedSubtrees, ARepeatedScalarSubtreeIsEvaluatedOnceAndChargedEachTime) {
 TEST(SharedSubtrees, AScalarSubtreeThatWritesIsEvaluatedEveryTime) {
   Pair t;
   // The second WRITE to register 0 must come after the first: order matters.
-  const char* e = "(ROOT (ADD (WRITE 0 (CoGH IMAGE)) (WRITE 0 (MMEAN IMAGE))) (ADD (WRITE 0 (CoGH IMAGE)) (READ 0)))";
+  const char* e =
+      "(ROOT (ADD (MMEAN (ADD IMAGE (WRITE 0 (CoGH IMAGE)))) (WRITE 0 (MMEAN IMAGE))) "
+      "(ADD (MMEAN (ADD IMAGE (WRITE 0 (CoGH IMAGE)))) (READ 0)))";
   const auto p = program(e);
   ASSERT_TRUE(check_program(*p).ok);
-  EXPECT_EQ(scalar_reuses_a_frame(t, e), 1) << "only (CoGH IMAGE), inside the writes";
+  EXPECT_EQ(scalar_reuses_a_frame(t, e), 1) << "only (CoGH IMAGE), inside the writes, not the MMEAN around them";
   t.plain->reset_state();
   t.sharing->reset_state();
   test::TestRng rng(5);

@@ -206,6 +206,54 @@ TEST(Fitness, IndexAgreesWithExhaustiveSearchNearARealLine) {
   EXPECT_GT(near, 100);
 }
 
+// The nearest point by its definition: every piece, its parameter clamped
+// after the division. The index's search skips divisions the clamp decides
+// and must give the same doubles, at random points, at the pieces' ends and
+// on the pieces' normals through their ends (where the parameter is 0 or 1).
+TEST(Fitness, TheNearestPointIsItsDefinitionBitForBit) {
+  const World w = generate_world(7);
+  const LineIndex index(w);
+  const std::vector<Vec2>& line = index.polyline();
+  auto definition = [&](const Vec2& p) {
+    double best = 1e300;
+    std::size_t piece = 0;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+      const Vec2 ab = line[i + 1] - line[i];
+      const double len2 = ab.squaredNorm();
+      const double t = len2 > 0 ? std::clamp((p - line[i]).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      const double d2 = (line[i] + t * ab - p).squaredNorm();
+      if (d2 < best) {
+        best = d2;
+        piece = i;
+      }
+    }
+    LineDistance d;
+    d.segment = static_cast<int>(piece) / index.points_per_segment();
+    d.distance = std::sqrt(best);
+    const Vec2 dir = (line[piece + 1] - line[piece]).normalized();
+    d.tangent_x = dir.x();
+    d.tangent_y = dir.y();
+    return d;
+  };
+  std::vector<Vec2> points;
+  Rng rng(9);
+  for (int k = 0; k < 3000; ++k) points.emplace_back(-2.5 + 5 * rng.unit(), -2.5 + 5 * rng.unit());
+  for (std::size_t i = 0; i + 1 < line.size(); i += 3) {
+    const Vec2 ab = line[i + 1] - line[i], normal(-ab.y(), ab.x());
+    points.push_back(line[i]);
+    points.push_back(line[i] + 0.5 * normal);
+    points.push_back(line[i + 1] - 0.25 * normal);
+    points.push_back(line[i] + 0.5 * ab + 0.1 * normal);
+  }
+  for (const Vec2& p : points) {
+    const LineDistance got = index.nearest_exhaustive(p.x(), p.y()), want = definition(p);
+    ASSERT_EQ(got.segment, want.segment) << p.transpose();
+    ASSERT_EQ(got.distance, want.distance) << p.transpose();
+    ASSERT_EQ(got.tangent_x, want.tangent_x) << p.transpose();
+    ASSERT_EQ(got.tangent_y, want.tangent_y) << p.transpose();
+  }
+}
+
 TEST(Fitness, FoodExtendsTheRunForEachNewSegment) {
   const World w = test::straight_line_world();
   const LineIndex index(w);

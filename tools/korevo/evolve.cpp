@@ -133,7 +133,7 @@ void add_evolve_command(CLI::App& app) {
       ->each([o](const std::string&) { o->seed_given = true; });
   cmd->add_option("--workers", o->workers, "evaluation threads (0: all cores)")->capture_default_str();
   cmd->add_option("--shared-subtrees", o->levers.shared_subtrees,
-                  "compute a program's repeated matrix operations and scalar subtrees once a frame (true or false; the results are the "
+                  "compute a program's repeated matrix operations and CoGH, CoGV, MMEAN subtrees once a frame (true or false; the results are the "
                   "same either way, only the speed differs)")
       ->capture_default_str();
   cmd->add_option("--unread-frames", o->levers.unread_frames,

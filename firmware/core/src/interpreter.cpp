@@ -93,31 +93,17 @@ EvalResult Interpreter::run(const Program& p, CostTally* tally) {
   return r;
 }
 
+// CoGH, CoGV or MMEAN of m, charged, m released.
+inline Fixed Interpreter::matrix_scalar(Op op, const Value& m, int sig) {
+  const Fixed s = op == Op::CoGH   ? kernels::center_of_gravity_h(m.data, m.w, m.h)
+                  : op == Op::CoGV ? kernels::center_of_gravity_v(m.data, m.w, m.h)
+                                   : kernels::matrix_mean(m.data, m.w * m.h);
+  charge(cost_entry(sig), std::int64_t{m.w} * m.h);
+  release(m);
+  return s;
+}
+
 Interpreter::Value Interpreter::eval(const Program& p, int i) {
-  if (sharing_) {
-    const int cls = shared_->scalar_class(i);
-    if (cls != SharedSubtrees::kNone) return eval_repeated_scalar(p, i, cls);
-  }
-  return eval_node(p, i);
-}
-
-// A repeated scalar subtree (shared_subtrees.hpp): evaluated once a frame,
-// every occurrence charged what that evaluation was.
-Interpreter::Value Interpreter::eval_repeated_scalar(const Program& p, int i, int cls) {
-  Value out;
-  if (const SharedSubtrees::KeptScalar* kept = shared_->kept_scalar(cls)) {
-    shared_->count_scalar_reuse();
-    cycles_ += kept->cycles;
-    out.scalar = kept->value;
-    return out;
-  }
-  const std::int64_t before = cycles_;
-  out = eval_node(p, i);
-  if (!exhausted_ && !interrupted_) shared_->keep_scalar(cls, out.scalar, cycles_ - before);
-  return out;
-}
-
-Interpreter::Value Interpreter::eval_node(const Program& p, int i) {
   const Node& n = p.nodes[i];
   const Signature& sig = kSignatures[n.sig];
   Value out;
@@ -148,13 +134,9 @@ Interpreter::Value Interpreter::eval_node(const Program& p, int i) {
     case Op::CoGH:
     case Op::CoGV:
     case Op::MMEAN: {
-      const Value m = eval(p, i + 1);
-      const std::int64_t pixels = std::int64_t{m.w} * m.h;
-      out.scalar = sig.op == Op::CoGH   ? kernels::center_of_gravity_h(m.data, m.w, m.h)
-                   : sig.op == Op::CoGV ? kernels::center_of_gravity_v(m.data, m.w, m.h)
-                                        : kernels::matrix_mean(m.data, m.w * m.h);
-      charge(cost_entry(n.sig), pixels);
-      release(m);
+      if (sharing_) [[unlikely]]
+        return eval_matrix_scalar(p, i, sig);
+      out.scalar = matrix_scalar(sig.op, eval(p, i + 1), n.sig);
       return out;
     }
     default:
@@ -189,6 +171,28 @@ Interpreter::Value Interpreter::eval_state_op(const Program& p, int i) {
     next_state_.reg[n.value] = out.scalar;
   }
   charge(cost_entry(n.sig), 0);
+  return out;
+}
+
+// CoGH, CoGV and MMEAN while sharing (out of eval's line, so that the robot,
+// which never shares, runs the code its profile was estimated on): a
+// repeated CoGH, CoGV or MMEAN subtree (shared_subtrees.hpp) is evaluated
+// once a frame, each occurrence charged the cycles that evaluation was.
+Interpreter::Value Interpreter::eval_matrix_scalar(const Program& p, int i, const Signature& sig) {
+  const int cls = shared_->scalar_class(i);
+  Value out;
+  if (cls != SharedSubtrees::kNone) {
+    if (const SharedSubtrees::KeptScalar* kept = shared_->kept_scalar(cls)) {
+      shared_->count_scalar_reuse();
+      cycles_ += kept->cycles;
+      out.scalar = kept->value;
+      return out;
+    }
+  }
+  const std::int64_t before = cycles_;
+  out.scalar = matrix_scalar(sig.op, eval(p, i + 1), p.nodes[i].sig);
+  if (cls != SharedSubtrees::kNone && !exhausted_ && !interrupted_)
+    shared_->keep_scalar(cls, out.scalar, cycles_ - before);
   return out;
 }
 

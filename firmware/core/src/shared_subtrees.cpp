@@ -11,17 +11,14 @@ bool SharedSubtrees::same_program(const Program& p) const {
 }
 
 void SharedSubtrees::find_repeated_scalars(const Program& p) {
-  // Per node: a scalar subtree (not ROOT) that reads a matrix and holds no
-  // WRITE, whose order among writes would matter. Programs are small.
+  // Per node: a CoGH, CoGV or MMEAN subtree holding no WRITE, whose order
+  // among writes would matter. Programs are small.
   bool candidate[kMaxNodes];
   for (int i = 0; i < p.count; ++i) {
-    const Signature& sig = kSignatures[p.nodes[i].sig];
-    bool matrix = false, write = false;
-    for (int j = i; j < i + p.nodes[i].size; ++j) {
-      matrix = matrix || kSignatures[p.nodes[j].sig].ret == Type::Matrix;
-      write = write || kSignatures[p.nodes[j].sig].op == Op::WRITE;
-    }
-    candidate[i] = sig.ret == Type::Scalar && sig.op != Op::ROOT && matrix && !write;
+    const Op op = kSignatures[p.nodes[i].sig].op;
+    bool write = false;
+    for (int j = i + 1; j < i + p.nodes[i].size; ++j) write = write || kSignatures[p.nodes[j].sig].op == Op::WRITE;
+    candidate[i] = (op == Op::CoGH || op == Op::CoGV || op == Op::MMEAN) && !write;
   }
   for (int i = 0; i < p.count; ++i) scalar_class_[i] = kNone;
   for (int i = 0; i < p.count; ++i) {

@@ -58,8 +58,8 @@ class Interpreter {
   void set_interrupt(const volatile std::sig_atomic_t* flag) { interrupt_ = flag; }
 
   // The desktop's lever (shared_subtrees.hpp): repeated matrix operations
-  // and repeated scalar subtrees computed once a frame, each occurrence
-  // charged as if computed. Null, the
+  // and repeated CoGH, CoGV and MMEAN subtrees computed once a frame, each
+  // occurrence charged as if computed. Null, the
   // default (and on the robot): every node is computed.
   void share_subtrees(SharedSubtrees* shared) { shared_ = shared; }
 
@@ -85,9 +85,9 @@ class Interpreter {
   };
 
   Value eval(const Program& p, int i);
-  Value eval_node(const Program& p, int i);
-  [[gnu::noinline]] Value eval_repeated_scalar(const Program& p, int i, int cls);
   Value eval_matrix_op(const Program& p, int i, const Signature& sig);
+  [[gnu::noinline]] Value eval_matrix_scalar(const Program& p, int i, const Signature& sig);
+  Fixed matrix_scalar(Op op, const Value& m, int sig);
   [[gnu::noinline]] Value eval_state_op(const Program& p, int i);
   Elem* acquire(std::int8_t& slot);
   void charge(int entry, std::int64_t pixels) {

@@ -17,12 +17,12 @@
 // in kMaxKept buffers, first come first kept. Cheap ones (elementwise,
 // THRESH, EXTRACT) cost about what a copy would and are recomputed.
 //
-// Scalar subtrees are shared by structure: a subtree that returns a scalar,
-// reads a matrix and holds no WRITE, written more than once in the program,
-// is evaluated at its first occurrence in the frame; the others take its
-// scalar and add the cycles that evaluation was charged (within a frame
-// equal subtrees compute equal values and are charged equally; READ gives
-// the register as the frame began). Found once a program, in begin().
+// The scalars of matrices are shared by structure: a CoGH, CoGV or MMEAN
+// subtree holding no WRITE, written more than once in the program, is
+// evaluated at its first occurrence in the frame; the others take its scalar
+// and add the cycles that evaluation was charged (within a frame equal
+// subtrees compute equal values and are charged equally; READ gives the
+// register as the frame began). Found once a program, in begin().
 //
 // The memory is sized once (about 0.35 MB); the interpreter uses it only when
 // given one (Interpreter::share_subtrees), and never while it tallies costs.
@@ -77,14 +77,14 @@ class SharedSubtrees {
   std::uint64_t reuses() const { return reuses_; }  // operations served from a kept result, since construction
   void count_reuse() { ++reuses_; }
 
-  // A repeated scalar subtree's evaluation in this frame.
+  // A repeated CoGH, CoGV or MMEAN subtree's evaluation in this frame.
   struct KeptScalar {
     std::uint32_t frame = 0;  // the frame it was kept in (begin() counts them)
     Fixed value = 0;
     std::int64_t cycles = 0;  // charged for evaluating it once
   };
   // The class of node i (the first node of a subtree written like it), or
-  // kNone when node i is not a repeated scalar subtree.
+  // kNone when node i is not a repeated CoGH, CoGV or MMEAN subtree.
   int scalar_class(int node) const { return scalar_class_[node]; }
   const KeptScalar* kept_scalar(int cls) const {
     return scalar_kept_[cls].frame == frame_ ? &scalar_kept_[cls] : nullptr;
