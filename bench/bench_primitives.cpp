@@ -148,6 +148,20 @@ void BM_korevo_arith(benchmark::State& st) {
     benchmark::DoNotOptimize(o.out.data());
   }
 }
+// DIV.MM's worst case on the host: quotients up to 2^15 (the frame times
+// 128 over divisors 1 and 2), every block taking all 16 restoring steps.
+void BM_korevo_div_large_quotients(benchmark::State& st) {
+  Ours o;
+  std::vector<Elem> a(frame16()), b(frame16());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    a[i] = static_cast<Elem>(a[i] * 128);
+    b[i] = static_cast<Elem>(1 + (i & 1));
+  }
+  for (auto _ : st) {
+    kernels::arith_mm(kernels::Arith::Div, a.data(), b.data(), kN, o.out.data());
+    benchmark::DoNotOptimize(o.out.data());
+  }
+}
 template <int Which>
 void BM_opencv_arith(benchmark::State& st) {
   set_single_thread();
@@ -219,6 +233,7 @@ BENCHMARK(BM_korevo_arith<kernels::Arith::Mul>)->Name("MUL.MM/korevo");
 BENCHMARK(BM_opencv_arith<2>)->Name("MUL.MM/opencv");
 BENCHMARK(BM_korevo_arith<kernels::Arith::Div>)->Name("DIV.MM/korevo");
 BENCHMARK(BM_opencv_arith<3>)->Name("DIV.MM/opencv");
+BENCHMARK(BM_korevo_div_large_quotients)->Name("DIV.MM/korevo-large-quotients");
 BENCHMARK(BM_korevo_extract)->Name("EXTRACT/korevo");
 BENCHMARK(BM_opencv_extract)->Name("EXTRACT/opencv");
 BENCHMARK(BM_korevo_random_programs)->Name("programs/korevo-200-random");

@@ -418,5 +418,42 @@ TEST(KernelsReference, DivisionOfMixedPairsAcrossTheTableAndBeyond) {
   }
 }
 
+// DIV matrix by matrix on every int16 pair, on the host's vector route
+// (AVX2: the step count a block of 16 takes depends on its quotients, so
+// every block of every divisor is checked). The definition is taken
+// incrementally for each divisor: q(x) = floor((2x + d) / 2d) rises by one
+// each time 2x + d passes a multiple of 2d. About 5 s; the robot's route is
+// held to the definition by the tests above.
+TEST(KernelsReference, DivisionOfEveryInt16PairOnTheHostsVectorRoute) {
+#if defined(__x86_64__)
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2: the portable route, tested above";
+#else
+  GTEST_SKIP() << "the host's vector route only";
+#endif
+  const std::size_t n = 65536;  // a[i] = i - 32768
+  std::vector<Elem> a(n), b(n), out(n), want(n);
+  for (std::size_t i = 0; i < n; ++i) a[i] = static_cast<Elem>(static_cast<int>(i) - 32768);
+  for (int divisor = -32768; divisor <= 32767; ++divisor) {
+    std::fill(b.begin(), b.end(), static_cast<Elem>(divisor));
+    kernels::arith_mm(kernels::Arith::Div, a.data(), b.data(), static_cast<int>(n), out.data());
+    if (divisor == 0) {
+      std::fill(want.begin(), want.end(), Elem{1});
+    } else {
+      const std::int32_t d = std::abs(divisor), sign = divisor < 0 ? -1 : 1;
+      for (std::int32_t x = 0, q = 0, rest = d; x <= 32768; ++x, rest += 2) {
+        if (rest >= 2 * d) {
+          rest -= 2 * d;
+          ++q;
+        }
+        if (x <= 32767) want[static_cast<std::size_t>(32768 + x)] = sat_elem(sign * q);   // a = x
+        if (x >= 1) want[static_cast<std::size_t>(32768 - x)] = sat_elem(-sign * q);      // a = -x
+      }
+    }
+    if (out != want) {
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(out[i], want[i]) << a[i] << " / " << divisor;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace korevo
