@@ -1227,8 +1227,8 @@ __attribute__((always_inline, target("avx2"))) inline bool quotients_below(__m25
 // x * m >> 32 by two 32 x 32 -> 64 multiplies (even and odd lanes), the five
 // restoring steps where some lane's divisor is past the table, each lane
 // keeping the route its divisor takes. Its time does not depend on the
-// quotients: divide_avx2 takes it for blocks whose quotients need all 16
-// restoring steps.
+// quotients: divide_avx2 takes it for blocks whose quotients need more than
+// 8 restoring steps.
 __attribute__((always_inline, target("avx2"))) inline void divide8_by_reciprocal(const Elem* a, const Elem* b,
                                                                                  Elem* out) {
   const __m256i last = _mm256_set1_epi32(kReciprocalDivisors), one = _mm256_set1_epi32(1);
