@@ -7,11 +7,16 @@
 namespace korevo::desktop {
 namespace {
 
-// Squared distance from p to the piece ab, and the piece's parameter there.
-double piece_distance2(const Vec2& p, const Vec2& a, const Vec2& b, double& t) {
+// Squared distance from p to the piece ab: the piece's parameter at p is
+// clamp((p - a).(b - a) / |b - a|^2, 0, 1), without the division where the
+// clamp decides (along <= 0 gives 0 and along >= len2 gives 1: a correctly
+// rounded quotient is at least 1 exactly when along >= len2; a zero of
+// either sign moves no coordinate). The run's fitness asks this at every
+// physics step, and most pieces it looks at project off their ends.
+double piece_distance2(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  const double len2 = ab.squaredNorm(), along = (p - a).dot(ab);
+  const double t = !(len2 > 0) || along <= 0 ? 0.0 : along >= len2 ? 1.0 : along / len2;
   return (a + t * ab - p).squaredNorm();
 }
 
@@ -41,8 +46,7 @@ LineIndex::LineIndex(const World& w, double reach_m, double cell_m)
     for (int r = r0; r <= r1; ++r)
       for (int c = c0; c <= c1; ++c) {
         const Vec2 centre(-half_ + (c + 0.5) * cell_, -half_ + (r + 0.5) * cell_);
-        double t;
-        const double d2 = piece_distance2(centre, a, b, t);
+        const double d2 = piece_distance2(centre, a, b);
         const std::size_t k = static_cast<std::size_t>(r) * cells_ + c;
         if (d2 <= margin * margin && d2 < best[k]) {
           best[k] = static_cast<float>(d2);
@@ -52,11 +56,6 @@ LineIndex::LineIndex(const World& w, double reach_m, double cell_m)
   }
 }
 
-// piece_distance2's numbers without its division where the clamp decides:
-// along <= 0 gives t = 0 and along >= len2 gives t = 1 (a correctly rounded
-// quotient is at least 1 exactly when along >= len2), and a zero t of either
-// sign moves no coordinate. The run's fitness asks this at every physics
-// step, and most pieces it looks at project off their ends.
 LineDistance LineIndex::nearest_in(double x, double y, int first, int last) const {
   const Vec2 p(x, y);
   LineDistance out;
@@ -65,10 +64,7 @@ LineDistance LineIndex::nearest_in(double x, double y, int first, int last) cons
   const int i0 = std::max(first, 0) * per_segment_;
   const int i1 = std::min(last + 1, segments_) * per_segment_;
   for (int i = i0; i < i1; ++i) {
-    const Vec2 a = polyline_[i], ab = polyline_[i + 1] - a;
-    const double len2 = ab.squaredNorm(), along = (p - a).dot(ab);
-    const double t = !(len2 > 0) || along <= 0 ? 0.0 : along >= len2 ? 1.0 : along / len2;
-    const double d2 = (a + t * ab - p).squaredNorm();
+    const double d2 = piece_distance2(p, polyline_[i], polyline_[i + 1]);
     if (d2 < best) {
       best = d2;
       best_piece = i;
