@@ -332,6 +332,67 @@ TEST(KernelsReference, MedianNetworksSelectTheMedianOfEveryInput) {
   EXPECT_LE(net9.min_max_ops(), 40);  // optimal: 19 compare-exchanges
 }
 
+// The host's paired 5x5 and 7x7 medians (kernels.cpp, MedianPairs): the
+// shared columns' K + 1 middle ranks, then each window's merge with its own
+// column. By the 0-1 principle on sorted columns (a column of 0s and 1s is
+// its count of 1s), exhaustively: every count of the K - 1 shared columns,
+// and for the merge every count of each run.
+template <int K>
+void check_median_pairs() {
+  constexpr int kShared = K * (K - 1), kMedian = (K * K - 1) / 2, kFirst = kMedian - K;
+  constexpr auto shared = median_net::build_columns_ranks<K - 1, K, kFirst, kMedian>();
+  constexpr auto finish = median_net::build_runs_median<K + 1, K>();
+  int combos = 1;
+  for (int c = 0; c < K - 1; ++c) combos *= K + 1;
+  for (int code = 0; code < combos; ++code) {
+    Elem v[kShared];
+    int ones = 0;
+    for (int c = 0, rest = code; c < K - 1; ++c, rest /= K + 1) {
+      const int column_ones = rest % (K + 1);  // sorted: the ones at the top
+      for (int r = 0; r < K; ++r) v[c * K + r] = static_cast<Elem>(r >= K - column_ones);
+      ones += column_ones;
+    }
+    run_network(shared, v);
+    for (int rank = kFirst; rank <= kMedian; ++rank)
+      ASSERT_EQ(v[shared.rank_slot[rank]], rank >= kShared - ones ? 1 : 0) << "K=" << K << " code " << code;
+  }
+  for (int a = 0; a <= K + 1; ++a)
+    for (int b = 0; b <= K; ++b) {
+      Elem v[2 * K + 1];
+      for (int r = 0; r <= K; ++r) v[r] = static_cast<Elem>(r >= K + 1 - a);
+      for (int r = 0; r < K; ++r) v[K + 1 + r] = static_cast<Elem>(r >= K - b);
+      run_network(finish, v);
+      ASSERT_EQ(v[finish.out], a + b >= K + 1 ? 1 : 0) << "K=" << K << " " << a << " " << b;
+    }
+  EXPECT_LT(shared.min_max_ops() / 2 + finish.min_max_ops(),
+            median_net::build_columns_median<K>().min_max_ops() / 2);  // under half the merge's work a pixel
+}
+
+TEST(KernelsReference, PairedMedianNetworksKeepTheRanksThatCanBeEitherWindowsMedian) {
+  check_median_pairs<5>();
+  check_median_pairs<7>();
+}
+
+// The paired route end to end, on widths either side of its steps (64 pixels
+// a pair of byte vectors, 32 of 16-bit ones) and beside them the inputs the
+// other routes take.
+TEST(KernelsReference, PairedMediansMatchTheDefinitionOnEveryWidthAroundTheirSteps) {
+  auto scratch = std::make_unique<kernels::FilterScratch>();
+  TestRng rng(78);
+  for (int w : {31, 32, 33, 63, 64, 65, 95, 96, 127, 128, 129, 159, 160})
+    for (const auto& [lo, hi] : {std::pair{0, 255}, std::pair{-40, 40}, std::pair{-32768, 32767}}) {
+      const Matrix m = spanning(rng, Case{w, 9, lo, hi});
+      std::vector<Elem> out(m.v.size());
+      for (int k : {5, 7}) {
+        kernels::filter(kernels::Filter::Median, m.v.data(), m.w, m.h, k, out.data(), *scratch);
+        for (int y = 0; y < m.h; ++y)
+          for (int x = 0; x < m.w; ++x)
+            ASSERT_EQ(out[y * m.w + x], reference(kernels::Filter::Median, m, x, y, k))
+                << "k=" << k << " " << m.w << "x" << m.h << " in [" << lo << ", " << hi << "] at " << x << "," << y;
+      }
+    }
+}
+
 TEST(KernelsReference, ArithmeticOnTheWholeRange) {
   TestRng rng(13);
   const Matrix a = test::random_matrix(rng, 64, 64, -32768, 32767);

@@ -131,4 +131,38 @@ constexpr Network<K * K> build_columns_median() {
   return net;
 }
 
+// Ranks First..Last of C sorted columns of K values (slot c * K + r holds the
+// r-th smallest of column c): rank_slot[First..Last] name their slots. Two
+// neighbouring K x K windows share K - 1 columns, and only K + 1 ranks of
+// those K (K - 1) values can be either window's median (see MedianPairs in
+// kernels.cpp), so the pair merges them once.
+template <int C, int K, int First, int Last>
+constexpr Network<C * K> build_columns_ranks() {
+  static_assert(0 <= First && First <= Last && Last < C * K);
+  constexpr int N = C * K, R = next_pow2(K), P = R * next_pow2(C);
+  int slot_of[P]{};
+  for (int c = 0; c < P / R; ++c)
+    for (int r = 0; r < R; ++r) slot_of[c * R + r] = (c < C && r < K) ? c * K + r : -2;  // +inf pads keep runs sorted
+  bool wanted[P]{};
+  for (int w = First; w <= Last; ++w) wanted[w] = true;  // no -inf pads: rank w is wire w
+  return prune_batcher<N, P>(slot_of, R, wanted);
+}
+
+// The median of two sorted runs: slots 0..A-1 and A..A+B-1, A + B odd.
+template <int A, int B>
+constexpr Network<A + B> build_runs_median() {
+  static_assert((A + B) % 2 == 1);
+  constexpr int R = next_pow2(A > B ? A : B), P = 2 * R;
+  int slot_of[P]{};
+  for (int r = 0; r < R; ++r) {
+    slot_of[r] = r < A ? r : -2;
+    slot_of[R + r] = r < B ? A + r : -2;
+  }
+  bool wanted[P]{};
+  wanted[(A + B - 1) / 2] = true;
+  Network<A + B> net = prune_batcher<A + B, P>(slot_of, R, wanted);
+  net.out = net.rank_slot[(A + B - 1) / 2];
+  return net;
+}
+
 }  // namespace korevo::median_net
