@@ -926,7 +926,10 @@ __attribute__((always_inline, target("avx2"))) inline void median_avx2_rows(cons
           _mm_storeu_si128(reinterpret_cast<__m128i*>(even + r * hw + c / 2), _mm256_castsi256_si128(split));
           _mm_storeu_si128(reinterpret_cast<__m128i*>(odd + r * hw + c / 2), _mm256_extracti128_si256(split, 1));
         }
-        for (; c < pw; ++c) (c % 2 ? odd : even)[r * hw + c / 2] = columns[r * pw + c];
+        for (; c < pw; c += 2) {
+          even[r * hw + c / 2] = columns[r * pw + c];
+          if (c + 1 < pw) odd[r * hw + c / 2] = columns[r * pw + c + 1];
+        }
       }
       for (; x + 2 * n <= w; x += 2 * n) {
         const int i = x / 2;
