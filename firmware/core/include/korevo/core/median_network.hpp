@@ -114,23 +114,6 @@ constexpr Network<N> build_sort() {
   return prune_batcher<N, P>(slot_of, 1, wanted);
 }
 
-// The median of K * K values given as K sorted columns: slot c * K + r holds
-// the r-th smallest of column c. Merging sorted columns needs fewer steps than
-// sorting, and the column sorts are shared by the K windows that contain a
-// column.
-template <int K>
-constexpr Network<K * K> build_columns_median() {
-  constexpr int N = K * K, R = next_pow2(K), P = R * next_pow2(K);
-  int slot_of[P]{};
-  for (int c = 0; c < P / R; ++c)
-    for (int r = 0; r < R; ++r) slot_of[c * R + r] = (c < K && r < K) ? c * K + r : -2;  // +inf pads keep runs sorted
-  bool wanted[P]{};
-  wanted[(N - 1) / 2] = true;  // no -inf pads: the median is wire (N - 1) / 2
-  Network<N> net = prune_batcher<N, P>(slot_of, R, wanted);
-  net.out = net.rank_slot[(N - 1) / 2];
-  return net;
-}
-
 // Ranks First..Last of C sorted columns of K values (slot c * K + r holds the
 // r-th smallest of column c): rank_slot[First..Last] name their slots. Two
 // neighbouring K x K windows share K - 1 columns, and only K + 1 ranks of
@@ -146,6 +129,18 @@ constexpr Network<C * K> build_columns_ranks() {
   bool wanted[P]{};
   for (int w = First; w <= Last; ++w) wanted[w] = true;  // no -inf pads: rank w is wire w
   return prune_batcher<N, P>(slot_of, R, wanted);
+}
+
+// The median of K * K values given as K sorted columns: slot c * K + r holds
+// the r-th smallest of column c. Merging sorted columns needs fewer steps than
+// sorting, and the column sorts are shared by the K windows that contain a
+// column.
+template <int K>
+constexpr Network<K * K> build_columns_median() {
+  constexpr int m = (K * K - 1) / 2;
+  Network<K * K> net = build_columns_ranks<K, K, m, m>();
+  net.out = net.rank_slot[m];
+  return net;
 }
 
 // The median of two sorted runs: slots 0..A-1 and A..A+B-1, A + B odd.
