@@ -484,7 +484,10 @@ TEST(KernelsReference, DivisionOfMixedPairsAcrossTheTableAndBeyond) {
 // every block of every divisor is checked). The definition is taken
 // incrementally for each divisor: q(x) = floor((2x + d) / 2d) rises by one
 // each time 2x + d passes a multiple of 2d. About 5 s; the robot's route is
-// held to the definition by the tests above.
+// held to the definition by the tests above. Under the address sanitizer
+// (gcc's host-asan preset), which checks memory and not quotients, every
+// divisor up to 512 in magnitude, every 61st beyond and the two extremes:
+// a thirtieth of the divisors, every dividend still.
 TEST(KernelsReference, DivisionOfEveryInt16PairOnTheHostsVectorRoute) {
 #if defined(__x86_64__)
   if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2: the portable route, tested above";
@@ -494,7 +497,17 @@ TEST(KernelsReference, DivisionOfEveryInt16PairOnTheHostsVectorRoute) {
   const std::size_t n = 65536;  // a[i] = i - 32768
   std::vector<Elem> a(n), b(n), out(n), want(n);
   for (std::size_t i = 0; i < n; ++i) a[i] = static_cast<Elem>(static_cast<int>(i) - 32768);
-  for (int divisor = -32768; divisor <= 32767; ++divisor) {
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr int kStepBeyond512 = 61;
+#else
+  constexpr int kStepBeyond512 = 1;
+#endif
+  const auto next_divisor = [](int d) {
+    if (d < -511) return std::min(d + kStepBeyond512, -511);
+    if (d < 511) return d + 1;
+    return d == 32767 ? d + 1 : std::min(d + kStepBeyond512, 32767);
+  };
+  for (int divisor = -32768; divisor <= 32767; divisor = next_divisor(divisor)) {
     std::fill(b.begin(), b.end(), static_cast<Elem>(divisor));
     kernels::arith_mm(kernels::Arith::Div, a.data(), b.data(), static_cast<int>(n), out.data());
     if (divisor == 0) {
