@@ -502,12 +502,8 @@ TEST(KernelsReference, DivisionOfEveryInt16PairOnTheHostsVectorRoute) {
 #else
   constexpr int kStepBeyond512 = 1;
 #endif
-  const auto next_divisor = [](int d) {
-    if (d < -511) return std::min(d + kStepBeyond512, -511);
-    if (d < 511) return d + 1;
-    return d == 32767 ? d + 1 : std::min(d + kStepBeyond512, 32767);
-  };
-  for (int divisor = -32768; divisor <= 32767; divisor = next_divisor(divisor)) {
+  for (int divisor = -32768; divisor <= 32767; ++divisor) {
+    if (std::abs(divisor) >= 512 && divisor != 32767 && (divisor + 32768) % kStepBeyond512 != 0) continue;
     std::fill(b.begin(), b.end(), static_cast<Elem>(divisor));
     kernels::arith_mm(kernels::Arith::Div, a.data(), b.data(), static_cast<int>(n), out.data());
     if (divisor == 0) {
