@@ -418,6 +418,33 @@ TEST(KernelsReference, ArithmeticOnTheWholeRange) {
   }
 }
 
+// DIV scalar by matrix, s / m, against its definition (1 where m is 0,
+// rounded half away from zero, saturated) on every int16 divisor and on a
+// camera-like image whose values repeat, for dividends at the edges: the
+// host divides each of 0..255 once a call, the robot every element.
+TEST(KernelsReference, DivisionOfAScalarByEveryElement) {
+  std::vector<Elem> every(65536), image(4800), out(65536);
+  for (int i = 0; i < 65536; ++i) every[static_cast<std::size_t>(i)] = static_cast<Elem>(i - 32768);
+  TestRng rng(29);
+  for (Elem& v : image) v = static_cast<Elem>(rng.range(0, 255));
+  std::vector<Fixed> dividends{0, 1, -1, kOne / 2, -kOne / 2, kOne, -kOne, 3 * kOne / 2, 230 * kOne,
+                               -230 * kOne, 32767 * kOne, INT32_MAX, INT32_MIN, INT32_MIN + 1};
+  for (int k = 0; k < 8; ++k) dividends.push_back(static_cast<Fixed>(static_cast<std::uint32_t>(rng.next())));
+  const auto definition = [](Fixed s, Elem m) -> Elem {
+    if (m == 0) return 1;
+    const std::int64_t num = s < 0 ? -std::int64_t{s} : s, den = std::int64_t{m < 0 ? -m : m} * kOne;
+    const std::int64_t q = (2 * num + den) / (2 * den);  // |s / m| rounded half up
+    return sat_elem64((s < 0) != (m < 0) ? -q : q);
+  };
+  for (const Fixed s : dividends) {
+    for (const std::vector<Elem>* m : {&every, &image}) {
+      const int n = static_cast<int>(m->size());
+      kernels::arith_ms(kernels::Arith::Div, m->data(), s, true, n, out.data());
+      for (int i = 0; i < n; ++i) ASSERT_EQ(out[i], definition(s, (*m)[i])) << s << " / " << (*m)[i];
+    }
+  }
+}
+
 // DIV matrix by matrix against its definition on every dividend, for the
 // divisors where a route could go wrong: the smallest, both sides of the
 // table's end (1024), powers of two and their neighbours, the largest, and

@@ -5,7 +5,9 @@
 #include "korevo/core/kernels.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
+#include <climits>
 #include <cstdlib>
 #include <cstdint>
 #include <type_traits>
@@ -1502,8 +1504,30 @@ KOREVO_VECTOR_CLONES void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar
       break;
     case Arith::Div:
       if (scalar_first) {  // s / m, element by element
-        for (int i = 0; i < n; ++i)
-          out[i] = m[i] == 0 ? Elem{1} : sat_elem64(div_round(s, std::int64_t{m[i]} * kOne));
+        const auto quotient = [s](Elem v) {
+          return v == 0 ? Elem{1} : sat_elem64(div_round(s, std::int64_t{v} * kOne));
+        };
+        if constexpr (kVectorUnit) {
+          // The host: a 64-bit division per element was a third of an
+          // evolution's time. An image's elements repeat, so each of 0..255
+          // is divided once a call (the same function: the same results).
+          // The robot keeps the plain loop, which its cost profile measured.
+          constexpr std::int32_t kUnset = INT32_MIN;
+          std::array<std::int32_t, 256> memo;
+          memo.fill(kUnset);
+          for (int i = 0; i < n; ++i) {
+            const Elem v = m[i];
+            if (v < 0 || v > 255) {
+              out[i] = quotient(v);
+              continue;
+            }
+            std::int32_t& q = memo[static_cast<std::size_t>(v)];
+            if (q == kUnset) q = quotient(v);
+            out[i] = static_cast<Elem>(q);
+          }
+        } else {
+          for (int i = 0; i < n; ++i) out[i] = quotient(m[i]);
+        }
       } else if (s > -kDivTiny && s < kDivTiny) {  // protected: a tiny divisor gives 1
         std::fill(out, out + n, Elem{1});
       } else {  // m / s as m * (1 / s): one division, then multiplies
