@@ -74,7 +74,7 @@ LexicaseCases lexicase_cases(std::vector<std::vector<double>> scores) {
   return c;
 }
 
-int lexicase_select(Rng& rng, const LexicaseCases& c, const std::vector<int>& pool) {
+int lexicase_select(Rng& rng, const LexicaseCases& c, const std::vector<int>& pool, const std::vector<int>* sizes) {
   std::vector<int> alive = pool, kept;
   const std::size_t runs = c.epsilon.size();
   std::vector<std::size_t> order(runs);
@@ -90,22 +90,32 @@ int lexicase_select(Rng& rng, const LexicaseCases& c, const std::vector<int>& po
       if (c.scores[static_cast<std::size_t>(i)][run] >= best - c.epsilon[run]) kept.push_back(i);
     alive.swap(kept);
   }
-  return alive[rng.below(static_cast<std::uint32_t>(alive.size()))];
+  const auto n = static_cast<std::uint32_t>(alive.size());
+  const int first = alive[rng.below(n)];
+  if (!sizes || n == 1) return first;
+  const int second = alive[rng.below(n)];
+  const auto size = [&](int i) { return (*sizes)[static_cast<std::size_t>(i)]; };
+  return size(second) < size(first) ? second : first;
 }
 
 BreedResult breed(Rng& rng, const BreedingConfig& cfg, const std::vector<Program>& parents,
                   const std::vector<double>& fitness, Program& child, const LexicaseCases* cases) {
   static thread_local Program other;
-  static thread_local std::vector<int> everyone;
+  static thread_local std::vector<int> everyone, sizes;
   const Variation v = draw_variation(rng, cfg);
   const std::vector<Program>* parsimony = cfg.lexicographic_parsimony ? &parents : nullptr;
   const bool lexicase = cfg.parent_selection == ParentSelection::Lexicase && cases && !cases->epsilon.empty();
-  if (lexicase && everyone.size() != parents.size()) {
-    everyone.resize(parents.size());
-    std::iota(everyone.begin(), everyone.end(), 0);
+  if (lexicase) {
+    if (everyone.size() != parents.size()) {
+      everyone.resize(parents.size());
+      std::iota(everyone.begin(), everyone.end(), 0);
+    }
+    sizes.resize(parents.size());
+    for (std::size_t i = 0; i < parents.size(); ++i) sizes[i] = parents[i].count;
   }
   auto select = [&] {
-    return lexicase ? lexicase_select(rng, *cases, everyone) : tournament(rng, fitness, cfg.tournament_size, parsimony);
+    return lexicase ? lexicase_select(rng, *cases, everyone, parsimony ? &sizes : nullptr)
+                    : tournament(rng, fitness, cfg.tournament_size, parsimony);
   };
   const int first = select();
   const Program& p = parents[first];

@@ -225,5 +225,37 @@ TEST(Selection, LexicaseSelectsTheSpecialistsOfEachRun) {
   EXPECT_TRUE(near_best);
 }
 
+// Lexicographic parsimony in lexicase: of those left after the last run the
+// smaller of two drawn, so sizes settle ties and never override a run.
+TEST(Selection, LexicaseWithSizesPrefersTheSmallerOfThoseLeft) {
+  const std::vector<int> pool{0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+  std::vector<int> sizes(10);
+  for (int i = 0; i < 10; ++i) sizes[i] = 10 * (i + 1);
+  const LexicaseCases tied = lexicase_cases(std::vector<std::vector<double>>(10, std::vector<double>{1.0, 1.0}));
+  int smallest = 0, largest = 0, uniform_smallest = 0;
+  for (int k = 0; k < 4000; ++k) {
+    Rng rng = Rng::derive(7, static_cast<std::uint64_t>(k));
+    const int pick = lexicase_select(rng, tied, pool, &sizes);
+    smallest += pick == 0;
+    largest += pick == 9;
+    Rng again = Rng::derive(7, static_cast<std::uint64_t>(k));
+    uniform_smallest += lexicase_select(again, tied, pool) == 0;
+  }
+  // The smaller of two of ten: the smallest with odds 19/100, the largest 1/100.
+  EXPECT_NEAR(smallest, 760, 110);
+  EXPECT_NEAR(largest, 40, 30);
+  EXPECT_NEAR(uniform_smallest, 400, 80);
+  // A specialist wins its run whatever its size.
+  std::vector<std::vector<double>> scores(10, std::vector<double>{0.0, 0.0});
+  scores[9] = {1.0, 0.0};
+  scores[8] = {0.0, 1.0};
+  const LexicaseCases c = lexicase_cases(scores);
+  for (int k = 0; k < 200; ++k) {
+    Rng rng = Rng::derive(8, static_cast<std::uint64_t>(k));
+    const int pick = lexicase_select(rng, c, pool, &sizes);
+    EXPECT_TRUE(pick == 8 || pick == 9) << pick;
+  }
+}
+
 }  // namespace
 }  // namespace korevo::evolve

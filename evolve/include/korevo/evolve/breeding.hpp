@@ -26,7 +26,10 @@ struct BreedingConfig {
   int tournament_size = 2;  // parents are drawn by tournament (1: uniformly)
   ParentSelection parent_selection = ParentSelection::Tournament;
   // Lexicographic parsimony (Luke and Panait, 2002): of two individuals with
-  // equal fitness, the smaller wins, in tournaments and in decimation.
+  // equal fitness, the smaller wins, in tournaments and in decimation; and in
+  // lexicase, of two drawn from those left after the last run, the smaller.
+  // Without the last, lexicase has no size pressure: once a population
+  // scores alike on every run it drifts to the depth limit.
   bool lexicographic_parsimony = false;
   OperatorConfig operators;
 };
@@ -39,7 +42,10 @@ struct LexicaseCases {
 };
 LexicaseCases lexicase_cases(std::vector<std::vector<double>> scores);
 // One individual of `pool` (indices into c.scores) by epsilon-lexicase.
-int lexicase_select(Rng& rng, const LexicaseCases& c, const std::vector<int>& pool);
+// Several left after the last run: one of them at random, or, given their
+// sizes (indexed like c.scores), the smaller of two drawn at random.
+int lexicase_select(Rng& rng, const LexicaseCases& c, const std::vector<int>& pool,
+                    const std::vector<int>* sizes = nullptr);
 
 enum class Variation : std::uint8_t { Crossover, StandardMutation, ShrinkMutation, SwapMutation, EphemeralMutation };
 inline constexpr int kVariationCount = 5;
