@@ -102,24 +102,23 @@ void BM_generated_runs(benchmark::State& st) {
       benchmark::Counter(20.0 * 20 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 
-// The late programs of the pinned workload: every tenth of the final
-// population of docs/results/paper-seed1 (generation 50, 63 nodes and 4.2
-// STDV a program on average), one 20 s run each on one line, with the
-// shared-subtree lever off (0) and on (1). The programs, not the camera,
-// take the time here, as in a late generation.
-void BM_late_programs(benchmark::State& st) {
+// Every tenth of a final population, one 20 s run each on one line in the
+// final stage, with the shared-subtree lever off (0) and on (1). The
+// programs, not the camera, take the time here, as in a late generation.
+std::vector<Program> every_tenth(const std::string& run) {
+  evolve::EvolutionState s;
+  evolve::CheckpointMeta meta;
+  Error err;
+  if (!evolve::load_checkpoint(std::string(KOREVO_SOURCE_DIR) + "/docs/results/" + run + "/checkpoint.json", s, meta,
+                               err))
+    throw std::runtime_error(err.to_string());
+  std::vector<Program> out;
+  for (std::size_t i = 0; i < s.population.size(); i += 10) out.push_back(s.population[i]);
+  return out;
+}
+
+void run_population(benchmark::State& st, const std::vector<Program>& programs) {
   const Bench& b = bench();
-  static const std::vector<Program> programs = [] {
-    evolve::EvolutionState s;
-    evolve::CheckpointMeta meta;
-    Error err;
-    if (!evolve::load_checkpoint(std::string(KOREVO_SOURCE_DIR) + "/docs/results/paper-seed1/checkpoint.json", s, meta,
-                                 err))
-      throw std::runtime_error(err.to_string());
-    std::vector<Program> out;
-    for (std::size_t i = 0; i < s.population.size(); i += 10) out.push_back(s.population[i]);
-    return out;
-  }();
   auto camera = b.twin.camera(b.scenario.world);
   auto interp = std::make_unique<Interpreter>(b.setup.profile);
   auto shared = std::make_unique<SharedSubtrees>();
@@ -139,6 +138,22 @@ void BM_late_programs(benchmark::State& st) {
   // A label, not a counter: the CSV reporter wants one set of counters for every benchmark.
   st.SetLabel("reused operations a frame: " +
               std::to_string(static_cast<double>(shared->reuses()) / static_cast<double>(frames)));
+}
+
+// The late programs of the pinned workload: the final population of
+// docs/results/paper-seed1 (generation 50, 63 nodes and 4.2 STDV a program
+// on average).
+void BM_late_programs(benchmark::State& st) {
+  static const std::vector<Program> programs = every_tenth("paper-seed1");
+  run_population(st, programs);
+}
+
+// The improved configuration's late programs, which set the main job's
+// time: the final population of docs/results/improved20-nobranch-seed1
+// (generation 20, at the depth limit of 12, 72 nodes on average).
+void BM_improved_programs(benchmark::State& st) {
+  static const std::vector<Program> programs = every_tenth("improved20-nobranch-seed1");
+  run_population(st, programs);
 }
 
 // The physics and fitness alone: the oracle's 20 s (no camera, no program).
@@ -171,5 +186,6 @@ BENCHMARK(BM_reference_run)->Name("run20s/reference")->Unit(benchmark::kMillisec
 BENCHMARK(BM_reference_run_unshared)->Name("run20s/reference-unshared")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_generated_runs)->Name("run20s/generated-20")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_late_programs)->Name("run20s/late-programs")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_improved_programs)->Name("run20s/improved-programs")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_oracle_run)->Name("run20s/oracle-physics-only")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_scenario_setup)->Name("scenario/setup")->Unit(benchmark::kMillisecond);

@@ -113,9 +113,18 @@ BreedResult breed(Rng& rng, const BreedingConfig& cfg, const std::vector<Program
     sizes.resize(parents.size());
     for (std::size_t i = 0; i < parents.size(); ++i) sizes[i] = parents[i].count;
   }
-  auto select = [&] {
+  auto by_fitness = [&] {
     return lexicase ? lexicase_select(rng, *cases, everyone, parsimony ? &sizes : nullptr)
                     : tournament(rng, fitness, cfg.tournament_size, parsimony);
+  };
+  auto select = [&] {
+    const int a = by_fitness();
+    if (cfg.size_tournament <= 1.0) return a;
+    const int b = by_fitness();
+    const int sa = parents[a].count, sb = parents[b].count;
+    if (sa == sb) return a;
+    const bool smaller_wins = rng.unit() < cfg.size_tournament / 2;
+    return (sa < sb) == smaller_wins ? a : b;
   };
   const int first = select();
   const Program& p = parents[first];

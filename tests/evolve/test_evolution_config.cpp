@@ -125,6 +125,10 @@ TEST(EvolutionConfig, BadConfigurationsAreRefusedWithTheKeyNamed) {
   EXPECT_NE(refusal(kHeader + "[mutation]\nrate = 1\n").find("mutation: unknown key"), std::string::npos);
   EXPECT_NE(refusal("format = \"korevo-robot 1\"\n").find("expected 'korevo-evolution 1'"), std::string::npos);
   EXPECT_NE(refusal(kHeader + "[evolution\n").find("t.toml:2"), std::string::npos);  // a TOML syntax error
+  EXPECT_NE(refusal(kHeader + "[operators]\nsize_tournament = 2.5\n").find("operators.size_tournament: must be in [1, 2]"),
+            std::string::npos);
+  EXPECT_NE(refusal(kHeader + "[operators]\nsize_tournament = nan\n").find("operators.size_tournament"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -176,6 +176,32 @@ TEST(Breeding, TournamentFavoursTheFit) {
   EXPECT_NEAR(mean_parent / 10000, 65.8, 1.5);
 }
 
+// The double tournament: the smaller of two contestants with probability
+// D / 2, whatever their fitness; at D = 1 no size pressure.
+TEST(Breeding, SizeTournamentFavoursTheSmaller) {
+  const std::vector<Program> parents = random_population(12, 100);
+  std::vector<double> fitness(100, 0.5);
+  double mean_size = 0;
+  for (const Program& p : parents) mean_size += p.count;
+  mean_size /= 100;
+  const auto mean_parent_size = [&](double d) {
+    BreedingConfig cfg;
+    cfg.tournament_size = 1;  // contestants uniformly: only size matters
+    cfg.size_tournament = d;
+    Program child;
+    double sum = 0;
+    for (int k = 0; k < 4000; ++k) {
+      Rng rng = Rng::derive(13, static_cast<std::uint64_t>(k));
+      sum += parents[static_cast<std::size_t>(breed(rng, cfg, parents, fitness, child).parent)].count;
+    }
+    return sum / 4000;
+  };
+  const double off = mean_parent_size(1.0), mild = mean_parent_size(1.4), full = mean_parent_size(2.0);
+  EXPECT_NEAR(off, mean_size, 0.1 * mean_size);
+  EXPECT_LT(mild, off);
+  EXPECT_LT(full, mild);
+}
+
 TEST(Selection, DecimationKeepsTheBestWithStableTies) {
   const std::vector<double> f = {0.2, 0.9, 0.5, 0.9, 0.1, 0.7};
   EXPECT_EQ(decimate(f, 3), (std::vector<int>{1, 3, 5}));

@@ -31,6 +31,11 @@ struct BreedingConfig {
   // Without the last, lexicase has no size pressure: once a population
   // scores alike on every run it drifts to the depth limit.
   bool lexicographic_parsimony = false;
+  // Double tournament (Luke and Panait, 2002), D in [1, 2]: each parent is
+  // the smaller of two contestants, each drawn by the selection above, with
+  // probability D / 2 (the larger otherwise; equal sizes: the first). A
+  // size pressure that acts when fitnesses differ too; 1 is off (no draw).
+  double size_tournament = 1.0;
   OperatorConfig operators;
 };
 

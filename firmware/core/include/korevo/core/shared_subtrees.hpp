@@ -13,7 +13,7 @@
 // How: each matrix value of the frame gets a value number, the index of its
 // key (operator signature, parameters, the value numbers of its matrix
 // inputs) in a table of the frame's keys; the results of the costly
-// operators (window filters, CONV, matrix-by-matrix DIV) are kept for reuse
+// operators (window filters, CONV, DIV) are kept for reuse
 // in kMaxKept buffers, first come first kept. Cheap ones (elementwise,
 // THRESH, EXTRACT) cost about what a copy would and are recomputed.
 //
