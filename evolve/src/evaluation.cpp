@@ -25,9 +25,15 @@ GenerationWork make_generation_work(const EvolutionConfig& c, const config::Robo
                                                     static_cast<std::uint64_t>(line_epoch(c, generation)))
                                             .next());
   const int runs = validation ? c.validation_lines : c.runs;
+  desktop::SimulationConfig clean = c.simulation;
+  clean.noise.enabled = false;
   for (int k = 0; k < runs; ++k) {
     w.twins.push_back(validation ? stage_twin(c, setup.robot, validation_stage(c, stage_generation, k))
                                  : run_twin(c, setup.robot, generation, k));
+    // Line k meets stage k mod 3 with validation_stages "every": k / 3 odd
+    // leaves every stage half its lines without the envelope.
+    if (validation && c.validate_without_noise && (k / 3) % 2 == 1)
+      w.twins.back() = w.twins.back().with_simulation(clean);
     w.scenarios.push_back(w.twins.back().scenario(seed, k));
   }
   for (std::size_t k = 0; k < w.scenarios.size(); ++k) {

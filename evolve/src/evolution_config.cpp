@@ -174,6 +174,11 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     range(s, validation_stages == "newest" || validation_stages == "every",
           "evaluation.validation_stages: must be \"newest\" or \"every\"");
     c.validate_every_stage = validation_stages == "every";
+    std::string validation_noise = c.validate_without_noise ? "both" : "envelope";
+    s.get("validation_noise", validation_noise);
+    range(s, validation_noise == "envelope" || validation_noise == "both",
+          "evaluation.validation_noise: must be \"envelope\" or \"both\"");
+    c.validate_without_noise = validation_noise == "both";
     range(s, c.lines_every >= 1 && c.lines_every <= 100000, "evaluation.lines_every: must be in [1, 100000]");
     range(s, c.validation_lines >= 0 && c.validation_lines <= 1000, "evaluation.validation_lines: must be in [0, 1000]");
     range(s, c.validation_candidates >= 1 && c.validation_candidates <= 100000,

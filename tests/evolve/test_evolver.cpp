@@ -131,6 +131,43 @@ TEST(GenerationWork, ValidatingInEveryStageGivesTheValidationLinesEachStageInTur
   EXPECT_NE(err.to_string().find("evaluation.validation_stages"), std::string::npos) << err.to_string();
 }
 
+// validation_noise = "both": in each stage every second validation line
+// without the noise envelope, on the same lines; the training runs keep it.
+TEST(GenerationWork, ValidatingWithoutNoiseLeavesHalfTheLinesOfEachStageClean) {
+  EvolutionConfig c;
+  config::RobotSetup setup;
+  ASSERT_NO_FATAL_FAILURE(load_tiny(3, 12, c, setup));
+  c.validate_every_stage = true;
+  c.simulation.noise.enabled = true;
+  const GenerationWork noisy = make_generation_work(c, setup, validation_generation(2));
+  c.validate_without_noise = true;
+  const GenerationWork both = make_generation_work(c, setup, validation_generation(2));
+  const GenerationWork runs = make_generation_work(c, setup, 2);
+  ASSERT_EQ(both.twins.size(), 12u);
+  int clean[3] = {};
+  for (std::size_t k = 0; k < 12; ++k) {
+    EXPECT_TRUE(noisy.twins[k].simulation_config().noise.enabled) << "validation line " << k;
+    const bool expect_clean = (k / 3) % 2 == 1;
+    EXPECT_EQ(both.twins[k].simulation_config().noise.enabled, !expect_clean) << "validation line " << k;
+    EXPECT_EQ(both.twins[k].stage(), noisy.twins[k].stage());
+    EXPECT_EQ(both.scenarios[k].seed, noisy.scenarios[k].seed);
+    clean[static_cast<int>(both.twins[k].stage())] += expect_clean;
+  }
+  EXPECT_EQ(clean[0], 2);
+  EXPECT_EQ(clean[1], 2);
+  EXPECT_EQ(clean[2], 2);
+  for (const desktop::Twin& t : runs.twins) EXPECT_TRUE(t.simulation_config().noise.enabled) << "training runs";
+  EvolutionConfig d;
+  Error err;
+  ASSERT_TRUE(parse_evolution_config(std::string("format = \"korevo-evolution 1\"\n[evaluation]\nvalidation_noise = \"both\"\n"),
+                                     "v.toml", d, err))
+      << err.to_string();
+  EXPECT_TRUE(d.validate_without_noise);
+  EXPECT_FALSE(parse_evolution_config(std::string("format = \"korevo-evolution 1\"\n[evaluation]\nvalidation_noise = \"off\"\n"),
+                                      "v.toml", d, err));
+  EXPECT_NE(err.to_string().find("evaluation.validation_noise"), std::string::npos) << err.to_string();
+}
+
 }  // namespace
 }  // namespace korevo::evolve
 

@@ -53,6 +53,12 @@ struct EvolutionConfig {
   // is the candidate that does best in every stage its user will meet, not
   // a specialist of the stage it was last selected in.
   bool validate_every_stage = false;
+  // The noise of the validation lines. False ("envelope"): the training
+  // runs' (the noise envelope when it is on). True ("both"): in each stage
+  // every second validation line without the envelope, so that the run's
+  // best is not a controller that works only when the camera is noisy
+  // (clean runs are what `korevo assess` reports first).
+  bool validate_without_noise = false;
   std::string camera = "planar";     // planar or osmesa
   desktop::SimulationConfig simulation;  // test time 20 s, physics step, visit distance, food, noise
   FitnessWeights fitness;
