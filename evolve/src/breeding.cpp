@@ -114,7 +114,7 @@ BreedResult breed(Rng& rng, const BreedingConfig& cfg, const std::vector<Program
     for (std::size_t i = 0; i < parents.size(); ++i) sizes[i] = parents[i].count;
   }
   auto by_fitness = [&] {
-    return lexicase ? lexicase_select(rng, *cases, everyone, parsimony ? &sizes : nullptr)
+    return lexicase ? lexicase_select(rng, *cases, everyone, cfg.lexicase_parsimony ? &sizes : nullptr)
                     : tournament(rng, fitness, cfg.tournament_size, parsimony);
   };
   auto select = [&] {

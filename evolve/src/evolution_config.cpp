@@ -137,6 +137,7 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("max_depth", b.operators.max_depth);
     s.get("branch_first", b.operators.branch_first);
     s.get("lexicographic_parsimony", b.lexicographic_parsimony);
+    s.get("lexicase_parsimony", b.lexicase_parsimony);
     s.get("size_tournament", b.size_tournament);
     range(s, b.size_tournament >= 1.0 && b.size_tournament <= 2.0, "operators.size_tournament: must be in [1, 2]");
     std::string parents = b.parent_selection == ParentSelection::Lexicase ? "lexicase" : "tournament";

@@ -69,7 +69,7 @@ void keep_best(const EvolutionConfig& config, Rng& rng, std::vector<Program>& pr
     std::vector<int> chosen{ranked.front()}, pool(ranked.begin() + 1, ranked.end());
     std::sort(pool.begin(), pool.end());
     while (static_cast<int>(chosen.size()) < keep && !pool.empty()) {
-      const int pick = lexicase_select(rng, cases, pool, parsimony);
+      const int pick = lexicase_select(rng, cases, pool, config.breeding.lexicase_parsimony ? &sizes : nullptr);
       chosen.push_back(pick);
       pool.erase(std::find(pool.begin(), pool.end(), pick));
     }

@@ -116,6 +116,18 @@ TEST(EvolutionConfig, ChildrenCountIsAParameter) {
   EXPECT_EQ(c.children(), 700);  // 7N, Open BEAGLE before 3.0.2
 }
 
+TEST(EvolutionConfig, SizePressuresAreReadAndOffByDefault) {
+  EvolutionConfig c, d;
+  Error err;
+  EXPECT_FALSE(c.breeding.lexicase_parsimony);
+  EXPECT_EQ(c.breeding.size_tournament, 1.0);
+  ASSERT_TRUE(parse_evolution_config(kHeader + "[operators]\nlexicase_parsimony = true\nsize_tournament = 1.4\n", "p.toml", d,
+                                     err))
+      << err.to_string();
+  EXPECT_TRUE(d.breeding.lexicase_parsimony);
+  EXPECT_EQ(d.breeding.size_tournament, 1.4);
+}
+
 TEST(EvolutionConfig, BadConfigurationsAreRefusedWithTheKeyNamed) {
   EXPECT_EQ(refusal(kHeader + "[evolution]\npopulaton = 100\n"), "t.toml:3:13: evolution.populaton: unknown key");
   EXPECT_EQ(refusal(kHeader + "[evolution]\npopulation = \"many\"\n"),

@@ -26,11 +26,12 @@ struct BreedingConfig {
   int tournament_size = 2;  // parents are drawn by tournament (1: uniformly)
   ParentSelection parent_selection = ParentSelection::Tournament;
   // Lexicographic parsimony (Luke and Panait, 2002): of two individuals with
-  // equal fitness, the smaller wins, in tournaments and in decimation; and in
-  // lexicase, of two drawn from those left after the last run, the smaller.
-  // Without the last, lexicase has no size pressure: once a population
-  // scores alike on every run it drifts to the depth limit.
+  // equal fitness, the smaller wins, in tournaments and in decimation.
   bool lexicographic_parsimony = false;
+  // In lexicase (parents and survivors): of two drawn from those the last
+  // run leaves, the smaller. Without it lexicase has no size pressure: once
+  // a population scores alike on every run it drifts to the depth limit.
+  bool lexicase_parsimony = false;
   // Double tournament (Luke and Panait, 2002), D in [1, 2]: each parent is
   // the smaller of two contestants, each drawn by the selection above, with
   // probability D / 2 (the larger otherwise; equal sizes: the first). A
