@@ -148,6 +148,23 @@ void BM_korevo_arith(benchmark::State& st) {
     benchmark::DoNotOptimize(o.out.data());
   }
 }
+// Matrix and scalar, on the camera-like frame: MUL by a gain of 89.4 (the
+// host's 32-bit halves), and DIV of 230 by the frame (the host divides each
+// of 0..255 once a call), the forms evolved programs are full of.
+void BM_korevo_mul_scalar(benchmark::State& st) {
+  Ours o;
+  for (auto _ : st) {
+    kernels::arith_ms(kernels::Arith::Mul, frame16().data(), 5859123, false, kN, o.out.data());
+    benchmark::DoNotOptimize(o.out.data());
+  }
+}
+void BM_korevo_scalar_div(benchmark::State& st) {
+  Ours o;
+  for (auto _ : st) {
+    kernels::arith_ms(kernels::Arith::Div, frame16().data(), 230 * kOne, true, kN, o.out.data());
+    benchmark::DoNotOptimize(o.out.data());
+  }
+}
 // DIV.MM's worst case on the host: quotients up to 2^15 (the frame times
 // 128 over divisors 1 and 2), every block taking all 16 restoring steps.
 void BM_korevo_div_large_quotients(benchmark::State& st) {
@@ -234,6 +251,8 @@ BENCHMARK(BM_opencv_arith<2>)->Name("MUL.MM/opencv");
 BENCHMARK(BM_korevo_arith<kernels::Arith::Div>)->Name("DIV.MM/korevo");
 BENCHMARK(BM_opencv_arith<3>)->Name("DIV.MM/opencv");
 BENCHMARK(BM_korevo_div_large_quotients)->Name("DIV.MM/korevo-large-quotients");
+BENCHMARK(BM_korevo_mul_scalar)->Name("MUL.MS/korevo");
+BENCHMARK(BM_korevo_scalar_div)->Name("DIV.SM/korevo");
 BENCHMARK(BM_korevo_extract)->Name("EXTRACT/korevo");
 BENCHMARK(BM_opencv_extract)->Name("EXTRACT/opencv");
 BENCHMARK(BM_korevo_random_programs)->Name("programs/korevo-200-random");

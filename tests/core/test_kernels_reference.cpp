@@ -418,6 +418,27 @@ TEST(KernelsReference, ArithmeticOnTheWholeRange) {
   }
 }
 
+// MUL by a scalar against its definition (the Q16.16 product rounded half
+// away from zero, saturated) on every int16 element, at scalars on both
+// sides of every 16-bit boundary: the host computes it in 32-bit halves.
+TEST(KernelsReference, MultiplicationOfEveryElementByAScalar) {
+  std::vector<Elem> every(65536), out(65536);
+  for (int i = 0; i < 65536; ++i) every[static_cast<std::size_t>(i)] = static_cast<Elem>(i - 32768);
+  std::vector<Fixed> scalars{0, INT32_MAX, INT32_MIN, INT32_MIN + 1, 300 * kOne, -300 * kOne};
+  for (const Fixed base : {1, 32767, 32768, 65535, 65536, 65537, 131071, 8388608, 1073741823})
+    for (const Fixed sign : {1, -1}) scalars.push_back(sign * base);
+  TestRng rng(31);
+  for (int k = 0; k < 8; ++k) scalars.push_back(static_cast<Fixed>(static_cast<std::uint32_t>(rng.next())));
+  for (const Fixed s : scalars) {
+    kernels::arith_ms(kernels::Arith::Mul, every.data(), s, false, 65536, out.data());
+    for (int i = 0; i < 65536; ++i) {
+      const std::int64_t p = std::int64_t{every[static_cast<std::size_t>(i)]} * s;
+      const std::int64_t q = p >= 0 ? (p + 32768) / 65536 : -((32768 - p) / 65536);
+      ASSERT_EQ(out[static_cast<std::size_t>(i)], sat_elem64(q)) << every[static_cast<std::size_t>(i)] << " * " << s;
+    }
+  }
+}
+
 // DIV scalar by matrix, s / m, against its definition (1 where m is 0,
 // rounded half away from zero, saturated) on every int16 divisor and on a
 // camera-like image whose values repeat, for dividends at the edges: the

@@ -1500,7 +1500,23 @@ KOREVO_VECTOR_CLONES void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar
       break;
     }
     case Arith::Mul:
-      for (int i = 0; i < n; ++i) out[i] = sat_elem64(round_q16(std::int64_t{m[i]} * s));
+      if constexpr (kVectorUnit) {
+        // The host, in 32-bit lanes: with a = |m|, b = |s| = bh 2^16 + bl,
+        // round_q16 is sign (a bh + (a bl + 2^15) >> 16), both terms below
+        // 2^31, then saturated: the same integers as the 64-bit product.
+        const std::uint32_t b = s < 0 ? 0u - static_cast<std::uint32_t>(s) : static_cast<std::uint32_t>(s);
+        const std::uint32_t bh = b >> 16, bl = b & 0xFFFFu;
+        for (int i = 0; i < n; ++i) {
+          const std::int32_t v = m[i];
+          const auto a = static_cast<std::uint32_t>(v < 0 ? -v : v);
+          const std::uint32_t q = a * bh + ((a * bl + 32768u) >> 16);
+          const bool negative = (v < 0) != (s < 0);
+          out[i] = negative ? static_cast<Elem>(-static_cast<std::int32_t>(std::min<std::uint32_t>(q, 32768u)))
+                            : static_cast<Elem>(std::min<std::uint32_t>(q, 32767u));
+        }
+      } else {
+        for (int i = 0; i < n; ++i) out[i] = sat_elem64(round_q16(std::int64_t{m[i]} * s));
+      }
       break;
     case Arith::Div:
       if (scalar_first) {  // s / m, element by element
