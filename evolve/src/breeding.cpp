@@ -105,11 +105,11 @@ BreedResult breed(Rng& rng, const BreedingConfig& cfg, const std::vector<Program
   const Variation v = draw_variation(rng, cfg);
   const std::vector<Program>* parsimony = cfg.lexicographic_parsimony ? &parents : nullptr;
   const bool lexicase = cfg.parent_selection == ParentSelection::Lexicase && cases && !cases->epsilon.empty();
-  if (lexicase) {
-    if (everyone.size() != parents.size()) {
-      everyone.resize(parents.size());
-      std::iota(everyone.begin(), everyone.end(), 0);
-    }
+  if (lexicase && everyone.size() != parents.size()) {
+    everyone.resize(parents.size());
+    std::iota(everyone.begin(), everyone.end(), 0);
+  }
+  if (lexicase && cfg.lexicase_parsimony) {
     sizes.resize(parents.size());
     for (std::size_t i = 0; i < parents.size(); ++i) sizes[i] = parents[i].count;
   }

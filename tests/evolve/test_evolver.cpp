@@ -75,6 +75,11 @@ void load_tiny(int runs, int validation_lines, EvolutionConfig& c, config::Robot
   ASSERT_TRUE(config::load_setup(c.robot, c.profile, setup, err)) << err.to_string();
 }
 
+// Parses a configuration of one [evaluation] key.
+bool parse_evaluation(const std::string& body, EvolutionConfig& c, Error& err) {
+  return parse_evolution_config("format = \"korevo-evolution 1\"\n[evaluation]\n" + body, "v.toml", c, err);
+}
+
 // With stages.keep_earlier a generation's runs, and its validation lines,
 // meet every stage met so far on the same lines as without it: only the
 // view changes, run by run.
@@ -122,12 +127,9 @@ TEST(GenerationWork, ValidatingInEveryStageGivesTheValidationLinesEachStageInTur
   for (const desktop::Twin& t : runs.twins) EXPECT_EQ(t.stage(), fog) << "the training runs keep their stage";
   // The key is read, and a wrong value named.
   EvolutionConfig d;
-  ASSERT_TRUE(parse_evolution_config(std::string("format = \"korevo-evolution 1\"\n[evaluation]\nvalidation_stages = \"every\"\n"),
-                                     "v.toml", d, err))
-      << err.to_string();
+  ASSERT_TRUE(parse_evaluation("validation_stages = \"every\"\n", d, err)) << err.to_string();
   EXPECT_TRUE(d.validate_every_stage);
-  EXPECT_FALSE(parse_evolution_config(std::string("format = \"korevo-evolution 1\"\n[evaluation]\nvalidation_stages = \"all\"\n"),
-                                      "v.toml", d, err));
+  EXPECT_FALSE(parse_evaluation("validation_stages = \"all\"\n", d, err));
   EXPECT_NE(err.to_string().find("evaluation.validation_stages"), std::string::npos) << err.to_string();
 }
 
@@ -159,12 +161,9 @@ TEST(GenerationWork, ValidatingWithoutNoiseLeavesHalfTheLinesOfEachStageClean) {
   for (const desktop::Twin& t : runs.twins) EXPECT_TRUE(t.simulation_config().noise.enabled) << "training runs";
   EvolutionConfig d;
   Error err;
-  ASSERT_TRUE(parse_evolution_config(std::string("format = \"korevo-evolution 1\"\n[evaluation]\nvalidation_noise = \"both\"\n"),
-                                     "v.toml", d, err))
-      << err.to_string();
+  ASSERT_TRUE(parse_evaluation("validation_noise = \"both\"\n", d, err)) << err.to_string();
   EXPECT_TRUE(d.validate_without_noise);
-  EXPECT_FALSE(parse_evolution_config(std::string("format = \"korevo-evolution 1\"\n[evaluation]\nvalidation_noise = \"off\"\n"),
-                                      "v.toml", d, err));
+  EXPECT_FALSE(parse_evaluation("validation_noise = \"off\"\n", d, err));
   EXPECT_NE(err.to_string().find("evaluation.validation_noise"), std::string::npos) << err.to_string();
 }
 
