@@ -18,7 +18,6 @@ namespace korevo::desktop {
 namespace {
 
 constexpr int kFrac = 16;  // texel coordinates in 16.16 fixed point
-constexpr int kTileShift = 4;  // uniform tiles of 16 x 16 texels (see Level::tile_gray)
 
 // Nearest integer, ties away from zero (std::lround without the call).
 inline std::int32_t round_int(double x) { return static_cast<std::int32_t>(x >= 0 ? x + 0.5 : x - 0.5); }
@@ -43,8 +42,8 @@ struct RowWalk {
   int stride;
   std::int32_t tx, ty, stx, sty;
   std::uint32_t fog_q8, bg_term;
-  const std::int16_t* tile_gray;  // the level's uniform tiles (Level::tile_gray)
-  int tiles;                      // tiles a side
+  const std::uint32_t* quads;     // the vector kernel's: the level's taps by fours (Level::quads)
+  const std::uint8_t* reach;      // and its uniform reach (Level::reach)
 };
 
 // Bilinear as three lerps (gray * 256, then gray * 65536), then the fog, all
@@ -62,9 +61,9 @@ void sample_row(RowWalk w, std::uint8_t* out, int n) {
 }
 
 #if KOREVO_PLANAR_AVX2
-// The same arithmetic eight pixels at a time, the four taps by two dword
-// gathers (texels a pixel apart are adjacent bytes). Bit-identical to
-// sample_row, which the tests check.
+// The same arithmetic eight pixels at a time, the four taps of each pixel by
+// one gather from the level's quads. Bit-identical to sample_row, which the
+// tests check.
 __attribute__((target("avx2"))) void sample_row_avx2(RowWalk w, std::uint8_t* out, int n) {
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   __m256i tx = _mm256_add_epi32(_mm256_set1_epi32(w.tx), _mm256_mullo_epi32(lane, _mm256_set1_epi32(w.stx)));
@@ -73,36 +72,33 @@ __attribute__((target("avx2"))) void sample_row_avx2(RowWalk w, std::uint8_t* ou
   const __m256i stride = _mm256_set1_epi32(w.stride), byte = _mm256_set1_epi32(0xFF);
   const __m256i fog = _mm256_set1_epi32(static_cast<int>(w.fog_q8));
   const __m256i bias = _mm256_set1_epi32(static_cast<int>(w.bg_term + (1u << 23)));
-  const auto* base = reinterpret_cast<const int*>(w.tex);
+  const auto* quads = reinterpret_cast<const int*>(w.quads);
   int u = 0;
   for (std::int32_t sx = w.tx, sy = w.ty; u + 8 <= n; u += 8, sx += 8 * w.stx, sy += 8 * w.sty) {
-    // Eight pixels whose taps all lie in one uniform tile: the walk is a
-    // segment, so its ends decide, and every bilinear tap reads the tile's
-    // gray g, so value = g * 65536 exactly and the gathers are not needed.
-    // (Ends in two neighbouring tiles of one gray, or 8-texel tiles, were
-    // accepted more often and were slower: 57% and 71% of the groups against
-    // 48%, 21-23 us a frame against 19.8-20.6.)
-    const int x0 = (sx >> kFrac) >> kTileShift, y0 = (sy >> kFrac) >> kTileShift;
-    const int x7 = ((sx + 7 * w.stx) >> kFrac) >> kTileShift, y7 = ((sy + 7 * w.sty) >> kFrac) >> kTileShift;
-    if (x0 == x7 && y0 == y7 && static_cast<unsigned>(x0) < static_cast<unsigned>(w.tiles) &&
-        static_cast<unsigned>(y0) < static_cast<unsigned>(w.tiles)) {
-      const int g = w.tile_gray[y0 * w.tiles + x0];
-      if (g >= 0) {
-        const std::uint32_t value = static_cast<std::uint32_t>(g) << 16;
-        std::memset(out + u, static_cast<int>((value * w.fog_q8 + w.bg_term + (1u << 23)) >> 24), 8);
-        tx = _mm256_add_epi32(tx, step_x);
-        ty = _mm256_add_epi32(ty, step_y);
-        continue;
-      }
+    // Eight pixels whose taps all read one gray: the walk is a segment, so
+    // its top-left taps lie within the larger of its ends' offsets across
+    // and down of the first, and when that is less than the first's reach
+    // every tap reads the first's texel g: value = g * 65536 exactly, and
+    // the gather is not needed. (16 x 16 tiles of one gray, tested the same
+    // way, let 48% of the groups through; the reach lets through all but
+    // those near the line and the spots' edges.)
+    const int x0 = sx >> kFrac, y0 = sy >> kFrac;
+    const int x7 = (sx + 7 * w.stx) >> kFrac, y7 = (sy + 7 * w.sty) >> kFrac;
+    const int at0 = y0 * w.stride + x0;
+    if (std::max(std::abs(x7 - x0), std::abs(y7 - y0)) < w.reach[at0]) {
+      const std::uint32_t value = static_cast<std::uint32_t>(w.tex[at0]) << 16;
+      std::memset(out + u, static_cast<int>((value * w.fog_q8 + w.bg_term + (1u << 23)) >> 24), 8);
+      tx = _mm256_add_epi32(tx, step_x);
+      ty = _mm256_add_epi32(ty, step_y);
+      continue;
     }
     const __m256i ix = _mm256_srai_epi32(tx, kFrac), iy = _mm256_srai_epi32(ty, kFrac);
     const __m256i fx = _mm256_and_si256(_mm256_srai_epi32(tx, 8), byte);
     const __m256i fy = _mm256_and_si256(_mm256_srai_epi32(ty, 8), byte);
     const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(iy, stride), ix);
-    const __m256i row0 = _mm256_i32gather_epi32(base, at, 1);
-    const __m256i row1 = _mm256_i32gather_epi32(base, _mm256_add_epi32(at, stride), 1);
-    const __m256i a = _mm256_and_si256(row0, byte), b = _mm256_and_si256(_mm256_srli_epi32(row0, 8), byte);
-    const __m256i c = _mm256_and_si256(row1, byte), d = _mm256_and_si256(_mm256_srli_epi32(row1, 8), byte);
+    const __m256i taps = _mm256_i32gather_epi32(quads, at, 4);
+    const __m256i a = _mm256_and_si256(taps, byte), b = _mm256_and_si256(_mm256_srli_epi32(taps, 8), byte);
+    const __m256i c = _mm256_and_si256(_mm256_srli_epi32(taps, 16), byte), d = _mm256_srli_epi32(taps, 24);
     const __m256i top = _mm256_add_epi32(_mm256_slli_epi32(a, 8), _mm256_mullo_epi32(_mm256_sub_epi32(b, a), fx));
     const __m256i bottom = _mm256_add_epi32(_mm256_slli_epi32(c, 8), _mm256_mullo_epi32(_mm256_sub_epi32(d, c), fx));
     const __m256i value =
@@ -119,6 +115,36 @@ __attribute__((target("avx2"))) void sample_row_avx2(RowWalk w, std::uint8_t* ou
   sample_row(w, out + u, n - u);
 }
 #endif
+
+// In place: each cell's chessboard distance to the nearest 0 cell (capped at
+// 255), by the two-pass transform, exact for this metric. Cells off the grid
+// are not zeros.
+void chessboard_distance(std::vector<std::uint8_t>& d, int side) {
+  const auto at = [&](int r, int c) -> std::uint8_t& { return d[static_cast<std::size_t>(r) * side + c]; };
+  const auto relax = [](std::uint8_t& cell, int neighbour) {
+    if (neighbour + 1 < cell) cell = static_cast<std::uint8_t>(neighbour + 1);
+  };
+  for (int r = 0; r < side; ++r)
+    for (int c = 0; c < side; ++c) {
+      std::uint8_t& cell = at(r, c);
+      if (c > 0) relax(cell, at(r, c - 1));
+      if (r > 0) {
+        relax(cell, at(r - 1, c));
+        if (c > 0) relax(cell, at(r - 1, c - 1));
+        if (c + 1 < side) relax(cell, at(r - 1, c + 1));
+      }
+    }
+  for (int r = side - 1; r >= 0; --r)
+    for (int c = side - 1; c >= 0; --c) {
+      std::uint8_t& cell = at(r, c);
+      if (c + 1 < side) relax(cell, at(r, c + 1));
+      if (r + 1 < side) {
+        relax(cell, at(r + 1, c));
+        if (c + 1 < side) relax(cell, at(r + 1, c + 1));
+        if (c > 0) relax(cell, at(r + 1, c - 1));
+      }
+    }
+}
 
 }  // namespace
 
@@ -137,32 +163,29 @@ PlanarCamera::PlanarCamera(const World& world, const CameraGeometry& g, double t
     Level l;
     l.size = size;
     const int stride = size + 2;
-    l.texels.resize(static_cast<std::size_t>(stride) * stride + 4);  // + 4: a dword gather's tail
+    l.texels.resize(static_cast<std::size_t>(stride) * stride);
     for (int r = -1; r <= size; ++r)
       for (int c = -1; c <= size; ++c) {
         const int rr = std::clamp(r, 0, size - 1), cc = std::clamp(c, 0, size - 1);
         l.texels[static_cast<std::size_t>(r + 1) * stride + c + 1] =
             static_cast<std::uint8_t>(std::lround(level[static_cast<std::size_t>(rr) * size + cc]));
       }
-    // A tile holds the top-left taps of samples whose texel (bordered) lies
-    // in [16 i, 16 i + 16) across and down; its samples read texels up to
-    // 16 i + 16, so the tile is uniform when all of those share one gray.
-    l.tiles = (size >> kTileShift) + 1;
-    l.tile_gray.assign(static_cast<std::size_t>(l.tiles) * l.tiles, -1);
-    for (int ty = 0; ty < l.tiles; ++ty)
-      for (int tx = 0; tx < l.tiles; ++tx) {
-        const int r0 = ty << kTileShift, c0 = tx << kTileShift;
-        const int r1 = std::min(r0 + (1 << kTileShift), size + 1), c1 = std::min(c0 + (1 << kTileShift), size + 1);
-        const std::uint8_t first = l.texels[static_cast<std::size_t>(r0) * stride + c0];
-        bool uniform = true;
-        for (int r = r0; r <= r1 && uniform; ++r)
-          for (int c = c0; c <= c1; ++c)
-            if (l.texels[static_cast<std::size_t>(r) * stride + c] != first) {
-              uniform = false;
-              break;
-            }
-        if (uniform) l.tile_gray[static_cast<std::size_t>(ty) * l.tiles + tx] = first;
-      }
+    if (avx2_) {
+      // A sample's top-left tap lies at most at bordered index size, so the
+      // last row and column start no quad: there they stay 0, and count as
+      // edges for the reach.
+      l.quads.assign(static_cast<std::size_t>(stride) * stride, 0);
+      l.reach.assign(static_cast<std::size_t>(stride) * stride, 0);
+      for (int r = 0; r + 1 < stride; ++r)
+        for (int c = 0; c + 1 < stride; ++c) {
+          const std::size_t i = static_cast<std::size_t>(r) * stride + c;
+          const std::uint8_t* t = &l.texels[i];
+          l.quads[i] = t[0] | std::uint32_t{t[1]} << 8 | std::uint32_t{t[stride]} << 16 |
+                       std::uint32_t{t[stride + 1]} << 24;
+          l.reach[i] = t[0] == t[1] && t[0] == t[stride] && t[0] == t[stride + 1] ? 255 : 0;
+        }
+      chessboard_distance(l.reach, stride);
+    }
     levels_.push_back(std::move(l));
     if (size == 1) break;
     const int half = size / 2;  // box-filtered halvings (odd sizes drop the last texel)
@@ -249,7 +272,7 @@ void PlanarCamera::render_gray(const Pose& pose, const ViewSettings& view, std::
     std::fill(out, out + lo, bg8);
     std::fill(out + hi, out + g.width, bg8);
     const RowWalk walk{lv.texels.data(), stride, tx, ty, stx, sty, static_cast<std::uint32_t>(fog_q8), bg_term,
-                       lv.tile_gray.data(), lv.tiles};
+                       lv.quads.data(), lv.reach.data()};
 #if KOREVO_PLANAR_AVX2
     if (avx2_) {
       sample_row_avx2(walk, out + lo, hi - lo);

@@ -444,10 +444,12 @@ TEST(KernelsReference, MultiplicationOfEveryElementByAScalar) {
 // camera-like image whose values repeat, for dividends at the edges: the
 // host divides each of 0..255 once a call, the robot every element.
 TEST(KernelsReference, DivisionOfAScalarByEveryElement) {
-  std::vector<Elem> every(65536), image(4800), out(65536);
+  // A short vector too: the host takes another route below 1024 elements.
+  std::vector<Elem> every(65536), image(4800), short_row(100), out(65536);
   for (int i = 0; i < 65536; ++i) every[static_cast<std::size_t>(i)] = static_cast<Elem>(i - 32768);
   TestRng rng(29);
   for (Elem& v : image) v = static_cast<Elem>(rng.range(0, 255));
+  for (Elem& v : short_row) v = static_cast<Elem>(rng.range(-300, 300));
   std::vector<Fixed> dividends{0, 1, -1, kOne / 2, -kOne / 2, kOne, -kOne, 3 * kOne / 2, 230 * kOne,
                                -230 * kOne, 32767 * kOne, INT32_MAX, INT32_MIN, INT32_MIN + 1};
   for (int k = 0; k < 8; ++k) dividends.push_back(static_cast<Fixed>(static_cast<std::uint32_t>(rng.next())));
@@ -458,7 +460,7 @@ TEST(KernelsReference, DivisionOfAScalarByEveryElement) {
     return sat_elem64((s < 0) != (m < 0) ? -q : q);
   };
   for (const Fixed s : dividends) {
-    for (const std::vector<Elem>* m : {&every, &image}) {
+    for (const std::vector<Elem>* m : {&every, &image, &short_row}) {
       const int n = static_cast<int>(m->size());
       kernels::arith_ms(kernels::Arith::Div, m->data(), s, true, n, out.data());
       for (int i = 0; i < n; ++i) ASSERT_EQ(out[i], definition(s, (*m)[i])) << s << " / " << (*m)[i];

@@ -89,14 +89,21 @@ namespace korevo::desktop {
 namespace {
 
 // The vector row kernel and the portable one give the same frames, bit for
-// bit, so results do not depend on the processor's instruction set.
+// bit, so results do not depend on the processor's instruction set. Half
+// the poses stand on the line, looking along it or across it, where the
+// vector kernel's uniform stretches end.
 TEST(PlanarCamera, FastestAndPortableKernelsAgreeBitForBit) {
   const World w = generate_world(6);
   const PlanarCamera fast(w, CameraGeometry{}), portable(w, CameraGeometry{}, 200, PlanarCamera::Kernel::Portable);
   std::vector<std::uint8_t> a(160 * 120), b(160 * 120);
   Rng rng(8);
-  for (int k = 0; k < 200; ++k) {
-    const Pose pose{-2.6 + 5.2 * rng.unit(), -2.6 + 5.2 * rng.unit(), 2 * M_PI * rng.unit()};
+  for (int k = 0; k < 400; ++k) {
+    Pose pose{-2.6 + 5.2 * rng.unit(), -2.6 + 5.2 * rng.unit(), 2 * M_PI * rng.unit()};
+    if (k % 2 == 1) {
+      const Vec2& on = w.polyline[static_cast<std::size_t>(rng.unit() * static_cast<double>(w.polyline.size() - 1))];
+      pose.x = on.x() + 0.05 * (rng.unit() - 0.5);
+      pose.y = on.y() + 0.05 * (rng.unit() - 0.5);
+    }
     ViewSettings view;
     view.fog = k % 2 == 1;
     view.background_gray = k % 3 == 0 ? 0 : 255;

@@ -1525,21 +1525,22 @@ KOREVO_VECTOR_CLONES void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar
         };
         if constexpr (kVectorUnit) {
           // The host: a 64-bit division per element was a third of an
-          // evolution's time. An image's elements repeat, so each of 0..255
-          // is divided once a call (the same function: the same results).
-          // The robot keeps the plain loop, which its cost profile measured.
-          constexpr std::int32_t kUnset = INT32_MIN;
-          std::array<std::int32_t, 256> memo;
-          memo.fill(kUnset);
-          for (int i = 0; i < n; ++i) {
-            const Elem v = m[i];
-            if (v < 0 || v > 255) {
-              out[i] = quotient(v);
-              continue;
+          // evolution's time. An image's elements lie in 0..255, so for a
+          // whole matrix each of those is divided once, up front (the same
+          // function: the same results), and the elements are looked up.
+          // (Filling the table as values appeared, behind a check per
+          // element, ran at a third of this speed on a Zen 2.) Short vectors
+          // keep the plain loop; the robot keeps it too, as its profile
+          // measured.
+          if (n >= 1024) {
+            std::array<Elem, 256> table;
+            for (int v = 0; v < 256; ++v) table[static_cast<std::size_t>(v)] = quotient(static_cast<Elem>(v));
+            for (int i = 0; i < n; ++i) {
+              const Elem v = m[i];
+              out[i] = static_cast<std::uint16_t>(v) < 256 ? table[static_cast<std::uint16_t>(v)] : quotient(v);
             }
-            std::int32_t& q = memo[static_cast<std::size_t>(v)];
-            if (q == kUnset) q = quotient(v);
-            out[i] = static_cast<Elem>(q);
+          } else {
+            for (int i = 0; i < n; ++i) out[i] = quotient(m[i]);
           }
         } else {
           for (int i = 0; i < n; ++i) out[i] = quotient(m[i]);

@@ -19,7 +19,7 @@ namespace korevo::desktop {
 
 class PlanarCamera final : public ViewCamera {
  public:
-  // The row kernel: the fastest this processor has (AVX2 gathers on x86-64)
+  // The row kernel: the fastest this processor has (an AVX2 gather on x86-64)
   // or the portable one; their frames are bit-identical.
   enum class Kernel { Fastest, Portable };
   PlanarCamera(const World& world, const CameraGeometry& geometry, double texels_per_m = 200,
@@ -36,11 +36,16 @@ class PlanarCamera final : public ViewCamera {
   struct Level {
     int size = 0;                       // texels a side, without the border
     std::vector<std::uint8_t> texels;   // (size + 2)^2, texel (c, r) at (r + 1) * (size + 2) + c + 1
-    // Tiles of 16 x 16 bordered texels whose samples read one gray only (the
-    // open floor, a spot's inside): that gray, else -1. The vector kernel
-    // fills such stretches of a row without sampling; the frames are the same.
-    int tiles = 0;                      // a side
-    std::vector<std::int16_t> tile_gray;
+    // For the vector kernel only: at texel index i, the four bilinear taps
+    // i, i + 1, i + stride and i + stride + 1 as one word (low byte first),
+    // so that one gather fetches a pixel's taps (gathers are the kernel's
+    // cost on a Zen 2: two of them were half of it); and the reach: the
+    // chessboard distance (up to 255) from i to the nearest texel whose four
+    // taps differ. Samples whose top-left taps lie nearer i than its reach
+    // all read texel i's gray (the open floor, a spot's inside), so the
+    // kernel fills them without sampling; the frames are the same.
+    std::vector<std::uint32_t> quads;
+    std::vector<std::uint8_t> reach;
   };
 
   // A row's depth along the optical axis, the forward part of its ray, and
