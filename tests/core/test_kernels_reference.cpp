@@ -468,6 +468,45 @@ TEST(KernelsReference, DivisionOfAScalarByEveryElement) {
   }
 }
 
+// Both centres of gravity against their definition: weights max(v, 0), the
+// weighted mean index mapped to -1 .. +1, rounded half away from zero; on
+// sizes with and without a tail of the host's 16-element steps, on the
+// extremes of an element and on random and sparse matrices.
+TEST(KernelsReference, CentresOfGravityMatchTheirDefinition) {
+  const auto definition = [](const std::vector<Elem>& m, int w, int h, bool across) -> Fixed {
+    std::int64_t total = 0, weighted = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const std::int64_t v = std::max<Elem>(m[static_cast<std::size_t>(y * w + x)], 0);
+        total += v;
+        weighted += v * (across ? x : y);
+      }
+    const int extent = across ? w : h;
+    if (total == 0 || extent <= 1) return 0;
+    const std::int64_t num = (2 * weighted - (extent - 1) * total) * kOne, den = (extent - 1) * total;
+    const std::int64_t q = (2 * std::abs(num) + den) / (2 * den);
+    return static_cast<Fixed>(num < 0 ? -q : q);
+  };
+  TestRng rng(31);
+  const std::vector<std::pair<int, int>> sizes{{kMaxWidth, kMaxHeight}, {160, 120}, {17, 5}, {16, 1}, {1, 16},
+                                               {31, 33}, {1, 1}, {48, 2}};
+  for (const auto& [w, h] : sizes)
+    for (int fill = 0; fill < 5; ++fill) {
+      std::vector<Elem> m(static_cast<std::size_t>(w) * h);
+      for (Elem& v : m) {
+        switch (fill) {
+          case 0: v = kElemMax; break;  // the largest sums
+          case 1: v = static_cast<Elem>(rng.range(kElemMin, kElemMax)); break;
+          case 2: v = static_cast<Elem>(rng.range(0, 255)); break;
+          case 3: v = rng.range(0, 99) == 0 ? kElemMax : kElemMin; break;  // a few bright points
+          default: v = static_cast<Elem>(-rng.range(0, 1000)); break;  // empty: the centre
+        }
+      }
+      EXPECT_EQ(kernels::center_of_gravity_h(m.data(), w, h), definition(m, w, h, true)) << w << "x" << h << " " << fill;
+      EXPECT_EQ(kernels::center_of_gravity_v(m.data(), w, h), definition(m, w, h, false)) << w << "x" << h << " " << fill;
+    }
+}
+
 // DIV matrix by matrix against its definition on every dividend, for the
 // divisors where a route could go wrong: the smallest, both sides of the
 // table's end (1024), powers of two and their neighbours, the largest, and
