@@ -80,8 +80,8 @@ __attribute__((target("avx2"))) void sample_row_avx2(RowWalk w, std::uint8_t* ou
     // and down of the first, and when that is less than the first's reach
     // every tap reads the first's texel g: value = g * 65536 exactly, and
     // the gather is not needed. (16 x 16 tiles of one gray, tested the same
-    // way, let 48% of the groups through; the reach lets through all but
-    // those near the line and the spots' edges.)
+    // way, let 48% of the benchmark's groups through; the reach lets through
+    // every group that keeps its distance from the line and the spots' edges.)
     const int x0 = sx >> kFrac, y0 = sy >> kFrac;
     const int x7 = (sx + 7 * w.stx) >> kFrac, y7 = (sy + 7 * w.sty) >> kFrac;
     const int at0 = y0 * w.stride + x0;
