@@ -1529,7 +1529,7 @@ KOREVO_VECTOR_CLONES void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar
           // whole matrix each of those is divided once, up front (the same
           // function: the same results), and the elements are looked up.
           // (Filling the table as values appeared, behind a check per
-          // element, ran at a third of this speed on a Zen 2.) Short vectors
+          // element, ran at half this speed on a Zen 2.) Short vectors
           // keep the plain loop; the robot keeps it too, as its profile
           // measured.
           if (n >= 1024) {
