@@ -39,8 +39,13 @@ GenerationWork make_generation_work(const EvolutionConfig& c, const config::Robo
   for (std::size_t k = 0; k < w.scenarios.size(); ++k) {
     const desktop::Twin planar = w.twins[k].with_camera(desktop::kPlanarCamera);
     if (c.camera == desktop::kPlanarCamera) w.shared_cameras.push_back(planar.camera(w.scenarios[k].world));
-    if (c.fitness.oracle_share)
-      w.oracle.push_back(planar.oracle(w.scenarios[k], *planar.camera(w.scenarios[k].world)).fitness);
+    if (c.fitness.oracle_share) {
+      // The oracle runs on the planar camera: the shared one when there is one
+      // (a camera is a texture pyramid, costly to build; rendering leaves it as it was).
+      std::unique_ptr<desktop::ViewCamera> own;
+      if (w.shared_cameras.empty()) own = planar.camera(w.scenarios[k].world);
+      w.oracle.push_back(planar.oracle(w.scenarios[k], own ? *own : *w.shared_cameras.back()).fitness);
+    }
   }
   return w;
 }

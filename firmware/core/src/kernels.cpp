@@ -1523,7 +1523,7 @@ KOREVO_VECTOR_CLONES void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar
         const auto quotient = [s](Elem v) {
           return v == 0 ? Elem{1} : sat_elem64(div_round(s, std::int64_t{v} * kOne));
         };
-        if constexpr (kVectorUnit) {
+        if (kVectorUnit && n >= 1024) {
           // The host: a 64-bit division per element was a third of an
           // evolution's time. An image's elements lie in 0..255, so for a
           // whole matrix each of those is divided once, up front (the same
@@ -1532,15 +1532,11 @@ KOREVO_VECTOR_CLONES void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar
           // element, ran at half this speed on a Zen 2.) Short vectors
           // keep the plain loop; the robot keeps it too, as its profile
           // measured.
-          if (n >= 1024) {
-            std::array<Elem, 256> table;
-            for (int v = 0; v < 256; ++v) table[static_cast<std::size_t>(v)] = quotient(static_cast<Elem>(v));
-            for (int i = 0; i < n; ++i) {
-              const Elem v = m[i];
-              out[i] = static_cast<std::uint16_t>(v) < 256 ? table[static_cast<std::uint16_t>(v)] : quotient(v);
-            }
-          } else {
-            for (int i = 0; i < n; ++i) out[i] = quotient(m[i]);
+          std::array<Elem, 256> table;
+          for (int v = 0; v < 256; ++v) table[static_cast<std::size_t>(v)] = quotient(static_cast<Elem>(v));
+          for (int i = 0; i < n; ++i) {
+            const Elem v = m[i];
+            out[i] = static_cast<std::uint16_t>(v) < 256 ? table[static_cast<std::uint16_t>(v)] : quotient(v);
           }
         } else {
           for (int i = 0; i < n; ++i) out[i] = quotient(m[i]);
