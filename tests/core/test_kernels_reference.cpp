@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "korevo/core/kernels.hpp"
@@ -209,6 +211,38 @@ TEST(KernelsReference, StdvIsExactWhereEachBlockOfPixelsTakesItsOwnRootSteps) {
             ASSERT_EQ(out[y * m.w + x], reference(kernels::Filter::Stdv, m, x, y, k))
                 << "k=" << k << " " << m.w << "x" << m.h << " at " << x << "," << y << ", bound " << largest;
       }
+}
+
+// The host's STDV of an input of two values (a THRESH output, a mask, a
+// constant) reads each window's deviation from a table by its count of the
+// larger value: every count of every side, pairs on both routes (the wide
+// one from 32768 / n), widths on either side of the 32-pixel step, and the
+// same inputs with one third value (the general kernels) for comparison.
+TEST(KernelsReference, StdvOfTwoValuedInputsMatchesItsDefinition) {
+  auto scratch = std::make_unique<kernels::FilterScratch>();
+  TestRng rng(19);
+  const std::pair<int, int> pairs[] = {{0, 255}, {0, 1}, {-7, -6}, {5, 5}, {100, 3639}, {-1309, 1309}, {-32768, 32767}};
+  const std::pair<int, int> sizes[] = {{32, 3}, {33, 9}, {77, 5}, {160, 120}};
+  for (int k : {3, 5, 7})
+    for (const auto& [lo, hi] : pairs)
+      for (const auto& [w, h] : sizes)
+        for (bool third : {false, true}) {
+          Matrix m{w, h, std::vector<Elem>(static_cast<std::size_t>(w * h))};
+          const int percent = rng.range(5, 95);  // the share at hi: windows of every count
+          for (Elem& e : m.v) e = static_cast<Elem>(rng.range(0, 100) < percent ? hi : lo);
+          m.v[static_cast<std::size_t>(rng.range(0, w * h))] = static_cast<Elem>(hi);
+          if (third) m.v.back() = static_cast<Elem>(lo == hi ? lo - 1 : (lo + hi) / 2 == lo ? hi - 1 : (lo + hi) / 2);
+          std::vector<Elem> out(m.v.size());
+          const int largest = std::max({std::abs(lo), std::abs(hi), std::abs(int{m.v.back()})});
+          EXPECT_EQ(kernels::filter(kernels::Filter::Stdv, m.v.data(), w, h, k, out.data(), *scratch),
+                    largest >= 32768 / (k * k) ? kernels::FilterRoute::Wide : kernels::FilterRoute::Narrow)
+              << "k=" << k << " values " << lo << ", " << hi;
+          for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+              ASSERT_EQ(out[y * w + x], reference(kernels::Filter::Stdv, m, x, y, k))
+                  << "k=" << k << " " << w << "x" << h << " at " << x << "," << y << ", values " << lo << ", " << hi
+                  << (third ? " and one third" : "");
+        }
 }
 
 // CONV of m against its definition; the count of saturated outputs.

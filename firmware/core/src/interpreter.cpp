@@ -240,7 +240,10 @@ Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Si
       return out;
     }
   }
-  Elem* dst = acquire(out.slot);
+  // A result that will be kept is computed in its kept buffer (no slot;
+  // read-only from here on, like IMAGE); the others in a slot.
+  Elem* const kept_buffer = costly ? shared_->reserve(out.vn) : nullptr;
+  Elem* dst = kept_buffer ? kept_buffer : acquire(out.slot);
   out.data = dst;
   bool wide = false;  // the robot runs its kernel for wide inputs (kernels::FilterRoute)
   switch (sig.op) {
@@ -311,7 +314,7 @@ Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Si
       break;
   }
   charge(cost_entry(p.nodes[i].sig, side, wide), std::int64_t{out.w} * out.h);
-  if (costly && !exhausted_) shared_->keep(out.vn, dst, out.w, out.h, wide);
+  if (kept_buffer) shared_->keep(out.vn, out.w, out.h, wide);
   for (int k = 0; k < sig.arity; ++k) release(arg[k]);
   return out;
 }

@@ -71,10 +71,13 @@ int SharedSubtrees::value_number(const Key& key) {
   return keys_++;
 }
 
-void SharedSubtrees::keep(int vn, const Elem* data, int w, int h, bool wide) {
-  if (vn <= kImage || kept_of_[vn] || kept_count_ == kMaxKept) return;
+Elem* SharedSubtrees::reserve(int vn) {
+  if (vn <= kImage || kept_of_[vn] || kept_count_ == kMaxKept) return nullptr;
+  return buffers_[kept_count_].data;
+}
+
+void SharedSubtrees::keep(int vn, int w, int h, bool wide) {
   Kept& k = buffers_[kept_count_++];
-  std::memcpy(k.data, data, sizeof(Elem) * static_cast<std::size_t>(w) * h);
   k.w = static_cast<std::int16_t>(w);
   k.h = static_cast<std::int16_t>(h);
   k.wide = wide;

@@ -13,8 +13,8 @@
 // How: each matrix value of the frame gets a value number, the index of its
 // key (operator signature, parameters, the value numbers of its matrix
 // inputs) in a table of the frame's keys; the results of the costly
-// operators (window filters, CONV, DIV) are kept for reuse
-// in kMaxKept buffers, first come first kept. Cheap ones (elementwise,
+// operators (window filters, CONV, DIV) are computed straight into one of
+// kMaxKept buffers and kept there for reuse, first come first kept. Cheap ones (elementwise,
 // THRESH, EXTRACT) cost about what a copy would and are recomputed.
 //
 // The scalars of matrices are shared by structure: a CoGH, CoGV or MMEAN
@@ -68,8 +68,12 @@ class SharedSubtrees {
   int value_number(const Key& key);
   // The kept result of value number vn, or null.
   const Kept* kept(int vn) const { return vn > kImage ? kept_of_[vn] : nullptr; }
-  // Keeps a copy of vn's result if a buffer is free.
-  void keep(int vn, const Elem* data, int w, int h, bool wide);
+  // Where a costly result numbered vn is to be computed when it will be
+  // kept (a buffer free and vn not kept yet), so that keeping it copies
+  // nothing; null when it will not be. The next call of keep(), before any
+  // other reserve(), makes it vn's kept result.
+  Elem* reserve(int vn);
+  void keep(int vn, int w, int h, bool wide);
 
   // The mask index all masks with p.masks[m]'s coefficients share.
   int canonical_mask(int m) const { return canonical_mask_[m]; }
