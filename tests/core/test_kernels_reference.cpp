@@ -477,6 +477,29 @@ TEST(KernelsReference, MultiplicationOfEveryElementByAScalar) {
 // rounded half away from zero, saturated) on every int16 divisor and on a
 // camera-like image whose values repeat, for dividends at the edges: the
 // host divides each of 0..255 once a call, the robot every element.
+// DIV of every int16 element by a scalar: the element times the scalar's
+// protected reciprocal in Q16.16, rounded half away from zero, saturated; a
+// divisor under 1/256 in magnitude gives 1.
+TEST(KernelsReference, DivisionOfEveryElementByAScalar) {
+  std::vector<Elem> every(65536), out(65536);
+  for (int i = 0; i < 65536; ++i) every[static_cast<std::size_t>(i)] = static_cast<Elem>(i - 32768);
+  std::vector<Fixed> scalars{INT32_MAX, INT32_MIN, kDivTiny, kDivTiny - 1, -kDivTiny, 1 - kDivTiny, 0,
+                             kOne, -kOne, 3 * kOne, 242 * kOne, kOne / 3, -kOne / 7};
+  TestRng rng(37);
+  for (int k = 0; k < 8; ++k) scalars.push_back(static_cast<Fixed>(static_cast<std::uint32_t>(rng.next())));
+  for (const Fixed s : scalars) {
+    kernels::arith_ms(kernels::Arith::Div, every.data(), s, false, 65536, out.data());
+    const bool tiny = s > -kDivTiny && s < kDivTiny;
+    const std::int64_t inv = fixed_div(kOne, s);
+    for (int i = 0; i < 65536; ++i) {
+      const std::int64_t p = std::int64_t{every[static_cast<std::size_t>(i)]} * inv;
+      const std::int64_t q = p >= 0 ? (p + 32768) / 65536 : -((32768 - p) / 65536);
+      ASSERT_EQ(out[static_cast<std::size_t>(i)], tiny ? Elem{1} : sat_elem64(q))
+          << every[static_cast<std::size_t>(i)] << " / " << s;
+    }
+  }
+}
+
 TEST(KernelsReference, DivisionOfAScalarByEveryElement) {
   // A short vector too: the host takes another route below 1024 elements.
   std::vector<Elem> every(65536), image(4800), short_row(100), out(65536);

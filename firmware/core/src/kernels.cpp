@@ -1628,6 +1628,38 @@ KOREVO_VECTOR_CLONES void arith_mm(Arith op, const Elem* a, const Elem* b, int n
   }
 }
 
+namespace {
+// out[i] = table[m[i]] for n elements all within 0..255, one at a time:
+// gcc's vectorisation of the loop (lanes extracted and inserted one by one)
+// and AVX2's gathers both ran slower than scalar loads on a Zen 2.
+__attribute__((optimize("no-tree-vectorize"))) void look_up(const Elem* m, int n, const Elem* table, Elem* out) {
+#pragma GCC unroll 8
+  for (int i = 0; i < n; ++i) out[i] = table[static_cast<std::uint16_t>(m[i])];
+}
+
+// sat(round_q16(m * s)) for each element: MUL by a scalar, and DIV by one
+// as a multiply by its reciprocal.
+KOREVO_INLINE void multiply_q16(const Elem* m, Fixed s, int n, Elem* out) {
+  if constexpr (kVectorUnit) {
+    // The host, in 32-bit lanes: with a = |m|, b = |s| = bh 2^16 + bl,
+    // round_q16 is sign (a bh + (a bl + 2^15) >> 16), both terms below
+    // 2^31, then saturated: the same integers as the 64-bit product.
+    const std::uint32_t b = s < 0 ? 0u - static_cast<std::uint32_t>(s) : static_cast<std::uint32_t>(s);
+    const std::uint32_t bh = b >> 16, bl = b & 0xFFFFu;
+    for (int i = 0; i < n; ++i) {
+      const std::int32_t v = m[i];
+      const auto a = static_cast<std::uint32_t>(v < 0 ? -v : v);
+      const std::uint32_t q = a * bh + ((a * bl + 32768u) >> 16);
+      const bool negative = (v < 0) != (s < 0);
+      out[i] = negative ? static_cast<Elem>(-static_cast<std::int32_t>(std::min<std::uint32_t>(q, 32768u)))
+                        : static_cast<Elem>(std::min<std::uint32_t>(q, 32767u));
+    }
+  } else {
+    for (int i = 0; i < n; ++i) out[i] = sat_elem64(round_q16(std::int64_t{m[i]} * s));
+  }
+}
+}  // namespace
+
 KOREVO_VECTOR_CLONES void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar_first, int n, Elem* out) {
   switch (op) {
     case Arith::Add:
@@ -1652,23 +1684,7 @@ KOREVO_VECTOR_CLONES void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar
       break;
     }
     case Arith::Mul:
-      if constexpr (kVectorUnit) {
-        // The host, in 32-bit lanes: with a = |m|, b = |s| = bh 2^16 + bl,
-        // round_q16 is sign (a bh + (a bl + 2^15) >> 16), both terms below
-        // 2^31, then saturated: the same integers as the 64-bit product.
-        const std::uint32_t b = s < 0 ? 0u - static_cast<std::uint32_t>(s) : static_cast<std::uint32_t>(s);
-        const std::uint32_t bh = b >> 16, bl = b & 0xFFFFu;
-        for (int i = 0; i < n; ++i) {
-          const std::int32_t v = m[i];
-          const auto a = static_cast<std::uint32_t>(v < 0 ? -v : v);
-          const std::uint32_t q = a * bh + ((a * bl + 32768u) >> 16);
-          const bool negative = (v < 0) != (s < 0);
-          out[i] = negative ? static_cast<Elem>(-static_cast<std::int32_t>(std::min<std::uint32_t>(q, 32768u)))
-                            : static_cast<Elem>(std::min<std::uint32_t>(q, 32767u));
-        }
-      } else {
-        for (int i = 0; i < n; ++i) out[i] = sat_elem64(round_q16(std::int64_t{m[i]} * s));
-      }
+      multiply_q16(m, s, n, out);
       break;
     case Arith::Div:
       if (scalar_first) {  // s / m, element by element
@@ -1686,9 +1702,14 @@ KOREVO_VECTOR_CLONES void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar
           // measured.
           std::array<Elem, 256> table;
           for (int v = 0; v < 256; ++v) table[static_cast<std::size_t>(v)] = quotient(static_cast<Elem>(v));
-          for (int i = 0; i < n; ++i) {
-            const Elem v = m[i];
-            out[i] = static_cast<std::uint16_t>(v) < 256 ? table[static_cast<std::uint16_t>(v)] : quotient(v);
+          const auto [lo, hi] = value_range(m, n);
+          if (lo >= 0 && hi <= 255) {  // every element in the table: no test per element
+            look_up(m, n, table.data(), out);
+          } else {
+            for (int i = 0; i < n; ++i) {
+              const Elem v = m[i];
+              out[i] = static_cast<std::uint16_t>(v) < 256 ? table[static_cast<std::uint16_t>(v)] : quotient(v);
+            }
           }
         } else {
           for (int i = 0; i < n; ++i) out[i] = quotient(m[i]);
@@ -1696,8 +1717,7 @@ KOREVO_VECTOR_CLONES void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar
       } else if (s > -kDivTiny && s < kDivTiny) {  // protected: a tiny divisor gives 1
         std::fill(out, out + n, Elem{1});
       } else {  // m / s as m * (1 / s): one division, then multiplies
-        const Fixed inv = fixed_div(kOne, s);
-        for (int i = 0; i < n; ++i) out[i] = sat_elem64(round_q16(std::int64_t{m[i]} * inv));
+        multiply_q16(m, fixed_div(kOne, s), n, out);
       }
       break;
   }
