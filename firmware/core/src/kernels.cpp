@@ -1437,8 +1437,12 @@ constexpr ReciprocalTable make_reciprocals() {
 }
 constexpr ReciprocalTable kReciprocals = make_reciprocals();
 
-KOREVO_INLINE Elem div_elem_by_reciprocal(std::int32_t a, std::int32_t b) {
-  // b = 0 goes through (m[0] = 0) and is replaced by 1 at the end, without a branch.
+// The quotient comes back in 32 bits (within Elem's range): returned as an
+// Elem, the XScale build sign-extended it before each 16-bit store, two
+// instructions of 32 a pixel.
+KOREVO_INLINE std::int32_t div_elem_by_reciprocal(std::int32_t a, std::int32_t b) {
+  // b = 0 goes through (m[0] = 0: q = 0, r = x) and the rounding makes q = 1,
+  // kept positive: the protected division's 1, without a branch.
   const std::int32_t sa = a >> 31, sb = b >> 31;  // -1 where negative
   const std::uint32_t x = static_cast<std::uint32_t>((a ^ sa) - sa), d = static_cast<std::uint32_t>((b ^ sb) - sb);
   std::uint32_t q, r;
@@ -1457,9 +1461,9 @@ KOREVO_INLINE Elem div_elem_by_reciprocal(std::int32_t a, std::int32_t b) {
     }
   }
   q += 2 * r >= d;
-  const std::int32_t sign = sa ^ sb;
+  const std::int32_t sign = b == 0 ? 0 : sa ^ sb;
   const std::int32_t v = (static_cast<std::int32_t>(q) ^ sign) - sign;  // in [-32768, 32768]
-  return static_cast<Elem>(b == 0 ? 1 : std::min(v, std::int32_t{kElemMax}));
+  return std::min(v, std::int32_t{kElemMax});
 }
 
 #if defined(KOREVO_AVX2_DISPATCH)
@@ -1553,7 +1557,7 @@ __attribute__((target("avx2"))) void divide_avx2(const Elem* a, const Elem* b, i
     v = _mm256_blendv_epi8(v, one, by_zero);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), v);
   }
-  for (; i < n; ++i) out[i] = div_elem_by_reciprocal(a[i], b[i]);
+  for (; i < n; ++i) out[i] = static_cast<Elem>(div_elem_by_reciprocal(a[i], b[i]));
 }
 #endif
 
@@ -1623,7 +1627,7 @@ KOREVO_VECTOR_CLONES void arith_mm(Arith op, const Elem* a, const Elem* b, int n
       if constexpr (kVectorUnit)
         for (int i = 0; i < n; ++i) out[i] = div_elem(a[i], b[i]);
       else
-        for (int i = 0; i < n; ++i) out[i] = div_elem_by_reciprocal(a[i], b[i]);
+        for (int i = 0; i < n; ++i) out[i] = static_cast<Elem>(div_elem_by_reciprocal(a[i], b[i]));
       break;
   }
 }
