@@ -229,8 +229,8 @@ TEST(KernelsReference, StdvOfTwoValuedInputsMatchesItsDefinition) {
         for (bool third : {false, true}) {
           Matrix m{w, h, std::vector<Elem>(static_cast<std::size_t>(w * h))};
           const int percent = rng.range(5, 95);  // the share at hi: windows of every count
-          for (Elem& e : m.v) e = static_cast<Elem>(rng.range(0, 100) < percent ? hi : lo);
-          m.v[static_cast<std::size_t>(rng.range(0, w * h))] = static_cast<Elem>(hi);
+          for (Elem& e : m.v) e = static_cast<Elem>(rng.range(0, 99) < percent ? hi : lo);
+          m.v[static_cast<std::size_t>(rng.range(0, w * h - 1))] = static_cast<Elem>(hi);
           if (third) m.v.back() = static_cast<Elem>(lo == hi ? lo - 1 : (lo + hi) / 2 == lo ? hi - 1 : (lo + hi) / 2);
           std::vector<Elem> out(m.v.size());
           const int largest = std::max({std::abs(lo), std::abs(hi), std::abs(int{m.v.back()})});
