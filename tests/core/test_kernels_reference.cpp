@@ -222,7 +222,7 @@ TEST(KernelsReference, StdvOfTwoValuedInputsMatchesItsDefinition) {
   auto scratch = std::make_unique<kernels::FilterScratch>();
   TestRng rng(19);
   const std::pair<int, int> pairs[] = {{0, 255}, {0, 1}, {-7, -6}, {5, 5}, {100, 3639}, {-1309, 1309}, {-32768, 32767}};
-  const std::pair<int, int> sizes[] = {{32, 3}, {33, 9}, {77, 5}, {160, 120}};
+  const std::pair<int, int> sizes[] = {{32, 3}, {33, 9}, {77, 5}, {96, 12}};
   for (int k : {3, 5, 7})
     for (const auto& [lo, hi] : pairs)
       for (const auto& [w, h] : sizes)

@@ -228,7 +228,7 @@ Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Si
       else key.param[s++] = arg[k].scalar;
     }
     if (window_filter) key.param[0] = side;  // equal in value: every argument of one side is one window
-    costly = window_filter || sig.op == Op::CONV || sig.op == Op::DIV;  // dearer than the copy a keep makes
+    costly = window_filter || sig.op == Op::CONV || sig.op == Op::DIV;  // worth one of the few kept buffers
     out.vn = static_cast<std::int16_t>(shared_->value_number(key));
     if (const SharedSubtrees::Kept* kept = shared_->kept(out.vn)) {  // read-only, like IMAGE
       shared_->count_reuse();

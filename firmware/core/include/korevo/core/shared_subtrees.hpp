@@ -14,8 +14,9 @@
 // key (operator signature, parameters, the value numbers of its matrix
 // inputs) in a table of the frame's keys; the results of the costly
 // operators (window filters, CONV, DIV) are computed straight into one of
-// kMaxKept buffers and kept there for reuse, first come first kept. Cheap ones (elementwise,
-// THRESH, EXTRACT) cost about what a copy would and are recomputed.
+// kMaxKept buffers and kept there for reuse, first come first kept. Cheap
+// ones (elementwise, THRESH, EXTRACT) are recomputed: about as fast as
+// reading a kept result, they would take the few buffers from costly ones.
 //
 // The scalars of matrices are shared by structure: a CoGH, CoGV or MMEAN
 // subtree holding no WRITE, written more than once in the program, is
