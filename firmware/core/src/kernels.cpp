@@ -22,7 +22,8 @@
 
 // On x86-64 the hot kernels are compiled twice from this same source, for
 // AVX2 and for the baseline, and the loader picks one at start-up (an ifunc).
-// Everywhere else (the XScale) they are compiled once.
+// Everywhere else (the XScale), and with KOREVO_NO_CLONES (the fuzz preset:
+// a quarter of the compile time), they are compiled once.
 #if defined(__x86_64__) && defined(__linux__) && !defined(KOREVO_NO_CLONES)
 #define KOREVO_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #define KOREVO_AVX2_DISPATCH 1  // a few kernels written for AVX2 by hand, chosen at run time
@@ -61,7 +62,7 @@ KOREVO_INLINE ValueRange value_range(const Elem* src, int n) {
 
 // An input spanning at most 256 values as bytes above its minimum lo (the
 // byte routes of MEDIAN and CONV).
-KOREVO_INLINE void bytes_above(const Elem* src, int n, Elem lo, std::uint8_t* bytes) {
+[[maybe_unused]] KOREVO_INLINE void bytes_above(const Elem* src, int n, Elem lo, std::uint8_t* bytes) {
   for (int i = 0; i < n; ++i) bytes[i] = static_cast<std::uint8_t>(src[i] - lo);
 }
 
@@ -1374,8 +1375,9 @@ KOREVO_INLINE FilterRoute filter_k(Filter f, const Elem* src, int w, int h, Elem
   return FilterRoute::Narrow;
 }
 
-// Nearest integer of p / 65536, ties away from zero.
-KOREVO_INLINE std::int64_t round_q16(std::int64_t p) {
+// Nearest integer of p / 65536, ties away from zero (the robot's route;
+// the host's multiplies split it in 32-bit halves).
+[[maybe_unused]] KOREVO_INLINE std::int64_t round_q16(std::int64_t p) {
   return p >= 0 ? (p + 32768) >> 16 : -((32768 - p) >> 16);
 }
 
@@ -1439,8 +1441,9 @@ constexpr ReciprocalTable kReciprocals = make_reciprocals();
 
 // The quotient comes back in 32 bits (within Elem's range): returned as an
 // Elem, the XScale build sign-extended it before each 16-bit store, two
-// instructions of 32 a pixel.
-KOREVO_INLINE std::int32_t div_elem_by_reciprocal(std::int32_t a, std::int32_t b) {
+// instructions of 32 a pixel. (Unused on a host built without the AVX2
+// clones, whose portable route divides.)
+[[maybe_unused]] KOREVO_INLINE std::int32_t div_elem_by_reciprocal(std::int32_t a, std::int32_t b) {
   // b = 0 goes through (m[0] = 0: q = 0, r = x) and the rounding makes q = 1,
   // kept positive: the protected division's 1, without a branch.
   const std::int32_t sa = a >> 31, sb = b >> 31;  // -1 where negative
@@ -1635,8 +1638,12 @@ KOREVO_VECTOR_CLONES void arith_mm(Arith op, const Elem* a, const Elem* b, int n
 namespace {
 // out[i] = table[m[i]] for n elements all within 0..255, one at a time:
 // gcc's vectorisation of the loop (lanes extracted and inserted one by one)
-// and AVX2's gathers both ran slower than scalar loads on a Zen 2.
-__attribute__((optimize("no-tree-vectorize"))) void look_up(const Elem* m, int n, const Elem* table, Elem* out) {
+// and AVX2's gathers both ran slower than scalar loads on a Zen 2. (Only
+// gcc builds the host's release; clang, the fuzz build's, may vectorise.)
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-tree-vectorize")))
+#endif
+void look_up(const Elem* m, int n, const Elem* table, Elem* out) {
 #pragma GCC unroll 8
   for (int i = 0; i < n; ++i) out[i] = table[static_cast<std::uint16_t>(m[i])];
 }
