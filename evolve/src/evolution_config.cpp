@@ -113,6 +113,7 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("gain_min", c.generator.gain_min);
     s.get("gain_max", c.generator.gain_max);
     s.get("state_registers", c.generator.state_registers);
+    s.get("last_outputs", c.generator.last_outputs);
     range(s, c.generator.state_registers >= 0 && c.generator.state_registers <= kStateRegisters,
           "initialisation.state_registers: must be in [0, 4]");
     range(s, c.generator.gain_share >= 0 && c.generator.gain_share <= 1, "initialisation.gain_share: must be in [0, 1]");

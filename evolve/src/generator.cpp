@@ -9,7 +9,7 @@ namespace {
 // Operators (not signatures) that can return `t`: each primitive has the same
 // chance, whatever its number of signatures, as in the paper's primitive set.
 struct Choices {
-  Op ops[kOpCount];
+  Op ops[kOpCount + 2];
   int count = 0;
 };
 
@@ -19,31 +19,42 @@ constexpr bool returns(Op op, Type t) {
   return false;
 }
 
-constexpr Choices make_choices(Type t, bool terminals, bool functions, bool state) {
+constexpr bool is_terminal(Op op) { return kSignatures[first_signature(op)].arity == 0; }
+
+// `registers`: READ and WRITE; `last`: LASTOMEGA and LASTV. With the last
+// outputs, a constant is listed twice among the terminals, so that constants
+// stay half of the scalar leaves and the two last outputs a quarter each
+// (gains and thresholds are what most leaves need to be).
+constexpr Choices make_choices(Type t, bool terminals, bool functions, bool registers, bool last) {
   Choices c;
   for (int k = 0; k < kOpCount; ++k) {
     const Op op = static_cast<Op>(k);
-    if (op == Op::ROOT || !returns(op, t) || (is_state_op(op) && !state)) continue;
-    const bool terminal = op == Op::IMAGE || op == Op::Constant || op == Op::MaskConstant || op == Op::READ;
+    if (op == Op::ROOT || !returns(op, t)) continue;
+    if (has_register(op) && !registers) continue;
+    if ((op == Op::LASTOMEGA || op == Op::LASTV) && !last) continue;
+    const bool terminal = is_terminal(op);
     if ((terminal && terminals) || (!terminal && functions)) c.ops[c.count++] = op;
+    if (terminal && terminals && op == Op::Constant && last) c.ops[c.count++] = op;
   }
   return c;
 }
 
-// The primitive set by result type, without [0] and with [1] the state primitives.
+// The primitive set by result type; kChoices[registers][last] adds the state
+// primitives that are on.
 struct ChoiceSet {
   Choices functions[3], any[3], terminals[3];
 };
-constexpr ChoiceSet make_choice_set(bool state) {
+constexpr ChoiceSet make_choice_set(bool registers, bool last) {
   ChoiceSet s;
   for (int t = 0; t < 3; ++t) {
-    s.functions[t] = make_choices(static_cast<Type>(t), false, true, state);
-    s.any[t] = make_choices(static_cast<Type>(t), true, true, state);
-    s.terminals[t] = make_choices(static_cast<Type>(t), true, false, state);
+    s.functions[t] = make_choices(static_cast<Type>(t), false, true, registers, last);
+    s.any[t] = make_choices(static_cast<Type>(t), true, true, registers, last);
+    s.terminals[t] = make_choices(static_cast<Type>(t), true, false, registers, last);
   }
   return s;
 }
-const ChoiceSet kChoices[2] = {make_choice_set(false), make_choice_set(true)};
+const ChoiceSet kChoices[2][2] = {{make_choice_set(false, false), make_choice_set(false, true)},
+                                  {make_choice_set(true, false), make_choice_set(true, true)}};
 
 int pick_signature(Rng& rng, Op op, Type t) {
   int candidates[8], n = 0;
@@ -54,7 +65,7 @@ int pick_signature(Rng& rng, Op op, Type t) {
 
 bool grow(Rng& rng, const GeneratorConfig& cfg, Type type, int depth, bool full, Program& p) {
   const int ti = static_cast<int>(type);
-  const ChoiceSet& set = kChoices[cfg.state_registers > 0 ? 1 : 0];
+  const ChoiceSet& set = kChoices[cfg.state_registers > 0 ? 1 : 0][cfg.last_outputs ? 1 : 0];
   const Choices& from =
       depth <= 1 ? set.terminals[ti] : (full && set.functions[ti].count > 0 ? set.functions[ti] : set.any[ti]);
   const Op op = from.ops[rng.below(static_cast<std::uint32_t>(from.count))];
@@ -68,7 +79,7 @@ bool grow(Rng& rng, const GeneratorConfig& cfg, Type type, int depth, bool full,
     if (p.mask_count >= kMaxMasks) return false;
     random_mask(rng, p.masks[p.mask_count]);
     p.nodes[i].value = p.mask_count++;
-  } else if (is_state_op(op)) {
+  } else if (has_register(op)) {
     p.nodes[i].value = random_register(rng, cfg);
   }
   const Signature& s = kSignatures[sig];

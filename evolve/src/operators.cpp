@@ -164,7 +164,7 @@ bool shrink_mutation(Rng& rng, const OperatorConfig& cfg, const Program& p, Prog
 namespace {
 // Nodes whose value is part of their meaning (a constant, a mask, a register):
 // swapping their operator would misread it.
-bool carries_value(Op op) { return op == Op::Constant || op == Op::MaskConstant || is_state_op(op); }
+bool carries_value(Op op) { return op == Op::Constant || op == Op::MaskConstant || has_register(op); }
 
 // The other signatures with the same result and argument types as `sig`.
 int alternatives(int sig, int* out) {

@@ -371,6 +371,8 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
       rec.odometry_left = odo.left;
       rec.odometry_right = odo.right;
       for (int k = 0; k < kStateRegisters; ++k) rec.state_q16[k] = r.state.reg[k];
+      rec.last_omega_q16 = r.state.last_omega;
+      rec.last_v_q16 = r.state.last_v;
       telemetry.append(rec);
       ++report.steps;
       if (opt.on_step) opt.on_step(opt.context, report.steps);

@@ -23,9 +23,9 @@ grep -q "is a folder; name a file in it" "$work/out-dir.txt" || { cat "$work/out
 [ "$(grep -c "^sample	program" "$work/timing.samples")" -ge 100 ] || { echo "too few program samples"; exit 1; }
 "$korevo" fit-profile "$work/timing.samples" --config "$config" --out "$work/measured.toml" > "$work/fit.txt"
 grep -q '^kind = "measured"' "$work/measured.toml"
-# Every cost entry (52: WRITE, READ and the five wide ones of MEDIAN and STDV included), READ
+# Every cost entry (54: WRITE, READ, LASTOMEGA, LASTV and the five wide ones of MEDIAN and STDV included), READ
 # free like the other leaves.
-[ "$(grep -c '^"' "$work/measured.toml")" -eq 52 ] || { echo "the profile does not have 52 entries"; exit 1; }
+[ "$(grep -c '^"' "$work/measured.toml")" -eq 54 ] || { echo "the profile does not have 54 entries"; exit 1; }
 grep -q '^"STDV.7.wide" = ' "$work/measured.toml" || { echo "no STDV.7.wide"; exit 1; }
 grep -q '^"READ" = { base = 0, per_pixel = 0 }' "$work/measured.toml" || { echo "READ is not free"; exit 1; }
 grep -q "^| MEDIAN.7 | " "$work/fit.txt"

@@ -11,8 +11,9 @@ config="$src/configs/korebot.toml"
 # Half without the state primitives, half with them: the frames run in order
 # from zero registers, so a state program's outputs depend on the frames before.
 "$korevo" generate --count 500 --seed 2026 --min-depth 2 --max-depth 6 --out "$work/programs.txt"
-"$korevo" generate --count 500 --seed 2027 --min-depth 2 --max-depth 6 --state-registers 4 | grep -v '^;' >> "$work/programs.txt"
+"$korevo" generate --count 500 --seed 2027 --min-depth 2 --max-depth 6 --state-registers 4 --last-outputs | grep -v '^;' >> "$work/programs.txt"
 grep -q '(WRITE ' "$work/programs.txt" || { echo "no state primitive among the programs"; exit 1; }
+grep -q "LASTOMEGA" "$work/programs.txt" && grep -q "LASTV" "$work/programs.txt" || { echo "no last output among the programs"; exit 1; }
 images=()
 for f in "$work"/*.pgm "$work"/*.yuv; do images+=(--image "$f"); done
 "$korevo" eval --list "$work/programs.txt" "${images[@]}" --config "$config" > "$work/desktop.txt"

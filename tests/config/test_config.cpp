@@ -67,9 +67,9 @@ TEST(Config, ProfilesRoundTripThroughTheirText) {
   EXPECT_EQ(info.description, s.profile_info.description);
 }
 
-// Profiles written before the state primitives have no READ or WRITE: they
-// still load, READ costing what a constant does and WRITE what a scalar ADD
-// does (docs/cost-profile.md).
+// Profiles written before the state primitives have no READ, WRITE,
+// LASTOMEGA or LASTV: they still load, the three leaves costing what a
+// constant does and WRITE what a scalar ADD does (docs/cost-profile.md).
 TEST(Config, ProfilesWithoutTheStateEntriesLoadWithTheStatedDefaults) {
   RobotSetup s;
   Error err;
@@ -81,7 +81,7 @@ TEST(Config, ProfilesWithoutTheStateEntriesLoadWithTheStatedDefaults) {
   s.profile.op[constant] = {7, 0};
   ASSERT_NE(s.profile.op[write].base, s.profile.op[add].base);
   std::string text = format_profile(s.profile, s.profile_info);
-  for (const char* key : {"\"READ\"", "\"WRITE\""}) {
+  for (const char* key : {"\"READ\"", "\"WRITE\"", "\"LASTOMEGA\"", "\"LASTV\""}) {
     const std::size_t at = text.find(key);
     ASSERT_NE(at, std::string::npos) << key;
     text.erase(at, text.find('\n', at) - at + 1);
@@ -90,6 +90,8 @@ TEST(Config, ProfilesWithoutTheStateEntriesLoadWithTheStatedDefaults) {
   ProfileInfo info;
   ASSERT_TRUE(load_profile(write_temp("before-state.toml", text), p, info, err)) << err.to_string();
   EXPECT_EQ(p.op[read].base, 7);
+  EXPECT_EQ(p.op[cost_entry(first_signature(Op::LASTOMEGA))].base, 7);
+  EXPECT_EQ(p.op[cost_entry(first_signature(Op::LASTV))].base, 7);
   EXPECT_EQ(p.op[write].base, s.profile.op[add].base);
   EXPECT_EQ(p.op[write].per_pixel_q8, s.profile.op[add].per_pixel_q8);
 }

@@ -210,6 +210,8 @@ TEST(Telemetry, StateRegistersAreKeptAndFormatOneStillReads) {
   r.odometry_right = 11;
   r.state_q16[0] = kOne;
   r.state_q16[3] = -2 * kOne;
+  r.last_omega_q16 = 5 * kOne;
+  r.last_v_q16 = -kOne / 4;
   ring.append(r);
   TelemetryHeader h;
   std::vector<TelemetryRecord> recs;
@@ -218,26 +220,41 @@ TEST(Telemetry, StateRegistersAreKeptAndFormatOneStillReads) {
   ASSERT_EQ(recs.size(), 1u);
   EXPECT_EQ(recs[0].state_q16[0], kOne);
   EXPECT_EQ(recs[0].state_q16[3], -2 * kOne);
+  EXPECT_EQ(recs[0].last_omega_q16, 5 * kOne);
+  EXPECT_EQ(recs[0].last_v_q16, -kOne / 4);
 
-  // The same record as format 1 wrote it: the first 64 bytes.
-  std::string v1(sizeof(TelemetryHeader) + 2 * kTelemetryRecordSizeV1, '\0');
-  TelemetryHeader h1 = h;
-  std::memcpy(h1.magic, kTelemetryMagicV1, sizeof h1.magic);
-  h1.record_size = kTelemetryRecordSizeV1;
-  std::memcpy(v1.data(), &h1, sizeof h1);
-  std::memcpy(v1.data() + sizeof h1, &r, kTelemetryRecordSizeV1);
-  ASSERT_TRUE(read_telemetry(v1, h, recs, err)) << err.to_string();
+  // The same record as an older format wrote it: its first `size` bytes
+  // behind that format's magic (and, to be refused, the newest's size).
+  auto older = [&](const char* magic, std::uint32_t size, std::uint32_t header_size) {
+    std::string bytes(sizeof(TelemetryHeader) + 2 * std::size_t{size}, '\0');
+    TelemetryHeader old = h;
+    std::memcpy(old.magic, magic, sizeof old.magic);
+    old.record_size = header_size;
+    std::memcpy(bytes.data(), &old, sizeof old);
+    std::memcpy(bytes.data() + sizeof old, &r, size);
+    return bytes;
+  };
+  // Format 2: the first 80 bytes, no last outputs.
+  ASSERT_TRUE(read_telemetry(older(kTelemetryMagicV2, kTelemetryRecordSizeV2, kTelemetryRecordSizeV2), h, recs, err))
+      << err.to_string();
+  ASSERT_EQ(recs.size(), 1u);
+  EXPECT_EQ(recs[0].state_q16[3], -2 * kOne);
+  EXPECT_EQ(recs[0].last_omega_q16, 0);
+  EXPECT_EQ(recs[0].last_v_q16, 0);
+  EXPECT_FALSE(read_telemetry(older(kTelemetryMagicV2, kTelemetryRecordSizeV2, sizeof(TelemetryRecord)), h, recs, err));
+  EXPECT_EQ(err.message, "record size 88, expected 80 (format 2)");
+
+  // Format 1: the first 64 bytes, no registers either.
+  ASSERT_TRUE(read_telemetry(older(kTelemetryMagicV1, kTelemetryRecordSizeV1, kTelemetryRecordSizeV1), h, recs, err))
+      << err.to_string();
   ASSERT_EQ(recs.size(), 1u);
   EXPECT_EQ(recs[0].sequence, 7u);
   EXPECT_EQ(recs[0].omega_q16, -3);
   EXPECT_EQ(recs[0].odometry_right, 11);
   EXPECT_EQ(recs[0].state_q16[0], 0);
   EXPECT_EQ(recs[0].state_q16[3], 0);
-  // A format 1 header with format 2's record size is refused, and named.
-  h1.record_size = sizeof(TelemetryRecord);
-  std::memcpy(v1.data(), &h1, sizeof h1);
-  EXPECT_FALSE(read_telemetry(v1, h, recs, err));
-  EXPECT_EQ(err.message, "record size 80, expected 64 (format 1)");
+  EXPECT_FALSE(read_telemetry(older(kTelemetryMagicV1, kTelemetryRecordSizeV1, sizeof(TelemetryRecord)), h, recs, err));
+  EXPECT_EQ(err.message, "record size 88, expected 64 (format 1)");
 }
 
 // A controller step reports the registers its evaluation left.

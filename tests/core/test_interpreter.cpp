@@ -254,6 +254,46 @@ TEST_F(InterpreterTest, AFailedRunLeavesTheStateAsItWas) {
   interp->set_interrupt(nullptr);
 }
 
+// LASTOMEGA and LASTV: ROOT's unclamped outputs of the last run that
+// succeeded, 0 after reset_state; a failed run leaves them as they were.
+TEST_F(InterpreterTest, LastOutputsAreTheOutputsOfTheFrameBefore) {
+  const auto p = program("(ROOT (ADD LASTOMEGA 1.5) (SUB LASTV (MUL LASTOMEGA 2)))");
+  interp->reset_state();
+  Fixed omega = 0, v = 0;
+  for (int frame = 0; frame < 5; ++frame) {
+    const EvalResult r = interp->run(*p);
+    ASSERT_TRUE(r.ok);
+    EXPECT_EQ(r.omega, fixed_add(omega, 3 * kOne / 2)) << frame;
+    EXPECT_EQ(r.v, fixed_sub(v, fixed_mul(omega, 2 * kOne))) << frame;
+    omega = r.omega;
+    v = r.v;
+    EXPECT_EQ(interp->state().last_omega, omega);
+    EXPECT_EQ(interp->state().last_v, v);
+  }
+  EXPECT_EQ(omega, 15 * kOne / 2);
+  // Unclamped: far beyond any wheel's limit.
+  const auto big = program("(ROOT (MUL 1000 1000) (SUB 0 LASTOMEGA))");
+  ASSERT_TRUE(interp->run(*big).ok);
+  EXPECT_EQ(interp->state().last_omega, fixed_from_int(32767) + (kOne - 1));  // saturated, not clamped
+  EXPECT_EQ(interp->run(*big).v, -interp->state().last_omega);
+
+  const auto slow = program("(ROOT (ADD LASTOMEGA (MMEAN (MEDIAN IMAGE 0.9))) 0)");
+  interp->reset_state();
+  EXPECT_EQ(interp->state(), ProgramState{});
+  volatile std::sig_atomic_t flag = 1;
+  interp->set_interrupt(&flag);
+  EXPECT_FALSE(interp->run(*slow).ok);
+  EXPECT_EQ(interp->state(), ProgramState{});
+  flag = 0;
+  interp->set_interrupt(nullptr);
+  EXPECT_EQ(interp->run(*slow).omega, 100 * kOne);
+  EXPECT_EQ(interp->run(*slow).omega, 200 * kOne);
+  ProgramState s;
+  s.last_omega = -kOne;
+  interp->set_state(s);
+  EXPECT_EQ(interp->run(*slow).omega, 99 * kOne);
+}
+
 TEST_F(InterpreterTest, StatePrimitivesAreCharged) {
   const CostProfile c = test::counting_profile();
   const std::int64_t root = c.op[cost_entry(first_signature(Op::ROOT))].cycles(0);
@@ -262,6 +302,9 @@ TEST_F(InterpreterTest, StatePrimitivesAreCharged) {
   const std::int64_t write = c.op[cost_entry(first_signature(Op::WRITE))].cycles(0);
   EXPECT_NE(read, write);
   EXPECT_EQ(run("(ROOT (WRITE 0 1) (READ 0))").cycles, root + write + constant + read);
+  const std::int64_t last_omega = c.op[cost_entry(first_signature(Op::LASTOMEGA))].cycles(0);
+  const std::int64_t last_v = c.op[cost_entry(first_signature(Op::LASTV))].cycles(0);
+  EXPECT_EQ(run("(ROOT LASTOMEGA LASTV)").cycles, root + last_omega + last_v);
 }
 
 TEST(Kinematics, Equation3WithClamping) {

@@ -267,6 +267,26 @@ TEST(ProgramText, StatePrimitivesNeedFormatTwoAndRoundTrip) {
   EXPECT_EQ(v1.err.line, 2);
 }
 
+// LASTOMEGA and LASTV are bare words like IMAGE, format 2 like READ.
+TEST(ProgramText, LastOutputsAreBareTerminalsOfFormatTwo) {
+  const std::string e = "(ROOT (MUL LASTOMEGA 0.9) (IfThenElse LASTV 0.1 0.3 LASTV))";
+  const Parsed r = parse_file_text(";; korevo-program 2\n" + e + "\n");
+  ASSERT_TRUE(r.ok) << r.err.to_string();
+  EXPECT_TRUE(uses_state(*r.p));
+  EXPECT_EQ(r.p->op(2), Op::LASTOMEGA);
+  EXPECT_EQ(r.p->op(5), Op::LASTV);
+  EXPECT_EQ(format_expression(*r.p), e);
+  EXPECT_EQ(format_program(*r.p).rfind(";; korevo-program 2\n", 0), 0u);
+
+  const Parsed v1 = parse_file_text(";; korevo-program 1\n(ROOT 0 LASTV)\n");
+  EXPECT_FALSE(v1.ok);
+  EXPECT_NE(v1.err.message.find("LASTV needs program format 2"), std::string::npos) << v1.err.message;
+  expect_refused("(ROOT (LASTOMEGA) 0)", "LASTOMEGA takes no arguments: write LASTOMEGA, not (LASTOMEGA)");
+  expect_refused("(ROOT (LASTV 1) 0)", "LASTV takes no arguments");
+  expect_refused("(ROOT (MMEAN LASTV) 0)", "MMEAN takes (Matrix), got (Scalar)");
+  expect_refused("(ROOT lastomega 0)", "did you mean LASTOMEGA?");
+}
+
 TEST(ProgramText, RefusesBadStateRegisters) {
   expect_refused("(ROOT (READ 4) 0)", "READ needs a register 0 to 3 first, got '4'", 13);
   expect_refused("(ROOT (READ) 0)", "READ needs a register");

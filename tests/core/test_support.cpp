@@ -40,6 +40,7 @@ const std::vector<std::string>& every_signature_programs() {
       "(ROOT (CoGH (THRESH IMAGE 60)) 0.2)",
       "(ROOT (CoGV (EXTRACT IMAGE 0 1 1 0.3)) (MMEAN (MEDIAN IMAGE 2)))",
       "(ROOT (WRITE 0 (ADD (READ 0) (CoGH IMAGE))) (READ 3))",
+      "(ROOT (ADD LASTOMEGA (CoGH IMAGE)) (SUB 0.3 (MUL LASTV 0.5)))",
   };
   return programs;
 }

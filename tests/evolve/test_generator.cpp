@@ -13,12 +13,20 @@
 namespace korevo::evolve {
 namespace {
 
-// Every primitive and signature drawn (the state primitives only when on),
+// Every primitive and signature drawn (the state primitives only when on:
+// READ and WRITE with registers, LASTOMEGA and LASTV with the last outputs),
 // every program well typed, within the limits, and read back as written.
-void expect_whole_primitive_set(int state_registers) {
+bool is_on(Op op, int state_registers, bool last_outputs) {
+  if (has_register(op)) return state_registers > 0;
+  if (is_state_op(op)) return last_outputs;
+  return true;
+}
+
+void expect_whole_primitive_set(int state_registers, bool last_outputs = false) {
   Rng rng(42);
   GeneratorConfig cfg;
   cfg.state_registers = state_registers;
+  cfg.last_outputs = last_outputs;
   auto p = std::make_unique<Program>();
   auto back = std::make_unique<Program>();
   int op_seen[kOpCount] = {};
@@ -43,13 +51,13 @@ void expect_whole_primitive_set(int state_registers) {
     ASSERT_EQ(back->count, p->count);
   }
   for (int k = 0; k < kOpCount; ++k) {
-    if (is_state_op(static_cast<Op>(k)) && state_registers == 0)
+    if (!is_on(static_cast<Op>(k), state_registers, last_outputs))
       EXPECT_EQ(op_seen[k], 0) << op_name(static_cast<Op>(k));
     else
       EXPECT_GT(op_seen[k], 0) << op_name(static_cast<Op>(k));
   }
   for (int s = 0; s < kSignatureCount; ++s)
-    if (!is_state_op(kSignatures[s].op) || state_registers > 0) {
+    if (is_on(kSignatures[s].op, state_registers, last_outputs)) {
       EXPECT_GT(sig_seen[s], 0) << "signature " << s;
     }
   for (int d = 2; d <= cfg.max_depth; ++d) EXPECT_GT(depth_seen[d], 0) << "depth " << d;
@@ -57,6 +65,30 @@ void expect_whole_primitive_set(int state_registers) {
 
 TEST(Generator, ProgramsAreWellTypedWithinLimitsAndRoundTrip) { expect_whole_primitive_set(0); }
 TEST(Generator, StatePrimitivesAreDrawnWhenOn) { expect_whole_primitive_set(kStateRegisters); }
+TEST(Generator, LastOutputsAreDrawnWhenOn) { expect_whole_primitive_set(0, true); }
+TEST(Generator, EveryStatePrimitiveTogether) { expect_whole_primitive_set(2, true); }
+
+// With the last outputs on, constants stay half of the scalar leaves, and
+// LASTOMEGA and LASTV a quarter each.
+TEST(Generator, LastOutputsTakeAQuarterOfTheScalarLeavesEach) {
+  Rng rng(7);
+  GeneratorConfig cfg;
+  cfg.last_outputs = true;
+  auto p = std::make_unique<Program>();
+  int constants = 0, last_omega = 0, last_v = 0;
+  for (int i = 0; i < 3000; ++i) {
+    ASSERT_TRUE(ramped_program(rng, cfg, *p));
+    for (int n = 0; n < p->count; ++n) {
+      constants += p->op(n) == Op::Constant;
+      last_omega += p->op(n) == Op::LASTOMEGA;
+      last_v += p->op(n) == Op::LASTV;
+    }
+  }
+  const double leaves = constants + last_omega + last_v;
+  EXPECT_NEAR(constants / leaves, 0.5, 0.03);
+  EXPECT_NEAR(last_omega / leaves, 0.25, 0.03);
+  EXPECT_NEAR(last_v / leaves, 0.25, 0.03);
+}
 
 TEST(Generator, StatePrimitivesUseOnlyTheRegistersAllowed) {
   Rng rng(3);

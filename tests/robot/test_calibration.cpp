@@ -133,7 +133,9 @@ TEST(TimingCalibration, QuickSamplesOnThisMachineFitIntoAProfileThatLoads) {
     char name[24];
     cost_entry_name(e, name);
     const std::string n = name;
-    EXPECT_EQ(fit.ops[e].measured, n != "IMAGE" && n != "CONST" && n != "MASK" && n != "READ") << n;
+    EXPECT_EQ(fit.ops[e].measured, n != "IMAGE" && n != "CONST" && n != "MASK" && n != "READ" && n != "LASTOMEGA" &&
+                                       n != "LASTV")
+        << n;
   }
   EXPECT_TRUE(fit.readout.measured);
   EXPECT_TRUE(fit.loop.measured);

@@ -115,6 +115,7 @@ struct HilTest : ::testing::Test {
     hil::encode_frame(seq, w, h, gray.data(), w, b);
     send(c, b);
   }
+  void expect_one_step_a_frame(const char* program, int a, int b, int c, int d);
 };
 
 TEST_F(HilTest, AWholeClosedLoopRunAgreesBitForBit) {
@@ -137,26 +138,35 @@ TEST_F(HilTest, AWholeClosedLoopRunAgreesBitForBit) {
   EXPECT_EQ(r.robot.cpu_hz, setup.profile.cpu_hz);
 }
 
-// The state primitives' registers live on the robot for the session: each
-// frame advances them once, however many repeats time it.
-TEST_F(HilTest, StateAdvancesOnceAFrameWhateverTheRepeats) {
+// The state primitives' registers and the last outputs live on the robot
+// for the session: each frame advances them once, however many repeats time
+// it. Frame k (from 1) must answer omega = a k + b, V = c k + d.
+void HilTest::expect_one_step_a_frame(const char* program, int a, int b, int c, int d) {
   serve();
-  hil::Connection c = connect();
-  hello(c, "(ROOT (WRITE 0 (ADD (READ 0) 1)) (READ 0))", 3);
-  EXPECT_EQ(receive(c).type, hil::Type::Ready);
-  for (std::uint32_t k = 1; k <= 3; ++k) {
-    frame(c, k);
-    const hil::Message m = receive(c);
+  hil::Connection conn = connect();
+  hello(conn, program, 3);
+  EXPECT_EQ(receive(conn).type, hil::Type::Ready);
+  for (std::int32_t k = 1; k <= 3; ++k) {
+    frame(conn, static_cast<std::uint32_t>(k));
+    const hil::Message m = receive(conn);
     ASSERT_EQ(m.type, hil::Type::Answer);
-    EXPECT_EQ(m.answer.omega_q16, static_cast<std::int32_t>(k) * kOne) << "frame " << k;
-    EXPECT_EQ(m.answer.v_q16, static_cast<std::int32_t>(k - 1) * kOne) << "frame " << k;
+    EXPECT_EQ(m.answer.omega_q16, (a * k + b) * kOne) << program << ", frame " << k;
+    EXPECT_EQ(m.answer.v_q16, (c * k + d) * kOne) << program << ", frame " << k;
   }
-  std::vector<std::uint8_t> b;
-  hil::encode_bye(b);
-  send(c, b);
-  EXPECT_EQ(receive(c).type, hil::Type::Bye);
+  std::vector<std::uint8_t> bye;
+  hil::encode_bye(bye);
+  send(conn, bye);
+  EXPECT_EQ(receive(conn).type, hil::Type::Bye);
   server.join();
   EXPECT_TRUE(served.completed) << served.ended_by;
+}
+
+TEST_F(HilTest, StateAdvancesOnceAFrameWhateverTheRepeats) {
+  expect_one_step_a_frame("(ROOT (WRITE 0 (ADD (READ 0) 1)) (READ 0))", 1, 0, 1, -1);
+}
+
+TEST_F(HilTest, LastOutputsAdvanceOnceAFrameWhateverTheRepeats) {
+  expect_one_step_a_frame("(ROOT (ADD LASTOMEGA 1) (MUL LASTOMEGA 2))", 1, 0, 2, -2);
 }
 
 TEST_F(HilTest, AClosedLoopRunOfAStateProgramAgreesBitForBit) {

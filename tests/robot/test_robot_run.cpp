@@ -99,6 +99,16 @@ TEST_F(RobotRunTest, AProgramDrivesTheMotorsFromTheFrames) {
   }
   EXPECT_EQ(recs.back().left_q16 > recs.back().right_q16, true);
   EXPECT_GT(recs.back().odometry_left, 0);
+  // The program's own outputs (what LASTOMEGA and LASTV read next): the
+  // reference's V, 0.3 or 0.12 m/s, within the limits, is the command's.
+  int ok_steps = 0;
+  for (const controller::TelemetryRecord& rec : recs) {
+    if (rec.status != static_cast<std::uint8_t>(controller::StepStatus::Ok)) continue;
+    ++ok_steps;
+    EXPECT_EQ(rec.last_v_q16, rec.v_q16) << "frame " << rec.sequence;
+    EXPECT_NE(rec.last_omega_q16, 0) << "frame " << rec.sequence;
+  }
+  EXPECT_GT(ok_steps, 40);
 }
 
 TEST_F(RobotRunTest, SigtermStopsTheMotorsAndEndsTheRun) {

@@ -16,6 +16,7 @@ void add_generate_command(CLI::App& app) {
     std::uint64_t seed = 1;
     int min_depth = 2, max_depth = 5;
     int state_registers = 0;
+    bool last_outputs = false;
     std::string out;
   };
   auto o = std::make_shared<Options>();
@@ -29,6 +30,8 @@ void add_generate_command(CLI::App& app) {
                   "draw the state primitives READ and WRITE on this many registers (0: leave them out)")
       ->check(CLI::Range(0, kStateRegisters))
       ->capture_default_str();
+  cmd->add_flag("--last-outputs", o->last_outputs,
+                "draw the state terminals LASTOMEGA and LASTV (the program's outputs of the frame before)");
   cmd->add_option("--out", o->out, "output file (default: standard output)");
   cmd->callback([o] {
     if (o->min_depth > o->max_depth) throw CommandError("generate: --min-depth exceeds --max-depth");
@@ -36,6 +39,7 @@ void add_generate_command(CLI::App& app) {
     cfg.min_depth = o->min_depth;
     cfg.max_depth = o->max_depth;
     cfg.state_registers = o->state_registers;
+    cfg.last_outputs = o->last_outputs;
     Rng rng(o->seed);
     auto p = std::make_unique<Program>();
     std::ofstream file;
@@ -45,7 +49,8 @@ void add_generate_command(CLI::App& app) {
     }
     std::ostream& out = o->out.empty() ? std::cout : file;
     out << "; korevo program list: " << o->count << " ramped half-and-half programs, seed " << o->seed << ", depths "
-        << o->min_depth << ".." << o->max_depth << ", state registers " << o->state_registers << "\n";
+        << o->min_depth << ".." << o->max_depth << ", state registers " << o->state_registers
+        << (o->last_outputs ? ", last outputs" : "") << "\n";
     for (int i = 0; i < o->count; ++i) {
       if (!evolve::ramped_program(rng, cfg, *p)) throw CommandError("generate: no program fits the limits");
       out << format_expression(*p) << "\n";

@@ -25,6 +25,7 @@ namespace {
 struct Series {
   double t_s, x, y, heading, omega, v, step_us, predicted_us;
   std::int32_t state_q16[kStateRegisters];  // the state primitives' registers after the step
+  std::int32_t last_omega_q16, last_v_q16;  // what LASTOMEGA and LASTV read in the next step
 };
 
 template <typename Registers>
@@ -84,18 +85,19 @@ void add_replay_command(CLI::App& app) {
               cost.cpu_hz + cost.motor_command_us;
       robot_series.push_back({static_cast<double>(r.start_us - recs[0].start_us) * 1e-6, x, y, heading,
                               r.omega_q16 / 65536.0, r.v_q16 / 65536.0, static_cast<double>(r.end_us - r.start_us),
-                              predicted, {}});
+                              predicted, {}, r.last_omega_q16, r.last_v_q16});
       copy_state(r.state_q16, robot_series.back().state_q16);
     }
     const double span = robot_series.back().t_s;
     auto write = [&](const std::string& name, const std::vector<Series>& s) {
       std::ofstream c(o->out + "/" + name);
-      c << "t_s,x_m,y_m,heading_rad,omega,v,step_us,predicted_us,state0,state1,state2,state3\n";
-      char line[320];
+      c << "t_s,x_m,y_m,heading_rad,omega,v,step_us,predicted_us,state0,state1,state2,state3,last_omega,last_v\n";
+      char line[384];
       for (const Series& p : s) {
-        std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.1f,%.1f,%.5f,%.5f,%.5f,%.5f\n", p.t_s, p.x,
-                      p.y, p.heading, p.omega, p.v, p.step_us, p.predicted_us, p.state_q16[0] / 65536.0,
-                      p.state_q16[1] / 65536.0, p.state_q16[2] / 65536.0, p.state_q16[3] / 65536.0);
+        std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.1f,%.1f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
+                      p.t_s, p.x, p.y, p.heading, p.omega, p.v, p.step_us, p.predicted_us, p.state_q16[0] / 65536.0,
+                      p.state_q16[1] / 65536.0, p.state_q16[2] / 65536.0, p.state_q16[3] / 65536.0,
+                      p.last_omega_q16 / 65536.0, p.last_v_q16 / 65536.0);
         c << line;
       }
       if (!c) throw CommandError(o->out + "/" + name + ": cannot write");
@@ -142,7 +144,7 @@ void add_replay_command(CLI::App& app) {
         const desktop::TrajectoryPoint& p = path.empty() ? desktop::TrajectoryPoint{} : path[k];
         twin_series.push_back({t, p.x, p.y, p.heading, s.command.omega / 65536.0, s.command.v / 65536.0,
                                static_cast<double>(s.end_us - s.start_us), static_cast<double>(s.end_us - s.start_us),
-                               {}});
+                               {}, s.state.last_omega, s.state.last_v});
         copy_state(s.state.reg, twin_series.back().state_q16);
       }
       write("twin.csv", twin_series);

@@ -45,17 +45,18 @@ void add_telemetry_command(CLI::App& app) {
     if (o->csv.empty()) return;
     std::ofstream c(o->csv);
     c << "sequence,status,capture_us,start_us,end_us,program_cycles,omega,v,left_mps,right_mps,odometry_left,"
-         "odometry_right,state0,state1,state2,state3\n";
+         "odometry_right,state0,state1,state2,state3,last_omega,last_v\n";
     for (const controller::TelemetryRecord& r : recs) {
-      char line[320];
-      std::snprintf(line, sizeof line, "%u,%s,%lld,%lld,%lld,%lld,%.5f,%.5f,%.5f,%.5f,%d,%d,%.5f,%.5f,%.5f,%.5f\n",
+      char line[384];
+      std::snprintf(line, sizeof line,
+                    "%u,%s,%lld,%lld,%lld,%lld,%.5f,%.5f,%.5f,%.5f,%d,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
                     r.sequence,
                     controller::step_status_name(static_cast<controller::StepStatus>(r.status)),
                     static_cast<long long>(r.capture_us), static_cast<long long>(r.start_us),
                     static_cast<long long>(r.end_us), static_cast<long long>(r.program_cycles), r.omega_q16 / 65536.0,
                     r.v_q16 / 65536.0, r.left_q16 / 65536.0, r.right_q16 / 65536.0, r.odometry_left,
                     r.odometry_right, r.state_q16[0] / 65536.0, r.state_q16[1] / 65536.0, r.state_q16[2] / 65536.0,
-                    r.state_q16[3] / 65536.0);
+                    r.state_q16[3] / 65536.0, r.last_omega_q16 / 65536.0, r.last_v_q16 / 65536.0);
       c << line;
     }
     if (!c) throw CommandError(o->csv + ": cannot write");

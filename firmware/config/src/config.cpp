@@ -155,7 +155,9 @@ std::string profile_path(const std::string& robot_path, const RobotDescription& 
 namespace {
 constexpr Type kScalarPair[2] = {Type::Scalar, Type::Scalar};
 bool is_state_entry(int e) {
-  return e == cost_entry(first_signature(Op::READ)) || e == cost_entry(first_signature(Op::WRITE));
+  for (Op op : {Op::READ, Op::WRITE, Op::LASTOMEGA, Op::LASTV})
+    if (e == cost_entry(first_signature(op))) return true;
+  return false;
 }
 // The entries for wide inputs (cost_profile.hpp: MEDIAN 5 and 7, STDV) and
 // the narrow entry of the same side.
@@ -221,10 +223,13 @@ bool parse_profile(const std::string& text, const std::string& path, CostProfile
       term(s, name, p.op[e], !is_state_entry(e) && !is_wide_entry(e));
       if (!s.ok()) return false;
     }
-    // Profiles from before the state primitives: READ, a leaf, costs what a
-    // constant does; WRITE what a scalar ADD does (a call, a load and a store).
-    const int read = cost_entry(first_signature(Op::READ)), write = cost_entry(first_signature(Op::WRITE));
-    if (!o->contains("READ")) p.op[read] = p.op[cost_entry(first_signature(Op::Constant))];
+    // Profiles from before the state primitives: READ, LASTOMEGA and LASTV,
+    // leaves, cost what a constant does; WRITE what a scalar ADD does (a call,
+    // a load and a store).
+    const int write = cost_entry(first_signature(Op::WRITE));
+    for (Op leaf : {Op::READ, Op::LASTOMEGA, Op::LASTV})
+      if (!o->contains(op_name(leaf)))
+        p.op[cost_entry(first_signature(leaf))] = p.op[cost_entry(first_signature(Op::Constant))];
     if (!o->contains("WRITE")) p.op[write] = p.op[cost_entry(find_signature(Op::ADD, kScalarPair, 2))];
     // Profiles from before the wide entries: each costs what its narrow
     // entry says. For MEDIAN that is the network such profiles measured,

@@ -86,10 +86,13 @@ EvalResult Interpreter::run(const Program& p, CostTally* tally) {
   r.cycles = cycles_;
   r.interrupted = interrupted_;
   r.ok = !exhausted_ && !interrupted_;
-  if (r.ok && state_written_)
-    state_ = next_state_;
-  else if (!r.ok)
+  if (r.ok) {
+    if (state_written_) state_ = next_state_;
+    state_.last_omega = r.omega;
+    state_.last_v = r.v;
+  } else {
     r.omega = r.v = 0;
+  }
   return r;
 }
 
@@ -123,6 +126,11 @@ Interpreter::Value Interpreter::eval(const Program& p, int i) {
     case Op::READ:
     case Op::WRITE:
       return eval_state_op(p, i);
+    case Op::LASTOMEGA:
+    case Op::LASTV:
+      charge(cost_entry(n.sig), 0);
+      out.scalar = sig.op == Op::LASTOMEGA ? state_.last_omega : state_.last_v;
+      return out;
     case Op::IfThenElse: {
       const int c0 = i + 1, c1 = c0 + p.nodes[c0].size;
       const int c2 = c1 + p.nodes[c1].size, c3 = c2 + p.nodes[c2].size;

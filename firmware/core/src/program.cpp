@@ -35,7 +35,7 @@ struct Walk {
       for (int k = 0; k < m.side * m.side; ++k)
         if (m.coef[k] < kMaskCoefMin || m.coef[k] > kMaskCoefMax) return fail(i, "mask coefficient out of range");
     }
-    if (is_state_op(sig.op) && (n.value < 0 || n.value >= kStateRegisters))
+    if (has_register(sig.op) && (n.value < 0 || n.value >= kStateRegisters))
       return fail(i, "state register out of range");
     int c = i + 1, held = 0, peak = 0, max_depth = 0;
     int child_slots[kMaxArity] = {};

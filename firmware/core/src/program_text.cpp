@@ -163,14 +163,15 @@ class Parser {
     }
     const std::string_view name = word();
     if (name.empty()) return fail("unexpected character '" + text_excerpt(std::string_view(&c, 1)) + "'");
-    if (name == "IMAGE") {
+    const int op = lookup(name);
+    if (op >= 0 && is_bare_terminal(static_cast<Op>(op))) {
+      if (is_state_op(static_cast<Op>(op)) && !state_format(static_cast<Op>(op))) return false;
       const int i = add_node(at);
       if (i < 0) return false;
-      p_.nodes[i].sig = static_cast<std::uint8_t>(first_signature(Op::IMAGE));
-      type = Type::Matrix;
+      p_.nodes[i].sig = static_cast<std::uint8_t>(first_signature(static_cast<Op>(op)));
+      type = kSignatures[p_.nodes[i].sig].ret;
       return true;
     }
-    const int op = lookup(name);
     if (op >= 0) return fail_at(at, std::string(op_name(static_cast<Op>(op))) + " takes arguments: write (" +
                                         op_name(static_cast<Op>(op)) + " ...)");
     return fail_at(at, unknown_name(name));
@@ -178,7 +179,7 @@ class Parser {
 
   static int lookup(std::string_view name) {
     for (int k = 0; k < kOpCount; ++k)
-      if (name == kOpNames[k] && k != static_cast<int>(Op::IMAGE)) return k;
+      if (name == kOpNames[k]) return k;
     return -1;
   }
 
@@ -196,16 +197,18 @@ class Parser {
     const std::size_t name_at = pos_;
     const std::string_view name = word();
     if (name.empty()) return fail("expected a primitive's name after '('");
-    if (name == "IMAGE") return fail_at(name_at, "IMAGE takes no arguments: write IMAGE, not (IMAGE)");
     const int opi = lookup(name);
     if (opi < 0) return fail_at(name_at, unknown_name(name));
     const Op op = static_cast<Op>(opi);
+    if (is_bare_terminal(op))
+      return fail_at(name_at, std::string(op_name(op)) + " takes no arguments: write " + op_name(op) + ", not (" +
+                                  op_name(op) + ")");
     if (op == Op::Constant || op == Op::MaskConstant) return fail_at(name_at, unknown_name(name));
     if (op == Op::ROOT && level != 1) return fail_at(name_at, "ROOT may only stand at the top of the program");
     if (op != Op::ROOT && level == 1) return fail_at(name_at, "the program must be a ROOT expression");
     const int i = add_node(at);
     if (i < 0) return false;
-    if (is_state_op(op) && !state_register(op, i)) return false;
+    if (has_register(op) && !state_register(op, i)) return false;
     Type args[kMaxArity];
     int arity = 0;
     for (;;) {
@@ -223,11 +226,17 @@ class Parser {
     return true;
   }
 
-  // The register a state primitive names, right after its name.
-  bool state_register(Op op, int i) {
+  // A state primitive in a file whose header says format 1.
+  bool state_format(Op op) {
     if (version_ < kProgramFormatStateVersion)
       return fail(std::string(op_name(op)) + " needs program format " + std::to_string(kProgramFormatStateVersion) +
                   " (the header ';; korevo-program " + std::to_string(kProgramFormatStateVersion) + "')");
+    return true;
+  }
+
+  // The register a state primitive names, right after its name.
+  bool state_register(Op op, int i) {
+    if (!state_format(op)) return false;
     skip_space_and_comments();
     const std::size_t reg_at = pos_;
     const std::string_view text = word();
@@ -295,7 +304,9 @@ void format_node(const Program& p, int i, std::string& out) {
   const Signature& sig = p.signature(i);
   switch (sig.op) {
     case Op::Constant: out += format_fixed(p.nodes[i].value); return;
-    case Op::IMAGE: out += "IMAGE"; return;
+    case Op::IMAGE:
+    case Op::LASTOMEGA:
+    case Op::LASTV: out += op_name(sig.op); return;
     case Op::MaskConstant: {
       const Mask& m = p.masks[p.nodes[i].value];
       out += '[';
@@ -310,7 +321,7 @@ void format_node(const Program& p, int i, std::string& out) {
   }
   out += '(';
   out += op_name(sig.op);
-  if (is_state_op(sig.op)) {
+  if (has_register(sig.op)) {
     out += ' ';
     out += std::to_string(p.nodes[i].value);
   }

@@ -23,6 +23,10 @@ struct GeneratorConfig {
   // The state primitives (READ k, WRITE k x) on registers 0 .. state_registers
   // - 1, drawn like any other primitive; 0 leaves them out (the paper).
   int state_registers = 0;
+  // The state terminals LASTOMEGA and LASTV (the program's own outputs of the
+  // frame before), a quarter of the scalar leaves each; false leaves them out
+  // (the paper).
+  bool last_outputs = false;
 };
 
 // Appends a random subtree of type `type` to p (prefix order), at most `depth`

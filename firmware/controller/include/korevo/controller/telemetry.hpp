@@ -15,10 +15,13 @@
 
 namespace korevo::controller {
 
-// Format 2 added the state registers (80-byte records); format 1 files (64
-// bytes, no state) still read, their registers zero.
-inline constexpr char kTelemetryMagic[8] = {'K', 'V', 'T', 'L', 'M', '2', 0, 0};
+// Format 2 added the state registers (80-byte records), format 3 the
+// program's last outputs (88 bytes); files of formats 1 (64 bytes) and 2
+// still read, what they lack zero.
+inline constexpr char kTelemetryMagic[8] = {'K', 'V', 'T', 'L', 'M', '3', 0, 0};
+inline constexpr char kTelemetryMagicV2[8] = {'K', 'V', 'T', 'L', 'M', '2', 0, 0};
 inline constexpr char kTelemetryMagicV1[8] = {'K', 'V', 'T', 'L', 'M', '1', 0, 0};
+inline constexpr std::uint32_t kTelemetryRecordSizeV2 = 80;
 inline constexpr std::uint32_t kTelemetryRecordSizeV1 = 64;
 
 struct TelemetryHeader {
@@ -42,8 +45,11 @@ struct TelemetryRecord {
   std::int32_t omega_q16, v_q16, left_q16, right_q16;  // the command sent
   std::int32_t odometry_left, odometry_right;          // position registers after the command
   std::int32_t state_q16[4];   // the state primitives' registers after the evaluation (format 2)
+  // What LASTOMEGA and LASTV read in the next step: the program's unclamped
+  // outputs of its last evaluation that succeeded (format 3).
+  std::int32_t last_omega_q16, last_v_q16;
 };
-static_assert(sizeof(TelemetryRecord) == 80);
+static_assert(sizeof(TelemetryRecord) == 88);
 static_assert(sizeof(TelemetryRecord::state_q16) / sizeof(std::int32_t) == kStateRegisters);
 
 inline std::size_t telemetry_bytes(std::uint32_t capacity) {
@@ -88,13 +94,17 @@ inline bool read_telemetry(const std::string& bytes, TelemetryHeader& header, st
                            Error& err) {
   if (bytes.size() < sizeof(TelemetryHeader)) return failure(err, {"", 0, 0, "too short for a telemetry header"});
   std::memcpy(&header, bytes.data(), sizeof header);
-  const bool v2 = std::memcmp(header.magic, kTelemetryMagic, sizeof header.magic) == 0;
-  const bool v1 = std::memcmp(header.magic, kTelemetryMagicV1, sizeof header.magic) == 0;
-  if (!v1 && !v2) return failure(err, {"", 0, 0, "not a korevo telemetry file"});
-  const std::uint32_t record_size = v2 ? sizeof(TelemetryRecord) : kTelemetryRecordSizeV1;
+  const int format = std::memcmp(header.magic, kTelemetryMagic, sizeof header.magic) == 0     ? 3
+                     : std::memcmp(header.magic, kTelemetryMagicV2, sizeof header.magic) == 0 ? 2
+                     : std::memcmp(header.magic, kTelemetryMagicV1, sizeof header.magic) == 0 ? 1
+                                                                                                : 0;
+  if (format == 0) return failure(err, {"", 0, 0, "not a korevo telemetry file"});
+  const std::uint32_t record_size = format == 3   ? sizeof(TelemetryRecord)
+                                    : format == 2 ? kTelemetryRecordSizeV2
+                                                  : kTelemetryRecordSizeV1;
   if (header.record_size != record_size)
     return failure(err, {"", 0, 0, "record size " + std::to_string(header.record_size) + ", expected " +
-                                       std::to_string(record_size) + " (format " + (v2 ? "2" : "1") + ")"});
+                                       std::to_string(record_size) + " (format " + std::to_string(format) + ")"});
   if (header.capacity == 0 || bytes.size() < sizeof(TelemetryHeader) + std::size_t{header.capacity} * record_size)
     return failure(err, {"", 0, 0, "truncated: the header promises " + std::to_string(header.capacity) + " records"});
   if (header.cpu_hz <= 0) return failure(err, {"", 0, 0, "clock rate " + std::to_string(header.cpu_hz) + " Hz: not a robot's"});

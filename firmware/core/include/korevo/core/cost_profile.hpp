@@ -30,7 +30,8 @@ constexpr bool is_windowed(Op op) {
 // Leaves cost nothing by convention: their parent's base includes fetching
 // them (docs/cost-profile.md). Calibration measures every other entry.
 constexpr bool is_free_leaf(Op op) {
-  return op == Op::IMAGE || op == Op::Constant || op == Op::MaskConstant || op == Op::READ;
+  return op == Op::IMAGE || op == Op::Constant || op == Op::MaskConstant || op == Op::READ || op == Op::LASTOMEGA ||
+         op == Op::LASTV;
 }
 
 // Some filters have a second entry a side, because the robot's kernel

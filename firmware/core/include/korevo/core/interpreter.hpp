@@ -25,10 +25,11 @@ struct EvalResult {
   bool interrupted = false; // abandoned because the interrupt flag was set
 };
 
-// The registers of the state primitives (READ, WRITE), as the next frame
-// will read them.
+// What the state primitives read in the next frame: the registers (READ,
+// WRITE) and the program's last outputs (LASTOMEGA, LASTV).
 struct ProgramState {
   Fixed reg[kStateRegisters] = {};
+  Fixed last_omega = 0, last_v = 0;  // ROOT's unclamped outputs of the last evaluation that succeeded
   bool operator==(const ProgramState&) const = default;
 };
 

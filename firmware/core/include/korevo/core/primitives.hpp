@@ -14,6 +14,7 @@ enum class Op : std::uint8_t {
   CoGH, CoGV, MMEAN, EXTRACT,
   IMAGE, Constant, MaskConstant, ROOT,
   READ, WRITE,  // state primitives (program format 2): registers kept between frames
+  LASTOMEGA, LASTV,  // state terminals (program format 2): the program's outputs of the frame before
   Count_
 };
 inline constexpr int kOpCount = static_cast<int>(Op::Count_);
@@ -71,6 +72,11 @@ inline constexpr Signature kSignatures[] = {
     // matter: reads never see the frame's own writes (the last write wins).
     {Op::READ, Type::Scalar, 0, {}},
     {Op::WRITE, Type::Scalar, 1, {Type::Scalar}},
+    // ROOT's omega and V (unclamped) of the last frame whose evaluation
+    // succeeded, 0 at the start of a run: memory without a WRITE (a turn
+    // kept where the line left the view, a search kept going).
+    {Op::LASTOMEGA, Type::Scalar, 0, {}},
+    {Op::LASTV, Type::Scalar, 0, {}},
 };
 inline constexpr int kSignatureCount = sizeof(kSignatures) / sizeof(kSignatures[0]);
 
@@ -80,9 +86,16 @@ inline constexpr const char* kOpNames[kOpCount] = {
     "ADD", "SUB", "MUL", "DIV", "IfThenElse",
     "MAX", "MIN", "MEAN", "MEDIAN", "STDV", "CONV", "THRESH",
     "CoGH", "CoGV", "MMEAN", "EXTRACT",
-    "IMAGE", "<constant>", "<mask>", "ROOT", "READ", "WRITE"};
+    "IMAGE", "<constant>", "<mask>", "ROOT", "READ", "WRITE", "LASTOMEGA", "LASTV"};
 
-constexpr bool is_state_op(Op op) { return op == Op::READ || op == Op::WRITE; }
+// Primitives whose value depends on earlier frames (program format 2).
+constexpr bool is_state_op(Op op) {
+  return op == Op::READ || op == Op::WRITE || op == Op::LASTOMEGA || op == Op::LASTV;
+}
+// Those that name a register (a node's value): READ k, WRITE k x.
+constexpr bool has_register(Op op) { return op == Op::READ || op == Op::WRITE; }
+// Terminals written as a bare word: IMAGE, LASTOMEGA, LASTV.
+constexpr bool is_bare_terminal(Op op) { return op == Op::IMAGE || op == Op::LASTOMEGA || op == Op::LASTV; }
 
 constexpr const char* op_name(Op op) { return kOpNames[static_cast<int>(op)]; }
 constexpr const char* type_name(Type t) {
