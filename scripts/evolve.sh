@@ -6,7 +6,9 @@
 # (only `korevo`, not the tests), then evolves.
 #
 # usage: scripts/evolve.sh [korevo evolve options]
-#   no options: --config configs/improved.toml --out runs/quick (the main job)
+#   no options: --config configs/improved.toml --generations 10 --out runs/quick
+#   (the main job; --resume runs/quick --generations 20 carries it to the
+#   configuration's full budget)
 #   e.g. scripts/evolve.sh --config configs/paper.toml --out runs/paper
 #        scripts/evolve.sh --resume runs/quick
 set -euo pipefail
@@ -16,5 +18,5 @@ bash scripts/install-deps.sh
 [ -f build/host/build.ninja ] || cmake --preset host
 cmake --build --preset host --target korevo -j "$(nproc 2>/dev/null || echo 2)"
 
-if [ $# -eq 0 ]; then set -- --config configs/improved.toml --out runs/quick; fi
+if [ $# -eq 0 ]; then set -- --config configs/improved.toml --generations 10 --out runs/quick; fi
 exec build/host/tools/korevo evolve "$@"

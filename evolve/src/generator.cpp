@@ -24,7 +24,8 @@ constexpr bool is_terminal(Op op) { return kSignatures[first_signature(op)].arit
 // `registers`: READ and WRITE; `last`: LASTOMEGA and LASTV. With the last
 // outputs, a constant is listed twice among the terminals, so that constants
 // stay half of the scalar leaves and the two last outputs a quarter each
-// (gains and thresholds are what most leaves need to be).
+// (gains and thresholds are what most leaves need to be); with the registers
+// on as well, READ takes a fifth and constants two.
 constexpr Choices make_choices(Type t, bool terminals, bool functions, bool registers, bool last) {
   Choices c;
   for (int k = 0; k < kOpCount; ++k) {

@@ -24,8 +24,8 @@ struct GeneratorConfig {
   // - 1, drawn like any other primitive; 0 leaves them out (the paper).
   int state_registers = 0;
   // The state terminals LASTOMEGA and LASTV (the program's own outputs of the
-  // frame before), a quarter of the scalar leaves each; false leaves them out
-  // (the paper).
+  // frame before), a quarter of the scalar leaves each (a fifth with the
+  // registers on); false leaves them out (the paper).
   bool last_outputs = false;
 };
 
