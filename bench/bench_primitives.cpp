@@ -158,6 +158,22 @@ void BM_korevo_mul_scalar(benchmark::State& st) {
     benchmark::DoNotOptimize(o.out.data());
   }
 }
+// A fraction (|s| < 1) and a division by a scalar (the multiply by its
+// reciprocal, also a fraction): the host's 16-bit route.
+void BM_korevo_mul_fraction(benchmark::State& st) {
+  Ours o;
+  for (auto _ : st) {
+    kernels::arith_ms(kernels::Arith::Mul, frame16().data(), 22938, false, kN, o.out.data());  // 0.35
+    benchmark::DoNotOptimize(o.out.data());
+  }
+}
+void BM_korevo_div_by_scalar(benchmark::State& st) {
+  Ours o;
+  for (auto _ : st) {
+    kernels::arith_ms(kernels::Arith::Div, frame16().data(), 230 * kOne, false, kN, o.out.data());
+    benchmark::DoNotOptimize(o.out.data());
+  }
+}
 void BM_korevo_scalar_div(benchmark::State& st) {
   Ours o;
   for (auto _ : st) {
@@ -252,6 +268,8 @@ BENCHMARK(BM_korevo_arith<kernels::Arith::Div>)->Name("DIV.MM/korevo");
 BENCHMARK(BM_opencv_arith<3>)->Name("DIV.MM/opencv");
 BENCHMARK(BM_korevo_div_large_quotients)->Name("DIV.MM/korevo-large-quotients");
 BENCHMARK(BM_korevo_mul_scalar)->Name("MUL.MS/korevo");
+BENCHMARK(BM_korevo_mul_fraction)->Name("MUL.MS/korevo-fraction");
+BENCHMARK(BM_korevo_div_by_scalar)->Name("DIV.MS/korevo");
 BENCHMARK(BM_korevo_scalar_div)->Name("DIV.SM/korevo");
 BENCHMARK(BM_korevo_extract)->Name("EXTRACT/korevo");
 BENCHMARK(BM_opencv_extract)->Name("EXTRACT/opencv");

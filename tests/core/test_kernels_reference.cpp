@@ -458,19 +458,24 @@ TEST(KernelsReference, ArithmeticOnTheWholeRange) {
 TEST(KernelsReference, MultiplicationOfEveryElementByAScalar) {
   std::vector<Elem> every(65536), out(65536);
   for (int i = 0; i < 65536; ++i) every[static_cast<std::size_t>(i)] = static_cast<Elem>(i - 32768);
-  std::vector<Fixed> scalars{0, INT32_MAX, INT32_MIN, INT32_MIN + 1, 300 * kOne, -300 * kOne};
+  std::vector<Fixed> scalars{0, INT32_MAX, INT32_MIN, INT32_MIN + 1, 300 * kOne, -300 * kOne, kOne / 2, -kOne / 2};
   for (const Fixed base : {1, 32767, 32768, 65535, 65536, 65537, 131071, 8388608, 1073741823})
     for (const Fixed sign : {1, -1}) scalars.push_back(sign * base);
   TestRng rng(31);
   for (int k = 0; k < 8; ++k) scalars.push_back(static_cast<Fixed>(static_cast<std::uint32_t>(rng.next())));
-  for (const Fixed s : scalars) {
-    kernels::arith_ms(kernels::Arith::Mul, every.data(), s, false, 65536, out.data());
-    for (int i = 0; i < 65536; ++i) {
-      const std::int64_t p = std::int64_t{every[static_cast<std::size_t>(i)]} * s;
-      const std::int64_t q = p >= 0 ? (p + 32768) / 65536 : -((32768 - p) / 65536);
-      ASSERT_EQ(out[static_cast<std::size_t>(i)], sat_elem64(q)) << every[static_cast<std::size_t>(i)] << " * " << s;
+  // 65536 elements, and the last 65521 (not a whole number of vectors: the
+  // host's scalar tail takes the last 1 to 15).
+  for (const Fixed s : scalars)
+    for (const int from : {0, 15}) {
+      const int n = 65536 - from;
+      kernels::arith_ms(kernels::Arith::Mul, every.data() + from, s, false, n, out.data());
+      for (int i = 0; i < n; ++i) {
+        const Elem e = every[static_cast<std::size_t>(from + i)];
+        const std::int64_t p = std::int64_t{e} * s;
+        const std::int64_t q = p >= 0 ? (p + 32768) / 65536 : -((32768 - p) / 65536);
+        ASSERT_EQ(out[static_cast<std::size_t>(i)], sat_elem64(q)) << e << " * " << s;
+      }
     }
-  }
 }
 
 // DIV scalar by matrix, s / m, against its definition (1 where m is 0,

@@ -1648,6 +1648,53 @@ void look_up(const Elem* m, int n, const Elem* table, Elem* out) {
   for (int i = 0; i < n; ++i) out[i] = table[static_cast<std::uint16_t>(m[i])];
 }
 
+// multiply_q16 for |s| < 1 (MUL by a fraction; DIV by any |s| > 1, as its
+// reciprocal), s = +-b / 65536: q = (|m| b + 2^15) >> 16 from the 16 x 16
+// product's halves, the high half plus the low half's top bit, in 16-bit
+// lanes. q <= 32768 (|m| = 32768, b = 65535), so only a positive result
+// saturates. gcc keeps the portable loop in 32-bit lanes, hence the AVX2
+// route; both are tested against the definition on every int16 element.
+[[maybe_unused]] KOREVO_INLINE Elem multiply_fraction_elem(Elem m, std::uint16_t b, bool s_negative) {
+  const auto v = static_cast<std::uint16_t>(m);
+  const auto v_sign = static_cast<std::uint16_t>(static_cast<std::int16_t>(v) >> 15);
+  const auto a = static_cast<std::uint16_t>((v ^ v_sign) - v_sign);  // |m|, 32768 as 0x8000
+  const std::uint32_t p = std::uint32_t{a} * b;
+  const auto q = static_cast<std::uint16_t>((p >> 16) + ((p & 0xFFFFu) >> 15));
+  const bool negative = (v_sign != 0) != s_negative;
+  return static_cast<Elem>(negative ? static_cast<std::uint16_t>(0u - q) : std::min<std::uint16_t>(q, 32767));
+}
+
+#if defined(KOREVO_AVX2_DISPATCH)
+__attribute__((target("avx2"))) void multiply_fraction_avx2(const Elem* m, std::uint16_t b, bool s_negative, int n,
+                                                            Elem* out) {
+  const __m256i bv = _mm256_set1_epi16(static_cast<short>(b));
+  const __m256i s_sign = _mm256_set1_epi16(static_cast<short>(s_negative ? -1 : 0));
+  const __m256i largest = _mm256_set1_epi16(32767);
+  int i = 0;
+  for (; i + 16 <= n; i += 16) {
+    const __m256i v = load256(m + i);
+    const __m256i v_sign = _mm256_srai_epi16(v, 15);
+    const __m256i a = _mm256_sub_epi16(_mm256_xor_si256(v, v_sign), v_sign);
+    const __m256i q = _mm256_add_epi16(_mm256_mulhi_epu16(a, bv), _mm256_srli_epi16(_mm256_mullo_epi16(a, bv), 15));
+    const __m256i negative = _mm256_xor_si256(v_sign, s_sign);
+    const __m256i positive = _mm256_min_epu16(q, largest);
+    const __m256i result = _mm256_blendv_epi8(positive, _mm256_sub_epi16(_mm256_setzero_si256(), q), negative);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), result);
+  }
+  for (; i < n; ++i) out[i] = multiply_fraction_elem(m[i], b, s_negative);
+}
+#endif
+
+KOREVO_INLINE void multiply_fraction(const Elem* m, std::uint16_t b, bool s_negative, int n, Elem* out) {
+#if defined(KOREVO_AVX2_DISPATCH)
+  if (has_avx2()) {
+    multiply_fraction_avx2(m, b, s_negative, n, out);
+    return;
+  }
+#endif
+  for (int i = 0; i < n; ++i) out[i] = multiply_fraction_elem(m[i], b, s_negative);
+}
+
 // sat(round_q16(m * s)) for each element: MUL by a scalar, and DIV by one
 // as a multiply by its reciprocal.
 KOREVO_INLINE void multiply_q16(const Elem* m, Fixed s, int n, Elem* out) {
@@ -1657,6 +1704,10 @@ KOREVO_INLINE void multiply_q16(const Elem* m, Fixed s, int n, Elem* out) {
     // 2^31, then saturated: the same integers as the 64-bit product.
     const std::uint32_t b = s < 0 ? 0u - static_cast<std::uint32_t>(s) : static_cast<std::uint32_t>(s);
     const std::uint32_t bh = b >> 16, bl = b & 0xFFFFu;
+    if (bh == 0) {
+      multiply_fraction(m, static_cast<std::uint16_t>(bl), s < 0, n, out);
+      return;
+    }
     for (int i = 0; i < n; ++i) {
       const std::int32_t v = m[i];
       const auto a = static_cast<std::uint32_t>(v < 0 ? -v : v);
