@@ -155,4 +155,9 @@ grep -q "no .pgm frames" "$work/noframes.txt"
 awk -F, 'NR == 2 { first = $4 } END { d = $4 - first - 299 / 30; if (d < -0.02 || d > 0.02) { print "turned " $4 - first; exit 1 } }' \
   "$work/replay/robot.csv"
 grep -q "the commands part at" "$work/replay.txt"
+# The twin's last outputs (what LASTOMEGA and LASTV read next) are go-straight's
+# own V and omega, within the limits and so the commands.
+head -1 "$work/replay/twin.csv" | grep -q ',last_omega,last_v$'
+awk -F, 'NR > 1 && ($13 != $5 || $14 != $6 || $14 == 0) { print "row " NR ": " $0; bad = 1 } END { exit bad }' \
+  "$work/replay/twin.csv"
 echo "calibration: profile fitted, 3 HIL runs bit-identical, replay written"
