@@ -59,6 +59,8 @@ korevo_test(test_hil_protocol hil/test_protocol.cpp)
 target_link_libraries(test_hil_protocol PRIVATE korevo_hil_protocol)
 korevo_test(test_hil_auth hil/test_message_auth.cpp)
 target_link_libraries(test_hil_auth PRIVATE korevo_hil)
+korevo_test(test_file_write files/test_file_write.cpp)
+target_link_libraries(test_file_write PRIVATE korevo_files)
 korevo_test(test_simulated_board controller/test_simulated_board.cpp)
 target_link_libraries(test_simulated_board PRIVATE korevo_controller korevo_hal_sim)
 

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <opencv2/imgcodecs.hpp>
 
+#include "image_write.hpp"
 #include "korevo/files/file_read.hpp"
 
 namespace korevo::desktop {
@@ -52,11 +53,7 @@ bool load_gray_image(const std::string& path, int yuv_width, int yuv_height, Gra
 
 bool save_gray_png(const std::string& path, const GrayImage& img, Error& err) {
   const cv::Mat m(img.height, img.width, CV_8UC1, const_cast<std::uint8_t*>(img.pixels.data()));
-  if (!cv::imwrite(path, m)) {
-    err = Error{path, 0, 0, "cannot write"};
-    return false;
-  }
-  return true;
+  return write_image(path, m, err);
 }
 
 }  // namespace korevo::desktop

@@ -4,6 +4,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "image_write.hpp"
+
 namespace korevo::desktop {
 
 bool save_top_view(const std::string& path, const World& world, const std::vector<bool>& visited,
@@ -34,16 +36,7 @@ bool save_top_view(const std::string& path, const World& world, const std::vecto
   cv::circle(img, s, r, cv::Scalar(220, 80, 20), cv::FILLED, cv::LINE_AA);
   cv::line(img, s, px(start.x + 0.12 * std::cos(start.heading), start.y + 0.12 * std::sin(start.heading)),
            cv::Scalar(220, 80, 20), 2, cv::LINE_AA);
-  try {
-    if (!cv::imwrite(path, img)) {
-      err = Error{path, 0, 0, "cannot write the top view"};
-      return false;
-    }
-  } catch (const cv::Exception& e) {
-    err = Error{path, 0, 0, e.what()};
-    return false;
-  }
-  return true;
+  return write_image(path, img, err);
 }
 
 }  // namespace korevo::desktop

@@ -100,7 +100,7 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
   CheckpointMeta again_meta;
   if (!parse_checkpoint(file, dir + "/" + kCheckpointFile, again, again_meta, err))
     return fail(err, "the new checkpoint would not read back (" + err.to_string() + "); the last one is kept");
-  return files::write_file_atomically(dir + "/" + kCheckpointFile, file, err);
+  return files::write_file(dir + "/" + kCheckpointFile, file, err);
 }
 
 bool load_checkpoint(const std::string& path, EvolutionState& s, CheckpointMeta& meta, Error& err) {

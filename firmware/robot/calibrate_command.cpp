@@ -35,7 +35,7 @@ bool check_output(const std::string& path) {
     return false;
   }
   Error err;
-  if (!files::write_file_atomically(path + ".probe", "", err)) {
+  if (!files::write_file(path + ".probe", "", err)) {
     std::fprintf(stderr, "korevo-robot calibrate: --out %s: cannot write there (%s)\n", path.c_str(), err.to_string().c_str());
     return false;
   }
@@ -47,7 +47,7 @@ bool check_output(const std::string& path) {
 // go to standard output rather than being lost.
 int write_samples(const std::string& path, const std::string& text) {
   Error err;
-  if (files::write_file_atomically(path, text, err)) {
+  if (files::write_file(path, text, err)) {
     std::printf("wrote %s\n", path.c_str());
     return 0;
   }

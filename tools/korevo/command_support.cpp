@@ -1,6 +1,9 @@
 #include "command_support.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -51,21 +54,52 @@ void make_folder_or_throw(const std::string& dir) {
 
 void write_file_or_throw(const std::string& path, const std::string& text) {
   Error err;
-  if (!files::write_file_atomically(path, text, err)) throw CommandError(err.to_string());
+  if (!files::write_file(path, text, err)) throw CommandError(err.to_string());
 }
 
 void write_checked_or_throw(const std::string& path, const std::string& text,
                             const std::function<bool(const std::string& file, Error& why)>& check) {
-  const std::string draft = path + ".draft";
-  write_file_or_throw(draft, text);
-  Error why;
-  if (!check(draft, why)) {
-    std::filesystem::remove(draft);
-    throw CommandError(path + ": not written, the result does not load: " + why.to_string());
-  }
-  std::error_code ec;
-  std::filesystem::rename(draft, path, ec);
-  if (ec) throw CommandError(path + ": " + ec.message());
+  Error err;
+  const auto loads = [&check](const std::string& draft, Error& why) {
+    if (check(draft, why)) return true;
+    why = Error{"", 0, 0, "the result does not load: " + why.to_string()};
+    return false;
+  };
+  if (!files::write_file(path, text, err, loads)) throw CommandError(err.to_string());
+}
+
+std::string duration_text(double s) {
+  char b[32];
+  if (s >= 3600) std::snprintf(b, sizeof b, "%dh%02dm", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
+  else if (s >= 60) std::snprintf(b, sizeof b, "%dm%02ds", static_cast<int>(s / 60), static_cast<int>(s) % 60);
+  else std::snprintf(b, sizeof b, "%.0fs", s);
+  return b;
+}
+
+namespace {
+double monotonic_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+ProgressLine::ProgressLine(std::string what, std::string unit)
+    : what_(std::move(what)), unit_(std::move(unit)), terminal_(isatty(STDERR_FILENO) != 0), start_s_(monotonic_s()) {}
+
+void ProgressLine::finish() {
+  if (shown_) std::fprintf(stderr, "\r\033[K"), std::fflush(stderr);
+  shown_ = false;
+}
+
+void ProgressLine::update(long done, long total) {
+  if (!terminal_ || total <= 0) return;
+  const double now = monotonic_s();
+  if (done < total && now - last_s_ < 0.25) return;  // a few redraws a second
+  last_s_ = now;
+  const double spent = now - start_s_, left = done > 0 ? spent / done * (total - done) : 0;
+  std::fprintf(stderr, "\r\033[K%s: %ld/%ld %s, %s left", what_.c_str(), done, total, unit_.c_str(),
+               done > 0 ? duration_text(left).c_str() : "?");
+  std::fflush(stderr);
+  shown_ = true;
 }
 
 void WorldOptions::declare(CLI::App* cmd, const char* default_background, bool camera_option) {

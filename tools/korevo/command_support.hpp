@@ -24,12 +24,35 @@ std::string read_file_or_throw(const std::string& path, std::size_t max_bytes, c
 void read_telemetry_or_throw(const std::string& path, controller::TelemetryHeader& header,
                              std::vector<controller::TelemetryRecord>& records);
 void make_folder_or_throw(const std::string& dir);
-// Temporary file, fsync, rename: a reader never sees half a file.
+// By files::write_file's rule: a file whole or not at all (its mode kept),
+// a symlink's target, a device or pipe written into.
 void write_file_or_throw(const std::string& path, const std::string& text);
-// The same, renamed only once `check` accepts the temporary file (it says
-// why not otherwise): a file that would not load never replaces one.
+// The same, written only once `check` accepts the draft (it says why not
+// otherwise): a file that would not load never replaces one.
 void write_checked_or_throw(const std::string& path, const std::string& text,
                             const std::function<bool(const std::string& file, Error& why)>& check);
+
+// "42s", "3m07s", "1h05m": a time as a progress line shows it.
+std::string duration_text(double seconds);
+
+// A progress line for a long command ("assess: 37/180 lines, 1m12s left"),
+// redrawn in place on standard error when it is a terminal; nothing at all
+// when it is not (a log or a pipe gets only the command's results). The
+// time left is the pace so far times the work left.
+class ProgressLine {
+ public:
+  ProgressLine(std::string what, std::string unit);
+  ~ProgressLine() { finish(); }
+  ProgressLine(const ProgressLine&) = delete;
+  ProgressLine& operator=(const ProgressLine&) = delete;
+  void update(long done, long total);
+  void finish();  // clears the line, before the command prints its results
+
+ private:
+  std::string what_, unit_;
+  bool shown_ = false, terminal_;
+  double start_s_, last_s_ = -1;
+};
 
 // The world options every command that builds a twin declares: the world
 // file, the scenario, the stage and (where the command offers a choice) the

@@ -114,7 +114,9 @@ void add_compare_frames_command(CLI::App& app) {
     cv::Mat sheet;
     cv::vconcat(lines, sheet);
     const std::string png = o->out + "/side-by-side.png";
-    if (!cv::imwrite(png, sheet)) throw CommandError(png + ": cannot write");
+    const GrayImage sheet_image{sheet.cols, sheet.rows, std::vector<std::uint8_t>(sheet.datastart, sheet.dataend)};
+    Error err;
+    if (!desktop::save_gray_png(png, sheet_image, err)) throw CommandError(err.to_string());
     std::printf("wrote %s (robot left, twin right)\n", png.c_str());
   });
 }

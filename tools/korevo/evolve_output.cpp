@@ -2,7 +2,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "commands.hpp"
 #include "korevo/files/file_write.hpp"
@@ -26,8 +25,13 @@ EvolveOutput::EvolveOutput(std::string dir, const evolve::EvolutionConfig& confi
 }
 
 void EvolveOutput::log_failure(int generation, const std::string& program, const std::string& reason) {
-  std::ofstream f(dir_ + "/failures.log", std::ios::app);
-  f << "generation " << generation << ": " << reason << ": " << program << "\n";
+  // Appended, not replaced: the log of a long run grows line by line.
+  const std::string path = dir_ + "/failures.log",
+                    line = "generation " + std::to_string(generation) + ": " + reason + ": " + program + "\n";
+  std::FILE* f = std::fopen(path.c_str(), "a");
+  bool written = f && std::fwrite(line.data(), 1, line.size(), f) == line.size();
+  if (f) written = std::fclose(f) == 0 && written;
+  if (!written) std::fprintf(stderr, "korevo evolve: %s: cannot write a failure's line\n", path.c_str());
 }
 
 std::string EvolveOutput::program_file(const evolve::EvolutionState& s, int generation, int index,
@@ -57,7 +61,7 @@ void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
   Error err;
   char name[64];
   std::snprintf(name, sizeof name, "/best/gen-%03d.kvp", s.generation);
-  if (!files::write_file_atomically(dir_ + name, program_file(s, s.generation), err)) throw CommandError(err.to_string());
+  if (!files::write_file(dir_ + name, program_file(s, s.generation), err)) throw CommandError(err.to_string());
   std::string csv =
       "generation,stage,best,mean,sd,best_visited,mean_depth,max_depth,mean_size,max_size,evaluations,failures,"
       "wall_s\n";
@@ -72,27 +76,26 @@ void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
     line.resize(static_cast<std::size_t>(row(line.data(), line.size())));
     csv += line;
   }
-  if (!files::write_file_atomically(dir_ + "/stats.csv", csv, err)) throw CommandError(err.to_string());
+  if (!files::write_file(dir_ + "/stats.csv", csv, err)) throw CommandError(err.to_string());
 }
 
 void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double validation, int assess_lines) {
   const bool assess = assess_lines > 0;
   Error err;
   const Program& best_program = s.population[static_cast<std::size_t>(best)];
-  if (!files::write_file_atomically(dir_ + "/best.kvp", program_file(s, s.generation, best, validation), err))
+  if (!files::write_file(dir_ + "/best.kvp", program_file(s, s.generation, best, validation), err))
     throw CommandError(err.to_string());
   if (validation >= 0)
     std::printf("the run's best: individual %d of the last generation, validation fitness %.3f on %d lines\n", best,
                 validation, config_.validation_lines);
   // Figure 5: fitness, depth and size against generation, by gnuplot.
-  const std::string script = dir_ + "/plots.gp";
   {
-    std::ofstream g(script);
-    g << "# Plots of stats.csv (korevo evolve); run again with: gnuplot plots.gp\n"
-         "set datafile separator ','\nset terminal pngcairo size 900,1000 font ',10'\n"
-         "set output 'evolution.png'\nset multiplot layout 3,1 title 'korevo evolve: "
-      << meta_.config_name << ", seed " << config_.seed
-      << "'\nset key left top\nset grid\nset xlabel 'generation'\n"
+    const std::string g =
+        "# Plots of stats.csv (korevo evolve); run again with: gnuplot plots.gp\n" + plot_preamble("evolution.png") +
+        "set datafile separator ','\nset terminal pngcairo size 900,1000 font ',10'\n"
+        "set output outfile\nset multiplot layout 3,1 title 'korevo evolve: " +
+        meta_.config_name + ", seed " + std::to_string(config_.seed) +
+        "'\nset key left top\nset grid\nset xlabel 'generation'\n"
          "set ylabel 'fitness'\nset yrange [0:1]\n"
          "plot 'stats.csv' every ::1 using 1:3 with lines lw 2 title 'best', "
          "'' every ::1 using 1:4 with lines lw 2 title 'mean', "
@@ -103,9 +106,9 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
          "set ylabel 'tree size (nodes)'\n"
          "plot 'stats.csv' every ::1 using 1:9 with lines lw 2 title 'mean', '' every ::1 using 1:10 with lines lw 2 "
          "title 'max'\nunset multiplot\n";
+    if (std::string output; !plot_with_gnuplot(dir_, "plots.gp", g, "evolution.png", output))
+      std::fprintf(stderr, "korevo evolve: no plots (%s/evolution.png): %s\n", dir_.c_str(), output.c_str());
   }
-  if (std::string output; !run_gnuplot(dir_, "plots.gp", output))
-    std::fprintf(stderr, "korevo evolve: gnuplot failed, no plots: %s", output.c_str());
   // Figure 6: the best individual on three lines it never met.
   fs::create_directories(dir_ + "/paths");
   auto interpreter = std::make_unique<Interpreter>(setup_.profile);
@@ -135,7 +138,7 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
         desktop::assess(best_program, setup_.profile, last, ac);
     const std::string text = "program best.kvp, world " + meta_.world_hash + "\n" + desktop::format_assessment(a, ac);
     std::fputs(text.c_str(), stdout);
-    if (!files::write_file_atomically(dir_ + "/assessment.txt", text, err)) throw CommandError(err.to_string());
+    if (!files::write_file(dir_ + "/assessment.txt", text, err)) throw CommandError(err.to_string());
   }
   std::printf("wrote %s: stats.csv, best.kvp, best/gen-NNN.kvp, evolution.png, paths/line-K.png, %scheckpoint.json\n",
               dir_.c_str(), assess ? "assessment.txt, " : "");

@@ -1,9 +1,11 @@
 // korevo generate: random well-typed programs (ramped half-and-half), as a
 // program list, for tests, benchmarks and fidelity checks.
 #include <cstdio>
-#include <fstream>
+#include <iostream>
 #include <memory>
+#include <sstream>
 
+#include "command_support.hpp"
 #include "commands.hpp"
 #include "korevo/core/program_text.hpp"
 #include "korevo/evolve/generator.hpp"
@@ -42,12 +44,7 @@ void add_generate_command(CLI::App& app) {
     cfg.last_outputs = o->last_outputs;
     Rng rng(o->seed);
     auto p = std::make_unique<Program>();
-    std::ofstream file;
-    if (!o->out.empty()) {
-      file.open(o->out);
-      if (!file) throw CommandError(o->out + ": cannot write");
-    }
-    std::ostream& out = o->out.empty() ? std::cout : file;
+    std::ostringstream out;
     out << "; korevo program list: " << o->count << " ramped half-and-half programs, seed " << o->seed << ", depths "
         << o->min_depth << ".." << o->max_depth << ", state registers " << o->state_registers
         << (o->last_outputs ? ", last outputs" : "") << "\n";
@@ -55,7 +52,12 @@ void add_generate_command(CLI::App& app) {
       if (!evolve::ramped_program(rng, cfg, *p)) throw CommandError("generate: no program fits the limits");
       out << format_expression(*p) << "\n";
     }
-    if (!out) throw CommandError("generate: write failed");
+    if (o->out.empty()) {
+      std::cout << out.str() << std::flush;
+      if (!std::cout) throw CommandError("generate: cannot write to standard output");
+    } else {
+      write_file_or_throw(o->out, out.str());
+    }
   });
 }
 

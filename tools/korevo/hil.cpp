@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 
 #include "command_support.hpp"
@@ -88,8 +87,13 @@ void add_hil_command(CLI::App& app) {
       std::printf("robot: %s, clock resolution %u ns, profile at %d Hz\n", r.robot.robot.c_str(),
                   r.robot.clock_resolution_ns, r.robot.cpu_hz);
 
-    std::ofstream csv(o->out + "/hil.csv");
-    csv << "sequence,start_us,predicted_us,measured_us,readout_ns,program_ns,error_pct,identical,cycles_equal,"
+    // A session refused or lost before its first frame measured nothing: an
+    // earlier session's table stays as it was.
+    if (r.steps.empty())
+      throw CommandError("hil: no frame ran (" + (r.error.empty() ? std::string("the robot answered none") : r.error) +
+                         "); " + o->out + "/hil.csv is left as it was");
+    std::string csv =
+        "sequence,start_us,predicted_us,measured_us,readout_ns,program_ns,error_pct,identical,cycles_equal,"
            "omega,v,desktop_omega,desktop_v,round_trip_us\n";
     std::vector<double> ape, rtt;
     std::size_t identical = 0, cycles_equal = 0;
@@ -108,9 +112,9 @@ void add_hil_command(CLI::App& app) {
                     static_cast<unsigned long long>(s.readout_ns), static_cast<unsigned long long>(s.program_ns), e,
                     s.identical ? 1 : 0, s.cycles_equal ? 1 : 0, s.omega_q16 / 65536.0, s.v_q16 / 65536.0,
                     s.desktop_omega_q16 / 65536.0, s.desktop_v_q16 / 65536.0, s.round_trip_us);
-      csv << line;
+      csv += line;
     }
-    if (!csv) throw CommandError(o->out + "/hil.csv: cannot write");
+    write_file_or_throw(o->out + "/hil.csv", csv);
     const std::size_t n = r.steps.size();
     double mape = 0;
     for (double x : ape) mape += x;
@@ -126,7 +130,7 @@ void add_hil_command(CLI::App& app) {
     if (r.completed)
       std::printf("fitness %.3f (%d segments visited), path %.2f m\n", r.result.fitness, r.result.visited, r.result.distance_m);
     std::printf("wrote %s/hil.csv\n", o->out.c_str());
-    if (!o->fit.empty() && n > 0) {
+    if (!o->fit.empty()) {
       CostProfile prior;
       const desktop::ProfileFit fit = fit_profile_or_throw(
           desktop::hil_timing_samples(r, robot.camera.width, robot.camera.height), setup.profile_path, prior);

@@ -2,7 +2,6 @@
 // figures 3 and 4 of the paper.
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 
 #include "command_support.hpp"
@@ -54,9 +53,7 @@ void add_render_command(CLI::App& app) {
     std::vector<std::uint8_t> frame(yuv420_bytes(cd.width, cd.height, cd.width));
     camera->render_yuv420(pose, twin.view(), frame.data());
     if (o->out.size() > 4 && o->out.compare(o->out.size() - 4, 4, ".yuv") == 0) {
-      std::ofstream f(o->out, std::ios::binary);
-      f.write(reinterpret_cast<const char*>(frame.data()), static_cast<std::streamsize>(frame.size()));
-      if (!f) throw CommandError(o->out + ": cannot write");
+      write_file_or_throw(o->out, std::string(frame.begin(), frame.end()));
     } else {
       const GrayImage y{cd.width, cd.height, std::vector<std::uint8_t>(frame.begin(), frame.begin() + cd.width * cd.height)};
       Error err;

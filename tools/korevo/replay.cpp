@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <sstream>
 
@@ -90,17 +89,16 @@ void add_replay_command(CLI::App& app) {
     }
     const double span = robot_series.back().t_s;
     auto write = [&](const std::string& name, const std::vector<Series>& s) {
-      std::ofstream c(o->out + "/" + name);
-      c << "t_s,x_m,y_m,heading_rad,omega,v,step_us,predicted_us,state0,state1,state2,state3,last_omega,last_v\n";
+      std::string c = "t_s,x_m,y_m,heading_rad,omega,v,step_us,predicted_us,state0,state1,state2,state3,last_omega,last_v\n";
       char line[384];
       for (const Series& p : s) {
         std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.1f,%.1f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
                       p.t_s, p.x, p.y, p.heading, p.omega, p.v, p.step_us, p.predicted_us, p.state_q16[0] / 65536.0,
                       p.state_q16[1] / 65536.0, p.state_q16[2] / 65536.0, p.state_q16[3] / 65536.0,
                       p.last_omega_q16 / 65536.0, p.last_v_q16 / 65536.0);
-        c << line;
+        c += line;
       }
-      if (!c) throw CommandError(o->out + "/" + name + ": cannot write");
+      write_file_or_throw(o->out + "/" + name, c);
     };
     write("robot.csv", robot_series);
     double measured = 0, predicted = 0, ape = 0;
@@ -169,9 +167,10 @@ void add_replay_command(CLI::App& app) {
       twin = true;
     }
     {
-      std::ofstream g(o->out + "/replay.gp");
+      std::ostringstream g;
       g << "# korevo replay: the robot run (robot.csv) beside the twin (twin.csv); rerun with gnuplot replay.gp\n"
-           "set datafile separator ','\nset terminal pngcairo size 900,1200 font ',10'\nset output 'replay.png'\n"
+        << plot_preamble("replay.png")
+        << "set datafile separator ','\nset terminal pngcairo size 900,1200 font ',10'\nset output outfile\n"
            "set multiplot layout 3,1 title 'korevo replay: "
         << std::filesystem::path(o->telemetry).filename().string()
         << "'\nset grid\nset key left top\n"
@@ -188,9 +187,9 @@ void add_replay_command(CLI::App& app) {
            "plot 'robot.csv' every ::1 using 1:7 with points pt 7 ps 0.3 title 'robot, measured', '' every ::1 using "
            "1:8 with lines title 'robot, predicted from its cycles'"
         << (twin ? ", 'twin.csv' every ::1 using 1:7 with lines title 'twin'" : "") << "\nunset multiplot\n";
+      if (std::string output; !plot_with_gnuplot(o->out, "replay.gp", g.str(), "replay.png", output))
+        std::fprintf(stderr, "korevo replay: no plot (%s/replay.png): %s\n", o->out.c_str(), output.c_str());
     }
-    std::string output;
-    if (!run_gnuplot(o->out, "replay.gp", output)) std::fprintf(stderr, "korevo replay: gnuplot failed: %s", output.c_str());
     std::printf("wrote %s: robot.csv%s, replay.gp, replay.png\n", o->out.c_str(), twin ? ", twin.csv" : "");
   });
 }

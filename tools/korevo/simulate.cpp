@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/core/program_text.hpp"
+#include "korevo/files/file_write.hpp"
 #include "korevo/core/yuv420.hpp"
 #include "korevo/desktop/run.hpp"
 #include "korevo/desktop/top_view.hpp"
@@ -23,10 +24,25 @@ namespace {
 // Passes frames through and writes each one the controller used to a video.
 class RecordingCamera final : public desktop::ViewCamera {
  public:
-  RecordingCamera(desktop::ViewCamera& inner, const std::string& path, int fps) : inner_(inner) {
+  // OpenCV writes a draft (its container follows the name: .avi last),
+  // which finish() puts in place by the one output rule.
+  RecordingCamera(desktop::ViewCamera& inner, const std::string& path, int fps)
+      : inner_(inner), path_(path), draft_(files::temporary_name(path) + ".avi") {
     const desktop::CameraGeometry& g = inner.geometry();
-    writer_.open(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, cv::Size(g.width, g.height), false);
-    if (!writer_.isOpened()) throw CommandError(path + ": cannot open a video writer (MJPG in .avi)");
+    writer_.open(draft_, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, cv::Size(g.width, g.height), false);
+    if (!writer_.isOpened()) {
+      std::remove(draft_.c_str());
+      throw CommandError(path + ": cannot open a video writer (MJPG in .avi)");
+    }
+  }
+  ~RecordingCamera() override {
+    if (!finished_) writer_.release(), std::remove(draft_.c_str());
+  }
+  void finish() {
+    writer_.release();
+    finished_ = true;
+    Error err;
+    if (!files::install_file(draft_, path_, err)) throw CommandError(err.to_string());
   }
   void render_yuv420(const desktop::Pose& pose, const desktop::ViewSettings& view, std::uint8_t* frame) override {
     inner_.render_yuv420(pose, view, frame);
@@ -37,19 +53,20 @@ class RecordingCamera final : public desktop::ViewCamera {
 
  private:
   desktop::ViewCamera& inner_;
+  std::string path_, draft_;
+  bool finished_ = false;
   cv::VideoWriter writer_;
 };
 
 void write_csv(const std::string& path, const std::vector<desktop::TrajectoryPoint>& t) {
-  std::ofstream f(path);
-  f << "t_s,x_m,y_m,heading_rad,left_mps,right_mps,segment,distance_m\n";
+  std::string csv = "t_s,x_m,y_m,heading_rad,left_mps,right_mps,segment,distance_m\n";
   char line[200];
   for (const desktop::TrajectoryPoint& p : t) {
     std::snprintf(line, sizeof line, "%.3f,%.5f,%.5f,%.5f,%.4f,%.4f,%d,%.4f\n", p.t, p.x, p.y, p.heading, p.left_mps,
                   p.right_mps, p.segment, p.distance);
-    f << line;
+    csv += line;
   }
-  if (!f) throw CommandError(path + ": cannot write");
+  write_file_or_throw(path, csv);
 }
 
 }  // namespace
@@ -103,7 +120,9 @@ void add_simulate_command(CLI::App& app) {
     std::printf("%4s %8s %8s %8s %7s %7s %8s %8s %7s\n", "run", "line_m", "fitness", "oracle", "ratio", "frames",
                 "path_m", "near_s", "collin");
     double sum = 0, sum_oracle = 0, sum_near = 0, sum_collinear = 0;
+    ProgressLine progress("simulate", "runs");
     for (int k = 0; k < o->runs; ++k) {
+      progress.update(k, o->runs);
       const desktop::Scenario sn = twin.scenario(o->seed, k);
       std::unique_ptr<desktop::ViewCamera> camera = twin.camera(sn.world);
       std::unique_ptr<RecordingCamera> recorder;
@@ -113,10 +132,12 @@ void add_simulate_command(CLI::App& app) {
         cam = (recorder = std::make_unique<RecordingCamera>(*camera, stem + "-camera.avi", twin.robot().fps)).get();
       desktop::Simulation sim = twin.new_simulation(sn, *cam);
       const desktop::RunResult r = desktop::run_program(sim, program, *interpreter);
+      if (recorder) recorder->finish();
       std::unique_ptr<desktop::Simulation> oracle;
       const desktop::RunResult ro = twin.oracle(sn, *camera, &oracle);
       sum += r.fitness;
       sum_oracle += ro.fitness;
+      progress.finish();
       std::printf("%4d %8.2f %8.3f %8.3f %6.0f%% %7u %8.2f %8.2f %7.3f\n", k + 1, sn.world.line.length(), r.fitness,
                   ro.fitness, ro.fitness > 0 ? 100 * r.fitness / ro.fitness : 0.0, r.frames_used, r.distance_m,
                   r.time_near_s, r.collinearity);

@@ -2,7 +2,6 @@
 // --telemetry; layout in docs/robot.md) and prints a summary, or writes it
 // as CSV for plotting and for setting beside a simulated run.
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <sstream>
 
@@ -43,8 +42,8 @@ void add_telemetry_command(CLI::App& app) {
                 static_cast<double>(recs.back().end_us - recs.front().start_us) * 1e-6, step_us / n,
                 cycles / n / h.cpu_hz * 1e6, cycles / n, h.cpu_hz, dropped, faults);
     if (o->csv.empty()) return;
-    std::ofstream c(o->csv);
-    c << "sequence,status,capture_us,start_us,end_us,program_cycles,omega,v,left_mps,right_mps,odometry_left,"
+    std::string c =
+        "sequence,status,capture_us,start_us,end_us,program_cycles,omega,v,left_mps,right_mps,odometry_left,"
          "odometry_right,state0,state1,state2,state3,last_omega,last_v\n";
     for (const controller::TelemetryRecord& r : recs) {
       char line[384];
@@ -57,9 +56,9 @@ void add_telemetry_command(CLI::App& app) {
                     r.v_q16 / 65536.0, r.left_q16 / 65536.0, r.right_q16 / 65536.0, r.odometry_left,
                     r.odometry_right, r.state_q16[0] / 65536.0, r.state_q16[1] / 65536.0, r.state_q16[2] / 65536.0,
                     r.state_q16[3] / 65536.0, r.last_omega_q16 / 65536.0, r.last_v_q16 / 65536.0);
-      c << line;
+      c += line;
     }
-    if (!c) throw CommandError(o->csv + ": cannot write");
+    write_file_or_throw(o->csv, c);
     std::printf("wrote %s\n", o->csv.c_str());
   });
 }

@@ -16,11 +16,11 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,6 +30,7 @@
 #include "korevo/core/cost_profile.hpp"
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/program_text.hpp"
+#include "korevo/files/file_write.hpp"
 #include "xscale_model.hpp"
 
 namespace korevo::profile {
@@ -374,8 +375,10 @@ int main(int argc, char** argv) {
                              "Estimated from instructions executed under qemu-arm -cpu pxa255 with the static XScale "
                              "model of tools/profile/xscale_model.hpp; no cache misses; loop overhead and motor I2C "
                              "time assumed. Regenerate: scripts/estimate-profile.sh"};
-    std::ofstream(out) << config::format_profile(p, info);
-    if (!report.empty()) std::ofstream(report) << table.str();
+    Error err;
+    if (!files::write_file(out, config::format_profile(p, info), err) ||
+        (!report.empty() && !files::write_file(report, table.str(), err)))
+      throw std::runtime_error(err.to_string());
     std::fprintf(stderr, "wrote %s after %d qemu runs\n", out.c_str(), r.runs);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "korevo-estimate-profile: %s\n", e.what());
