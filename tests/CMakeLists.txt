@@ -138,6 +138,11 @@ add_test(NAME simulate_command
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/simulate.sh $<TARGET_FILE:korevo> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/simulate)
 
+# Every end of every world range through assess, simulate and evolve.
+add_test(NAME world_ranges
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/world_ranges.sh $<TARGET_FILE:korevo> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/world-ranges)
+
 # korevo evolve end to end: threads, MPI (when built), kill and resume.
 if(KOREVO_MPI)
   find_program(KOREVO_MPIRUN mpirun REQUIRED)

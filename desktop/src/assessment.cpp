@@ -5,11 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <mutex>
 #include <thread>
 
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/yuv420.hpp"
 #include "korevo/desktop/run.hpp"
+#include "korevo/desktop/threads.hpp"
 
 namespace korevo::desktop {
 namespace {
@@ -84,6 +86,8 @@ Assessment assess(const Program& program, const CostProfile& profile, const Twin
   const Twin transfer_twin = twin.with_simulation(transfer).with_robot(late).with_camera(kOsmesaCamera);
 
   std::atomic<std::size_t> next{0};
+  std::mutex progress_mu;
+  int done = 0;
   auto work = [&] {
     DesktopInterpreter interp(profile);
     for (std::size_t i = next++; i < items.size(); i = next++) {
@@ -107,17 +111,15 @@ Assessment assess(const Program& program, const CostProfile& profile, const Twin
           r.transfer[s] = run_program(sim, program, *interp).fitness;
         }
       }
+      if (c.progress) {
+        const std::lock_guard<std::mutex> lock(progress_mu);
+        c.progress(++done, static_cast<int>(items.size()));
+      }
     }
   };
   int threads = c.threads > 0 ? c.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, items.size())));
-  if (threads <= 1) {
-    work();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
-    for (std::thread& t : pool) t.join();
-  }
+  run_on_threads(threads, [&](int) { work(); });
 
   Assessment a;
   a.lines = c.lines;

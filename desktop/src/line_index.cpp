@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace korevo::desktop {
 namespace {
@@ -29,9 +30,18 @@ LineIndex::LineIndex(const World& w, double reach_m, double cell_m)
       reach_(reach_m),
       cell_(cell_m),
       half_(w.config.floor_size_m / 2) {
-  if (segments_ > 254) throw std::invalid_argument("LineIndex holds at most 254 segments");
+  if (segments_ < 1 || segments_ >= kNoSegment || per_segment_ < 1)
+    throw std::invalid_argument("a line of " + std::to_string(segments_) + " segments cannot be indexed");
+  // A query looks `window_` segments either side of its cell's: enough for
+  // the nearest point to move along the line by the query's distance from
+  // the cell's centre (half a diagonal), and one more: 2 for segments at
+  // least that long, as the paper's 200 on lines of metres are.
+  double length = 0;
+  for (std::size_t i = 0; i + 1 < polyline_.size(); ++i) length += (polyline_[i + 1] - polyline_[i]).norm();
+  const double segment_m = length / segments_;
+  window_ = segment_m > 0 ? std::max(2, static_cast<int>(std::ceil(cell_ / std::sqrt(2.0) / segment_m)) + 1) : segments_;
   cells_ = static_cast<int>(std::ceil(2 * half_ / cell_));
-  cell_segment_.assign(static_cast<std::size_t>(cells_) * cells_, 255);
+  cell_segment_.assign(static_cast<std::size_t>(cells_) * cells_, kNoSegment);
   std::vector<float> best(cell_segment_.size(), 1e9f);
   // A cell's centre within reach + a cell's diagonal of a piece: any query
   // point in the cell within reach of the line is then covered.
@@ -50,7 +60,7 @@ LineIndex::LineIndex(const World& w, double reach_m, double cell_m)
         const std::size_t k = static_cast<std::size_t>(r) * cells_ + c;
         if (d2 <= margin * margin && d2 < best[k]) {
           best[k] = static_cast<float>(d2);
-          cell_segment_[k] = static_cast<std::uint8_t>(segment);
+          cell_segment_[k] = static_cast<std::uint16_t>(segment);
         }
       }
   }
@@ -84,10 +94,8 @@ LineDistance LineIndex::nearest(double x, double y) const {
   const int c = static_cast<int>(std::floor((x + half_) / cell_)), r = static_cast<int>(std::floor((y + half_) / cell_));
   if (c < 0 || r < 0 || c >= cells_ || r >= cells_) return {};
   const int s = cell_segment_[static_cast<std::size_t>(r) * cells_ + c];
-  if (s == 255) return {};
-  // Within a cell the nearest segment moves by at most a neighbour or two
-  // (segments are a few centimetres long; the cell is 2 cm).
-  LineDistance d = nearest_in(x, y, s - 2, s + 2);
+  if (s == kNoSegment) return {};
+  LineDistance d = nearest_in(x, y, s - window_, s + window_);
   if (d.distance > reach_) return {};
   return d;
 }

@@ -51,6 +51,13 @@ std::string number(double v) {
   return s;
 }
 
+// A value as a message quotes it (0.1, 1e-300).
+std::string shown(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
 }  // namespace
 
 // Every key of a world file, in the canonical order of format_world (which
@@ -142,13 +149,15 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
     }
   };
   section(t, "floor", "floor", [&](Table& s) {
-    range(s, c.floor_size_m >= 1 && c.floor_size_m <= 50, s.source(), "floor.size_m: must be in [1, 50]");
+    // The floor's texture grows with its area: 20 m takes 0.6 GB in an assessment, 50 m took 3.4.
+    range(s, c.floor_size_m >= 1 && c.floor_size_m <= 20, s.source(), "floor.size_m: must be in [1, 20]");
     range(s, c.floor_gray >= 0 && c.floor_gray <= 255, s.source(), "floor.gray: must be in [0, 255]");
   });
   section(t, "spots", "spots", [&](Table& s) {
     range(s, c.spot_count >= 0 && c.spot_count <= 10000, s.source(), "spots.count: must be in [0, 10000]");
-    range(s, c.spot_radius_min_m > 0 && c.spot_radius_min_m <= c.spot_radius_max_m && c.spot_radius_max_m <= 2,
-          s.source(), "spots: 0 < radius_min_m <= radius_max_m <= 2 is required");
+    // Drawing the spots costs their count times their area: 10000 of 0.5 m, 12 s a line.
+    range(s, c.spot_radius_min_m > 0 && c.spot_radius_min_m <= c.spot_radius_max_m && c.spot_radius_max_m <= 0.5,
+          s.source(), "spots: 0 < radius_min_m <= radius_max_m <= 0.5 is required");
     range(s, c.spot_gray_min >= 0 && c.spot_gray_min <= c.spot_gray_max && c.spot_gray_max <= 255, s.source(),
           "spots: 0 <= gray_min <= gray_max <= 255 is required");
   });
@@ -159,10 +168,14 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
           "line.control_points: must be in [4, 64] (a cubic NURBS)");
     range(s, c.line_weight_min > 0 && c.line_weight_min <= c.line_weight_max && c.line_weight_max <= 100,
           s.source(), "line: 0 < weight_min <= weight_max <= 100 is required");
-    range(s, c.segments >= 1 && c.segments <= 10000, s.source(), "line.segments: must be in [1, 10000]");
+    // Fewer than 10 and a run that crosses the line anywhere scores most of it.
+    range(s, c.segments >= 10 && c.segments <= 10000, s.source(),
+          "line.segments: must be in [10, 10000] (it is " + std::to_string(c.segments) + ")");
     section(s, "search", "line.search", [&](Table& q) {
-      range(q, c.line_radius_min_m >= 0 && c.line_radius_min_m <= c.line_radius_max_m && c.line_radius_max_m <= 25,
-            q.source(), "line.search: 0 <= radius_min_m <= radius_max_m <= 25 is required");
+      // A ring of radius 0 is a line of no length at the robot's start.
+      range(q, c.line_radius_min_m >= 0.1 && c.line_radius_min_m <= c.line_radius_max_m && c.line_radius_max_m <= 25,
+            q.source(), "line.search: 0.1 <= radius_min_m <= radius_max_m <= 25 is required (radius_min_m " +
+                            shown(c.line_radius_min_m) + ", radius_max_m " + shown(c.line_radius_max_m) + ")");
       range(q, c.line_sweep_min_deg > 0 && c.line_sweep_min_deg <= c.line_sweep_max_deg &&
                    c.line_sweep_max_deg <= 720,
             q.source(), "line.search: 0 < sweep_min_deg <= sweep_max_deg <= 720 is required");

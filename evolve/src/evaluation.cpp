@@ -4,6 +4,8 @@
 #include <exception>
 #include <thread>
 
+#include "korevo/desktop/threads.hpp"
+
 
 namespace korevo::evolve {
 
@@ -118,13 +120,7 @@ void ThreadEvaluator::evaluate(const std::vector<const Program*>& programs, int 
   auto run = [&](Worker& w) {
     for (std::size_t i = next++; i < programs.size(); i = next++) out[i] = w.evaluate(*programs[i], work);
   };
-  if (workers_.size() == 1) {
-    run(*workers_[0]);
-    return;
-  }
-  std::vector<std::thread> threads;
-  for (auto& w : workers_) threads.emplace_back(run, std::ref(*w));
-  for (std::thread& t : threads) t.join();
+  desktop::run_on_threads(static_cast<int>(workers_.size()), [&](int k) { run(*workers_[k]); });
 }
 
 }  // namespace korevo::evolve

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "korevo/config/toml_table.hpp"
@@ -70,6 +71,13 @@ desktop::Twin run_twin(const EvolutionConfig& c, const config::RobotDescription&
 
 namespace {
 
+// A value as a message quotes it (1e-300, 0.5, 200).
+std::string number(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
+
 bool range(Table& t, bool ok, const std::string& what) {
   if (!ok && t.ok()) t.fail(t.source(), what);
   return ok;
@@ -117,8 +125,12 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     range(s, c.generator.state_registers >= 0 && c.generator.state_registers <= kStateRegisters,
           "initialisation.state_registers: must be in [0, 4]");
     range(s, c.generator.gain_share >= 0 && c.generator.gain_share <= 1, "initialisation.gain_share: must be in [0, 1]");
-    range(s, c.generator.gain_min > 0 && c.generator.gain_min <= c.generator.gain_max && c.generator.gain_max <= 1000,
-          "initialisation: 0 < gain_min <= gain_max <= 1000 is required");
+    // A gain under Q16.16's step (1/65536) would be the constant 0.
+    range(s, c.generator.gain_min >= 1.0 / 65536 && c.generator.gain_min <= c.generator.gain_max &&
+                 c.generator.gain_max <= 1000,
+          "initialisation: 1/65536 <= gain_min <= gain_max <= 1000 is required (gain_min " +
+              number(c.generator.gain_min) + ", gain_max " + number(c.generator.gain_max) +
+              "; a gain under Q16.16's step rounds to 0)");
     range(s, c.generator.min_depth >= 2 && c.generator.min_depth <= c.generator.max_depth &&
                  c.generator.max_depth <= kMaxDepth,
           "initialisation: 2 <= min_depth <= max_depth <= 17 is required");
@@ -187,12 +199,15 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
           "evaluation.validation_candidates: must be in [1, 100000]");
     s.get("camera", c.camera);
     range(s, c.runs >= 1 && c.runs <= 1000, "evaluation.runs: must be in [1, 1000]");
-    range(s, sim.seconds > 0 && sim.seconds <= 3600, "evaluation.seconds: must be in (0, 3600]");
+    range(s, sim.seconds >= 0.1 && sim.seconds <= 3600,
+          "evaluation.seconds: must be in [0.1, 3600] (it is " + number(sim.seconds) + "; a run is frames long)");
     range(s, sim.physics_step_s >= 1e-4 && sim.physics_step_s <= 0.005,
           "evaluation.physics_step_s: must be in [0.0001, 0.005]");
     range(s, sim.visit_distance_m > 0 && sim.visit_distance_m <= 1, "evaluation.visit_distance_m: must be in (0, 1]");
     range(s, sim.food_seconds_per_segment >= 0 && sim.max_seconds >= sim.seconds && sim.max_seconds <= 3600,
-          "evaluation: food_seconds_per_segment >= 0 and seconds <= max_seconds <= 3600 are required");
+          "evaluation: food_seconds_per_segment >= 0 and seconds <= max_seconds <= 3600 are required "
+          "(food_seconds_per_segment " + number(sim.food_seconds_per_segment) + ", seconds " + number(sim.seconds) +
+              ", max_seconds " + number(sim.max_seconds) + ")");
     range(s, c.camera == "planar" || c.camera == "osmesa", "evaluation.camera: must be \"planar\" or \"osmesa\"");
   });
   section("fitness", [&](Table& s) {
@@ -203,6 +218,8 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     range(s, c.fitness.visited >= 0 && c.fitness.visited <= 1000 && c.fitness.near >= 0 && c.fitness.near <= 1000 &&
                  c.fitness.collinearity >= 0 && c.fitness.collinearity <= 1000,
           "fitness: weights must be in [0, 1000]");
+    range(s, c.fitness.visited + c.fitness.near + c.fitness.collinearity > 0,
+          "fitness: visited, near and collinearity are all 0: no run could score");
   });
   section("noise", [&](Table& s) {
     desktop::NoiseConfig& n = c.simulation.noise;

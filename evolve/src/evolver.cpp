@@ -227,11 +227,28 @@ int Evolver::pick_best(const EvolutionState& s, double* score) {
 
 double seconds_left(const std::vector<GenerationStats>& stats, int generations) {
   if (stats.empty()) return 0;
-  double sum = 0;
+  constexpr double kGrowthOffset = 20;  // a generation g costs about c * (g + 20)
+  double sum = 0, centre = 0;
   int n = 0;
-  for (auto it = stats.rbegin(); it != stats.rend() && n < 3 && it->generation > 0; ++it, ++n) sum += it->wall_s;
-  const double per_generation = n > 0 ? sum / n : stats.back().wall_s;  // only generation 0: the best guess there is
-  return per_generation * std::max(0, generations - stats.back().generation);
+  for (auto it = stats.rbegin(); it != stats.rend() && n < 3 && it->generation > 0; ++it, ++n)
+    sum += it->wall_s, centre += it->generation;
+  if (n == 0)  // only generation 0: the best guess there is
+    return stats.back().wall_s * std::max(0, generations - stats.back().generation);
+  const double per = sum / n / (centre / n + kGrowthOffset);
+  double left = 0;
+  for (int g = stats.back().generation + 1; g <= generations; ++g) left += per * (g + kGrowthOffset);
+  return left;
+}
+
+double final_seconds(const GenerationStats& last, const EvolutionConfig& c, int assess_lines) {
+  if (last.evaluations <= 0) return 0;
+  const double per_run = last.wall_s / (static_cast<double>(last.evaluations) * c.runs);
+  // Validation: each candidate on every validation line, and the oracle there.
+  const int validation = c.validation_lines > 0 ? (c.validation_candidates + 1) * c.validation_lines : 0;
+  // Each assessment line: the oracle, then the best clean and noisy in each
+  // of the three stages, in both scenarios; and three paths drawn.
+  const int assessment = assess_lines * 2 * (1 + 2 * 3);
+  return per_run * (validation + assessment + 3);
 }
 
 }  // namespace korevo::evolve

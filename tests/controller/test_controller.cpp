@@ -257,6 +257,67 @@ TEST(Telemetry, StateRegistersAreKeptAndFormatOneStillReads) {
   EXPECT_EQ(err.message, "record size 88, expected 64 (format 1)");
 }
 
+// What no robot run can write is refused with the record named: steps
+// whose times run backwards, an unknown status, a count of records written
+// beyond the slots over slots never written, a ring of no slots.
+TEST(Telemetry, ImpossibleRecordsAreRefusedAndNamed) {
+  auto ring_of = [](std::uint32_t capacity, std::uint32_t count, auto&& edit) {
+    std::string file(telemetry_bytes(capacity), '\0');
+    TelemetryRing ring(file.data(), capacity, 400'000'000);
+    for (std::uint32_t k = 0; k < count; ++k) {
+      TelemetryRecord r{};
+      r.sequence = k;
+      r.start_us = 1'000'000 + 33'333 * std::int64_t{k};
+      r.end_us = r.start_us + 9'000;
+      edit(k, r);
+      ring.append(r);
+    }
+    return file;
+  };
+  TelemetryHeader h;
+  std::vector<TelemetryRecord> recs;
+  Error err;
+  ASSERT_TRUE(read_telemetry(ring_of(8, 5, [](std::uint32_t, TelemetryRecord&) {}), h, recs, err)) << err.to_string();
+  EXPECT_EQ(recs.size(), 5u);
+
+  const std::string backwards = ring_of(8, 5, [](std::uint32_t k, TelemetryRecord& r) {
+    if (k == 3) r.start_us -= 100'000, r.end_us = r.start_us + 9'000;
+  });
+  ASSERT_FALSE(read_telemetry(backwards, h, recs, err));
+  EXPECT_NE(err.message.find("record 3: starts at 999999 us, before the record before it (1066666 us)"),
+            std::string::npos) << err.message;
+
+  const std::string unknown = ring_of(8, 5, [](std::uint32_t k, TelemetryRecord& r) {
+    if (k == 2) r.status = 255;
+  });
+  ASSERT_FALSE(read_telemetry(unknown, h, recs, err));
+  EXPECT_EQ(err.message, "record 2: unknown status 255 (0 to 5 are a step's)");
+
+  // Five records written, but the header claims a billion (and 2^64 - 1)
+  // over the three slots that were never written.
+  for (const std::uint64_t claimed : {std::uint64_t{1'000'000'000}, ~std::uint64_t{0}}) {
+    std::string inflated = ring_of(8, 5, [](std::uint32_t, TelemetryRecord&) {});
+    TelemetryHeader forged;
+    std::memcpy(&forged, inflated.data(), sizeof forged);
+    forged.written = claimed;
+    std::memcpy(inflated.data(), &forged, sizeof forged);
+    ASSERT_FALSE(read_telemetry(inflated, h, recs, err));
+    EXPECT_NE(err.message.find("never written, though the header counts " + std::to_string(claimed) +
+                               " records in 8 slots"),
+              std::string::npos) << err.message;
+  }
+  // A ring that wrapped for real reads.
+  ASSERT_TRUE(read_telemetry(ring_of(4, 10, [](std::uint32_t, TelemetryRecord&) {}), h, recs, err));
+
+  std::string empty = ring_of(1, 0, [](std::uint32_t, TelemetryRecord&) {});
+  TelemetryHeader none;
+  std::memcpy(&none, empty.data(), sizeof none);
+  none.capacity = 0;
+  std::memcpy(empty.data(), &none, sizeof none);
+  ASSERT_FALSE(read_telemetry(empty, h, recs, err));
+  EXPECT_EQ(err.message, "the header's capacity is 0 records: a telemetry ring holds at least one");
+}
+
 // A controller step reports the registers its evaluation left.
 TEST(Controller, ReportsTheStateRegisters) {
   auto interp = std::make_unique<Interpreter>(CostProfile{});

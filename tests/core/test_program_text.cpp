@@ -130,6 +130,25 @@ TEST(ProgramText, RefusesBadHeaders) {
   EXPECT_TRUE(parse_file_text("\n;; korevo-program 1\r\n(ROOT 1 2)").ok);
 }
 
+// The header's messages name the formats this build reads; a byte-order
+// mark before it and blanks after its version are no error.
+TEST(ProgramText, HeaderMessagesNameTheFormatsRead) {
+  const std::string formats = "';; korevo-program N' (N from 1 to 2, this build's formats)";
+  const Parsed empty = parse_file_text("");
+  EXPECT_EQ(empty.err.message, "an empty file, not a korevo program: the first line must be " + formats);
+  const Parsed blank = parse_file_text("\n  \n");
+  EXPECT_EQ(blank.err.message, empty.err.message);
+  const Parsed other = parse_file_text("(ROOT 1 2)\n");
+  EXPECT_EQ(other.err.message, "not a korevo program: the first line must be " + formats);
+  EXPECT_TRUE(parse_file_text("\xEF\xBB\xBF;; korevo-program 2\n(ROOT 1 2)\n").ok);
+  EXPECT_TRUE(parse_file_text(";; korevo-program 2 \t\n(ROOT 1 2)\n").ok);
+  EXPECT_TRUE(parse_file_text(";; korevo-program 1   \r\n(ROOT 1 2)\n").ok);
+  const Parsed after = parse_file_text(";; korevo-program 2 x\n(ROOT 1 2)\n");
+  EXPECT_EQ(after.err.message, "unexpected text after the header's version");
+  // A mark anywhere else is text like any other.
+  EXPECT_FALSE(parse_file_text("\n\xEF\xBB\xBF;; korevo-program 2\n(ROOT 1 2)\n").ok);
+}
+
 TEST(ProgramText, RefusesBadExpressionsNamingPlaceAndReason) {
   expect_refused("(ROOT (ADD 1 2) 0.2", "unclosed '('", 1);
   expect_refused("(ROOT (FOO 1) 2)", "unknown primitive 'FOO'", 8);

@@ -78,6 +78,23 @@ TEST(WorldFile, BadInputIsRefusedNamingTheKey) {
   EXPECT_EQ(refusal(head + "\n[floor]\ngray = -1\n").rfind("w.toml:3:", 0), 0u);
 }
 
+// Ranges that would admit a degenerate world are refused with the value
+// given: a line of one segment (crossing it anywhere scores it all), a
+// search ring of radius 0 (a line of no length at the start).
+TEST(WorldFile, DegenerateWorldsAreRefusedWithTheirValues) {
+  const std::string head = "format = \"korevo-world 1\"\n";
+  EXPECT_NE(refusal(head + "[line]\nsegments = 1\n").find("line.segments: must be in [10, 10000] (it is 1)"),
+            std::string::npos);
+  EXPECT_NE(refusal(head + "[line]\nsegments = 10001\n").find("(it is 10001)"), std::string::npos);
+  EXPECT_NE(refusal(head + "[line.search]\nradius_min_m = 0.0\nradius_max_m = 0.0\n")
+                .find("0.1 <= radius_min_m <= radius_max_m <= 25 is required (radius_min_m 0, radius_max_m 0)"),
+            std::string::npos);
+  WorldConfig c;
+  Error err;
+  EXPECT_TRUE(parse_world(head + "[line]\nsegments = 10000\n", "w.toml", c, err)) << err.to_string();
+  EXPECT_TRUE(parse_world(head + "[line]\nsegments = 10\n", "w.toml", c, err)) << err.to_string();
+}
+
 TEST(WorldFile, DeeplyNestedKeysAreRefusedBeforeParsing) {
   // toml++ recurses once a level: 300,000 levels overflowed its stack.
   std::string deep = "format = \"korevo-world 1\"\n";

@@ -143,5 +143,23 @@ TEST(EvolutionConfig, BadConfigurationsAreRefusedWithTheKeyNamed) {
             std::string::npos);
 }
 
+// What would make a run that cannot mean anything is refused, the message
+// naming every bound and the values given.
+TEST(EvolutionConfig, DegenerateRunsAreRefusedWithTheirValues) {
+  EXPECT_NE(refusal(kHeader + "[fitness]\nvisited = 0.0\nnear = 0.0\ncollinearity = 0.0\n")
+                .find("fitness: visited, near and collinearity are all 0: no run could score"),
+            std::string::npos);
+  EXPECT_NE(refusal(kHeader + "[initialisation]\ngain_min = 1e-300\n")
+                .find("1/65536 <= gain_min <= gain_max <= 1000 is required (gain_min 1e-300, gain_max 30;"),
+            std::string::npos);
+  EXPECT_NE(refusal(kHeader + "[evaluation]\nseconds = 1e-300\n")
+                .find("evaluation.seconds: must be in [0.1, 3600] (it is 1e-300"),
+            std::string::npos);
+  EXPECT_NE(refusal(kHeader + "[evaluation]\nseconds = 200.0\nmax_seconds = 60.0\n")
+                .find("seconds <= max_seconds <= 3600 are required (food_seconds_per_segment 0, seconds 200, "
+                      "max_seconds 60)"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace korevo::evolve

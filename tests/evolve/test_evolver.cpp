@@ -222,21 +222,39 @@ TEST(Checkpoint, ANonFiniteFitnessIsRefusedAndTheLastCheckpointKept) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(Progress, TheTimeLeftFollowsTheRecentGenerations) {
+TEST(Progress, TheTimeLeftFollowsTheRecentGenerationsAndTheirGrowth) {
   std::vector<GenerationStats> stats;
   EXPECT_EQ(seconds_left(stats, 10), 0.0);
   stats.push_back({});
   stats.back().wall_s = 4;  // generation 0 only: its time is the guess
   EXPECT_DOUBLE_EQ(seconds_left(stats, 10), 40.0);
-  // Generations 1-2 took 10 s, 3-5 took 100 s: the last three say 100 s
-  // each for the 5 left (the run's mean, 64 s, would say 320 s).
+  // Generations 1-2 took 10 s, 3-5 took 100 s: the last three (centred on
+  // generation 4) say 100 s at generation 4, 100 * (g + 20) / 24 at g.
   for (int g = 1; g <= 5; ++g) {
     stats.push_back({});
     stats.back().generation = g;
     stats.back().wall_s = g <= 2 ? 10 : 100;
   }
-  EXPECT_DOUBLE_EQ(seconds_left(stats, 10), 500.0);
+  EXPECT_NEAR(seconds_left(stats, 10), 100.0 / 24 * (26 + 27 + 28 + 29 + 30), 1e-9);
+  EXPECT_GT(seconds_left(stats, 10), 500.0);  // more than a flat 100 s a generation
   EXPECT_DOUBLE_EQ(seconds_left(stats, 5), 0.0);
+}
+
+TEST(Progress, TheFinalValidationAndAssessmentAreCounted) {
+  EvolutionConfig c;
+  c.runs = 6;
+  c.validation_lines = 30;
+  c.validation_candidates = 10;
+  GenerationStats last;
+  last.evaluations = 400;
+  last.wall_s = 96;  // 0.04 s a run
+  // (10 + 1) x 30 validation runs, 30 x 2 x 7 assessment runs, 3 paths.
+  EXPECT_NEAR(final_seconds(last, c, 30), 0.04 * (330 + 420 + 3), 1e-9);
+  EXPECT_NEAR(final_seconds(last, c, 0), 0.04 * (330 + 3), 1e-9);
+  c.validation_lines = 0;
+  EXPECT_NEAR(final_seconds(last, c, 0), 0.04 * 3, 1e-9);
+  last.evaluations = 0;
+  EXPECT_EQ(final_seconds(last, c, 30), 0.0);
 }
 
 }  // namespace

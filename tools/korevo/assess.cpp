@@ -50,7 +50,11 @@ void add_assess_command(CLI::App& app) {
     c.transfer = !o->no_transfer;
     if (o->scenario == "paper") c.scenarios = {desktop::ScenarioKind::Paper};
     else if (o->scenario == "search") c.scenarios = {desktop::ScenarioKind::Search};
+    ProgressLine progress("assess", "lines");
+    c.progress = [&progress](int done, int total) { progress.update(done, total); };
     const desktop::Assessment r = desktop::assess(program, setup.profile, twin, c);
+    progress.finish();
+    c.progress = nullptr;
     const std::string text = "program " + o->program + ", world " + desktop::world_hash(world) + "\n" +
                              desktop::format_assessment(r, c);
     std::fputs(text.c_str(), stdout);

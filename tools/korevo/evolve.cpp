@@ -35,31 +35,23 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string duration(double s) {
-  char b[32];
-  if (s >= 3600) std::snprintf(b, sizeof b, "%dh%02dm", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
-  else if (s >= 60) std::snprintf(b, sizeof b, "%dm%02ds", static_cast<int>(s / 60), static_cast<int>(s) % 60);
-  else std::snprintf(b, sizeof b, "%.0fs", s);
-  return b;
-}
-
 // A progress bar on a terminal, a plain log line otherwise. The time left
 // comes from the recent generations (evolve::seconds_left).
-void progress(const evolve::EvolutionState& s, const evolve::EvolutionConfig& c, long distinct) {
+void progress(const evolve::EvolutionState& s, const evolve::EvolutionConfig& c, long distinct, int assess_lines) {
   const evolve::GenerationStats& g = s.stats.back();
-  const double left = evolve::seconds_left(s.stats, c.generations);
+  const double left = evolve::seconds_left(s.stats, c.generations) + evolve::final_seconds(g, c, assess_lines);
   if (isatty(STDOUT_FILENO)) {
     const int width = 24, filled = c.generations > 0 ? width * s.generation / c.generations : width;
     std::printf("\rgeneration %d/%d [%s%s] %ld evaluations, best %.3f, mean %.3f, %s, %s left   ", s.generation,
                 c.generations, std::string(static_cast<std::size_t>(filled), '#').c_str(),
                 std::string(static_cast<std::size_t>(width - filled), '.').c_str(), s.evaluations, g.best, g.mean,
-                g.stage.c_str(), duration(left).c_str());
+                g.stage.c_str(), duration_text(left).c_str());
     if (s.generation == c.generations) std::printf("\n");
   } else {
     std::printf("generation %d/%d: best %.4f (visited %.4f), mean %.4f, sd %.4f, depth %.1f, size %.1f, %s, %ld "
                 "evaluations (%ld distinct programs) in %.1f s, %s left\n",
                 s.generation, c.generations, g.best, g.best_visited, g.mean, g.sd, g.mean_depth, g.mean_size,
-                g.stage.c_str(), g.evaluations, distinct, g.wall_s, duration(left).c_str());
+                g.stage.c_str(), g.evaluations, distinct, g.wall_s, duration_text(left).c_str());
   }
   std::fflush(stdout);
 }
@@ -103,7 +95,7 @@ void check_run_identity(const std::string& dir, const evolve::CheckpointMeta& me
     return;
   }
   // A new run, or one from before run identities: this checkpoint's.
-  if (!files::write_file_atomically(path, "korevo-run " + id + "\nconfig " + meta.config_name + "\nseed " +
+  if (!files::write_file(path, "korevo-run " + id + "\nconfig " + meta.config_name + "\nseed " +
                                                std::to_string(meta.seed) + "\n",
                                      err))
     throw CommandError(err.to_string());
@@ -128,7 +120,9 @@ void add_evolve_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "output folder: stats.csv, best.kvp, best/gen-NNN.kvp, plots, paths, "
                                    "checkpoint.json")->capture_default_str();
   cmd->add_option("--generations", o->generations, "generations after generation 0 (default: the configuration's); "
-                                                   "with --resume, extends or shortens the run");
+                                                   "with --resume, extends the run (or ends it early, but never before "
+                                                   "the generations done)")
+      ->check(CLI::Range(0, 100000));
   cmd->add_option("--seed", o->seed, "seed of every random stream (default: the configuration's)")
       ->each([o](const std::string&) { o->seed_given = true; });
   cmd->add_option("--workers", o->workers, "evaluation threads (0: all cores)")->capture_default_str();
@@ -177,6 +171,10 @@ void add_evolve_command(CLI::App& app) {
       if (!o->profile.empty()) cfg.profile = o->profile;
     }
     if (o->generations >= 0) cfg.generations = o->generations;
+    if (resuming && cfg.generations < state.generation)
+      throw CommandError("evolve --resume: " + out + " has " + std::to_string(state.generation) +
+                         " generations done; --generations " + std::to_string(cfg.generations) +
+                         " would end it before them (give " + std::to_string(state.generation) + " or more)");
     meta.generations = cfg.generations;
     config::RobotSetup setup;
     if (!config::load_setup(cfg.robot, cfg.profile, setup, cerr)) throw CommandError(cerr.to_string());
@@ -239,7 +237,7 @@ void add_evolve_command(CLI::App& app) {
     auto after_generation = [&] {
       output.write_generation(state);
       if (!evolve::save_checkpoint(out, state, meta, err)) throw CommandError(err.to_string());
-      progress(state, cfg, evolver.last_distinct());
+      progress(state, cfg, evolver.last_distinct(), o->no_assess ? 0 : o->assess_lines);
     };
     if (!resuming) {
       evolver.initialise(state);

@@ -30,17 +30,21 @@ class Parser {
   Parser(std::string_view text, Program& out, Error& err) : s_(text), p_(out), err_(err) {}
 
   bool header() {
+    if (s_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;  // the byte-order mark some editors put first
     skip_blank_lines();
     const std::string_view magic = ";; korevo-program";
-    if (s_.substr(pos_, magic.size()) != magic)
-      return fail("not a korevo program: the first line must be ';; korevo-program 1'");
+    const std::string expected =
+        "';; korevo-program N' (N from 1 to " + std::to_string(kProgramFormatVersion) + ", this build's formats)";
+    if (pos_ >= s_.size()) return fail("an empty file, not a korevo program: the first line must be " + expected);
+    if (s_.substr(pos_, magic.size()) != magic) return fail("not a korevo program: the first line must be " + expected);
     pos_ += magic.size();
     while (pos_ < s_.size() && (s_[pos_] == ' ' || s_[pos_] == '\t')) ++pos_;
     std::size_t start = pos_;
     int version = 0;
     while (pos_ < s_.size() && s_[pos_] >= '0' && s_[pos_] <= '9' && pos_ - start < 6)
       version = version * 10 + (s_[pos_++] - '0');
-    if (pos_ == start || s_[start - 1] != ' ') return fail("the header must read ';; korevo-program 1'");
+    if (pos_ == start || s_[start - 1] != ' ') return fail("the header must read " + expected);
+    while (pos_ < s_.size() && (s_[pos_] == ' ' || s_[pos_] == '\t')) ++pos_;  // trailing blanks are no text
     if (pos_ < s_.size() && s_[pos_] != '\n' && s_[pos_] != '\r')
       return fail("unexpected text after the header's version");
     if (version < 1 || version > kProgramFormatVersion) {

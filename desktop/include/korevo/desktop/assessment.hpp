@@ -8,6 +8,7 @@
 // which no syntactic check can tell ((MUL 0 (CoGH IMAGE)) reads the image
 // and never steers).
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,9 @@ struct AssessmentConfig {
   double transfer_motor_gain = 0.9;       // wheels 10% slower than commanded
   double transfer_extra_latency_s = 0.033;  // one frame later
   int threads = 0;              // 0: all cores
+  // Called after each line of a scenario is done (from the worker threads,
+  // one call at a time): lines done and lines in all, for a progress line.
+  std::function<void(int done, int total)> progress;
   // The behavioural probe: poses on `probe_lines` lines, `probe_points` along
   // each, the robot at each of `probe_offsets_m` to either side of the line,
   // heading along it; at some offset, omega must differ by

@@ -37,8 +37,11 @@ class LineIndex {
   std::vector<Vec2> polyline_;
   int segments_, per_segment_;
   double reach_, cell_, half_;
-  int cells_;
-  std::vector<std::uint8_t> cell_segment_;  // 255: no segment within reach of the cell
+  int cells_, window_;
+  // kNoSegment: no segment within reach of the cell. 16 bits hold every
+  // segment count a world file allows (line.segments, at most 10000).
+  static constexpr std::uint16_t kNoSegment = 0xffff;
+  std::vector<std::uint16_t> cell_segment_;
 };
 
 }  // namespace korevo::desktop

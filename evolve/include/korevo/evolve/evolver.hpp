@@ -26,11 +26,18 @@ struct GenerationStats {
   double wall_s = 0;                   // this generation's wall time
 };
 
-// The time the rest of a run takes, from its recent generations: the mean
-// wall time of the last three (generation 0, which breeds nothing, left
-// out) times the generations left. Later generations are slower (programs
-// grow, the stages add fog), so the whole run's mean would promise too little.
+// The time the generations left will take: the last three's mean wall time
+// (generation 0, which breeds nothing, left out), grown for each generation
+// after them by 1/20 of a generation's time at the start. Later generations
+// are slower (programs grow, the stages add fog); that growth, fitted to
+// the committed runs' stats.csv, puts the median estimate 6% over the time
+// the generations took (a flat mean of the last three: 11% under, and under
+// half of it at the tenth percentile).
 double seconds_left(const std::vector<GenerationStats>& stats, int generations);
+// What the run does after its last generation, in seconds at the last
+// generation's pace a run: the validation of the final candidates and the
+// assessment of the best on `assess_lines` lines a scenario (0: none).
+double final_seconds(const GenerationStats& last, const EvolutionConfig& c, int assess_lines);
 
 struct EvolutionState {
   int generation = -1;                 // the last generation completed

@@ -27,6 +27,7 @@ enum class StepStatus : std::uint8_t {
   EvalFailed,     // the program could not run (limits): motors stopped
   MotorFault,     // the set point was not delivered: motors stopped
 };
+inline constexpr int kStepStatusCount = 6;  // a status byte at or over it is no step's
 
 const char* step_status_name(StepStatus s);
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "korevo/controller/controller.hpp"
 #include "korevo/core/error.hpp"
 #include "korevo/core/limits.hpp"
 
@@ -88,8 +89,11 @@ class TelemetryRing {
 
 // Reads a telemetry file's bytes: the records in the order they were
 // written (the last `capacity` of them). False with `err` for anything that
-// is not a complete telemetry file, or whose clock rate or times no robot
-// run can have written (readers subtract and divide them without checks).
+// is not a complete telemetry file, or that no robot run can have written:
+// a clock rate, times or cycles out of range, steps whose times run
+// backwards, an unknown status, or a count of records written beyond the
+// ring's slots over slots never written (readers subtract and divide them
+// without checks).
 inline bool read_telemetry(const std::string& bytes, TelemetryHeader& header, std::vector<TelemetryRecord>& out,
                            Error& err) {
   if (bytes.size() < sizeof(TelemetryHeader)) return failure(err, {"", 0, 0, "too short for a telemetry header"});
@@ -105,7 +109,9 @@ inline bool read_telemetry(const std::string& bytes, TelemetryHeader& header, st
   if (header.record_size != record_size)
     return failure(err, {"", 0, 0, "record size " + std::to_string(header.record_size) + ", expected " +
                                        std::to_string(record_size) + " (format " + std::to_string(format) + ")"});
-  if (header.capacity == 0 || bytes.size() < sizeof(TelemetryHeader) + std::size_t{header.capacity} * record_size)
+  if (header.capacity == 0)
+    return failure(err, {"", 0, 0, "the header's capacity is 0 records: a telemetry ring holds at least one"});
+  if (bytes.size() < sizeof(TelemetryHeader) + std::size_t{header.capacity} * record_size)
     return failure(err, {"", 0, 0, "truncated: the header promises " + std::to_string(header.capacity) + " records"});
   if (header.cpu_hz <= 0) return failure(err, {"", 0, 0, "clock rate " + std::to_string(header.cpu_hz) + " Hz: not a robot's"});
   const std::uint64_t n = header.written < header.capacity ? header.written : header.capacity;
@@ -113,12 +119,26 @@ inline bool read_telemetry(const std::string& bytes, TelemetryHeader& header, st
   // Microsecond times of a monotonic clock: non-negative, under 2^52 (142
   // years), each step ending after it starts.
   constexpr std::int64_t kMaxUs = std::int64_t{1} << 52;
+  const TelemetryRecord never_written{};
   for (std::uint64_t k = header.written - n; k < header.written; ++k) {
     TelemetryRecord r{};
     std::memcpy(&r, bytes.data() + sizeof(TelemetryHeader) + (k % header.capacity) * record_size, record_size);
+    const std::string which = "record " + std::to_string(out.size());
     if (r.start_us < 0 || r.start_us > kMaxUs || r.end_us < r.start_us || r.end_us > kMaxUs || r.capture_us < 0 ||
         r.capture_us > kMaxUs || r.program_cycles < 0 || r.program_cycles > kMaxUs)
-      return failure(err, {"", 0, 0, "record " + std::to_string(out.size()) + ": times or cycles no robot run can have written"});
+      return failure(err, {"", 0, 0, which + ": times or cycles no robot run can have written"});
+    if (r.status >= kStepStatusCount)
+      return failure(err, {"", 0, 0, which + ": unknown status " + std::to_string(r.status) + " (0 to " +
+                                         std::to_string(kStepStatusCount - 1) + " are a step's)"});
+    // A ring that wrapped has every slot written.
+    if (header.written > header.capacity && std::memcmp(&r, &never_written, record_size) == 0)
+      return failure(err, {"", 0, 0, which + ": never written, though the header counts " +
+                                         std::to_string(header.written) + " records in " +
+                                         std::to_string(header.capacity) + " slots"});
+    if (!out.empty() && r.start_us < out.back().start_us)
+      return failure(err, {"", 0, 0, which + ": starts at " + std::to_string(r.start_us) + " us, before " +
+                                         "the record before it (" + std::to_string(out.back().start_us) +
+                                         " us): times that run backwards"});
     out.push_back(r);
   }
   return true;
