@@ -1,5 +1,6 @@
 #include "hil_server.hpp"
 
+#include <poll.h>
 #include <pthread.h>
 #include <signal.h>
 #include <time.h>
@@ -43,7 +44,8 @@ std::string seconds_text(int ms) { return std::to_string(ms / 1000) + " s"; }
 
 }  // namespace
 
-HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, const HilServerOptions& o) {
+HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, const HilServerOptions& o,
+                                   const hil::Hello* received_hello) {
   interp.set_interrupt(interrupt_flag());  // a stop or the frame budget abandons an evaluation
   HilSessionReport r;
   hil::Message m;
@@ -56,15 +58,18 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
       if (got != hil::Received::Timeout || stop_requested() || waited + 500 >= timeout_ms) return got;
     }
   };
-  hil::Received got = receive(o.hello_timeout_ms);
-  if (stop_requested()) return refuse(c, r, "the robot was stopped (signal)");
-  if (got == hil::Received::Closed) {
-    r.ended_by = "connection lost before Hello: " + err.to_string();
-    return r;
+  hil::Received got = hil::Received::Ok;
+  if (!received_hello) {
+    got = receive(o.hello_timeout_ms);
+    if (stop_requested()) return refuse(c, r, "the robot was stopped (signal)");
+    if (got == hil::Received::Closed) {
+      r.ended_by = "connection lost before Hello: " + err.to_string();
+      return r;
+    }
+    if (got != hil::Received::Ok) return refuse(c, r, "expected Hello: " + err.to_string());
+    if (m.type != hil::Type::Hello) return refuse(c, r, std::string("expected Hello, got ") + hil::type_name(m.type));
   }
-  if (got != hil::Received::Ok) return refuse(c, r, "expected Hello: " + err.to_string());
-  if (m.type != hil::Type::Hello) return refuse(c, r, std::string("expected Hello, got ") + hil::type_name(m.type));
-  const hil::Hello hello = m.hello;
+  const hil::Hello hello = received_hello ? *received_hello : m.hello;
   if (c.auth()) c.auth()->set_peer_nonce(hello.nonce);
   auto program = std::make_unique<Program>();
   Error le;
@@ -165,54 +170,126 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
   return refuse(c, r, "the robot was stopped (signal)");
 }
 
+namespace {
+
+std::int64_t now_ms() { return static_cast<std::int64_t>(now_ns() / 1'000'000u); }
+
+// A connection on its way to the session loop, with its Hello when the
+// doorman read it (keyed servers).
+struct HandedConnection {
+  hil::Connection connection;
+  std::optional<hil::Hello> hello;
+};
+
+// A keyed connection that has not yet proved the key.
+struct UnprovenPeer {
+  hil::Connection connection;
+  std::int64_t deadline_ms;
+};
+
+}  // namespace
+
 void run_hil_server(hil::Listener& listener, Interpreter& interp, const HilServerOptions& o, int max_sessions,
                     std::FILE* log) {
   std::mutex mu;
   std::condition_variable handed;
-  std::optional<hil::Connection> pending;
+  std::optional<HandedConnection> pending;
   bool busy = false, done = false;
+  const auto taken = [&] {
+    const std::lock_guard<std::mutex> lock(mu);
+    return busy || pending.has_value();
+  };
+  const auto hand = [&](HandedConnection h) {
+    const std::lock_guard<std::mutex> lock(mu);
+    pending = std::move(h);
+    handed.notify_one();
+  };
+  const auto refuse_busy = [&](hil::Connection& c) {
+    send_error(c, "busy: the robot is serving another HIL session; try again when it ends");
+    std::fprintf(log, "korevo-robot hil: refused a second client (busy)\n");
+  };
   // The doorman: takes every connection at once, hands one to the session
   // loop when it is free, and refuses the others while a session runs, so a
-  // second client learns at once instead of waiting in the backlog.
+  // second client learns at once instead of waiting in the backlog. With a
+  // key, a connection is handed only once its Hello verifies: until then it
+  // waits here, among at most kMaxUnprovenPeers, for proof_timeout_ms.
   std::thread doorman([&] {
     sigset_t alarm;
     sigemptyset(&alarm);
     sigaddset(&alarm, SIGALRM);
     pthread_sigmask(SIG_BLOCK, &alarm, nullptr);  // the frame budget's signal is the session's alone
+    std::vector<UnprovenPeer> unproven;
+    std::vector<pollfd> fds;
     for (;;) {
       {
         const std::lock_guard<std::mutex> lock(mu);
-        if (done) return;
+        if (done) break;
       }
-      Error err;
-      hil::Connection c = listener.accept(100, err);
-      if (!c.is_open()) {
-        if (!err.message.empty()) std::fprintf(log, "korevo-robot hil: %s\n", err.to_string().c_str());
-        continue;
+      fds.assign(1, pollfd{listener.fd(), POLLIN, 0});
+      std::int64_t wait_ms = 100;
+      for (const UnprovenPeer& u : unproven) {
+        fds.push_back(pollfd{u.connection.fd(), POLLIN, 0});
+        wait_ms = std::min(wait_ms, std::max<std::int64_t>(0, u.deadline_ms - now_ms()));
       }
-      std::unique_lock<std::mutex> lock(mu);
-      if (busy || pending) {
-        lock.unlock();
-        send_error(c, "busy: the robot is serving another HIL session; try again when it ends");
-        std::fprintf(log, "korevo-robot hil: refused a second client (busy)\n");
-        continue;
+      ::poll(fds.data(), fds.size(), static_cast<int>(wait_ms));
+      if (fds[0].revents & POLLIN) {
+        Error err;
+        hil::Connection c = listener.accept(0, err);
+        if (!c.is_open()) {
+          if (!err.message.empty()) std::fprintf(log, "korevo-robot hil: %s\n", err.to_string().c_str());
+        } else if (taken()) {
+          refuse_busy(c);
+        } else if (!o.key) {
+          hand({std::move(c), std::nullopt});
+        } else {
+          c.use_key(*o.key, hil::Role::Robot);
+          if (unproven.size() >= static_cast<std::size_t>(kMaxUnprovenPeers)) {
+            send_error(unproven.front().connection, "dropped: no Hello proving the key came, and others are waiting");
+            unproven.erase(unproven.begin());
+          }
+          unproven.push_back({std::move(c), now_ms() + o.proof_timeout_ms});
+        }
       }
-      pending = std::move(c);
-      handed.notify_one();
+      for (std::size_t i = 0; i < unproven.size();) {
+        UnprovenPeer& u = unproven[i];
+        hil::Message m;
+        Error err;
+        const hil::Received got = u.connection.receive_available(m, err);
+        std::string why;
+        if (got == hil::Received::Ok && m.type == hil::Type::Hello && m.authenticated) {
+          if (taken()) refuse_busy(u.connection);
+          else hand({std::move(u.connection), m.hello});
+        } else if (got == hil::Received::Ok) {
+          why = std::string("expected Hello, got ") + hil::type_name(m.type);
+        } else if (got == hil::Received::Malformed) {
+          why = "expected Hello: " + err.to_string();
+        } else if (got == hil::Received::Timeout && now_ms() < u.deadline_ms) {
+          ++i;  // still within its time to prove the key
+          continue;
+        } else if (got == hil::Received::Timeout) {
+          why = "no Hello proving the key within " + std::to_string(o.proof_timeout_ms) + " ms";
+        }
+        if (!why.empty()) {
+          send_error(u.connection, why);
+          std::fprintf(log, "korevo-robot hil: refused a client before its session: %s\n", why.c_str());
+        }
+        unproven.erase(unproven.begin() + static_cast<std::ptrdiff_t>(i));
+      }
     }
+    for (UnprovenPeer& u : unproven) send_error(u.connection, "the robot's HIL server is stopping");
   });
   int sessions = 0;
   while (!stop_requested() && (max_sessions == 0 || sessions < max_sessions)) {
     std::unique_lock<std::mutex> lock(mu);
     handed.wait_for(lock, std::chrono::milliseconds(500), [&] { return pending.has_value(); });
     if (!pending) continue;
-    hil::Connection c = std::move(*pending);
+    HandedConnection h = std::move(*pending);
     pending.reset();
     busy = true;
     lock.unlock();
-    if (o.key) c.use_key(*o.key, hil::Role::Robot);
+    if (o.key && !h.hello) h.connection.use_key(*o.key, hil::Role::Robot);
     ++sessions;
-    const HilSessionReport r = serve_hil_session(c, interp, o);
+    const HilSessionReport r = serve_hil_session(h.connection, interp, o, h.hello ? &*h.hello : nullptr);
     std::fprintf(log, "korevo-robot hil: session %d: %llu frames (%llu over budget), ended by %s\n", sessions,
                  static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.over_budget),
                  r.ended_by.c_str());
@@ -223,7 +300,7 @@ void run_hil_server(hil::Listener& listener, Interpreter& interp, const HilServe
   {
     const std::lock_guard<std::mutex> lock(mu);
     done = true;
-    if (pending) send_error(*pending, "the robot's HIL server is stopping");
+    if (pending) send_error(pending->connection, "the robot's HIL server is stopping");
   }
   doorman.join();
 }

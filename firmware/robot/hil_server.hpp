@@ -19,6 +19,10 @@ namespace korevo::robot {
 
 struct HilServerOptions {
   int hello_timeout_ms = 10'000;        // from connecting to the Hello
+  // With a key: a connection must prove it within this time (its Hello's
+  // tag) before it may take the session; until then it is one of at most
+  // kMaxUnprovenPeers, the oldest dropped to make room for the newest.
+  int proof_timeout_ms = 1'000;
   int idle_timeout_ms = 30'000;         // between frames (--idle-timeout)
   int session_limit_ms = 3'600'000;     // a session's whole length (--session-limit)
   int frame_budget_ms = 60'000;         // a frame's evaluations, all repeats (--frame-budget-ms)
@@ -34,15 +38,23 @@ struct HilSessionReport {
   std::string ended_by;    // "Bye", or what went wrong
 };
 
+inline constexpr int kMaxUnprovenPeers = 16;
+
 // One session on an accepted connection (keyed already when options.key is
 // set); returns when it ends, having told the desktop why (an Error message)
-// unless the connection was lost. The stop handlers must be installed: a
-// stop signal ends the session within one matrix operation, even mid-frame.
-HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interpreter, const HilServerOptions& options);
+// unless the connection was lost. `hello`: the session's Hello when it was
+// received already (the keyed server's doorman reads it), else the session
+// waits for it. The stop handlers must be installed: a stop signal ends the
+// session within one matrix operation, even mid-frame.
+HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interpreter, const HilServerOptions& options,
+                                   const hil::Hello* hello = nullptr);
 
 // Serves sessions on `listener`, one at a time, until a stop signal or
 // `max_sessions` sessions (0: no limit). A client that connects while a
 // session runs is refused at once with an Error saying the robot is busy.
+// With a key, a connection takes the session only once its Hello verifies:
+// strangers that connect and send nothing, or half a Hello, never keep the
+// key's holder waiting (at most proof_timeout_ms each, several at once).
 // Each session's report goes to `log` as one line.
 void run_hil_server(hil::Listener& listener, Interpreter& interpreter, const HilServerOptions& options,
                     int max_sessions, std::FILE* log);

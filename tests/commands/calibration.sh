@@ -112,8 +112,22 @@ grep -q "requires the shared key" "$work/nokey.txt" || { cat "$work/nokey.txt"; 
   --key "$work/hil.key" --out "$work/hil-key" > "$work/hil-key.txt"
 frames=$(sed -n 's/^frames \([0-9]*\),.*/\1/p' "$work/hil-key.txt")
 grep -q "^outputs: $frames of $frames bit-identical" "$work/hil-key.txt" || { cat "$work/hil-key.txt"; exit 1; }
+# A refused session (no key) into the same folder says why and leaves the
+# last good session's table as it was; refused clients take no session.
+cp "$work/hil-key/hil.csv" "$work/hil-key.csv"
+if "$korevo" hil --robot "127.0.0.1:$port" "$src/tests/commands/programs/p1.kvp" --seconds 1 --config "$config" \
+     --out "$work/hil-key" > "$work/refused.txt" 2>&1; then
+  echo "a desktop without the key was served"; exit 1
+fi
+grep -q "no frame ran (.*requires the shared key.*); .*hil-key/hil.csv is left as it was" "$work/refused.txt" ||
+  { cat "$work/refused.txt"; exit 1; }
+if grep -q "bit-identical\|mean absolute error" "$work/refused.txt"; then cat "$work/refused.txt"; exit 1; fi
+cmp "$work/hil-key/hil.csv" "$work/hil-key.csv"
+"$korevo" hil --robot "127.0.0.1:$port" "$src/tests/commands/programs/p1.kvp" --seconds 1 --config "$config" \
+  --key "$work/hil.key" --out "$work/hil-key2" > "$work/hil-key2.txt"
 wait $server
 trap - EXIT
+grep -q "session 2: .*ended by Bye" "$work/robot-key-log.txt" || { cat "$work/robot-key-log.txt"; exit 1; }
 
 # Camera: "captured" frames (here the OSMesa camera's views of a world of
 # another seed, from poses that mostly miss its line) set beside the planar

@@ -417,7 +417,7 @@ TEST_F(HilTest, AClientWithoutTheKeyOrWithAnotherIsRefused) {
   robot::HilServerOptions o;
   const hil::SharedKey key = key_of(7), other = key_of(8);
   o.key = &key;
-  run_server(o, 2);
+  run_server(o, 1);
   {
     hil::Connection c = connect();  // no key
     const desktop::HilReport r = closed_loop(c);
@@ -425,13 +425,64 @@ TEST_F(HilTest, AClientWithoutTheKeyOrWithAnotherIsRefused) {
     EXPECT_NE(r.error.find("unauthenticated Hello: this side requires the shared key"), std::string::npos) << r.error;
     EXPECT_TRUE(r.steps.empty());
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the first session's end
+  {
+    hil::Connection c = connect();
+    c.use_key(other, hil::Role::Desktop);
+    const desktop::HilReport r = closed_loop(c);
+    EXPECT_FALSE(r.completed);
+    EXPECT_NE(r.error.find("(unauthenticated) refused"), std::string::npos) << r.error;
+    EXPECT_NE(r.error.find("does not verify"), std::string::npos) << r.error;
+  }
+  // Neither took the session: the key's holder has it.
   hil::Connection c = connect();
-  c.use_key(other, hil::Role::Desktop);
+  c.use_key(key, hil::Role::Desktop);
   const desktop::HilReport r = closed_loop(c);
-  EXPECT_FALSE(r.completed);
-  EXPECT_NE(r.error.find("(unauthenticated) refused"), std::string::npos) << r.error;
-  EXPECT_NE(r.error.find("does not verify"), std::string::npos) << r.error;
+  EXPECT_TRUE(r.completed) << r.error;
+}
+
+// 300 strangers that connect and send nothing, or half a Hello, some of
+// them while the key's holder connects: it has its Ready within a second,
+// and its whole run, while the silent ones are dropped.
+TEST_F(HilTest, StrangersThatSendNothingNeverKeepAKeyedClientWaiting) {
+  robot::HilServerOptions o;
+  const hil::SharedKey key = key_of(7);
+  o.key = &key;
+  run_server(o, 1);
+  std::vector<hil::Connection> strangers;
+  auto stranger = [&](int k) {
+    Error e;
+    hil::Connection s = hil::Connection::connect(at, 2000, e);
+    if (!s.is_open()) return;
+    if (k % 3 == 0) {  // half a Hello, never finished
+      std::vector<std::uint8_t> b;
+      hil::encode_hello(hil::Hello{16, 12, 1, "(ROOT (CoGH IMAGE) 0.1)", {}}, b);
+      b.resize(b.size() / 2);
+      s.send(b, e);
+    }
+    strangers.push_back(std::move(s));
+  };
+  for (int k = 0; k < 200; ++k) stranger(k);
+  std::thread more([&] {
+    for (int k = 200; k < 300; ++k) stranger(k);
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  hil::Connection c = connect();
+  c.use_key(key, hil::Role::Desktop);
+  hello(c);
+  const hil::Message ready = receive(c);
+  const auto waited = std::chrono::steady_clock::now() - t0;
+  more.join();
+  ASSERT_EQ(ready.type, hil::Type::Ready) << ready.error;
+  EXPECT_LT(waited, std::chrono::seconds(1))
+      << std::chrono::duration_cast<std::chrono::milliseconds>(waited).count() << " ms";
+  c.auth()->set_peer_nonce(ready.ready.nonce);
+  frame(c, 1);
+  EXPECT_EQ(receive(c).type, hil::Type::Answer);
+  std::vector<std::uint8_t> b;
+  hil::encode_bye(b);
+  send(c, b);
+  EXPECT_EQ(receive(c).type, hil::Type::Bye);
+  EXPECT_EQ(strangers.size(), 300u);
 }
 
 TEST_F(HilTest, ARobotWithoutAKeyTellsAKeyedDesktopWhy) {

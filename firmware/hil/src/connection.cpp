@@ -104,10 +104,11 @@ std::string to_string(const Endpoint& e) {
   return std::string(buf) + ":" + std::to_string(e.port);
 }
 
-Connection::Connection(int fd) : fd_(fd) { buffer_.resize(kMaxPayloadBytes); }
+Connection::Connection(int fd) : fd_(fd) { buffer_.resize(kHeaderBytes + kMaxPayloadBytes + kTagBytes); }
 Connection::~Connection() { close(); }
 Connection::Connection(Connection&& o) noexcept
-    : fd_(o.fd_), buffer_(std::move(o.buffer_)), auth_(std::move(o.auth_)) {
+    : fd_(o.fd_), buffer_(std::move(o.buffer_)), have_(o.have_), need_(o.need_), header_(o.header_),
+      auth_(std::move(o.auth_)) {
   o.fd_ = -1;
 }
 Connection& Connection::operator=(Connection&& o) noexcept {
@@ -115,6 +116,7 @@ Connection& Connection::operator=(Connection&& o) noexcept {
     close();
     fd_ = o.fd_, o.fd_ = -1;
     buffer_ = std::move(o.buffer_);
+    have_ = o.have_, need_ = o.need_, header_ = o.header_;
     auth_ = std::move(o.auth_);
   }
   return *this;
@@ -190,75 +192,85 @@ bool Connection::send(const std::vector<std::uint8_t>& message, Error& err) {
   return true;
 }
 
-Received Connection::read_exact(std::uint8_t* p, std::size_t n, std::int64_t deadline_ms, Error& err) {
-  std::size_t done = 0;
-  bool extended = false;  // a message under way gets 5 s more once
-  while (done < n) {
-    const ssize_t r = ::recv(fd_, p + done, n - done, 0);
-    if (r > 0) {
-      done += static_cast<std::size_t>(r);
-      continue;
-    }
-    if (r == 0) {
-      err = Error{"", 0, 0, "the peer closed the connection"};
-      return Received::Closed;
-    }
-    if (errno == EINTR) continue;
-    if (errno != EAGAIN && errno != EWOULDBLOCK) {
+Received Connection::receive_available(Message& out, Error& err) {
+  if (fd_ < 0) {
+    err = Error{"", 0, 0, "not connected"};
+    return Received::Closed;
+  }
+  for (;;) {
+    while (have_ < need_) {
+      const ssize_t r = ::recv(fd_, buffer_.data() + have_, need_ - have_, 0);
+      if (r > 0) {
+        have_ += static_cast<std::size_t>(r);
+        continue;
+      }
+      if (r == 0) {
+        err = Error{"", 0, 0, "the peer closed the connection"};
+        return Received::Closed;
+      }
+      if (errno == EINTR) continue;
+      if (errno == EAGAIN || errno == EWOULDBLOCK) {
+        err = Error{"", 0, 0, "nothing whole yet"};
+        return Received::Timeout;
+      }
       err = Error{"", 0, 0, errno_text("recv")};
       return Received::Closed;
     }
-    const std::int64_t left = deadline_ms - now_ms();
-    pollfd q{fd_, POLLIN, 0};
-    const int ready = left > 0 ? ::poll(&q, 1, static_cast<int>(left)) : 0;
-    if (ready == 0 && done > 0 && !extended) {
-      deadline_ms = now_ms() + 5000;
-      extended = true;
-      continue;
+    if (need_ == kHeaderBytes) {  // the header is whole: now the size of the rest is known
+      if (!decode_header(buffer_.data(), header_, err)) {
+        have_ = 0;
+        return Received::Malformed;
+      }
+      need_ = kHeaderBytes + header_.length + (header_.tagged ? kTagBytes : 0);
+      if (need_ > kHeaderBytes) continue;
     }
-    if (ready == 0) {
-      if (done == 0) {
+    const Received r = decode(out, err);
+    have_ = 0, need_ = kHeaderBytes;
+    return r;
+  }
+}
+
+Received Connection::receive(Message& out, int timeout_ms, Error& err) {
+  std::int64_t deadline = now_ms() + timeout_ms;
+  bool extended = false;  // a message under way gets 5 s more once
+  for (;;) {
+    const Received r = receive_available(out, err);
+    if (r != Received::Timeout) return r;
+    std::int64_t left = deadline - now_ms();
+    if (left <= 0 && have_ > 0 && !extended) {
+      deadline = now_ms() + 5000;
+      extended = true;
+      left = 5000;
+    }
+    if (left <= 0) {
+      if (have_ == 0) {
         err = Error{"", 0, 0, "nothing received within the deadline"};
         return Received::Timeout;
       }
-      {
-        err = Error{"", 0, 0, "a message broke off (" + std::to_string(done) + " of " + std::to_string(n) + " bytes)"};
-        return Received::Malformed;
-      }
+      err = Error{"", 0, 0, "a message broke off (" + std::to_string(have_) + " of " + std::to_string(need_) +
+                                " bytes)"};
+      have_ = 0, need_ = kHeaderBytes;
+      return Received::Malformed;
     }
+    pollfd q{fd_, POLLIN, 0};
+    const int ready = ::poll(&q, 1, static_cast<int>(left));
     if (ready < 0 && errno != EINTR) {
       err = Error{"", 0, 0, errno_text("poll")};
       return Received::Closed;
     }
     // A signal with nothing read yet: back to the caller, who may be stopping.
-    if (ready < 0 && done == 0) {
+    if (ready < 0 && have_ == 0) {
       err = Error{"", 0, 0, "interrupted"};
       return Received::Timeout;
     }
   }
-  return Received::Ok;
 }
 
-Received Connection::receive(Message& out, int timeout_ms, Error& err) {
-  if (fd_ < 0) {
-    err = Error{"", 0, 0, "not connected"};
-    return Received::Closed;
-  }
-  const std::int64_t deadline = now_ms() + timeout_ms;
-  std::uint8_t head[kHeaderBytes];
-  Received r = read_exact(head, kHeaderBytes, deadline, err);
-  if (r != Received::Ok) return r;
-  Header h;
-  if (!decode_header(head, h, err)) return Received::Malformed;
-  std::uint8_t tag[kTagBytes];
-  const std::int64_t rest = std::max(deadline, now_ms() + 5000);
-  r = read_exact(buffer_.data(), h.length, rest, err);
-  if (r == Received::Ok && h.tagged) r = read_exact(tag, kTagBytes, rest, err);
-  if (r == Received::Timeout) {
-    err = Error{"", 0, 0, "a message broke off after its header"};
-    return Received::Malformed;
-  }
-  if (r != Received::Ok) return r;
+Received Connection::decode(Message& out, Error& err) {
+  const Header& h = header_;
+  const std::uint8_t* head = buffer_.data();
+  const std::uint8_t* payload = head + kHeaderBytes;
+  const std::uint8_t* tag = payload + h.length;
   if (h.tagged && !auth_) {
     err = Error{"", 0, 0, "the peer authenticates its messages (it was given --key): give this side the same key"};
     return Received::Malformed;
@@ -267,12 +279,12 @@ Received Connection::receive(Message& out, int timeout_ms, Error& err) {
     err = Error{"", 0, 0, std::string("an unauthenticated ") + type_name(h.type) + ": this side requires the shared key (--key), and the peer sent none"};
     return Received::Malformed;
   }
-  if (auth_ && h.tagged && !auth_->verify(head, buffer_.data(), h.length, tag)) {
+  if (auth_ && h.tagged && !auth_->verify(head, payload, h.length, tag)) {
     err = Error{"", 0, 0, std::string("a ") + type_name(h.type) + " whose tag does not verify (another key, or altered, replayed or reordered on the way)"};
     return Received::Malformed;
   }
   out.authenticated = auth_ && h.tagged;
-  return decode_payload(h, buffer_.data(), out, err) ? Received::Ok : Received::Malformed;
+  return decode_payload(h, payload, out, err) ? Received::Ok : Received::Malformed;
 }
 
 Listener::~Listener() {
@@ -293,7 +305,8 @@ bool Listener::open(const Endpoint& at, Error& err) {
     err = Error{"", 0, 0, errno_text(("bind " + to_string(at)).c_str())};
     return false;
   }
-  if (::listen(fd_, 4) != 0) {
+  // Room for a burst of connections while the doorman is between accepts.
+  if (::listen(fd_, 64) != 0) {
     err = Error{"", 0, 0, errno_text("listen")};
     return false;
   }

@@ -62,14 +62,23 @@ class Connection {
   // bad tag, a tag on a connection without a key, or an untagged message
   // other than Error on a connection with one.
   Received receive(Message& out, int timeout_ms, Error& err);
+  // The same without waiting: reads what has arrived and returns Ok once a
+  // message is whole, Timeout while it is not (what came so far is kept
+  // for the next call). For a server that watches many connections at once.
+  Received receive_available(Message& out, Error& err);
+  // The socket, to wait on with poll(); -1 when closed.
+  int fd() const { return fd_; }
   void close();
 
  private:
-  // Reads exactly n bytes into p before the deadline.
-  Received read_exact(std::uint8_t* p, std::size_t n, std::int64_t deadline_ms, Error& err);
+  // Decodes and checks the message held whole in buffer_.
+  Received decode(Message& out, Error& err);
 
   int fd_ = -1;
+  // The message being received: header, payload, tag, in arrival order.
   std::vector<std::uint8_t> buffer_;
+  std::size_t have_ = 0, need_ = kHeaderBytes;
+  Header header_{};
   std::unique_ptr<MessageAuth> auth_;
 };
 
@@ -86,6 +95,7 @@ class Listener {
   // A connection, or a closed one after timeout_ms (or on EINTR, so a
   // signal flag can be checked between calls).
   Connection accept(int timeout_ms, Error& err);
+  int fd() const { return fd_; }  // to wait on with poll()
 
  private:
   int fd_ = -1;
