@@ -15,12 +15,6 @@ enum Stream : std::uint64_t { kMotorStream = 1, kCameraStream = 2, kJitterStream
 
 }  // namespace
 
-double gaussian(Rng& rng) {
-  const double u1 = 1.0 - rng.unit();  // (0, 1]
-  const double u2 = rng.unit();
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
-}
-
 Pose random_start(Rng& rng, const WorldConfig& world) {
   Pose p;
   const double sd = world.start_sd_m, clamp = world.start_clamp_m;

@@ -7,6 +7,12 @@
 #include "korevo/desktop/simulation.hpp"
 
 namespace korevo::desktop {
+
+double gaussian(Rng& rng) {
+  const double u1 = 1.0 - rng.unit();  // (0, 1]
+  const double u2 = rng.unit();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
+}
 namespace {
 
 double uniform(Rng& rng, double lo, double hi) { return lo + (hi - lo) * rng.unit(); }

@@ -87,6 +87,19 @@ grep -q '"generation": 4' "$work/longer/checkpoint.json"
 "$korevo" evolve --config $config --out "$work/short" --generations 1 --workers 1 --no-assess > /dev/null
 "$korevo" evolve --resume "$work/short" --no-assess > /dev/null
 [ "$(wc -l < "$work/short/stats.csv")" -eq 3 ] || { echo "a resumed run did not keep its length"; exit 1; }
+# Fewer generations than a run has done, or a negative count: refused,
+# naming what is done, and the run's files left as they were.
+cp "$work/longer/checkpoint.json" "$work/longer.json"
+if "$korevo" evolve --resume "$work/longer" --generations 2 --no-assess 2> "$work/fewer.txt"; then
+  echo "a run was resumed to fewer generations than done"; exit 1
+fi
+grep -q "has 4 generations done; --generations 2 would end it before them (give 4 or more)" "$work/fewer.txt" \
+  || { cat "$work/fewer.txt"; exit 1; }
+cmp "$work/longer/checkpoint.json" "$work/longer.json"
+if "$korevo" evolve --config $config --out "$work/negative" --generations -5 2> "$work/negative.txt"; then
+  echo "--generations -5 was accepted"; exit 1
+fi
+grep -q "generations" "$work/negative.txt" && [ ! -e "$work/negative" ] || { cat "$work/negative.txt"; exit 1; }
 
 # One run a folder: a run started on a folder whose lock another process
 # holds (here flock(1)) is refused at once.

@@ -4,8 +4,8 @@ add_executable(fuzz_program_loader fuzz_program_loader.cpp)
 target_link_libraries(fuzz_program_loader PRIVATE korevo_core)
 target_link_options(fuzz_program_loader PRIVATE -fsanitize=fuzzer,address,undefined)
 
-# Four targets share two minutes, so that the test command stays near its budget.
-set(KOREVO_FUZZ_SECONDS 30 CACHE STRING "How long ctest runs each fuzz target")
+# Five targets share two minutes, so that the test command stays near its budget.
+set(KOREVO_FUZZ_SECONDS 24 CACHE STRING "How long ctest runs each fuzz target")
 set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 add_test(NAME fuzz_program_loader
          COMMAND bash -c "mkdir -p '${corpus}' && cp '${PROJECT_SOURCE_DIR}'/examples/*.kvp '${PROJECT_SOURCE_DIR}'/tests/commands/programs/*.kvp '${corpus}/' && \
@@ -50,3 +50,20 @@ add_test(NAME fuzz_telemetry
          COMMAND bash -c "mkdir -p '${telemetry_corpus}' && $<TARGET_FILE:telemetry_seeds> '${telemetry_corpus}' && \
 $<TARGET_FILE:fuzz_telemetry> -max_total_time=${KOREVO_FUZZ_SECONDS} -max_len=4096 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 '${telemetry_corpus}'")
 set_tests_properties(fuzz_telemetry PROPERTIES TIMEOUT 600)
+
+# World files: the reader, then the line of each scenario generated and
+# indexed as every run does, seeded with the committed worlds. The desktop's
+# world sources are compiled in here (the fuzz build has no desktop library).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_executable(fuzz_world fuzz_world.cpp ${PROJECT_SOURCE_DIR}/desktop/src/world_file.cpp
+               ${PROJECT_SOURCE_DIR}/desktop/src/world.cpp ${PROJECT_SOURCE_DIR}/desktop/src/nurbs.cpp
+               ${PROJECT_SOURCE_DIR}/desktop/src/line_index.cpp)
+target_include_directories(fuzz_world PRIVATE ${PROJECT_SOURCE_DIR}/desktop/include ${PROJECT_SOURCE_DIR}/hal/include
+                           ${PROJECT_SOURCE_DIR}/hal/sim/include ${PROJECT_SOURCE_DIR}/firmware/controller/include)
+target_link_libraries(fuzz_world PRIVATE korevo_config Eigen3::Eigen)
+target_link_options(fuzz_world PRIVATE -fsanitize=fuzzer,address,undefined)
+set(world_corpus ${CMAKE_CURRENT_BINARY_DIR}/world-corpus)
+add_test(NAME fuzz_world
+         COMMAND bash -c "mkdir -p '${world_corpus}' && cp '${PROJECT_SOURCE_DIR}'/configs/worlds/*.toml '${world_corpus}/' && \
+$<TARGET_FILE:fuzz_world> -max_total_time=${KOREVO_FUZZ_SECONDS} -max_len=8192 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 '${world_corpus}'")
+set_tests_properties(fuzz_world PROPERTIES TIMEOUT 600)

@@ -143,9 +143,6 @@ class Simulation final : public hal::SimulatedWorld {
 // a uniform heading.
 Pose random_start(Rng& rng, const WorldConfig& world);
 
-// A normal deviate (Box-Muller; one per call).
-double gaussian(Rng& rng);
-
 // The camera's noise on a frame's luma: pixel i gets the triangular deviate
 // t = a + b - 255 from bytes 2i and 2i + 1 (little-endian) of the stream,
 // four pixels a draw, scaled by scale_q8 / 256 (rounded half away from zero)

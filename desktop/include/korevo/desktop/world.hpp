@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "korevo/config/config.hpp"
+#include "korevo/core/random.hpp"
 #include "korevo/core/gray_file.hpp"
 #include "korevo/desktop/nurbs.hpp"
 #include "korevo/desktop/view_camera.hpp"
@@ -99,6 +100,9 @@ struct World {
   WorldConfig config;
   std::uint64_t seed = 0;
 };
+
+// A normal deviate (Box-Muller; one per call).
+double gaussian(Rng& rng);
 
 // The line and spots of a world. The paper scenario's line begins at the
 // robot's start, so it needs it; the search scenario ignores it.

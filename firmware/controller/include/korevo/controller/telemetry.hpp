@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "korevo/controller/controller.hpp"
+#include "korevo/controller/step_status.hpp"
 #include "korevo/core/error.hpp"
 #include "korevo/core/limits.hpp"
 
