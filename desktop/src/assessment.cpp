@@ -28,8 +28,8 @@ struct LineResult {
 // Omega with the line on the left minus omega with it on the right, over
 // poses beside the line, heading along it, at each of the probe's offsets
 // (one camera for the line).
-std::vector<double> probe_responses(const Program& program, Interpreter& interp, const Twin& twin,
-                                    const Scenario& sn, const AssessmentConfig& c) {
+std::vector<double> probe_responses(const Program& program, Interpreter& interp, const Twin& twin, const Scenario& sn,
+                                    const AssessmentConfig& c) {
   std::unique_ptr<ViewCamera> camera = twin.camera(sn.world);
   const CameraGeometry& g = twin.robot().camera;
   const ViewSettings& view = twin.view();
@@ -40,8 +40,7 @@ std::vector<double> probe_responses(const Program& program, Interpreter& interp,
     double left = 0, right = 0;
     int n = 0;
     for (int k = 0; k < c.probe_points; ++k) {
-      const std::size_t i =
-          static_cast<std::size_t>((k + 0.5) / c.probe_points * static_cast<double>(line.size() - 2));
+      const std::size_t i = static_cast<std::size_t>((k + 0.5) / c.probe_points * static_cast<double>(line.size() - 2));
       const Vec2 t = (line[i + 1] - line[i]).normalized(), normal(-t.y(), t.x());  // normal: the line's left
       for (const int side : {1, -1}) {
         // side +1: the robot on the line's left, so the line is on its right.
@@ -161,8 +160,9 @@ Assessment assess(const Program& program, const CostProfile& profile, const Twin
 std::string format_assessment(const Assessment& a, const AssessmentConfig& c) {
   std::string out;
   char b[256];
-  std::snprintf(b, sizeof b, "assessment: %d lines a scenario from assessment seed %llu (never drawn by evolution), "
-                             "%.0f s runs\n",
+  std::snprintf(b, sizeof b,
+                "assessment: %d lines a scenario from assessment seed %llu (never drawn by evolution), "
+                "%.0f s runs\n",
                 a.lines, static_cast<unsigned long long>(a.seed), c.seconds);
   out += b;
   std::snprintf(b, sizeof b, "%-8s %-10s %8s %8s %7s %7s %9s\n", "scenario", "stage", "fitness", "oracle", "share",
@@ -178,11 +178,13 @@ std::string format_assessment(const Assessment& a, const AssessmentConfig& c) {
                     stage_name(s.stage), s.fitness, s.oracle, 100 * s.share(), 100 * s.noisy_share());
     out += b;
   }
-  out += "noisy: the same runs with the noise envelope on (motor gains, camera noise, pose jitter), as evolution "
-         "met them\n";
+  out +=
+      "noisy: the same runs with the noise envelope on (motor gains, camera noise, pose jitter), as evolution "
+      "met them\n";
   if (c.transfer) {
-    std::snprintf(b, sizeof b, "transfer: noise envelope on, OSMesa camera, wheels at %.0f%% of their set point, "
-                               "camera %.0f ms later\n",
+    std::snprintf(b, sizeof b,
+                  "transfer: noise envelope on, OSMesa camera, wheels at %.0f%% of their set point, "
+                  "camera %.0f ms later\n",
                   100 * c.transfer_motor_gain, 1000 * c.transfer_extra_latency_s);
     out += b;
   }
@@ -190,8 +192,7 @@ std::string format_assessment(const Assessment& a, const AssessmentConfig& c) {
                 "omega response to the line: %+.3f rad/s (line on the left minus on the right, %.0f cm off, the "
                 "largest of the probe's offsets; %s)\n",
                 a.omega_response, 100 * a.omega_response_offset_m,
-                a.omega_responds ? "omega follows the line"
-                                 : "FLAG: omega does not respond to the line");
+                a.omega_responds ? "omega follows the line" : "FLAG: omega does not respond to the line");
   out += b;
   return out;
 }

@@ -45,7 +45,7 @@ bool fit_profile(const calibration::TimingSamples& in, const CostProfile& prior,
 
   // The unknowns: a column for each coefficient some sample exercises.
   struct Column {
-    int entry;       // cost entry, or -1 read-out, -2 loop
+    int entry;  // cost entry, or -1 read-out, -2 loop
     bool per_pixel;
     double prior;
   };
@@ -53,8 +53,10 @@ bool fit_profile(const calibration::TimingSamples& in, const CostProfile& prior,
   std::vector<const calibration::TimingSample*> rows;
   std::vector<double> motor_us;
   for (const auto& s : in.samples) {
-    if (s.kind == SampleKind::Motor) motor_us.push_back(static_cast<double>(s.total_ns) / 1000.0 / static_cast<double>(s.reps));
-    else rows.push_back(&s);
+    if (s.kind == SampleKind::Motor)
+      motor_us.push_back(static_cast<double>(s.total_ns) / 1000.0 / static_cast<double>(s.reps));
+    else
+      rows.push_back(&s);
   }
   auto used = [&](auto count) {
     for (const auto* s : rows)
@@ -94,12 +96,16 @@ bool fit_profile(const calibration::TimingSamples& in, const CostProfile& prior,
   // shorter than 20 clock ticks says nothing and is skipped.
   std::vector<const calibration::TimingSample*> kept;
   for (const auto* s : rows) {
-    if (s->total_ns <= 0 || s->total_ns < 20 * in.clock_resolution_ns) ++out.skipped;
-    else kept.push_back(s);
+    if (s->total_ns <= 0 || s->total_ns < 20 * in.clock_resolution_ns)
+      ++out.skipped;
+    else
+      kept.push_back(s);
   }
   rows.swap(kept);
   if (rows.empty()) {
-    err = Error{"", 0, 0, "no timing sample lasts 20 clock ticks (" + std::to_string(in.clock_resolution_ns) + " ns each): nothing to fit"};
+    err = Error{"", 0, 0,
+                "no timing sample lasts 20 clock ticks (" + std::to_string(in.clock_resolution_ns) +
+                    " ns each): nothing to fit"};
     return false;
   }
   const int n = static_cast<int>(rows.size()), m = static_cast<int>(cols.size());
@@ -117,9 +123,12 @@ bool fit_profile(const calibration::TimingSamples& in, const CostProfile& prior,
     for (int j = 0; j < m; ++j) {
       const Column& c = cols[j];
       double x = 0;
-      if (c.entry >= 0) x = static_cast<double>(c.per_pixel ? s.counts.ops.pixels[c.entry] : s.counts.ops.calls[c.entry]);
-      else if (c.entry == -1) x = static_cast<double>(c.per_pixel ? s.counts.readout_pixels : s.counts.readout_calls);
-      else x = static_cast<double>(s.counts.loop_calls);
+      if (c.entry >= 0)
+        x = static_cast<double>(c.per_pixel ? s.counts.ops.pixels[c.entry] : s.counts.ops.calls[c.entry]);
+      else if (c.entry == -1)
+        x = static_cast<double>(c.per_pixel ? s.counts.readout_pixels : s.counts.readout_calls);
+      else
+        x = static_cast<double>(s.counts.loop_calls);
       a(i, j) = x;
     }
   }
@@ -208,10 +217,13 @@ bool fit_profile(const calibration::TimingSamples& in, const CostProfile& prior,
                     static_cast<std::int32_t>(std::lround(std::min(f.per_pixel, 1e6) * 256))};
   };
   for (int e = 0; e < kCostEntryCount; ++e)
-    if (out.ops[e].measured) out.profile.op[e] = term(out.ops[e]);
-    else out.ops[e].base = out.ops[e].prior_base, out.ops[e].per_pixel = out.ops[e].prior_per_pixel;
+    if (out.ops[e].measured)
+      out.profile.op[e] = term(out.ops[e]);
+    else
+      out.ops[e].base = out.ops[e].prior_base, out.ops[e].per_pixel = out.ops[e].prior_per_pixel;
   if (out.readout.measured) out.profile.frame_readout = term(out.readout);
-  if (out.loop.measured) out.profile.loop_overhead_cycles = static_cast<std::int32_t>(std::lround(std::min(out.loop.base, 1e9)));
+  if (out.loop.measured)
+    out.profile.loop_overhead_cycles = static_cast<std::int32_t>(std::lround(std::min(out.loop.base, 1e9)));
   return true;
 }
 
@@ -316,8 +328,10 @@ std::array<double, 4> minimise(const std::function<double(const std::array<doubl
     if (fr < fx[best]) {
       const auto e = along(-2);
       const double fe = f(e);
-      if (fe < fr) x[worst] = e, fx[worst] = fe;
-      else x[worst] = r, fx[worst] = fr;
+      if (fe < fr)
+        x[worst] = e, fx[worst] = fe;
+      else
+        x[worst] = r, fx[worst] = fr;
     } else if (fr < fx[second]) {
       x[worst] = r, fx[worst] = fr;
     } else {

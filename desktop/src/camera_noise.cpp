@@ -127,7 +127,7 @@ __attribute__((target("avx2"))) inline __m256i rotl64(__m256i x, int k) {
 // to total) from the state jumped j * run ahead; `rng` ends as after total.
 __attribute__((target("avx2"))) void draw_in_four_lanes(Rng& rng, std::uint64_t* out, int total) {
   const int run = ((total + 3) / 4 + 3) & ~3;  // a multiple of 4, for the transposes below
-  const int last_run = total - 3 * run;         // lane 3's share, at least 1 (total >= 64)
+  const int last_run = total - 3 * run;        // lane 3's share, at least 1 (total >= 64)
   const StateMap& jump = jump_of(run);
   State lane[4];
   std::copy(rng.state(), rng.state() + 4, lane[0].begin());
@@ -186,7 +186,8 @@ __attribute__((target("avx2"))) void noise_pixels_avx2(std::uint8_t* y, const st
     const __m256i tri = _mm256_sub_epi16(_mm256_maddubs_epi16(pairs, ones), offset255);
     const __m256i size = _mm256_srli_epi16(_mm256_add_epi16(_mm256_mullo_epi16(_mm256_abs_epi16(tri), scale), half), 8);
     const __m256i luma = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(y + i)));
-    const __m256i out = _mm256_min_epi16(_mm256_max_epi16(_mm256_add_epi16(luma, _mm256_sign_epi16(size, tri)), lo), hi);
+    const __m256i out =
+        _mm256_min_epi16(_mm256_max_epi16(_mm256_add_epi16(luma, _mm256_sign_epi16(size, tri)), lo), hi);
     const __m256i packed = _mm256_permute4x64_epi64(_mm256_packus_epi16(out, out), 0xD8);
     _mm_storeu_si128(reinterpret_cast<__m128i*>(y + i), _mm256_castsi256_si128(packed));
   }

@@ -26,7 +26,9 @@ FrameStats measure_frames(const std::vector<GrayImage>& frames) {
   }
   if (all.empty()) return s;
   std::sort(all.begin(), all.end());
-  auto pct = [&](double q) { return static_cast<double>(all[static_cast<std::size_t>(q * static_cast<double>(all.size() - 1))]); };
+  auto pct = [&](double q) {
+    return static_cast<double>(all[static_cast<std::size_t>(q * static_cast<double>(all.size() - 1))]);
+  };
   s.floor = pct(0.5);
   s.spots = pct(0.10);
   const double dark = (pct(0.01) + s.floor) / 2;
@@ -105,7 +107,8 @@ std::vector<GrayImage> render_line_views(const World& world, ViewCamera& camera,
     const double turn = (static_cast<double>(rng.next() % 1000) / 1000.0 - 0.5) * 0.6;
     const Pose pose{p.x() - 0.12 * d.x(), p.y() - 0.12 * d.y(), std::atan2(d.y(), d.x()) + turn};
     camera.render_yuv420(pose, view, yuv.data());
-    out.push_back(GrayImage{g.width, g.height, std::vector<std::uint8_t>(yuv.begin(), yuv.begin() + g.width * g.height)});
+    out.push_back(
+        GrayImage{g.width, g.height, std::vector<std::uint8_t>(yuv.begin(), yuv.begin() + g.width * g.height)});
   }
   return out;
 }

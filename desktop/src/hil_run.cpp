@@ -25,8 +25,9 @@ bool expect(hil::Connection& c, hil::Type type, int timeout_ms, hil::Message& m,
   if (m.type == hil::Type::Error) {
     // On a keyed session an untagged Error is shown as such: anyone on the
     // way could have sent it (it can only end the run).
-    r.error = std::string(c.auth() && !m.authenticated ? "the robot (unauthenticated) refused: " : "the robot refused: ") +
-              m.error;
+    r.error =
+        std::string(c.auth() && !m.authenticated ? "the robot (unauthenticated) refused: " : "the robot refused: ") +
+        m.error;
     return false;
   }
   if (m.type != type) {
@@ -82,7 +83,8 @@ class RobotEvaluator final : public controller::FrameEvaluator {
     }
     if (a.status == hil::AnswerStatus::OverBudget) {
       r_.error = "frame " + std::to_string(f.sequence) + " took the robot more than its frame budget of " +
-                 std::to_string(r_.robot.frame_budget_ms) + " ms (korevo-robot hil --frame-budget-ms); it was abandoned";
+                 std::to_string(r_.robot.frame_budget_ms) +
+                 " ms (korevo-robot hil --frame-budget-ms); it was abandoned";
       return out;
     }
     out.ok = a.status == hil::AnswerStatus::Ok;
@@ -121,8 +123,11 @@ HilReport run_hil(hil::Connection& c, Simulation& sim, const Program& program, I
   std::vector<std::uint8_t> out;
   Error err;
   const RobotModel& robot = sim.robot();
-  hil::Hello hello{static_cast<std::uint16_t>(robot.camera.width), static_cast<std::uint16_t>(robot.camera.height),
-                   static_cast<std::uint16_t>(o.repeats), format_expression(program), {}};
+  hil::Hello hello{static_cast<std::uint16_t>(robot.camera.width),
+                   static_cast<std::uint16_t>(robot.camera.height),
+                   static_cast<std::uint16_t>(o.repeats),
+                   format_expression(program),
+                   {}};
   if (c.auth()) hello.nonce = c.auth()->own_nonce();
   hil::encode_hello(hello, out);
   hil::Message m;
@@ -165,8 +170,9 @@ calibration::TimingSamples hil_timing_samples(const HilReport& report, int width
   t.meta.emplace_back("robot", report.robot.robot);
   t.meta.emplace_back("source", "korevo hil");
   for (const HilStep& s : report.steps) {
-    calibration::TimingSample p{calibration::SampleKind::Program, width, height, 1,
-                                static_cast<std::int64_t>(s.program_ns), s.counts, "frame " + std::to_string(s.sequence)};
+    calibration::TimingSample p{
+        calibration::SampleKind::Program,     width, height, 1, static_cast<std::int64_t>(s.program_ns), s.counts,
+        "frame " + std::to_string(s.sequence)};
     p.counts.readout_calls = p.counts.readout_pixels = 0;
     t.samples.push_back(p);
     calibration::SampleCounts rc;

@@ -35,10 +35,13 @@ bool load_gray_image(const std::string& path, int yuv_width, int yuv_height, Gra
   };
   const std::uint32_t w = be32(16), h = be32(20);
   if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide) {
-    err = Error{path, 0, 0, "a PNG of " + std::to_string(w) + "x" + std::to_string(h) + " pixels (at most " + std::to_string(kMaxImageSide) + "x" + std::to_string(kMaxImageSide) + ")"};
+    err = Error{path, 0, 0,
+                "a PNG of " + std::to_string(w) + "x" + std::to_string(h) + " pixels (at most " +
+                    std::to_string(kMaxImageSide) + "x" + std::to_string(kMaxImageSide) + ")"};
     return false;
   }
-  const cv::Mat m = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, bytes.data()), cv::IMREAD_GRAYSCALE);
+  const cv::Mat m =
+      cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, bytes.data()), cv::IMREAD_GRAYSCALE);
   if (m.empty()) {
     err = Error{path, 0, 0, "a damaged PNG"};
     return false;

@@ -39,7 +39,8 @@ LineIndex::LineIndex(const World& w, double reach_m, double cell_m)
   double length = 0;
   for (std::size_t i = 0; i + 1 < polyline_.size(); ++i) length += (polyline_[i + 1] - polyline_[i]).norm();
   const double segment_m = length / segments_;
-  window_ = segment_m > 0 ? std::max(2, static_cast<int>(std::ceil(cell_ / std::sqrt(2.0) / segment_m)) + 1) : segments_;
+  window_ =
+      segment_m > 0 ? std::max(2, static_cast<int>(std::ceil(cell_ / std::sqrt(2.0) / segment_m)) + 1) : segments_;
   cells_ = static_cast<int>(std::ceil(2 * half_ / cell_));
   cell_segment_.assign(static_cast<std::size_t>(cells_) * cells_, kNoSegment);
   std::vector<float> best(cell_segment_.size(), 1e9f);
@@ -91,7 +92,8 @@ LineDistance LineIndex::nearest_in(double x, double y, int first, int last) cons
 }
 
 LineDistance LineIndex::nearest(double x, double y) const {
-  const int c = static_cast<int>(std::floor((x + half_) / cell_)), r = static_cast<int>(std::floor((y + half_) / cell_));
+  const int c = static_cast<int>(std::floor((x + half_) / cell_)),
+            r = static_cast<int>(std::floor((y + half_) / cell_));
   if (c < 0 || r < 0 || c >= cells_ || r >= cells_) return {};
   const int s = cell_segment_[static_cast<std::size_t>(r) * cells_ + c];
   if (s == kNoSegment) return {};

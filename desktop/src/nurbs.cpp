@@ -8,8 +8,7 @@ namespace korevo::desktop {
 namespace {
 
 // 5-point Gauss-Legendre nodes and weights on [-1, 1].
-constexpr double kGaussX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
-                               0.9061798459386640};
+constexpr double kGaussX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
 constexpr double kGaussW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
                                0.2369268850561891};
 constexpr int kPiecesPerSpan = 32;
@@ -122,15 +121,18 @@ double NurbsCurve::length_to(double u) const {
 double NurbsCurve::parameter_at(double s) const {
   s = std::clamp(s, 0.0, length());
   const auto it = std::upper_bound(table_s_.begin(), table_s_.end(), s);
-  const std::size_t i = std::min(table_s_.size() - 2,
-                                 static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, it - table_s_.begin() - 1)));
+  const std::size_t i =
+      std::min(table_s_.size() - 2, static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, it - table_s_.begin() - 1)));
   // Safeguarded Newton inside the bracket [table_u_[i], table_u_[i + 1]].
   double lo = table_u_[i], hi = table_u_[i + 1];
   double u = lo + (hi - lo) * (s - table_s_[i]) / std::max(1e-300, table_s_[i + 1] - table_s_[i]);
   for (int iter = 0; iter < 30; ++iter) {
     const double f = table_s_[i] + integrate(table_u_[i], u) - s;
     if (std::abs(f) < 1e-12) break;
-    if (f > 0) hi = u; else lo = u;
+    if (f > 0)
+      hi = u;
+    else
+      lo = u;
     const double v = speed(u);
     double next = v > 0 ? u - f / v : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // Newton left the bracket: bisect

@@ -42,8 +42,8 @@ struct RowWalk {
   int stride;
   std::int32_t tx, ty, stx, sty;
   std::uint32_t fog_q8, bg_term;
-  const std::uint32_t* quads;     // the vector kernel's: the level's taps by fours (Level::quads)
-  const std::uint8_t* reach;      // and its uniform reach (Level::reach)
+  const std::uint32_t* quads;  // the vector kernel's: the level's taps by fours (Level::quads)
+  const std::uint8_t* reach;   // and its uniform reach (Level::reach)
 };
 
 // Bilinear as three lerps (gray * 256, then gray * 65536), then the fog, all
@@ -180,8 +180,8 @@ PlanarCamera::PlanarCamera(const World& world, const CameraGeometry& g, double t
         for (int c = 0; c + 1 < stride; ++c) {
           const std::size_t i = static_cast<std::size_t>(r) * stride + c;
           const std::uint8_t* t = &l.texels[i];
-          l.quads[i] = t[0] | std::uint32_t{t[1]} << 8 | std::uint32_t{t[stride]} << 16 |
-                       std::uint32_t{t[stride + 1]} << 24;
+          l.quads[i] =
+              t[0] | std::uint32_t{t[1]} << 8 | std::uint32_t{t[stride]} << 16 | std::uint32_t{t[stride + 1]} << 24;
           l.reach[i] = t[0] == t[1] && t[0] == t[stride] && t[0] == t[stride + 1] ? 255 : 0;
         }
       chessboard_distance(l.reach, stride);
@@ -271,8 +271,8 @@ void PlanarCamera::render_gray(const Pose& pose, const ViewSettings& view, std::
     const std::uint8_t bg8 = static_cast<std::uint8_t>(bg);
     std::fill(out, out + lo, bg8);
     std::fill(out + hi, out + g.width, bg8);
-    const RowWalk walk{lv.texels.data(), stride, tx, ty, stx, sty, static_cast<std::uint32_t>(fog_q8), bg_term,
-                       lv.quads.data(), lv.reach.data()};
+    const RowWalk walk{lv.texels.data(), stride,         tx, ty, stx, sty, static_cast<std::uint32_t>(fog_q8), bg_term,
+                       lv.quads.data(),  lv.reach.data()};
 #if KOREVO_PLANAR_AVX2
     if (avx2_) {
       sample_row_avx2(walk, out + lo, hi - lo);

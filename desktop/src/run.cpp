@@ -76,7 +76,8 @@ RunResult run_oracle(Simulation& sim, const OracleConfig& config) {
     } else {
       entry = -1;
       // The nearest sample: everywhere at first, then near the last one.
-      const int lo = nearest < 0 ? 0 : std::max(0, nearest - 64), hi = nearest < 0 ? last : std::min(last, nearest + 64);
+      const int lo = nearest < 0 ? 0 : std::max(0, nearest - 64),
+                hi = nearest < 0 ? last : std::min(last, nearest + 64);
       double best = 1e300;
       for (int i = lo; i <= hi; ++i) {
         const double dd = (line[i] - here).squaredNorm();

@@ -45,9 +45,8 @@ RobotModel robot_model(const config::RobotDescription& r) {
   return m;
 }
 
-Simulation::Simulation(const LineIndex& index, ViewCamera& camera, const RobotModel& robot,
-                       const ViewSettings& view, const SimulationConfig& config, const Pose& start,
-                       std::uint64_t seed)
+Simulation::Simulation(const LineIndex& index, ViewCamera& camera, const RobotModel& robot, const ViewSettings& view,
+                       const SimulationConfig& config, const Pose& start, std::uint64_t seed)
     : index_(index),
       camera_(camera),
       robot_(robot),

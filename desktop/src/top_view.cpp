@@ -9,8 +9,7 @@
 namespace korevo::desktop {
 
 bool save_top_view(const std::string& path, const World& world, const std::vector<bool>& visited,
-                   const std::vector<TrajectoryPoint>& trajectory, const Pose& start, double ppm,
-                   Error& err) {
+                   const std::vector<TrajectoryPoint>& trajectory, const Pose& start, double ppm, Error& err) {
   const GrayImage floor = render_floor(world, ppm);
   cv::Mat gray(floor.height, floor.width, CV_8UC1, const_cast<std::uint8_t*>(floor.pixels.data()));
   cv::Mat img;

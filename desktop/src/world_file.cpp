@@ -14,17 +14,23 @@ namespace korevo::desktop {
 const char* scenario_name(ScenarioKind s) { return s == ScenarioKind::Paper ? "paper" : "search"; }
 
 bool parse_scenario(const std::string& name, ScenarioKind& out) {
-  if (name == "paper") out = ScenarioKind::Paper;
-  else if (name == "search") out = ScenarioKind::Search;
-  else return false;
+  if (name == "paper")
+    out = ScenarioKind::Paper;
+  else if (name == "search")
+    out = ScenarioKind::Search;
+  else
+    return false;
   return true;
 }
 
 const char* stage_name(Stage s) {
   switch (s) {
-    case Stage::Gray: return "gray";
-    case Stage::Black: return "black";
-    case Stage::BlackFog: return "black+fog";
+    case Stage::Gray:
+      return "gray";
+    case Stage::Black:
+      return "black";
+    case Stage::BlackFog:
+      return "black+fog";
   }
   return "?";
 }
@@ -113,8 +119,10 @@ std::string format_world(const WorldConfig& c) {
   for (const WorldKey& k : kWorldKeys) {
     if (section != k.section) section = k.section, o << "\n[" << section << "]\n";
     o << k.key << " = ";
-    if (k.real) o << number(c.*k.real) << "\n";
-    else o << c.*k.whole << "\n";
+    if (k.real)
+      o << number(c.*k.real) << "\n";
+    else
+      o << c.*k.whole << "\n";
   }
   return o.str();
 }
@@ -140,8 +148,10 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
       Table s(name, *sub, path, err);
       for (const WorldKey& k : kWorldKeys) {
         if (path != k.section) continue;
-        if (k.real) s.get(k.key, c.*k.real);
-        else s.get(k.key, c.*k.whole);
+        if (k.real)
+          s.get(k.key, c.*k.real);
+        else
+          s.get(k.key, c.*k.whole);
       }
       body(s);
       if (s.ok()) s.finish();
@@ -150,26 +160,32 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
   };
   section(t, "floor", "floor", [&](Table& s) {
     // The floor's texture grows with its area: 20 m takes 0.6 GB in an assessment, 50 m took 3.4.
-    range(s, c.floor_size_m >= 1 && c.floor_size_m <= 20, s.source(), "floor.size_m: must be in [1, 20] (it is " + shown(c.floor_size_m) + ")");
-    range(s, c.floor_gray >= 0 && c.floor_gray <= 255, s.source(), "floor.gray: must be in [0, 255] (it is " + shown(c.floor_gray) + ")");
+    range(s, c.floor_size_m >= 1 && c.floor_size_m <= 20, s.source(),
+          "floor.size_m: must be in [1, 20] (it is " + shown(c.floor_size_m) + ")");
+    range(s, c.floor_gray >= 0 && c.floor_gray <= 255, s.source(),
+          "floor.gray: must be in [0, 255] (it is " + shown(c.floor_gray) + ")");
   });
   section(t, "spots", "spots", [&](Table& s) {
-    range(s, c.spot_count >= 0 && c.spot_count <= 10000, s.source(), "spots.count: must be in [0, 10000] (it is " + shown(c.spot_count) + ")");
+    range(s, c.spot_count >= 0 && c.spot_count <= 10000, s.source(),
+          "spots.count: must be in [0, 10000] (it is " + shown(c.spot_count) + ")");
     // Drawing the spots costs their count times their area: 10000 of 0.5 m, 12 s a line.
     range(s, c.spot_radius_min_m > 0 && c.spot_radius_min_m <= c.spot_radius_max_m && c.spot_radius_max_m <= 0.5,
-          s.source(), "spots: 0 < radius_min_m <= radius_max_m <= 0.5 is required (radius_min_m " + shown(c.spot_radius_min_m) +
+          s.source(),
+          "spots: 0 < radius_min_m <= radius_max_m <= 0.5 is required (radius_min_m " + shown(c.spot_radius_min_m) +
               ", radius_max_m " + shown(c.spot_radius_max_m) + ")");
     range(s, c.spot_gray_min >= 0 && c.spot_gray_min <= c.spot_gray_max && c.spot_gray_max <= 255, s.source(),
           "spots: 0 <= gray_min <= gray_max <= 255 is required (gray_min " + std::to_string(c.spot_gray_min) +
               ", gray_max " + std::to_string(c.spot_gray_max) + ")");
   });
   section(t, "line", "line", [&](Table& s) {
-    range(s, c.line_width_m >= 0.002 && c.line_width_m <= 0.5, s.source(), "line.width_m: must be in [0.002, 0.5] (it is " + shown(c.line_width_m) + ")");
-    range(s, c.line_gray >= 0 && c.line_gray <= 255, s.source(), "line.gray: must be in [0, 255] (it is " + shown(c.line_gray) + ")");
+    range(s, c.line_width_m >= 0.002 && c.line_width_m <= 0.5, s.source(),
+          "line.width_m: must be in [0.002, 0.5] (it is " + shown(c.line_width_m) + ")");
+    range(s, c.line_gray >= 0 && c.line_gray <= 255, s.source(),
+          "line.gray: must be in [0, 255] (it is " + shown(c.line_gray) + ")");
     range(s, c.line_control_points >= 4 && c.line_control_points <= 64, s.source(),
           "line.control_points: must be in [4, 64] (a cubic NURBS) (it is " + shown(c.line_control_points) + ")");
-    range(s, c.line_weight_min > 0 && c.line_weight_min <= c.line_weight_max && c.line_weight_max <= 100,
-          s.source(), "line: 0 < weight_min <= weight_max <= 100 is required (weight_min " + shown(c.line_weight_min) +
+    range(s, c.line_weight_min > 0 && c.line_weight_min <= c.line_weight_max && c.line_weight_max <= 100, s.source(),
+          "line: 0 < weight_min <= weight_max <= 100 is required (weight_min " + shown(c.line_weight_min) +
               ", weight_max " + shown(c.line_weight_max) + ")");
     // Fewer than 10 and a run that crosses the line anywhere scores most of it.
     range(s, c.segments >= 10 && c.segments <= 10000, s.source(),
@@ -177,16 +193,18 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
     section(s, "search", "line.search", [&](Table& q) {
       // A ring of radius 0 is a line of no length at the robot's start.
       range(q, c.line_radius_min_m >= 0.1 && c.line_radius_min_m <= c.line_radius_max_m && c.line_radius_max_m <= 25,
-            q.source(), "line.search: 0.1 <= radius_min_m <= radius_max_m <= 25 is required (radius_min_m " +
-                            shown(c.line_radius_min_m) + ", radius_max_m " + shown(c.line_radius_max_m) + ")");
-      range(q, c.line_sweep_min_deg > 0 && c.line_sweep_min_deg <= c.line_sweep_max_deg &&
-                   c.line_sweep_max_deg <= 720,
-            q.source(), "line.search: 0 < sweep_min_deg <= sweep_max_deg <= 720 is required (sweep_min_deg " +
+            q.source(),
+            "line.search: 0.1 <= radius_min_m <= radius_max_m <= 25 is required (radius_min_m " +
+                shown(c.line_radius_min_m) + ", radius_max_m " + shown(c.line_radius_max_m) + ")");
+      range(q, c.line_sweep_min_deg > 0 && c.line_sweep_min_deg <= c.line_sweep_max_deg && c.line_sweep_max_deg <= 720,
+            q.source(),
+            "line.search: 0 < sweep_min_deg <= sweep_max_deg <= 720 is required (sweep_min_deg " +
                 shown(c.line_sweep_min_deg) + ", sweep_max_deg " + shown(c.line_sweep_max_deg) + ")");
     });
     section(s, "paper", "line.paper", [&](Table& q) {
       range(q, c.line_step_min_m > 0.01 && c.line_step_min_m <= c.line_step_max_m && c.line_step_max_m <= 10,
-            q.source(), "line.paper: 0.01 < step_min_m <= step_max_m <= 10 is required (step_min_m " + shown(c.line_step_min_m) +
+            q.source(),
+            "line.paper: 0.01 < step_min_m <= step_max_m <= 10 is required (step_min_m " + shown(c.line_step_min_m) +
                 ", step_max_m " + shown(c.line_step_max_m) + ")");
       range(q, c.line_turn_max_deg >= 0 && c.line_turn_max_deg <= 180, q.source(),
             "line.paper.turn_max_deg: must be in [0, 180] (it is " + shown(c.line_turn_max_deg) + ")");
@@ -194,7 +212,8 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
             "line.paper.start_heading_sd_deg: must be in [0, 180] (it is " + shown(c.line_start_heading_sd_deg) + ")");
       range(q, c.line_start_offset_m >= 0 && c.line_start_offset_m <= 1, q.source(),
             "line.paper.start_offset_m: must be in [0, 1] (it is " + shown(c.line_start_offset_m) + ")");
-      range(q, c.line_region_m > 0 && c.line_region_m <= 25, q.source(), "line.paper.region_m: must be in (0, 25] (it is " + shown(c.line_region_m) + ")");
+      range(q, c.line_region_m > 0 && c.line_region_m <= 25, q.source(),
+            "line.paper.region_m: must be in (0, 25] (it is " + shown(c.line_region_m) + ")");
     });
   });
   section(t, "start", "start", [&](Table& s) {
@@ -203,9 +222,11 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
               shown(c.start_clamp_m) + ")");
   });
   section(t, "background", "background", [&](Table& s) {
-    range(s, c.background_gray_medium >= 0 && c.background_gray_medium <= 255 && c.background_gray_black >= 0 &&
-                 c.background_gray_black <= 255,
-          s.source(), "background: gray levels must be in [0, 255] (gray_medium " + std::to_string(c.background_gray_medium) +
+    range(s,
+          c.background_gray_medium >= 0 && c.background_gray_medium <= 255 && c.background_gray_black >= 0 &&
+              c.background_gray_black <= 255,
+          s.source(),
+          "background: gray levels must be in [0, 255] (gray_medium " + std::to_string(c.background_gray_medium) +
               ", gray_black " + std::to_string(c.background_gray_black) + ")");
   });
   section(t, "fog", "fog", [&](Table& s) {
@@ -214,7 +235,8 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
               shown(c.fog_end_m) + ")");
   });
   section(t, "camera", "camera", [&](Table& s) {
-    range(s, c.camera_noise_sd >= 0 && c.camera_noise_sd <= 64, s.source(), "camera.noise_sd: must be in [0, 64] (it is " + shown(c.camera_noise_sd) + ")");
+    range(s, c.camera_noise_sd >= 0 && c.camera_noise_sd <= 64, s.source(),
+          "camera.noise_sd: must be in [0, 64] (it is " + shown(c.camera_noise_sd) + ")");
   });
   if (!t.ok()) return false;
   t.finish();

@@ -8,11 +8,16 @@ namespace korevo::evolve {
 
 const char* variation_name(Variation v) {
   switch (v) {
-    case Variation::Crossover: return "crossover";
-    case Variation::StandardMutation: return "standard mutation";
-    case Variation::ShrinkMutation: return "shrink mutation";
-    case Variation::SwapMutation: return "swap mutation";
-    case Variation::EphemeralMutation: return "ephemeral mutation";
+    case Variation::Crossover:
+      return "crossover";
+    case Variation::StandardMutation:
+      return "standard mutation";
+    case Variation::ShrinkMutation:
+      return "shrink mutation";
+    case Variation::SwapMutation:
+      return "swap mutation";
+    case Variation::EphemeralMutation:
+      return "ephemeral mutation";
   }
   return "?";
 }
@@ -136,10 +141,18 @@ BreedResult breed(Rng& rng, const BreedingConfig& cfg, const std::vector<Program
       ok = crossover(rng, oc, p, q, child, other);
       break;
     }
-    case Variation::StandardMutation: ok = standard_mutation(rng, oc, p, child); break;
-    case Variation::ShrinkMutation: ok = shrink_mutation(rng, oc, p, child); break;
-    case Variation::SwapMutation: ok = swap_mutation(rng, oc, p, child); break;
-    case Variation::EphemeralMutation: ok = ephemeral_mutation(rng, oc, p, child); break;
+    case Variation::StandardMutation:
+      ok = standard_mutation(rng, oc, p, child);
+      break;
+    case Variation::ShrinkMutation:
+      ok = shrink_mutation(rng, oc, p, child);
+      break;
+    case Variation::SwapMutation:
+      ok = swap_mutation(rng, oc, p, child);
+      break;
+    case Variation::EphemeralMutation:
+      ok = ephemeral_mutation(rng, oc, p, child);
+      break;
   }
   ok = ok && within_limits(child, oc);
   if (!ok) child = p;

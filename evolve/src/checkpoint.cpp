@@ -26,10 +26,19 @@ bool fail(Error& err, const std::string& what) {
 }
 
 json stats_json(const GenerationStats& g) {
-  return json{{"generation", g.generation}, {"stage", g.stage}, {"best", g.best}, {"mean", g.mean}, {"sd", g.sd},
-              {"best_visited", g.best_visited}, {"mean_depth", g.mean_depth}, {"max_depth", g.max_depth},
-              {"mean_size", g.mean_size}, {"max_size", g.max_size}, {"evaluations", g.evaluations},
-              {"failures", g.failures}, {"wall_s", g.wall_s}};
+  return json{{"generation", g.generation},
+              {"stage", g.stage},
+              {"best", g.best},
+              {"mean", g.mean},
+              {"sd", g.sd},
+              {"best_visited", g.best_visited},
+              {"mean_depth", g.mean_depth},
+              {"max_depth", g.max_depth},
+              {"mean_size", g.mean_size},
+              {"max_size", g.max_size},
+              {"evaluations", g.evaluations},
+              {"failures", g.failures},
+              {"wall_s", g.wall_s}};
 }
 
 GenerationStats stats_from(const json& j) {
@@ -65,7 +74,8 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
   for (const GenerationStats& g : s.stats)
     if (!finite(g.best) || !finite(g.mean) || !finite(g.sd) || !finite(g.best_visited) || !finite(g.mean_depth) ||
         !finite(g.mean_size) || !finite(g.wall_s))
-      return fail(err, "generation " + std::to_string(g.generation) + ": non-finite statistics; the last checkpoint is kept");
+      return fail(
+          err, "generation " + std::to_string(g.generation) + ": non-finite statistics; the last checkpoint is kept");
   json body;
   body["format"] = kFormat;
   body["korevo"] = meta.korevo_version;
@@ -81,8 +91,7 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
   body["evaluations"] = s.evaluations;
   json pop = json::array();
   for (std::size_t i = 0; i < s.population.size(); ++i) {
-    json ind = {{"program", format_expression(s.population[i])}, {"fitness", s.fitness[i]},
-                {"visited", s.visited[i]}};
+    json ind = {{"program", format_expression(s.population[i])}, {"fitness", s.fitness[i]}, {"visited", s.visited[i]}};
     if (i < s.cases.size() && !s.cases[i].empty()) ind["cases"] = s.cases[i];
     pop.push_back(ind);
   }

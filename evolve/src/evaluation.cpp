@@ -6,13 +6,12 @@
 
 #include "korevo/desktop/threads.hpp"
 
-
 namespace korevo::evolve {
 
 namespace {
 constexpr std::uint64_t kScenarioStream = 0x5CE7A410;
 constexpr double kMinOracle = 0.05;  // an oracle share over a line the oracle hardly scores on means nothing
-}
+}  // namespace
 
 int line_epoch(const EvolutionConfig& c, int generation) { return generation / std::max(1, c.lines_every); }
 
@@ -21,11 +20,11 @@ GenerationWork make_generation_work(const EvolutionConfig& c, const config::Robo
   const int stage_generation = validation ? -1 - generation : generation;
   GenerationWork w{generation, {}, {}, {}, {}};
   const std::uint64_t seed =
-      validation ? desktop::domain_seed(desktop::LineDomain::Validation, c.seed)
-                 : desktop::domain_seed(desktop::LineDomain::Training,
-                                        Rng::derive(c.seed, kScenarioStream,
-                                                    static_cast<std::uint64_t>(line_epoch(c, generation)))
-                                            .next());
+      validation
+          ? desktop::domain_seed(desktop::LineDomain::Validation, c.seed)
+          : desktop::domain_seed(
+                desktop::LineDomain::Training,
+                Rng::derive(c.seed, kScenarioStream, static_cast<std::uint64_t>(line_epoch(c, generation))).next());
   const int runs = validation ? c.validation_lines : c.runs;
   desktop::SimulationConfig clean = c.simulation;
   clean.noise.enabled = false;
@@ -53,9 +52,7 @@ GenerationWork make_generation_work(const EvolutionConfig& c, const config::Robo
 }
 
 Worker::Worker(const EvolutionConfig& config, const config::RobotSetup& setup, const EvaluationLevers& levers)
-    : config_(config),
-      levers_(levers),
-      interpreter_(std::make_unique<Interpreter>(setup.profile)) {
+    : config_(config), levers_(levers), interpreter_(std::make_unique<Interpreter>(setup.profile)) {
   if (levers.shared_subtrees) {
     shared_ = std::make_unique<SharedSubtrees>();
     interpreter_->share_subtrees(shared_.get());
@@ -71,8 +68,7 @@ Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) 
     }
     if (work.shared_cameras.empty() && cameras_generation_ != work.generation) {
       own_cameras_.clear();
-      for (const desktop::Scenario& s : work.scenarios)
-        own_cameras_.push_back(work.twins.front().camera(s.world));
+      for (const desktop::Scenario& s : work.scenarios) own_cameras_.push_back(work.twins.front().camera(s.world));
       cameras_generation_ = work.generation;
     }
     const bool draw = !levers_.unread_frames || reads_image(program);

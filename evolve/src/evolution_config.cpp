@@ -23,11 +23,11 @@ int EvolutionConfig::children() const {
 
 std::uint64_t estimated_memory_bytes(const EvolutionConfig& c, int workers) {
   const std::uint64_t programs = std::uint64_t(c.population) + std::uint64_t(c.children());
-  const std::uint64_t per_program = 3 * sizeof(Program)                      // kept, bred, copies
-                                    + 256 + 16 * std::uint64_t(c.runs)       // the evaluation and its cases
-                                    + 12 * std::uint64_t(kMaxNodes);         // its checkpoint text, at most
+  const std::uint64_t per_program = 3 * sizeof(Program)                 // kept, bred, copies
+                                    + 256 + 16 * std::uint64_t(c.runs)  // the evaluation and its cases
+                                    + 12 * std::uint64_t(kMaxNodes);    // its checkpoint text, at most
   const std::uint64_t per_worker = Interpreter::storage_bytes() + sizeof(SharedSubtrees)  // the lever's, from above
-                                   + (std::uint64_t{16} << 20);                             // cameras, world
+                                   + (std::uint64_t{16} << 20);                           // cameras, world
   return (std::uint64_t{128} << 20) + programs * per_program + std::uint64_t(std::max(workers, 1)) * per_worker;
 }
 
@@ -107,11 +107,15 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("ratio_counts_parents", c.ratio_counts_parents);
     std::string survival = c.survival == Survival::Lexicase ? "lexicase" : "decimate";
     s.get("survival", survival);
-    range(s, survival == "decimate" || survival == "lexicase", "evolution.survival: must be \"decimate\" or \"lexicase\"");
+    range(s, survival == "decimate" || survival == "lexicase",
+          "evolution.survival: must be \"decimate\" or \"lexicase\"");
     c.survival = survival == "lexicase" ? Survival::Lexicase : Survival::Decimate;
-    range(s, c.population >= 2 && c.population <= 100000, "evolution.population: must be in [2, 100000] (it is " + number(c.population) + ")");
-    range(s, c.generations >= 0 && c.generations <= 100000, "evolution.generations: must be in [0, 100000] (it is " + number(c.generations) + ")");
-    range(s, c.oversize_ratio >= 1.01 && c.oversize_ratio <= 100, "evolution.oversize_ratio: must be in [1.01, 100] (it is " + number(c.oversize_ratio) + ")");
+    range(s, c.population >= 2 && c.population <= 100000,
+          "evolution.population: must be in [2, 100000] (it is " + number(c.population) + ")");
+    range(s, c.generations >= 0 && c.generations <= 100000,
+          "evolution.generations: must be in [0, 100000] (it is " + number(c.generations) + ")");
+    range(s, c.oversize_ratio >= 1.01 && c.oversize_ratio <= 100,
+          "evolution.oversize_ratio: must be in [1.01, 100] (it is " + number(c.oversize_ratio) + ")");
   });
   section("initialisation", [&](Table& s) {
     s.get("min_depth", c.generator.min_depth);
@@ -124,18 +128,22 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("last_outputs", c.generator.last_outputs);
     range(s, c.generator.state_registers >= 0 && c.generator.state_registers <= kStateRegisters,
           "initialisation.state_registers: must be in [0, 4] (it is " + number(c.generator.state_registers) + ")");
-    range(s, c.generator.gain_share >= 0 && c.generator.gain_share <= 1, "initialisation.gain_share: must be in [0, 1] (it is " + number(c.generator.gain_share) + ")");
+    range(s, c.generator.gain_share >= 0 && c.generator.gain_share <= 1,
+          "initialisation.gain_share: must be in [0, 1] (it is " + number(c.generator.gain_share) + ")");
     // A gain under Q16.16's step (1/65536) would be the constant 0.
-    range(s, c.generator.gain_min >= 1.0 / 65536 && c.generator.gain_min <= c.generator.gain_max &&
-                 c.generator.gain_max <= 1000,
+    range(s,
+          c.generator.gain_min >= 1.0 / 65536 && c.generator.gain_min <= c.generator.gain_max &&
+              c.generator.gain_max <= 1000,
           "initialisation: 1/65536 <= gain_min <= gain_max <= 1000 is required (gain_min " +
               number(c.generator.gain_min) + ", gain_max " + number(c.generator.gain_max) +
               "; a gain under Q16.16's step rounds to 0)");
-    range(s, c.generator.min_depth >= 2 && c.generator.min_depth <= c.generator.max_depth &&
-                 c.generator.max_depth <= kMaxDepth,
+    range(s,
+          c.generator.min_depth >= 2 && c.generator.min_depth <= c.generator.max_depth &&
+              c.generator.max_depth <= kMaxDepth,
           "initialisation: 2 <= min_depth <= max_depth <= 17 is required");
     range(s, c.generator.unit_constant_share >= 0 && c.generator.unit_constant_share <= 1,
-          "initialisation.unit_constant_share: must be in [0, 1] (it is " + number(c.generator.unit_constant_share) + ")");
+          "initialisation.unit_constant_share: must be in [0, 1] (it is " + number(c.generator.unit_constant_share) +
+              ")");
   });
   section("operators", [&](Table& s) {
     BreedingConfig& b = c.breeding;
@@ -152,7 +160,8 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("lexicographic_parsimony", b.lexicographic_parsimony);
     s.get("lexicase_parsimony", b.lexicase_parsimony);
     s.get("size_tournament", b.size_tournament);
-    range(s, b.size_tournament >= 1.0 && b.size_tournament <= 2.0, "operators.size_tournament: must be in [1, 2] (it is " + number(b.size_tournament) + ")");
+    range(s, b.size_tournament >= 1.0 && b.size_tournament <= 2.0,
+          "operators.size_tournament: must be in [1, 2] (it is " + number(b.size_tournament) + ")");
     std::string parents = b.parent_selection == ParentSelection::Lexicase ? "lexicase" : "tournament";
     s.get("parent_selection", parents);
     range(s, parents == "tournament" || parents == "lexicase",
@@ -163,13 +172,15 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     bool nonneg = true;
     for (double x : w) sum += x, nonneg = nonneg && x >= 0;
     range(s, nonneg && sum > 0, "operators: weights must not be negative and must not all be 0");
-    range(s, b.tournament_size >= 1 && b.tournament_size <= 1000, "operators.tournament_size: must be in [1, 1000] (it is " + number(b.tournament_size) + ")");
+    range(s, b.tournament_size >= 1 && b.tournament_size <= 1000,
+          "operators.tournament_size: must be in [1, 1000] (it is " + number(b.tournament_size) + ")");
     range(s, b.operators.internal_point_share >= 0 && b.operators.internal_point_share <= 1,
           "operators.internal_point_share: must be in [0, 1] (it is " + number(b.operators.internal_point_share) + ")");
     range(s, b.operators.mutation_max_depth >= 1 && b.operators.mutation_max_depth <= kMaxDepth,
           "operators.mutation_max_depth: must be in [1, 17] (it is " + number(b.operators.mutation_max_depth) + ")");
     range(s, b.operators.max_depth >= 3 && b.operators.max_depth <= kMaxDepth,
-          "operators.max_depth: must be in [3, 17] (the interpreter's limit) (it is " + number(b.operators.max_depth) + ")");
+          "operators.max_depth: must be in [3, 17] (the interpreter's limit) (it is " + number(b.operators.max_depth) +
+              ")");
   });
   section("evaluation", [&](Table& s) {
     desktop::SimulationConfig& sim = c.simulation;
@@ -193,8 +204,10 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     range(s, validation_noise == "envelope" || validation_noise == "both",
           "evaluation.validation_noise: must be \"envelope\" or \"both\"");
     c.validate_without_noise = validation_noise == "both";
-    range(s, c.lines_every >= 1 && c.lines_every <= 100000, "evaluation.lines_every: must be in [1, 100000] (it is " + number(c.lines_every) + ")");
-    range(s, c.validation_lines >= 0 && c.validation_lines <= 1000, "evaluation.validation_lines: must be in [0, 1000] (it is " + number(c.validation_lines) + ")");
+    range(s, c.lines_every >= 1 && c.lines_every <= 100000,
+          "evaluation.lines_every: must be in [1, 100000] (it is " + number(c.lines_every) + ")");
+    range(s, c.validation_lines >= 0 && c.validation_lines <= 1000,
+          "evaluation.validation_lines: must be in [0, 1000] (it is " + number(c.validation_lines) + ")");
     range(s, c.validation_candidates >= 1 && c.validation_candidates <= 100000,
           "evaluation.validation_candidates: must be in [1, 100000] (it is " + number(c.validation_candidates) + ")");
     s.get("camera", c.camera);
@@ -203,11 +216,13 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
           "evaluation.seconds: must be in [0.1, 3600] (it is " + number(sim.seconds) + "; a run is frames long)");
     range(s, sim.physics_step_s >= 1e-4 && sim.physics_step_s <= 0.005,
           "evaluation.physics_step_s: must be in [0.0001, 0.005] (it is " + number(sim.physics_step_s) + ")");
-    range(s, sim.visit_distance_m > 0 && sim.visit_distance_m <= 1, "evaluation.visit_distance_m: must be in (0, 1] (it is " + number(sim.visit_distance_m) + ")");
+    range(s, sim.visit_distance_m > 0 && sim.visit_distance_m <= 1,
+          "evaluation.visit_distance_m: must be in (0, 1] (it is " + number(sim.visit_distance_m) + ")");
     range(s, sim.food_seconds_per_segment >= 0 && sim.max_seconds >= sim.seconds && sim.max_seconds <= 3600,
           "evaluation: food_seconds_per_segment >= 0 and seconds <= max_seconds <= 3600 are required "
-          "(food_seconds_per_segment " + number(sim.food_seconds_per_segment) + ", seconds " + number(sim.seconds) +
-              ", max_seconds " + number(sim.max_seconds) + ")");
+          "(food_seconds_per_segment " +
+              number(sim.food_seconds_per_segment) + ", seconds " + number(sim.seconds) + ", max_seconds " +
+              number(sim.max_seconds) + ")");
     range(s, c.camera == "planar" || c.camera == "osmesa", "evaluation.camera: must be \"planar\" or \"osmesa\"");
   });
   section("fitness", [&](Table& s) {
@@ -215,8 +230,9 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("near", c.fitness.near);
     s.get("collinearity", c.fitness.collinearity);
     s.get("oracle_share", c.fitness.oracle_share);
-    range(s, c.fitness.visited >= 0 && c.fitness.visited <= 1000 && c.fitness.near >= 0 && c.fitness.near <= 1000 &&
-                 c.fitness.collinearity >= 0 && c.fitness.collinearity <= 1000,
+    range(s,
+          c.fitness.visited >= 0 && c.fitness.visited <= 1000 && c.fitness.near >= 0 && c.fitness.near <= 1000 &&
+              c.fitness.collinearity >= 0 && c.fitness.collinearity <= 1000,
           "fitness: weights must be in [0, 1000] (visited " + number(c.fitness.visited) + ", near " +
               number(c.fitness.near) + ", collinearity " + number(c.fitness.collinearity) + ")");
     range(s, c.fitness.visited + c.fitness.near + c.fitness.collinearity > 0,
@@ -230,8 +246,7 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("pose_jitter_m", n.pose_jitter_m);
     s.get("heading_jitter_deg", n.heading_jitter_deg);
     s.get("camera_sd_run_spread", n.camera_sd_run_spread);
-    range(s, n.motor_gain_run_sd >= 0 && n.motor_gain_step_sd >= 0 &&
-                 n.pose_jitter_m >= 0 && n.heading_jitter_deg >= 0,
+    range(s, n.motor_gain_run_sd >= 0 && n.motor_gain_step_sd >= 0 && n.pose_jitter_m >= 0 && n.heading_jitter_deg >= 0,
           "noise: deviations must not be negative");
     range(s, n.camera_sd_run_spread >= 0 && n.camera_sd_run_spread <= 1,
           "noise.camera_sd_run_spread: must be in [0, 1] (it is " + number(n.camera_sd_run_spread) + ")");
@@ -241,7 +256,8 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("fog_from", c.fog_from);
     s.get("keep_earlier", c.keep_earlier);
     s.get("newest_weight", c.newest_weight);
-    range(s, c.newest_weight >= 1 && c.newest_weight <= 100, "stages.newest_weight: must be in [1, 100] (it is " + number(c.newest_weight) + ")");
+    range(s, c.newest_weight >= 1 && c.newest_weight <= 100,
+          "stages.newest_weight: must be in [1, 100] (it is " + number(c.newest_weight) + ")");
     range(s, c.black_background_from >= 0 && c.fog_from >= c.black_background_from,
           "stages: 0 <= black_background_from <= fog_from is required (the paper's gray, black, black + fog)");
   });

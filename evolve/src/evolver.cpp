@@ -54,8 +54,8 @@ namespace {
 
 // Keeps `keep` of the candidates, best first: the best by fitness
 // (decimation), or the best and then lexicase's choice (rng used only then).
-void keep_best(const EvolutionConfig& config, Rng& rng, std::vector<Program>& programs,
-               std::vector<Evaluation>& evals, int keep, EvolutionState& s) {
+void keep_best(const EvolutionConfig& config, Rng& rng, std::vector<Program>& programs, std::vector<Evaluation>& evals,
+               int keep, EvolutionState& s) {
   std::vector<double> f(evals.size());
   std::vector<int> sizes(evals.size());
   for (std::size_t i = 0; i < evals.size(); ++i) f[i] = evals[i].fitness, sizes[i] = programs[i].count;
@@ -190,7 +190,8 @@ void Evolver::next_generation(EvolutionState& s) {
   // unless their old scores are kept. Parents that meet the same lines in the
   // same stage as last generation would score the same (an evaluation is a
   // function of the program and the lines): they are not evaluated again.
-  const bool same_lines = line_epoch(config_, g) == line_epoch(config_, g - 1) && stage_of(config_, g) == stage_of(config_, g - 1);
+  const bool same_lines =
+      line_epoch(config_, g) == line_epoch(config_, g - 1) && stage_of(config_, g) == stage_of(config_, g - 1);
   const std::size_t first = config_.reevaluate_parents && !same_lines ? 0 : s.population.size();
   std::vector<const Program*> batch;
   for (std::size_t i = first; i < programs.size(); ++i) batch.push_back(&programs[i]);

@@ -36,7 +36,8 @@ bool check_output(const std::string& path) {
   }
   Error err;
   if (!files::write_file(path + ".probe", "", err)) {
-    std::fprintf(stderr, "korevo-robot calibrate: --out %s: cannot write there (%s)\n", path.c_str(), err.to_string().c_str());
+    std::fprintf(stderr, "korevo-robot calibrate: --out %s: cannot write there (%s)\n", path.c_str(),
+                 err.to_string().c_str());
     return false;
   }
   std::remove((path + ".probe").c_str());

@@ -78,7 +78,8 @@ bool measure_timing(const CostProfile& profile, const TimingOptions& o, hal::Kor
   const std::int64_t least = std::max<std::int64_t>(o.sample_ns, 20 * out.clock_resolution_ns);
   auto interp = std::make_unique<Interpreter>(profile);
   auto program = std::make_unique<Program>();
-  const int sizes[3][2] = {{o.width, o.height}, {std::max(1, o.width / 2), std::max(1, o.height / 2)},
+  const int sizes[3][2] = {{o.width, o.height},
+                           {std::max(1, o.width / 2), std::max(1, o.height / 2)},
                            {std::max(1, o.width / 4), std::max(1, o.height / 4)}};
   // Every distinct program: the plans' programs and their baselines.
   std::vector<std::pair<std::string, bool>> programs;  // expression, per pixel
@@ -86,8 +87,10 @@ bool measure_timing(const CostProfile& profile, const TimingOptions& o, hal::Kor
     for (const std::string& text : {p.with, p.without}) {
       if (text.empty()) continue;
       auto it = std::find_if(programs.begin(), programs.end(), [&](const auto& x) { return x.first == text; });
-      if (it == programs.end()) programs.emplace_back(text, p.per_pixel);
-      else it->second = it->second || p.per_pixel;
+      if (it == programs.end())
+        programs.emplace_back(text, p.per_pixel);
+      else
+        it->second = it->second || p.per_pixel;
     }
   std::size_t done = 0;
   for (const auto& [text, per_pixel] : programs) {
@@ -103,7 +106,8 @@ bool measure_timing(const CostProfile& profile, const TimingOptions& o, hal::Kor
       TimingSample x{SampleKind::Program, w, h, 0, 0, {}, text};
       interp->run(*program, &x.counts.ops);
       for (int k = 0; k < o.samples_per_case && !stop_requested(); ++k) {
-        time_repeated(least, [&] { interp->run(*program); }, x.reps, x.total_ns);
+        time_repeated(
+            least, [&] { interp->run(*program); }, x.reps, x.total_ns);
         out.samples.push_back(x);
       }
     }
@@ -122,7 +126,8 @@ bool measure_timing(const CostProfile& profile, const TimingOptions& o, hal::Kor
     x.counts.readout_calls = 1;
     x.counts.readout_pixels = std::int64_t{w} * h;
     for (int k = 0; k < o.samples_per_case; ++k) {
-      time_repeated(least, [&] { interp->set_image(img.data(), w, h, w); }, x.reps, x.total_ns);
+      time_repeated(
+          least, [&] { interp->set_image(img.data(), w, h, w); }, x.reps, x.total_ns);
       out.samples.push_back(x);
     }
   }
@@ -145,7 +150,8 @@ bool measure_timing(const CostProfile& profile, const TimingOptions& o, hal::Kor
     x.counts.readout_pixels = std::int64_t{w} * h;
     x.counts.loop_calls = 1;
     for (int k = 0; k < o.samples_per_case; ++k) {
-      time_repeated(least, [&] { loop.step(*program); }, x.reps, x.total_ns);
+      time_repeated(
+          least, [&] { loop.step(*program); }, x.reps, x.total_ns);
       out.samples.push_back(x);
     }
   }
@@ -153,12 +159,14 @@ bool measure_timing(const CostProfile& profile, const TimingOptions& o, hal::Kor
     TimingSample x{SampleKind::Motor, 0, 0, 0, 0, {}, "set points of both motors (0 m/s)"};
     bool ok = true;
     for (int k = 0; k < o.samples_per_case && ok; ++k) {
-      time_repeated(std::min<std::int64_t>(least, 200'000'000), [&] { ok = ok && motors->set_wheel_speeds(0, 0); },
-                    x.reps, x.total_ns);
+      time_repeated(
+          std::min<std::int64_t>(least, 200'000'000), [&] { ok = ok && motors->set_wheel_speeds(0, 0); }, x.reps,
+          x.total_ns);
       if (ok) out.samples.push_back(x);
     }
     motors->stop();
-    if (!ok) std::fprintf(log, "korevo-robot calibrate: motor set points failed: %s\n", motors->error().to_string().c_str());
+    if (!ok)
+      std::fprintf(log, "korevo-robot calibrate: motor set points failed: %s\n", motors->error().to_string().c_str());
   }
   return true;
 }
@@ -173,30 +181,30 @@ bool calibrate_motors(hal::Syscalls& sys, hal::KoreMotors& motors, const config:
   // Holds a set point for `seconds` of the clock (however long the reads
   // take), reading the registers every period; a late read is not caught up.
   auto hold = [&](double mps, double seconds) {
-    const auto q = static_cast<std::int32_t>(std::lround(std::clamp(mps, -robot.max_wheel_speed_mps,
-                                                                    robot.max_wheel_speed_mps) * 65536));
+    const auto q = static_cast<std::int32_t>(
+        std::lround(std::clamp(mps, -robot.max_wheel_speed_mps, robot.max_wheel_speed_mps) * 65536));
     if (stop_requested()) {
-    err = Error{"", 0, 0, "stopped by a signal"};
-    return false;
-  }  // never a new set point after a stop
+      err = Error{"", 0, 0, "stopped by a signal"};
+      return false;
+    }  // never a new set point after a stop
     if (!motors.set_wheel_speeds(q, q)) {
-    err = Error{"", 0, 0, "set point: " + motors.error().to_string()};
-    return false;
-  }
+      err = Error{"", 0, 0, "set point: " + motors.error().to_string()};
+      return false;
+    }
     const std::int64_t end = sys.monotonic_us() + static_cast<std::int64_t>(seconds * 1e6);
     for (;;) {
       if (stop_requested()) {
-    err = Error{"", 0, 0, "stopped by a signal"};
-    return false;
-  }
+        err = Error{"", 0, 0, "stopped by a signal"};
+        return false;
+      }
       const std::int64_t now = sys.monotonic_us();
       if (now >= end) return true;
       if (now < next) sys.sleep_us(std::min(next, end) - now);
       hal::Odometry od;
       if (!motors.read_odometry(od)) {
-    err = Error{"", 0, 0, "position registers: " + motors.error().to_string()};
-    return false;
-  }
+        err = Error{"", 0, 0, "position registers: " + motors.error().to_string()};
+        return false;
+      }
       const std::int64_t t = sys.monotonic_us();
       if (out.samples.empty() || t - t0 > out.samples.back().t_us)
         out.samples.push_back({t - t0, q, q, od.left, od.right});

@@ -16,9 +16,9 @@
 namespace korevo::robot {
 
 struct TimingOptions {
-  int width = 160, height = 120;      // the camera's image; also measured at a half and a quarter of it
+  int width = 160, height = 120;        // the camera's image; also measured at a half and a quarter of it
   std::int64_t sample_ns = 50'000'000;  // the least time of one sample (at least 20 clock ticks)
-  int samples_per_case = 5;           // repeated, so the fit can reject the ones a scheduler interrupted
+  int samples_per_case = 5;             // repeated, so the fit can reject the ones a scheduler interrupted
 };
 
 // Times every calibration program (calibration/plan.hpp) at three image

@@ -58,8 +58,7 @@ int capture_command(int argc, char** argv) {
     rows(yuv, u, cw, ch, cstride);
     rows(yuv, u + static_cast<std::ptrdiff_t>(cstride) * ch, cw, ch, cstride);
     Error err;
-    if (!files::write_file(a.out + name + ".pgm", pgm, err) ||
-        !files::write_file(a.out + name + ".yuv", yuv, err)) {
+    if (!files::write_file(a.out + name + ".pgm", pgm, err) || !files::write_file(a.out + name + ".yuv", yuv, err)) {
       std::fprintf(stderr, "korevo-robot capture: %s\n", err.to_string().c_str());
       return 1;
     }

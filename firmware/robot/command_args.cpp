@@ -65,9 +65,12 @@ bool parse(const char* cmd, int argc, char** argv, Args& a, std::string_view acc
                      v.c_str(), most);
         return false;
       }
-      if (s == "--idle-timeout") a.idle_timeout_s = static_cast<int>(x);
-      else if (s == "--session-limit") a.session_limit_s = static_cast<int>(x);
-      else a.frame_budget_ms = static_cast<int>(x);
+      if (s == "--idle-timeout")
+        a.idle_timeout_s = static_cast<int>(x);
+      else if (s == "--session-limit")
+        a.session_limit_s = static_cast<int>(x);
+      else
+        a.frame_budget_ms = static_cast<int>(x);
     } else if (s == "--seconds" || s == "--frames" || s == "--sessions") {
       if (!value(v)) return false;
       char* end = nullptr;
@@ -76,9 +79,12 @@ bool parse(const char* cmd, int argc, char** argv, Args& a, std::string_view acc
         std::fprintf(stderr, "korevo-robot %s: %s: '%s' is not a non-negative number\n", cmd, s.c_str(), v.c_str());
         return false;
       }
-      if (s == "--seconds") a.seconds = x;
-      else if (s == "--frames") a.frames = static_cast<int>(x);
-      else a.sessions = static_cast<int>(x);
+      if (s == "--seconds")
+        a.seconds = x;
+      else if (s == "--frames")
+        a.frames = static_cast<int>(x);
+      else
+        a.sessions = static_cast<int>(x);
     } else if (!s.empty() && s[0] != '-' && a.positional.empty() && accepts("PROGRAM")) {
       a.positional = s;
     } else {

@@ -10,11 +10,11 @@ namespace korevo::robot {
 
 struct Args {
   std::string positional, config = config::kDefaultRobotPath, profile, out, telemetry = "korevo-telemetry.bin";
-  std::string listen;     // hil: ADDRESS:PORT
+  std::string listen;  // hil: ADDRESS:PORT
   double seconds = 0;
   int frames = 10;
-  int sessions = 0;       // hil: end after this many sessions (0: until stopped)
-  std::string key;        // hil: shared key file
+  int sessions = 0;  // hil: end after this many sessions (0: until stopped)
+  std::string key;   // hil: shared key file
   int idle_timeout_s = 30, session_limit_s = 3600, frame_budget_ms = 60'000;  // hil
   bool help = false, libv4l2 = false, motors = false, quick = false, no_motors = false;
 };

@@ -70,8 +70,9 @@ int hil_command(int argc, char** argv) {
     return 3;
   }
   at.port = listener.port();
-  std::printf("korevo-robot hil: listening on %s (motors not used; %s)\n", hil::to_string(at).c_str(),
-              a.key.empty() ? "no key: anyone who reaches this port may use it" : "messages authenticated with the key");
+  std::printf(
+      "korevo-robot hil: listening on %s (motors not used; %s)\n", hil::to_string(at).c_str(),
+      a.key.empty() ? "no key: anyone who reaches this port may use it" : "messages authenticated with the key");
   std::fflush(stdout);
   auto interp = std::make_unique<Interpreter>(setup.profile);
   HilServerOptions o;

@@ -77,8 +77,8 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
   interp.reset_state();  // the state primitives' registers live on the robot for the session
 
   std::vector<std::uint8_t> out;
-  hil::Ready ready{interp.profile().cpu_hz, o.clock_resolution_ns, o.robot_text,
-                   static_cast<std::uint32_t>(o.frame_budget_ms), {}};
+  hil::Ready ready{
+      interp.profile().cpu_hz, o.clock_resolution_ns, o.robot_text, static_cast<std::uint32_t>(o.frame_budget_ms), {}};
   if (c.auth()) ready.nonce = c.auth()->own_nonce();
   hil::encode_ready(ready, out);
   if (!c.send(out, err)) {
@@ -90,10 +90,11 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
   std::uint32_t last = 0;
   while (!stop_requested()) {
     const std::uint64_t now = now_ns();
-    if (now >= session_end) return refuse(c, r, "the session's time limit (" + seconds_text(o.session_limit_ms) +
-                                                    ") is reached; start another");
-    const int left_ms = static_cast<int>(std::min<std::uint64_t>((session_end - now) / 1'000'000u + 1,
-                                                                 std::uint64_t(o.idle_timeout_ms)));
+    if (now >= session_end)
+      return refuse(c, r,
+                    "the session's time limit (" + seconds_text(o.session_limit_ms) + ") is reached; start another");
+    const int left_ms = static_cast<int>(
+        std::min<std::uint64_t>((session_end - now) / 1'000'000u + 1, std::uint64_t(o.idle_timeout_ms)));
     got = receive(left_ms);
     if (stop_requested()) break;
     if (got == hil::Received::Timeout && left_ms < o.idle_timeout_ms) continue;  // the session's end: above
@@ -116,9 +117,10 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
       return refuse(c, r, std::string("expected Frame or Bye, got ") + hil::type_name(m.type));
     const hil::Frame& f = m.frame;
     if (f.width != hello.width || f.height != hello.height)
-      return refuse(c, r, "Frame " + std::to_string(f.sequence) + " is " + std::to_string(f.width) + "x" +
-                              std::to_string(f.height) + ", the Hello said " + std::to_string(hello.width) + "x" +
-                              std::to_string(hello.height));
+      return refuse(c, r,
+                    "Frame " + std::to_string(f.sequence) + " is " + std::to_string(f.width) + "x" +
+                        std::to_string(f.height) + ", the Hello said " + std::to_string(hello.width) + "x" +
+                        std::to_string(hello.height));
     if (!first && f.sequence <= last)
       return refuse(c, r, "Frame " + std::to_string(f.sequence) + " out of order (after " + std::to_string(last) + ")");
     first = false;
@@ -257,8 +259,10 @@ void run_hil_server(hil::Listener& listener, Interpreter& interp, const HilServe
         const hil::Received got = u.connection.receive_available(m, err);
         std::string why;
         if (got == hil::Received::Ok && m.type == hil::Type::Hello && m.authenticated) {
-          if (taken()) refuse_busy(u.connection);
-          else hand({std::move(u.connection), m.hello});
+          if (taken())
+            refuse_busy(u.connection);
+          else
+            hand({std::move(u.connection), m.hello});
         } else if (got == hil::Received::Ok) {
           why = std::string("expected Hello, got ") + hil::type_name(m.type);
         } else if (got == hil::Received::Malformed) {

@@ -18,7 +18,7 @@
 namespace korevo::robot {
 
 struct HilServerOptions {
-  int hello_timeout_ms = 10'000;        // from connecting to the Hello
+  int hello_timeout_ms = 10'000;  // from connecting to the Hello
   // With a key: a connection must prove it within this time (its Hello's
   // tag) before it may take the session; until then it is one of at most
   // kMaxUnprovenPeers, the oldest dropped to make room for the newest.
@@ -35,7 +35,7 @@ struct HilSessionReport {
   bool completed = false;  // ended by the desktop's Bye
   std::uint64_t frames = 0;
   std::uint64_t over_budget = 0;  // frames answered as over the budget
-  std::string ended_by;    // "Bye", or what went wrong
+  std::string ended_by;           // "Bye", or what went wrong
 };
 
 inline constexpr int kMaxUnprovenPeers = 16;

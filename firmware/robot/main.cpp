@@ -41,9 +41,10 @@ void print_usage(std::FILE* out) {
       p = end ? end + 1 : p + n;
     }
   }
-  std::fputs("  korevo-robot --help | --version\n\n"
-             "korevo-robot COMMAND --help says what each option does.\n",
-             out);
+  std::fputs(
+      "  korevo-robot --help | --version\n\n"
+      "korevo-robot COMMAND --help says what each option does.\n",
+      out);
 }
 
 }  // namespace

@@ -197,7 +197,8 @@ class TelemetryFile {
       errno = e;
       return fail(path, "cannot allocate the telemetry file (disk full?)", err);
     }
-    if (e != 0 && ::ftruncate(fd_, static_cast<off_t>(bytes_)) != 0) return fail(path, "cannot size the telemetry file", err);
+    if (e != 0 && ::ftruncate(fd_, static_cast<off_t>(bytes_)) != 0)
+      return fail(path, "cannot size the telemetry file", err);
     region_ = ::mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_SHARED, fd_, 0);
     if (region_ == MAP_FAILED) {  // written through instead
       region_ = nullptr;
@@ -307,8 +308,8 @@ bool end_frame_budget() {
   return g_budget_expired != 0;
 }
 
-RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const Program& program,
-                    const RunOptions& opt, std::FILE* log, hal::Syscalls* camera_sys) {
+RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const Program& program, const RunOptions& opt,
+                    std::FILE* log, hal::Syscalls* camera_sys) {
   RunReport report;
   install_stop_handlers();
 
@@ -397,14 +398,15 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
   guarded.stop();
   arm_fatal_motor_stop(-1, 0, 0);
   if (report.stopped_by.empty())
-    report.stopped_by = g_signal == 0        ? "time limit"
+    report.stopped_by = g_signal == 0         ? "time limit"
                         : g_signal == SIGTERM ? "SIGTERM"
                         : g_signal == SIGINT  ? "SIGINT"
                         : g_signal == SIGHUP  ? "SIGHUP"
                         : g_signal == SIGQUIT ? "SIGQUIT"
                                               : "SIGTSTP";
-  std::fprintf(log, "korevo-robot run: %llu steps, stopped by %s; camera: %u frames, %u dropped, %u faults, %u reopens; "
-                    "watchdog trips %u; motors stopped\n",
+  std::fprintf(log,
+               "korevo-robot run: %llu steps, stopped by %s; camera: %u frames, %u dropped, %u faults, %u reopens; "
+               "watchdog trips %u; motors stopped\n",
                static_cast<unsigned long long>(report.steps), report.stopped_by.c_str(), camera.stats().frames,
                camera.stats().dropped, report.camera_faults, camera.stats().reopens, report.watchdog_trips);
   return report;

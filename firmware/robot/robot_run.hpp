@@ -20,8 +20,8 @@
 namespace korevo::robot {
 
 struct RunOptions {
-  double seconds = 0;                       // 0: until stopped
-  std::int64_t watchdog_us = 200'000;       // the loop's deadline
+  double seconds = 0;                  // 0: until stopped
+  std::int64_t watchdog_us = 200'000;  // the loop's deadline
   std::string telemetry_path = "korevo-telemetry.bin";
   std::uint32_t telemetry_capacity = 36'000;  // records: 20 minutes at 30 FPS
   // Called after every step (tests count allocations with it).
@@ -30,9 +30,9 @@ struct RunOptions {
 };
 
 struct RunReport {
-  int exit_code = 0;        // 0: ran to its end or was stopped by a signal
+  int exit_code = 0;  // 0: ran to its end or was stopped by a signal
   std::uint64_t steps = 0;
-  std::string stopped_by;   // "time limit", "SIGTERM", "SIGINT", or the fault
+  std::string stopped_by;  // "time limit", "SIGTERM", "SIGINT", or the fault
   std::uint32_t watchdog_trips = 0, camera_faults = 0;
 };
 

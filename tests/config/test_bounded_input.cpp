@@ -71,7 +71,8 @@ TEST(BoundedRead, DevZeroAndFilesOverTheLimitAreRefusedNotRead) {
 TEST(BoundedRead, AProgramListIsReadAsProgramFormatSays) {
   config::RobotSetup setup;
   Error ce;
-  ASSERT_TRUE(config::load_setup(std::string(KOREVO_SOURCE_DIR "/configs/korebot.toml"), "", setup, ce)) << ce.to_string();
+  ASSERT_TRUE(config::load_setup(std::string(KOREVO_SOURCE_DIR "/configs/korebot.toml"), "", setup, ce))
+      << ce.to_string();
   eval::EvalRequest req;
   GrayImage g;
   g.width = 8, g.height = 6;
@@ -82,7 +83,8 @@ TEST(BoundedRead, AProgramListIsReadAsProgramFormatSays) {
   Error err;
   req.list_path = temp("list.txt", "; comment\n\n(ROOT 1 2)\n   \n");
   EXPECT_FALSE(eval::run_eval(setup, req, sink, err));
-  EXPECT_NE(err.to_string().find("list.txt:4:4: no program expression"), std::string::npos) << err.to_string();  // whitespace only: an error
+  EXPECT_NE(err.to_string().find("list.txt:4:4: no program expression"), std::string::npos)
+      << err.to_string();  // whitespace only: an error
   req.list_path = temp("list.txt", "; comment\n\n(ROOT 1 2)\n(ROOT (CoGH IMAGE) 0)\n");
   EXPECT_TRUE(eval::run_eval(setup, req, sink, err)) << err.to_string();
   req.list_path = "/dev/zero";
@@ -100,10 +102,12 @@ TEST(BoundedRead, APngIsSizedFromItsHeaderBeforeDecoding) {
   GrayImage g;
   Error err;
   EXPECT_FALSE(desktop::load_gray_image(temp("huge.png", png), 160, 120, g, err));
-  EXPECT_NE(err.to_string().find("a PNG of 20000x20000 pixels (at most 4096x4096)"), std::string::npos) << err.to_string();
+  EXPECT_NE(err.to_string().find("a PNG of 20000x20000 pixels (at most 4096x4096)"), std::string::npos)
+      << err.to_string();
   EXPECT_FALSE(desktop::load_gray_image(temp("not.png", "GIF89a..."), 160, 120, g, err));
   EXPECT_NE(err.to_string().find("not a PNG"), std::string::npos) << err.to_string();
-  ASSERT_TRUE(desktop::load_gray_image(std::string(KOREVO_SOURCE_DIR "/examples/line.pgm"), 160, 120, g, err)) << err.to_string();
+  ASSERT_TRUE(desktop::load_gray_image(std::string(KOREVO_SOURCE_DIR "/examples/line.pgm"), 160, 120, g, err))
+      << err.to_string();
 }
 
 }  // namespace

@@ -28,7 +28,9 @@ TEST(Config, NonAsciiOutsideStringsAndCommentsIsRefusedBeforeTomlSeesIt) {
   };
   // What the fuzz target found: toml++ 3.3 reaches __builtin_unreachable on these.
   EXPECT_EQ(refusal("a = 1\nb = 2875(\xc8\xb8\n"), "c.toml:2:10: a non-ASCII character outside a string or comment");
-  EXPECT_NE(refusal("x = 0.bbbD'_\"DD\xc5\xbb" "DD\n"), "");  // a quote inside a bare token opens no string
+  EXPECT_NE(refusal("x = 0.bbbD'_\"DD\xc5\xbb"
+                    "DD\n"),
+            "");  // a quote inside a bare token opens no string
   EXPECT_NE(refusal("k\xc3\xa9 = 1\n"), "");
   // Inside strings of every kind, and in comments, it is TOML's and ours.
   for (const char* ok : {"a = \"caf\xc3\xa9\"\n", "a = 'caf\xc3\xa9'\n", "# caf\xc3\xa9\n", "a = 1 # caf\xc3\xa9\n",
@@ -102,8 +104,8 @@ TEST(Config, ProfilesWithoutTheWideEntriesChargeTheNarrowOnesForBoth) {
   ASSERT_TRUE(load_setup(kRoot + "/configs/korebot.toml", "", s, err)) << err.to_string();
   const int median = first_signature(Op::MEDIAN);
   std::string text = format_profile(s.profile, s.profile_info);
-  for (const char* key : {"\"MEDIAN.5.wide\"", "\"MEDIAN.7.wide\"", "\"STDV.3.wide\"", "\"STDV.5.wide\"",
-                          "\"STDV.7.wide\""}) {
+  for (const char* key :
+       {"\"MEDIAN.5.wide\"", "\"MEDIAN.7.wide\"", "\"STDV.3.wide\"", "\"STDV.5.wide\"", "\"STDV.7.wide\""}) {
     const std::size_t at = text.find(key);
     ASSERT_NE(at, std::string::npos) << key;
     text.erase(at, text.find('\n', at) - at + 1);

@@ -17,11 +17,11 @@ using controller::StepStatus;
 struct Rig {
   explicit Rig(std::int64_t period_us = 33'333) {
     test::TestRng rng(9);
-    camera = std::make_unique<test::PeriodicCamera>(clock, test::yuv_from_gray(test::line_image(rng, 160, 120), 160, 120),
-                                                    160, 120, period_us);
+    camera = std::make_unique<test::PeriodicCamera>(
+        clock, test::yuv_from_gray(test::line_image(rng, 160, 120), 160, 120), 160, 120, period_us);
     CostProfile p = test::counting_profile();
     p.cpu_hz = 400'000'000;
-    p.frame_readout = {1000, 256};     // 1000 + 19200 cycles
+    p.frame_readout = {1000, 256};  // 1000 + 19200 cycles
     p.loop_overhead_cycles = 4000;
     p.motor_command_us = 1000;
     interp = std::make_unique<Interpreter>(p);
@@ -285,7 +285,8 @@ TEST(Telemetry, ImpossibleRecordsAreRefusedAndNamed) {
   });
   ASSERT_FALSE(read_telemetry(backwards, h, recs, err));
   EXPECT_NE(err.message.find("record 3: starts at 999999 us, before the record before it (1066666 us)"),
-            std::string::npos) << err.message;
+            std::string::npos)
+      << err.message;
 
   const std::string unknown = ring_of(8, 5, [](std::uint32_t k, TelemetryRecord& r) {
     if (k == 2) r.status = 255;
@@ -302,9 +303,10 @@ TEST(Telemetry, ImpossibleRecordsAreRefusedAndNamed) {
     forged.written = claimed;
     std::memcpy(inflated.data(), &forged, sizeof forged);
     ASSERT_FALSE(read_telemetry(inflated, h, recs, err));
-    EXPECT_NE(err.message.find("never written, though the header counts " + std::to_string(claimed) +
-                               " records in 8 slots"),
-              std::string::npos) << err.message;
+    EXPECT_NE(
+        err.message.find("never written, though the header counts " + std::to_string(claimed) + " records in 8 slots"),
+        std::string::npos)
+        << err.message;
   }
   // A ring that wrapped for real reads.
   ASSERT_TRUE(read_telemetry(ring_of(4, 10, [](std::uint32_t, TelemetryRecord&) {}), h, recs, err));

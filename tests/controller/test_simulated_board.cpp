@@ -21,9 +21,7 @@ class RecordingWorld final : public hal::SimulatedWorld {
     EXPECT_GE(t_ns, time_ns) << "time went backwards";
     time_ns = t_ns;
   }
-  void capture(std::uint32_t sequence) override {
-    captures.push_back({sequence, time_ns});
-  }
+  void capture(std::uint32_t sequence) override { captures.push_back({sequence, time_ns}); }
   void render(std::uint32_t sequence, std::uint8_t* yuv) override {
     rendered.push_back(sequence);
     std::fill(yuv, yuv + 160 * 120 * 3 / 2, std::uint8_t{100});
@@ -95,7 +93,7 @@ TEST(SimulatedBoard, TimesOutAtTheDeadline) {
   RecordingWorld world;
   hal::SimulatedBoard board(world, timing(0));
   hal::Frame f;
-  ASSERT_EQ(board.next_frame(0, f), hal::CameraStatus::Ok);  // frame 0 at t = 0
+  ASSERT_EQ(board.next_frame(0, f), hal::CameraStatus::Ok);            // frame 0 at t = 0
   EXPECT_EQ(board.next_frame(20'000, f), hal::CameraStatus::Timeout);  // frame 1 comes at 33.3 ms
   EXPECT_EQ(board.now_us(), 20'000);
 }

@@ -15,7 +15,7 @@ TEST(Fixed, AddSubSaturate) {
 
 TEST(Fixed, MultiplyRoundsToNearestAndSaturates) {
   EXPECT_EQ(fixed_mul(kOne / 2, 3 * kOne), 3 * kOne / 2);
-  EXPECT_EQ(fixed_mul(1, kOne / 2), 1);    // 0.5 raw rounds away from zero
+  EXPECT_EQ(fixed_mul(1, kOne / 2), 1);  // 0.5 raw rounds away from zero
   EXPECT_EQ(fixed_mul(-1, kOne / 2), -1);
   EXPECT_EQ(fixed_mul(1, kOne / 2 - 1), 0);
   EXPECT_EQ(fixed_mul(200 * kOne, 200 * kOne), kFixedMax);

@@ -25,7 +25,9 @@ class InterpreterTest : public ::testing::Test {
     std::vector<std::uint8_t> img(static_cast<std::size_t>(w) * h, v);
     ASSERT_TRUE(interp->set_image(img.data(), w, h, w));
   }
-  void set_pixels(const std::vector<std::uint8_t>& img, int w, int h) { ASSERT_TRUE(interp->set_image(img.data(), w, h, w)); }
+  void set_pixels(const std::vector<std::uint8_t>& img, int w, int h) {
+    ASSERT_TRUE(interp->set_image(img.data(), w, h, w));
+  }
   EvalResult run(const std::string& e) { return interp->run(*program(e)); }
   Fixed omega(const std::string& scalar_expr) { return run("(ROOT " + scalar_expr + " 0)").omega; }
 
@@ -65,22 +67,22 @@ TEST_F(InterpreterTest, ScalarArithmetic) {
   EXPECT_EQ(omega("(SUB 1 3)"), -2 * kOne);
   EXPECT_EQ(omega("(MUL -0.5 3)"), -3 * kOne / 2);
   EXPECT_EQ(omega("(DIV 1 4)"), kOne / 4);
-  EXPECT_EQ(omega("(DIV 5 0)"), kOne);        // protected
-  EXPECT_EQ(omega("(DIV 5 0.003)"), kOne);    // below 1/256: protected
+  EXPECT_EQ(omega("(DIV 5 0)"), kOne);                                           // protected
+  EXPECT_EQ(omega("(DIV 5 0.003)"), kOne);                                       // below 1/256: protected
   EXPECT_EQ(omega("(DIV 1 0.004)"), div_round(std::int64_t{kOne} * kOne, 262));  // 0.004 is 262 / 65536
 }
 
 TEST_F(InterpreterTest, MatrixScalarMixing) {
   // The image is uniformly 100: MMEAN reads back the element-wise result.
-  EXPECT_EQ(omega("(MMEAN (ADD IMAGE 2.5))"), 103 * kOne);   // 2.5 joins as 3 (nearest, ties away)
+  EXPECT_EQ(omega("(MMEAN (ADD IMAGE 2.5))"), 103 * kOne);  // 2.5 joins as 3 (nearest, ties away)
   EXPECT_EQ(omega("(MMEAN (ADD 2.4 IMAGE))"), 102 * kOne);
   EXPECT_EQ(omega("(MMEAN (SUB IMAGE 30))"), 70 * kOne);
   EXPECT_EQ(omega("(MMEAN (SUB 30 IMAGE))"), -70 * kOne);
   EXPECT_EQ(omega("(MMEAN (MUL IMAGE 0.255))"), 26 * kOne);  // 0.255 is 16712 / 65536: 25.5005 -> 26
   EXPECT_EQ(omega("(MMEAN (MUL -0.5 IMAGE))"), -50 * kOne);
   EXPECT_EQ(omega("(MMEAN (DIV IMAGE 4))"), 25 * kOne);
-  EXPECT_EQ(omega("(MMEAN (DIV IMAGE 0))"), kOne);           // protected: every element 1
-  EXPECT_EQ(omega("(MMEAN (DIV 250 IMAGE))"), 3 * kOne);     // 2.5 -> 3
+  EXPECT_EQ(omega("(MMEAN (DIV IMAGE 0))"), kOne);              // protected: every element 1
+  EXPECT_EQ(omega("(MMEAN (DIV 250 IMAGE))"), 3 * kOne);        // 2.5 -> 3
   EXPECT_EQ(omega("(MMEAN (DIV 250 (SUB IMAGE 100)))"), kOne);  // divisor 0 -> 1
 }
 
@@ -88,11 +90,11 @@ TEST_F(InterpreterTest, MatrixMatrixAndSaturation) {
   EXPECT_EQ(omega("(MMEAN (ADD IMAGE IMAGE))"), 200 * kOne);
   EXPECT_EQ(omega("(MMEAN (SUB IMAGE IMAGE))"), 0);
   EXPECT_EQ(omega("(MMEAN (MUL IMAGE IMAGE))"), 10000 * kOne);
-  EXPECT_EQ(omega("(MMEAN (MUL (MUL IMAGE IMAGE) IMAGE))"), 32767 * kOne);   // saturates, no wrap
+  EXPECT_EQ(omega("(MMEAN (MUL (MUL IMAGE IMAGE) IMAGE))"), 32767 * kOne);  // saturates, no wrap
   EXPECT_EQ(omega("(MMEAN (SUB (MUL -1 (MUL IMAGE IMAGE)) (MUL IMAGE IMAGE)))"), -20000 * kOne);
   EXPECT_EQ(omega("(MMEAN (MUL (MUL -1 (MUL IMAGE IMAGE)) IMAGE))"), -32768 * kOne);
-  EXPECT_EQ(omega("(MMEAN (DIV IMAGE (ADD IMAGE IMAGE)))"), kOne);           // 0.5 -> 1
-  EXPECT_EQ(omega("(MMEAN (DIV IMAGE (SUB IMAGE IMAGE)))"), kOne);           // protected
+  EXPECT_EQ(omega("(MMEAN (DIV IMAGE (ADD IMAGE IMAGE)))"), kOne);  // 0.5 -> 1
+  EXPECT_EQ(omega("(MMEAN (DIV IMAGE (SUB IMAGE IMAGE)))"), kOne);  // protected
   EXPECT_EQ(omega("(MMEAN (ADD (ADD IMAGE 30000) 30000))"), 32767 * kOne);
   EXPECT_EQ(omega("(MMEAN (SUB -32768 IMAGE))"), -32768 * kOne);
 }
@@ -109,15 +111,16 @@ TEST_F(InterpreterTest, DifferentSizesAlignOnCentresAndKeepTheOverlap) {
   EXPECT_EQ(omega("(MMEAN (SUB IMAGE (EXTRACT IMAGE 0 0 0.5 0.34)))"), 22 * kOne);
   EXPECT_EQ(omega("(MMEAN (SUB (EXTRACT IMAGE 0 0 0.5 0.34) IMAGE))"), -22 * kOne);
   // The result has the overlap's size: its mean covers 4x2 elements.
-  EXPECT_EQ(omega("(MMEAN (EXTRACT IMAGE 0 0 0.5 0.34))"), (15 * kOne) / 10 + 5 * kOne);  // mean of x in 0..3, y in 0..1
+  EXPECT_EQ(omega("(MMEAN (EXTRACT IMAGE 0 0 0.5 0.34))"),
+            (15 * kOne) / 10 + 5 * kOne);  // mean of x in 0..3, y in 0..1
 }
 
 TEST_F(InterpreterTest, ExtractWindowsAreClampedAndNeverEmpty) {
   std::vector<std::uint8_t> img(48);
   for (int i = 0; i < 48; ++i) img[i] = static_cast<std::uint8_t>(i);
   set_pixels(img, 8, 6);
-  EXPECT_EQ(omega("(MMEAN (EXTRACT IMAGE 1 1 0 0))"), 47 * kOne);   // 1x1 at the bottom-right
-  EXPECT_EQ(omega("(MMEAN (EXTRACT IMAGE 0 0 0 0))"), 0);           // 1x1 at the top-left
+  EXPECT_EQ(omega("(MMEAN (EXTRACT IMAGE 1 1 0 0))"), 47 * kOne);                   // 1x1 at the bottom-right
+  EXPECT_EQ(omega("(MMEAN (EXTRACT IMAGE 0 0 0 0))"), 0);                           // 1x1 at the top-left
   EXPECT_EQ(omega("(MMEAN (EXTRACT IMAGE -5 200 -1 9))"), omega("(MMEAN IMAGE)"));  // |s| clamped to 1: all
 }
 
@@ -145,15 +148,15 @@ TEST_F(InterpreterTest, CentresOfGravityAreNormalised) {
   std::vector<std::uint8_t> img(8 * 6, 0);
   img[0 * 8 + 7] = 50;  // top-right corner only
   set_pixels(img, 8, 6);
-  EXPECT_EQ(omega("(CoGH IMAGE)"), kOne);    // right edge = +1
-  EXPECT_EQ(omega("(CoGV IMAGE)"), -kOne);   // top edge = -1
+  EXPECT_EQ(omega("(CoGH IMAGE)"), kOne);   // right edge = +1
+  EXPECT_EQ(omega("(CoGV IMAGE)"), -kOne);  // top edge = -1
   img.assign(48, 0);
   img[5 * 8 + 0] = 50;  // bottom-left
   set_pixels(img, 8, 6);
   EXPECT_EQ(omega("(CoGH IMAGE)"), -kOne);
   EXPECT_EQ(omega("(CoGV IMAGE)"), kOne);
   set_uniform(0, 8, 6);
-  EXPECT_EQ(omega("(CoGH IMAGE)"), 0);  // empty: the centre
+  EXPECT_EQ(omega("(CoGH IMAGE)"), 0);          // empty: the centre
   EXPECT_EQ(omega("(CoGV (SUB IMAGE 5))"), 0);  // negative weights count as zero
   set_uniform(9, 8, 6);
   EXPECT_EQ(omega("(CoGH IMAGE)"), 0);  // uniform: the centre
@@ -183,7 +186,8 @@ TEST_F(InterpreterTest, CostsFollowTheProfile) {
                             2 * c.op[cost_entry(first_signature(Op::Constant))].cycles(0);
   EXPECT_EQ(run("(ROOT 1 2)").cycles, base);
   // THRESH costs base + 1 cycle a pixel (48), IMAGE and MMEAN their entries.
-  const int thresh = first_signature(Op::THRESH), image = first_signature(Op::IMAGE), mmean = first_signature(Op::MMEAN);
+  const int thresh = first_signature(Op::THRESH), image = first_signature(Op::IMAGE),
+            mmean = first_signature(Op::MMEAN);
   const std::int64_t expected = base + c.op[cost_entry(thresh)].cycles(48) + c.op[cost_entry(image)].cycles(0) +
                                 c.op[cost_entry(mmean)].cycles(48);
   EXPECT_EQ(run("(ROOT (MMEAN (THRESH IMAGE 60)) 2)").cycles, expected);
@@ -317,7 +321,7 @@ TEST(Kinematics, Equation3WithClamping) {
   EXPECT_EQ(c.omega, 4 * kOne);
   EXPECT_EQ(c.v, vmax);
   EXPECT_EQ(c.left, vmax - 16384);
-  EXPECT_EQ(c.right, vmax);                          // 0.55 m/s clamped to the wheel limit
+  EXPECT_EQ(c.right, vmax);  // 0.55 m/s clamped to the wheel limit
   c = drive_command(-kOne, -13107, lim);
   EXPECT_EQ(c.left, -13107 + 4096);
   EXPECT_EQ(c.right, -13107 - 4096);
@@ -349,7 +353,8 @@ TEST(Interpreter, TheCostTallyAccountsForEveryCycle) {
   for (const std::string& e : test::every_signature_programs()) {
     const EvalResult r = interp->run(*program(e), &t);
     std::int64_t sum = 0;
-    for (int k = 0; k < kCostEntryCount; ++k) sum += p.op[k].base * t.calls[k] + p.op[k].per_pixel_q8 / 256 * t.pixels[k];
+    for (int k = 0; k < kCostEntryCount; ++k)
+      sum += p.op[k].base * t.calls[k] + p.op[k].per_pixel_q8 / 256 * t.pixels[k];
     EXPECT_EQ(sum, r.cycles) << e;
     EXPECT_EQ(t.calls[cost_entry(first_signature(Op::ROOT))], 1) << e;
   }

@@ -36,8 +36,10 @@ Elem reference(kernels::Filter f, const Matrix& m, int x, int y, int k) {
   std::vector<std::int32_t> v = window(m, x, y, k);
   const std::int64_t n = static_cast<std::int64_t>(v.size());
   switch (f) {
-    case kernels::Filter::Max: return static_cast<Elem>(*std::max_element(v.begin(), v.end()));
-    case kernels::Filter::Min: return static_cast<Elem>(*std::min_element(v.begin(), v.end()));
+    case kernels::Filter::Max:
+      return static_cast<Elem>(*std::max_element(v.begin(), v.end()));
+    case kernels::Filter::Min:
+      return static_cast<Elem>(*std::min_element(v.begin(), v.end()));
     case kernels::Filter::Median:
       std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
       return static_cast<Elem>(v[v.size() / 2]);
@@ -67,19 +69,38 @@ struct Case {
   int w, h, lo, hi;
 };
 
-const Case kCases[] = {{1, 1, 0, 255},    {2, 3, 0, 255},       {7, 1, -50, 50},       {1, 9, 0, 255},
-                       {13, 9, 0, 255},   {13, 9, -32768, 32767}, {40, 30, -32768, 32767}, {160, 120, 0, 255},
+const Case kCases[] = {{1, 1, 0, 255},
+                       {2, 3, 0, 255},
+                       {7, 1, -50, 50},
+                       {1, 9, 0, 255},
+                       {13, 9, 0, 255},
+                       {13, 9, -32768, 32767},
+                       {40, 30, -32768, 32767},
+                       {160, 120, 0, 255},
                        // STDV's bounds: |x| <= 255 (9-bit roots), up to 32768 / 49 (16-bit), 0/1 edges
-                       {30, 20, -255, 255}, {30, 20, -668, 668}, {30, 20, 0, 1},
+                       {30, 20, -255, 255},
+                       {30, 20, -668, 668},
+                       {30, 20, 0, 1},
                        // MEDIAN's routes: spans of exactly 256 values (a histogram on the robot) anywhere
                        // in the range, and one more (a network)
-                       {21, 17, -300, -45}, {19, 23, 32512, 32767}, {25, 15, -32768, -32513}, {23, 11, 10, 266},
+                       {21, 17, -300, -45},
+                       {19, 23, 32512, 32767},
+                       {25, 15, -32768, -32513},
+                       {23, 11, 10, 266},
                        // the same on the host's vector routes: whole blocks of 16 and 32 pixels and a tail
-                       {37, 9, 32512, 32767}, {45, 7, -32768, -32513}, {33, 8, -128, 127}, {50, 6, -129, 127},
+                       {37, 9, 32512, 32767},
+                       {45, 7, -32768, -32513},
+                       {33, 8, -128, 127},
+                       {50, 6, -129, 127},
                        // STDV's host vector route, 32 pixels a step and the last step overlapping: 16-bit
                        // steps for |x| <= 255, 32-bit ones beyond, up to the narrow bound of 7x7, 5x5, 3x3
-                       {32, 5, -255, 255}, {71, 6, -255, 255}, {96, 4, 0, 1}, {40, 9, -256, 255},
-                       {45, 7, -667, 667}, {48, 5, -1309, 1309}, {64, 6, -3639, 3639}};
+                       {32, 5, -255, 255},
+                       {71, 6, -255, 255},
+                       {96, 4, 0, 1},
+                       {40, 9, -256, 255},
+                       {45, 7, -667, 667},
+                       {48, 5, -1309, 1309},
+                       {64, 6, -3639, 3639}};
 
 // A random matrix that holds both ends of its range, so that a span is
 // exactly the case's.
@@ -117,8 +138,8 @@ TEST(KernelsReference, FiltersMatchTheirDefinitions) {
         for (int y = 0; y < m.h; ++y)
           for (int x = 0; x < m.w; ++x)
             if (out[y * m.w + x] != reference(f, m, x, y, k) && bad++ < 3)
-              ADD_FAILURE() << "filter " << static_cast<int>(f) << " k=" << k << " " << m.w << "x" << m.h << " at (" << x
-                            << "," << y << "): " << out[y * m.w + x] << " vs " << reference(f, m, x, y, k);
+              ADD_FAILURE() << "filter " << static_cast<int>(f) << " k=" << k << " " << m.w << "x" << m.h << " at ("
+                            << x << "," << y << "): " << out[y * m.w + x] << " vs " << reference(f, m, x, y, k);
       }
   }
 }
@@ -199,8 +220,8 @@ TEST(KernelsReference, StdvIsExactWhereEachBlockOfPixelsTakesItsOwnRootSteps) {
             const int amplitude = rng.range(0, 1 << rng.range(0, largest > 255 ? 12 : 9));
             const int low = rng.range(-largest, largest - std::min(amplitude, 2 * largest));
             for (int x = block * 32; x < std::min(m.w, block * 32 + 32); ++x)
-              m.v[static_cast<std::size_t>(y * m.w + x)] = static_cast<Elem>(
-                  std::clamp(low + (rng.range(0, 2) == 0 ? 0 : amplitude), -largest, largest));
+              m.v[static_cast<std::size_t>(y * m.w + x)] =
+                  static_cast<Elem>(std::clamp(low + (rng.range(0, 2) == 0 ? 0 : amplitude), -largest, largest));
           }
         m.v[0] = static_cast<Elem>(largest);  // the whole matrix's bound, for the lane width
         std::vector<Elem> out(m.v.size());
@@ -489,7 +510,7 @@ TEST(KernelsReference, DivisionOfEveryElementByAScalar) {
   std::vector<Elem> every(65536), out(65536);
   for (int i = 0; i < 65536; ++i) every[static_cast<std::size_t>(i)] = static_cast<Elem>(i - 32768);
   std::vector<Fixed> scalars{INT32_MAX, INT32_MIN, kDivTiny, kDivTiny - 1, -kDivTiny, 1 - kDivTiny, 0,
-                             kOne, -kOne, 3 * kOne, 242 * kOne, kOne / 3, -kOne / 7};
+                             kOne,      -kOne,     3 * kOne, 242 * kOne,   kOne / 3,  -kOne / 7};
   TestRng rng(37);
   for (int k = 0; k < 8; ++k) scalars.push_back(static_cast<Fixed>(static_cast<std::uint32_t>(rng.next())));
   for (const Fixed s : scalars) {
@@ -512,8 +533,9 @@ TEST(KernelsReference, DivisionOfAScalarByEveryElement) {
   TestRng rng(29);
   for (Elem& v : image) v = static_cast<Elem>(rng.range(0, 255));
   for (Elem& v : short_row) v = static_cast<Elem>(rng.range(-300, 300));
-  std::vector<Fixed> dividends{0, 1, -1, kOne / 2, -kOne / 2, kOne, -kOne, 3 * kOne / 2, 230 * kOne,
-                               -230 * kOne, 32767 * kOne, INT32_MAX, INT32_MIN, INT32_MIN + 1};
+  std::vector<Fixed> dividends{
+      0,          1,           -1,           kOne / 2,  -kOne / 2, kOne,         -kOne, 3 * kOne / 2,
+      230 * kOne, -230 * kOne, 32767 * kOne, INT32_MAX, INT32_MIN, INT32_MIN + 1};
   for (int k = 0; k < 8; ++k) dividends.push_back(static_cast<Fixed>(static_cast<std::uint32_t>(rng.next())));
   const auto definition = [](Fixed s, Elem m) -> Elem {
     if (m == 0) return 1;
@@ -550,22 +572,34 @@ TEST(KernelsReference, CentresOfGravityMatchTheirDefinition) {
     return static_cast<Fixed>(num < 0 ? -q : q);
   };
   TestRng rng(31);
-  const std::vector<std::pair<int, int>> sizes{{kMaxWidth, kMaxHeight}, {160, 120}, {17, 5}, {16, 1}, {1, 16},
-                                               {31, 33}, {1, 1}, {48, 2}};
+  const std::vector<std::pair<int, int>> sizes{
+      {kMaxWidth, kMaxHeight}, {160, 120}, {17, 5}, {16, 1}, {1, 16}, {31, 33}, {1, 1}, {48, 2}};
   for (const auto& [w, h] : sizes)
     for (int fill = 0; fill < 5; ++fill) {
       std::vector<Elem> m(static_cast<std::size_t>(w) * h);
       for (Elem& v : m) {
         switch (fill) {
-          case 0: v = kElemMax; break;  // the largest sums
-          case 1: v = static_cast<Elem>(rng.range(kElemMin, kElemMax)); break;
-          case 2: v = static_cast<Elem>(rng.range(0, 255)); break;
-          case 3: v = rng.range(0, 99) == 0 ? kElemMax : kElemMin; break;  // a few bright points
-          default: v = static_cast<Elem>(-rng.range(0, 1000)); break;  // empty: the centre
+          case 0:
+            v = kElemMax;
+            break;  // the largest sums
+          case 1:
+            v = static_cast<Elem>(rng.range(kElemMin, kElemMax));
+            break;
+          case 2:
+            v = static_cast<Elem>(rng.range(0, 255));
+            break;
+          case 3:
+            v = rng.range(0, 99) == 0 ? kElemMax : kElemMin;
+            break;  // a few bright points
+          default:
+            v = static_cast<Elem>(-rng.range(0, 1000));
+            break;  // empty: the centre
         }
       }
-      EXPECT_EQ(kernels::center_of_gravity_h(m.data(), w, h), definition(m, w, h, true)) << w << "x" << h << " " << fill;
-      EXPECT_EQ(kernels::center_of_gravity_v(m.data(), w, h), definition(m, w, h, false)) << w << "x" << h << " " << fill;
+      EXPECT_EQ(kernels::center_of_gravity_h(m.data(), w, h), definition(m, w, h, true))
+          << w << "x" << h << " " << fill;
+      EXPECT_EQ(kernels::center_of_gravity_v(m.data(), w, h), definition(m, w, h, false))
+          << w << "x" << h << " " << fill;
     }
 }
 
@@ -574,8 +608,8 @@ TEST(KernelsReference, CentresOfGravityMatchTheirDefinition) {
 // table's end (1024), powers of two and their neighbours, the largest, and
 // random ones; and on every divisor for a few dividends.
 TEST(KernelsReference, DivisionOfEveryDividendByTheDivisorsAtEveryEdge) {
-  std::vector<Elem> divisors = {0, 1, 2, 3, 5, 7, 255, 256, 257, 1000, 1023, 1024, 1025, 1026, 2047, 2048,
-                                2049, 16383, 16384, 32767, -32768};
+  std::vector<Elem> divisors = {0,    1,    2,    3,    5,    7,    255,   256,   257,   1000,  1023,
+                                1024, 1025, 1026, 2047, 2048, 2049, 16383, 16384, 32767, -32768};
   TestRng rng(14);
   for (int i = 0; i < 12; ++i) divisors.push_back(static_cast<Elem>(rng.range(-32768, 32767)));
   const std::size_t n = 65536;
@@ -666,8 +700,8 @@ TEST(KernelsReference, DivisionOfEveryInt16PairOnTheHostsVectorRoute) {
           rest -= 2 * d;
           ++q;
         }
-        if (x <= 32767) want[static_cast<std::size_t>(32768 + x)] = sat_elem(sign * q);   // a = x
-        if (x >= 1) want[static_cast<std::size_t>(32768 - x)] = sat_elem(-sign * q);      // a = -x
+        if (x <= 32767) want[static_cast<std::size_t>(32768 + x)] = sat_elem(sign * q);  // a = x
+        if (x >= 1) want[static_cast<std::size_t>(32768 - x)] = sat_elem(-sign * q);     // a = -x
       }
     }
     if (out != want) {

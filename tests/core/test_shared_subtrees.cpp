@@ -78,8 +78,10 @@ TEST(SharedSubtrees, EqualInValueIsEqual) {
   EXPECT_EQ(reuses_a_frame(t, "(ROOT (CoGH (STDV IMAGE 0.2)) (MMEAN (STDV IMAGE 1.2)))"), 1)
       << "0.2 and 1.2 both give the 3x3 window";
   EXPECT_EQ(reuses_a_frame(t, "(ROOT (CoGH (STDV IMAGE 0.2)) (MMEAN (STDV IMAGE (ADD 1 0.2))))"), 1);
-  EXPECT_EQ(reuses_a_frame(t, "(ROOT (CoGH (CONV IMAGE [1 2 1 0 0 0 -1 -2 -1])) (CoGV (CONV IMAGE [1 2 1 0 0 0 -1 -2 -1])))"),
-            1) << "equal masks in two constants";
+  EXPECT_EQ(
+      reuses_a_frame(t, "(ROOT (CoGH (CONV IMAGE [1 2 1 0 0 0 -1 -2 -1])) (CoGV (CONV IMAGE [1 2 1 0 0 0 -1 -2 -1])))"),
+      1)
+      << "equal masks in two constants";
 }
 
 TEST(SharedSubtrees, OnlyEqualValuesAreShared) {
@@ -90,8 +92,10 @@ TEST(SharedSubtrees, OnlyEqualValuesAreShared) {
       << "another input";
   EXPECT_EQ(reuses_a_frame(t, "(ROOT (CoGH (STDV (ADD IMAGE 3) 0.2)) (CoGV (STDV (ADD 3 IMAGE) 0.2)))"), 0)
       << "equal in value, but another signature: not recognised (and not claimed)";
-  EXPECT_EQ(reuses_a_frame(t, "(ROOT (CoGH (CONV IMAGE [1 2 1 0 0 0 -1 -2 -1])) (CoGV (CONV IMAGE [1 2 1 0 0 0 -1 -2 1])))"),
-            0) << "another mask";
+  EXPECT_EQ(
+      reuses_a_frame(t, "(ROOT (CoGH (CONV IMAGE [1 2 1 0 0 0 -1 -2 -1])) (CoGV (CONV IMAGE [1 2 1 0 0 0 -1 -2 1])))"),
+      0)
+      << "another mask";
   EXPECT_EQ(reuses_a_frame(t, "(ROOT (CoGH (DIV IMAGE (STDV IMAGE 0.2))) (CoGV (DIV (STDV IMAGE 0.2) IMAGE)))"), 1)
       << "the STDV only: the divisions' inputs are swapped";
 }

@@ -41,7 +41,7 @@ TEST(ProfileFit, RecoversAKnownProfileFromThePlansTalliesDespiteOutliers) {
     for (int k = 0; k < 5; ++k) {
       noise = noise * 1664525u + 1013904223u;
       double c = cycles * (1 + ((noise >> 8) % 1000 / 1000.0 - 0.5) * 0.02);  // +-1%
-      if ((noise >> 20) % 10 == 0) c *= 3;  // interrupted
+      if ((noise >> 20) % 10 == 0) c *= 3;                                    // interrupted
       s.reps = 10;
       s.total_ns = static_cast<std::int64_t>(c * 10 * 1e9 / truth.cpu_hz);
       samples.samples.push_back(s);
@@ -77,7 +77,8 @@ TEST(ProfileFit, RecoversAKnownProfileFromThePlansTalliesDespiteOutliers) {
   // Through the file format.
   calibration::TimingSamples read;
   Error err;
-  ASSERT_TRUE(calibration::parse_timing_samples(calibration::format_timing_samples(samples), read, err)) << err.to_string();
+  ASSERT_TRUE(calibration::parse_timing_samples(calibration::format_timing_samples(samples), read, err))
+      << err.to_string();
   CostProfile prior{};  // all zero: nothing to lean on
   desktop::ProfileFit fit;
   ASSERT_TRUE(desktop::fit_profile(read, prior, fit, err)) << err.to_string();
@@ -122,7 +123,8 @@ TEST(ProfileFit, SamplesThatCannotSeparateTheEntriesScaleThePrior) {
     samples.samples.push_back(s);
     calibration::TimingSample r{calibration::SampleKind::Readout, 160, 120, 1, 0, {}, "frame"};
     r.counts.readout_calls = 1, r.counts.readout_pixels = 19200;
-    r.total_ns = static_cast<std::int64_t>(static_cast<double>(prior.frame_readout.cycles(19200)) * 0.5 * 1e9 / prior.cpu_hz);
+    r.total_ns =
+        static_cast<std::int64_t>(static_cast<double>(prior.frame_readout.cycles(19200)) * 0.5 * 1e9 / prior.cpu_hz);
     samples.samples.push_back(r);
   }
   calibration::TimingSample tiny{calibration::SampleKind::Program, 160, 120, 1, 15'000, {}, "under 20 ticks"};
@@ -155,11 +157,15 @@ TEST(TimingSamples, MalformedFilesAreRefusedWithTheLine) {
   EXPECT_FALSE(calibration::parse_timing_samples("korevo-timing-samples 1\ncpu_hz\t400000000\n", s, err));
   EXPECT_NE(err.to_string().find("missing"), std::string::npos) << err.to_string();
   calibration::MotorSamples m;
-  EXPECT_FALSE(calibration::parse_motor_samples("korevo-motor-samples 1\nunits_per_mps\t1\ncounts_per_m\t1\n"
-                                                "step\t5\t0\t0\t0\t0\nstep\t5\t0\t0\t0\t0\n", m, err));
+  EXPECT_FALSE(
+      calibration::parse_motor_samples("korevo-motor-samples 1\nunits_per_mps\t1\ncounts_per_m\t1\n"
+                                       "step\t5\t0\t0\t0\t0\nstep\t5\t0\t0\t0\t0\n",
+                                       m, err));
   EXPECT_NE(err.to_string().find("5: step: times must increase"), std::string::npos) << err.to_string();
-  EXPECT_FALSE(calibration::parse_motor_samples("korevo-motor-samples 1\nunits_per_mps\t1\ncounts_per_m\t1\n"
-                                                "step\t5\t0\t0\t0\t0\nstep\t2000006\t0\t0\t0\t0\n", m, err));
+  EXPECT_FALSE(
+      calibration::parse_motor_samples("korevo-motor-samples 1\nunits_per_mps\t1\ncounts_per_m\t1\n"
+                                       "step\t5\t0\t0\t0\t0\nstep\t2000006\t0\t0\t0\t0\n",
+                                       m, err));
   EXPECT_NE(err.to_string().find("5: step: more than 1 s after"), std::string::npos) << err.to_string();
 }
 
@@ -187,8 +193,8 @@ TEST(WorldFit, TheSuggestionsReplaceTheirKeysAndTheFileStillLoads) {
   after.camera_noise_sd = before.camera_noise_sd;
   EXPECT_EQ(desktop::world_hash(after), desktop::world_hash(before));
   // A table the file lacks is added; a root key is set before the first table.
-  const std::string added = desktop::with_toml_values("format = \"x\"\n[floor]\ngray = 1\n",
-                                                      {{"", "scenario", "\"paper\""}, {"camera", "noise_sd", "2.0"}}, "n");
+  const std::string added = desktop::with_toml_values(
+      "format = \"x\"\n[floor]\ngray = 1\n", {{"", "scenario", "\"paper\""}, {"camera", "noise_sd", "2.0"}}, "n");
   EXPECT_EQ(added, "format = \"x\"\nscenario = \"paper\"  # n\n[floor]\ngray = 1\n\n[camera]\nnoise_sd = 2.0  # n\n");
 }
 

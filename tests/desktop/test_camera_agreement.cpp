@@ -60,8 +60,8 @@ TEST(CameraAgreement, PlanarAndOsmesaOnFiftyRandomPoses) {
           const Agreement a = compare(planar, gl);
           EXPECT_LE(a.mean_abs, 1.5) << "world " << seed << " pose " << pose.x << "," << pose.y << "," << pose.heading
                                      << " background " << background << " fog " << fog;
-          EXPECT_GE(a.within_8, 0.99) << "world " << seed << " pose " << pose.x << "," << pose.y << ","
-                                      << pose.heading << " background " << background << " fog " << fog;
+          EXPECT_GE(a.within_8, 0.99) << "world " << seed << " pose " << pose.x << "," << pose.y << "," << pose.heading
+                                      << " background " << background << " fog " << fog;
           worst_mean = std::max(worst_mean, a.mean_abs);
           worst_within = std::min(worst_within, a.within_8);
         }

@@ -35,8 +35,8 @@ TEST(ImageFile, YuvFramesAreReadByTheirSize) {
   const std::string path = ::testing::TempDir() + "frame.yuv";
   std::vector<std::uint8_t> frame(yuv420_bytes(160, 120, 160), 128);
   for (int i = 0; i < 160 * 120; ++i) frame[i] = static_cast<std::uint8_t>(i % 251);
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(frame.data()),
-                                              static_cast<std::streamsize>(frame.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(frame.data()), static_cast<std::streamsize>(frame.size()));
   GrayImage g;
   Error err;
   ASSERT_TRUE(load_gray_image(path, 160, 120, g, err)) << err.to_string();

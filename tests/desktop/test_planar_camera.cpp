@@ -51,7 +51,7 @@ TEST(PlanarCamera, TheOpticalAxisMeetsTheFloorWhereGeometrySays) {
   EXPECT_LT(darkest, 60);               // on the line
   EXPECT_GT(img[119 * 160 + 80], 190);  // clear floor in front of the robot
   cam.render_gray(Pose{0.3, -ahead - 0.15, M_PI / 2}, view, img.data());
-  EXPECT_GT(img[60 * 160 + 80], 190);   // 15 cm further back: floor at the centre
+  EXPECT_GT(img[60 * 160 + 80], 190);  // 15 cm further back: floor at the centre
 }
 
 TEST(PlanarCamera, FogBlendsTowardsTheBackgroundWithDepth) {
@@ -64,7 +64,7 @@ TEST(PlanarCamera, FogBlendsTowardsTheBackgroundWithDepth) {
   const Pose pose{0.5, -1.5, M_PI / 2};
   cam.render_gray(pose, clear, a.data());
   cam.render_gray(pose, fog, b.data());
-  EXPECT_EQ(a[119 * 160 + 80], b[119 * 160 + 80]);  // nearer than fog_start
+  EXPECT_EQ(a[119 * 160 + 80], b[119 * 160 + 80]);    // nearer than fog_start
   EXPECT_LT(b[30 * 160 + 80], a[30 * 160 + 80] / 2);  // far: mostly background
   EXPECT_LT(b[30 * 160 + 80], b[80 * 160 + 80]);
 }

@@ -30,7 +30,8 @@ const Fixture& fixture() {
     Fixture out;
     Error err;
     const std::string root = KOREVO_SOURCE_DIR;
-    if (!config::load_setup(root + "/configs/korebot.toml", "", out.robot, err)) throw std::runtime_error(err.to_string());
+    if (!config::load_setup(root + "/configs/korebot.toml", "", out.robot, err))
+      throw std::runtime_error(err.to_string());
     out.model = robot_model(out.robot.robot);
     Error lerr;
     if (!load_program_file(root + "/examples/reference-line-follower.kvp", out.reference, lerr))
@@ -142,7 +143,7 @@ TEST(Runs, ReferenceControllerReachesEightyPercentOfTheOracleInEveryStage) {
   for (const StageResult& r : a.stages) {
     EXPECT_GT(r.oracle, 0.9) << stage_name(r.stage);  // the line begins at the robot: the oracle visits most of it
     EXPECT_GE(r.share(), 0.8) << stage_name(r.stage);
-    EXPECT_GE(r.noisy_share(), 0.7) << stage_name(r.stage);  // it does not lean on clean images
+    EXPECT_GE(r.noisy_share(), 0.7) << stage_name(r.stage);        // it does not lean on clean images
     EXPECT_NE(r.noisy_fitness, r.fitness) << stage_name(r.stage);  // the noisy runs are runs of their own
   }
   EXPECT_TRUE(a.omega_responds);
@@ -181,8 +182,8 @@ TEST(Runs, TheNoisyColumnShowsAProgramThatLeansOnCameraNoise) {
   const Assessment a = assess(leaning, s.robot.profile, Twin(s.robot.robot, WorldConfig{}), cfg);
   ASSERT_EQ(a.stages.size(), 3u);
   for (const StageResult& r : a.stages) {
-    EXPECT_LT(r.share(), 0.05) << stage_name(r.stage);        // it stands still
-    EXPECT_GT(r.noisy_share(), 0.1) << stage_name(r.stage);   // it drives (straight)
+    EXPECT_LT(r.share(), 0.05) << stage_name(r.stage);       // it stands still
+    EXPECT_GT(r.noisy_share(), 0.1) << stage_name(r.stage);  // it drives (straight)
   }
 }
 
@@ -194,7 +195,8 @@ TEST(Runs, TheProbeFindsAFollowerThatSteersOnlyWhenTheLineIsFarOffCentre) {
   const std::string c = "(CoGH (THRESH (SUB 255 (EXTRACT IMAGE 0 1 1 0.5)) 160))";
   Program gated;
   Error err;
-  ASSERT_TRUE(parse_expression("(ROOT (IfThenElse " + c + " -0.85 2 (IfThenElse 0.85 " + c + " -2 0)) 0.2)", gated, err))
+  ASSERT_TRUE(
+      parse_expression("(ROOT (IfThenElse " + c + " -0.85 2 (IfThenElse 0.85 " + c + " -2 0)) 0.2)", gated, err))
       << err.message;
   AssessmentConfig cfg = paper_assessment(4, 1, 3);
   cfg.seconds = 0.1;

@@ -84,8 +84,8 @@ TEST(MotorModel, AccelerationLimitMakesARamp) {
   p.acceleration_mps2 = 1.0;
   p.latency_s = 0;
   const std::vector<double> v = step_response(p, 0.2, 150);
-  EXPECT_NEAR(v[49], 0.1, 1e-12);   // 0.1 s at 1 m/s^2
-  EXPECT_NEAR(v[99], 0.2, 1e-12);   // reached after 0.2 s
+  EXPECT_NEAR(v[49], 0.1, 1e-12);  // 0.1 s at 1 m/s^2
+  EXPECT_NEAR(v[99], 0.2, 1e-12);  // reached after 0.2 s
   EXPECT_NEAR(v[149], 0.2, 1e-12);
   for (std::size_t k = 1; k < v.size(); ++k) EXPECT_LE(v[k] - v[k - 1], 1.0 * kStep + 1e-15);
 }
@@ -346,8 +346,8 @@ TEST(Noise, ASpreadGivesEachRunItsOwnCameraNoiseLevel) {
     lo = std::min(lo, sd);
     hi = std::max(hi, sd);
   }
-  EXPECT_LT(lo, 1.0);  // some runs nearly clean
-  EXPECT_GT(hi, 3.0);  // some nearly twice as noisy
+  EXPECT_LT(lo, 1.0);                                   // some runs nearly clean
+  EXPECT_GT(hi, 3.0);                                   // some nearly twice as noisy
   EXPECT_EQ(measured_sd(1.0, 7), measured_sd(1.0, 7));  // a function of the run's seed
 }
 

@@ -80,7 +80,8 @@ TEST(World, FloorImageShowsTheLineAndTheSpots) {
   const World s = generate_world(3, spotted);
   const GrayImage simg = render_floor(s, ppm);
   const Spot& spot = s.spots[0];
-  const int col = static_cast<int>((spot.centre.x() + 2.5) * ppm), row = static_cast<int>((2.5 - spot.centre.y()) * ppm);
+  const int col = static_cast<int>((spot.centre.x() + 2.5) * ppm),
+            row = static_cast<int>((2.5 - spot.centre.y()) * ppm);
   EXPECT_NEAR(simg.pixels[static_cast<std::size_t>(row) * simg.width + col], spot.gray, 1);
 }
 

@@ -105,7 +105,8 @@ TEST(EvolutionConfig, TheCameraNoiseSpreadIsReadAndBounded) {
       << err.to_string();
   EXPECT_EQ(d.simulation.noise.camera_sd_run_spread, 1.0);
   EXPECT_EQ(EvolutionConfig{}.simulation.noise.camera_sd_run_spread, 0.0);  // off: runs as before
-  EXPECT_FALSE(parse_evolution_config(std::string(kHeader) + "[noise]\ncamera_sd_run_spread = 1.5\n", "n.toml", d, err));
+  EXPECT_FALSE(
+      parse_evolution_config(std::string(kHeader) + "[noise]\ncamera_sd_run_spread = 1.5\n", "n.toml", d, err));
   EXPECT_NE(err.to_string().find("noise.camera_sd_run_spread"), std::string::npos) << err.to_string();
 }
 
@@ -121,8 +122,8 @@ TEST(EvolutionConfig, SizePressuresAreReadAndOffByDefault) {
   Error err;
   EXPECT_FALSE(c.breeding.lexicase_parsimony);
   EXPECT_EQ(c.breeding.size_tournament, 1.0);
-  ASSERT_TRUE(parse_evolution_config(kHeader + "[operators]\nlexicase_parsimony = true\nsize_tournament = 1.4\n", "p.toml", d,
-                                     err))
+  ASSERT_TRUE(parse_evolution_config(kHeader + "[operators]\nlexicase_parsimony = true\nsize_tournament = 1.4\n",
+                                     "p.toml", d, err))
       << err.to_string();
   EXPECT_TRUE(d.breeding.lexicase_parsimony);
   EXPECT_EQ(d.breeding.size_tournament, 1.4);
@@ -137,8 +138,9 @@ TEST(EvolutionConfig, BadConfigurationsAreRefusedWithTheKeyNamed) {
   EXPECT_NE(refusal(kHeader + "[mutation]\nrate = 1\n").find("mutation: unknown key"), std::string::npos);
   EXPECT_NE(refusal("format = \"korevo-robot 1\"\n").find("expected 'korevo-evolution 1'"), std::string::npos);
   EXPECT_NE(refusal(kHeader + "[evolution\n").find("t.toml:2"), std::string::npos);  // a TOML syntax error
-  EXPECT_NE(refusal(kHeader + "[operators]\nsize_tournament = 2.5\n").find("operators.size_tournament: must be in [1, 2]"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal(kHeader + "[operators]\nsize_tournament = 2.5\n").find("operators.size_tournament: must be in [1, 2]"),
+      std::string::npos);
   EXPECT_NE(refusal(kHeader + "[operators]\nsize_tournament = nan\n").find("operators.size_tournament"),
             std::string::npos);
 }

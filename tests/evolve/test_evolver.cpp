@@ -37,7 +37,8 @@ class TextEvaluator final : public Evaluator {
 TEST(Evolver, IdenticalProgramsAreEvaluatedOnceAndShareTheirScore) {
   EvolutionConfig c;
   Error err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err)) << err.to_string();
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
+      << err.to_string();
   TextEvaluator ev;
   Evolver evolver(c, ev);
   EvolutionState s;
@@ -68,7 +69,8 @@ TEST(Evolver, IdenticalProgramsAreEvaluatedOnceAndShareTheirScore) {
 // lines and every run in its generation's stage, and its robot.
 void load_tiny(int runs, int validation_lines, EvolutionConfig& c, config::RobotSetup& setup) {
   Error err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err)) << err.to_string();
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
+      << err.to_string();
   c.runs = runs;
   c.validation_lines = validation_lines;
   c.keep_earlier = false;  // tiny.toml keeps them

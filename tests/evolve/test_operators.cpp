@@ -148,8 +148,8 @@ TEST(Breeding, OperatorProbabilitiesHold) {
     ++counts[static_cast<int>(r.variation)];
     ASSERT_TRUE(within_limits(child, cfg.operators));  // always, failed operators copy the parent
   }
-  const double total = cfg.crossover + cfg.standard_mutation + cfg.shrink_mutation + cfg.swap_mutation +
-                       cfg.ephemeral_mutation;
+  const double total =
+      cfg.crossover + cfg.standard_mutation + cfg.shrink_mutation + cfg.swap_mutation + cfg.ephemeral_mutation;
   const double expected[kVariationCount] = {cfg.crossover / total, cfg.standard_mutation / total,
                                             cfg.shrink_mutation / total, cfg.swap_mutation / total,
                                             cfg.ephemeral_mutation / total};

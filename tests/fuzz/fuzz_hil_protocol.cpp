@@ -21,12 +21,23 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   std::vector<std::uint8_t> again;
   switch (m.type) {
-    case Type::Hello: encode_hello(m.hello, again); break;
-    case Type::Ready: encode_ready(m.ready, again); break;
-    case Type::Frame: encode_frame(m.frame.sequence, m.frame.width, m.frame.height, m.frame.gray, m.frame.width, again); break;
-    case Type::Answer: encode_answer(m.answer, again); break;
-    case Type::Bye: encode_bye(again); break;
-    case Type::Error: return 0;  // control characters are replaced on decoding
+    case Type::Hello:
+      encode_hello(m.hello, again);
+      break;
+    case Type::Ready:
+      encode_ready(m.ready, again);
+      break;
+    case Type::Frame:
+      encode_frame(m.frame.sequence, m.frame.width, m.frame.height, m.frame.gray, m.frame.width, again);
+      break;
+    case Type::Answer:
+      encode_answer(m.answer, again);
+      break;
+    case Type::Bye:
+      encode_bye(again);
+      break;
+    case Type::Error:
+      return 0;  // control characters are replaced on decoding
   }
   // A tagged message encodes back to its bytes without the flag and the tag.
   std::vector<std::uint8_t> untagged = bytes;

@@ -12,7 +12,8 @@ int main(int argc, char** argv) {
   if (argc != 2) return 2;
   const std::string dir = argv[1];
   auto save = [&](const char* name, const std::vector<std::uint8_t>& b) {
-    std::ofstream(dir + "/" + name, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+    std::ofstream(dir + "/" + name, std::ios::binary)
+        .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
   };
   std::vector<std::uint8_t> b;
   encode_hello({16, 12, 2, "(ROOT (CoGH IMAGE) 0.1)"}, b), save("hello", b), b.clear();

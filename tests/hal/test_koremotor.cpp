@@ -41,7 +41,8 @@ TEST_F(MotorTest, AMissingMotorIsNamed) {
   k.motors.erase(0x0C);
   KoreMotors m(k, settings);
   EXPECT_FALSE(m.open());
-  EXPECT_NE(m.error().to_string().find("no KoreMotor answers at 0x0C (right motor)"), std::string::npos) << m.error().to_string();
+  EXPECT_NE(m.error().to_string().find("no KoreMotor answers at 0x0C (right motor)"), std::string::npos)
+      << m.error().to_string();
 }
 
 TEST_F(MotorTest, SetPointsInSpeedUnitsWithTheRightSideInverted) {

@@ -30,7 +30,8 @@ TEST_F(CameraTest, OpensInYuv420AndHonoursThePaddedStride) {
   EXPECT_TRUE(k.camera.streaming);
   // Fixed exposure and gain: automatic control off, then the value.
   ASSERT_EQ(k.camera.controls_set.size(), 4u);
-  EXPECT_EQ(k.camera.controls_set[0], (std::pair<std::uint32_t, std::int32_t>{V4L2_CID_EXPOSURE_AUTO, V4L2_EXPOSURE_MANUAL}));
+  EXPECT_EQ(k.camera.controls_set[0],
+            (std::pair<std::uint32_t, std::int32_t>{V4L2_CID_EXPOSURE_AUTO, V4L2_EXPOSURE_MANUAL}));
   EXPECT_EQ(k.camera.controls_set[1], (std::pair<std::uint32_t, std::int32_t>{V4L2_CID_EXPOSURE_ABSOLUTE, 200}));
   EXPECT_EQ(k.camera.controls_set[3], (std::pair<std::uint32_t, std::int32_t>{V4L2_CID_GAIN, 40}));
   const std::vector<CameraControl> controls = cam.controls();
@@ -50,8 +51,8 @@ TEST_F(CameraTest, WaitsForAFrameThenDeliversTheNewestAndCountsDrops) {
   EXPECT_EQ(f.sequence, 1u);
   EXPECT_EQ(k.now - t0, 33'333);  // the poll waited for the frame
   EXPECT_EQ(f.bytes_per_line, 176);
-  EXPECT_EQ(f.data[0], 1);        // the data is frame 1's
-  EXPECT_EQ(f.data[176], 1);      // row 1 starts after the padding
+  EXPECT_EQ(f.data[0], 1);    // the data is frame 1's
+  EXPECT_EQ(f.data[176], 1);  // row 1 starts after the padding
   // A slow program: 100 ms pass. Frames 2, 3, 4 wait (two buffers are
   // queued, one is held); the newest is delivered and the others re-queued.
   k.sleep_us(100'000);

@@ -47,7 +47,8 @@ TEST(MotorCalibration, TheFitRecoversTheEmulatedMotorsParameters) {
 
   // Through the file format, as the desktop would read it.
   calibration::MotorSamples read;
-  ASSERT_TRUE(calibration::parse_motor_samples(calibration::format_motor_samples(samples), read, err)) << err.to_string();
+  ASSERT_TRUE(calibration::parse_motor_samples(calibration::format_motor_samples(samples), read, err))
+      << err.to_string();
   desktop::MotorFit fit;
   ASSERT_TRUE(desktop::fit_motors(read, d.max_wheel_speed_mps, fit, err)) << err.to_string();
   for (const desktop::WheelFit& w : fit.wheel) {
@@ -62,7 +63,6 @@ TEST(MotorCalibration, TheFitRecoversTheEmulatedMotorsParameters) {
     EXPECT_LT(w.rms_m, 0.002);
   }
   EXPECT_NEAR(fit.units_per_mps, true_units_per_mps, true_units_per_mps * 0.01);
-
 }
 
 TEST(MotorCalibration, TheFittedKeysReplaceTheirLinesAndNothingElse) {
@@ -74,7 +74,8 @@ TEST(MotorCalibration, TheFittedKeysReplaceTheirLinesAndNothingElse) {
   const std::string text = desktop::with_motor_fit(in, fit, "s.txt");
   EXPECT_NE(text.find("pid_kp = 9"), std::string::npos);
   EXPECT_NE(text.find("lag_s = 0.0800  # fitted by korevo fit-motors from s.txt; was: 0.05 # assumed"),
-            std::string::npos) << text;
+            std::string::npos)
+      << text;
   EXPECT_NE(text.find("[camera]\nlag_s = 3\n"), std::string::npos) << "other sections are left alone";
   EXPECT_NE(text.find("  [1, 2],\n]\n"), std::string::npos) << "an array's line is not a header";
   // The keys the file lacks go into its [motors], before the next table.
@@ -111,7 +112,8 @@ TEST(TimingCalibration, QuickSamplesOnThisMachineFitIntoAProfileThatLoads) {
   CostProfile prior;
   config::ProfileInfo info;
   Error cerr;
-  ASSERT_TRUE(config::load_profile(std::string(KOREVO_SOURCE_DIR "/profiles/pxa255-estimated.toml"), prior, info, cerr));
+  ASSERT_TRUE(
+      config::load_profile(std::string(KOREVO_SOURCE_DIR "/profiles/pxa255-estimated.toml"), prior, info, cerr));
   calibration::TimingSamples s;
   std::FILE* log = std::tmpfile();
   ASSERT_TRUE(robot::measure_timing(prior, o, nullptr, s, log));
@@ -133,8 +135,8 @@ TEST(TimingCalibration, QuickSamplesOnThisMachineFitIntoAProfileThatLoads) {
     char name[24];
     cost_entry_name(e, name);
     const std::string n = name;
-    EXPECT_EQ(fit.ops[e].measured, n != "IMAGE" && n != "CONST" && n != "MASK" && n != "READ" && n != "LASTOMEGA" &&
-                                       n != "LASTV")
+    EXPECT_EQ(fit.ops[e].measured,
+              n != "IMAGE" && n != "CONST" && n != "MASK" && n != "READ" && n != "LASTOMEGA" && n != "LASTV")
         << n;
   }
   EXPECT_TRUE(fit.readout.measured);

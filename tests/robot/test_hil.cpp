@@ -69,11 +69,11 @@ struct HilTest : ::testing::Test {
     EXPECT_EQ(c.receive(m, 5000, e), hil::Received::Ok) << e.to_string();
     return m;
   }
-  void hello(hil::Connection& c, const std::string& program = "(ROOT (CoGH IMAGE) 0.1)", int repeats = 1,
-             int w = 16, int h = 12) {
+  void hello(hil::Connection& c, const std::string& program = "(ROOT (CoGH IMAGE) 0.1)", int repeats = 1, int w = 16,
+             int h = 12) {
     std::vector<std::uint8_t> b;
-    hil::Hello hm{static_cast<std::uint16_t>(w), static_cast<std::uint16_t>(h), static_cast<std::uint16_t>(repeats),
-                  program, {}};
+    hil::Hello hm{
+        static_cast<std::uint16_t>(w), static_cast<std::uint16_t>(h), static_cast<std::uint16_t>(repeats), program, {}};
     if (c.auth()) hm.nonce = c.auth()->own_nonce();
     hil::encode_hello(hm, b);
     send(c, b);
@@ -98,7 +98,8 @@ struct HilTest : ::testing::Test {
     Program reference;
     Error le;
     if (!program) {
-      EXPECT_TRUE(load_program_file(std::string(KOREVO_SOURCE_DIR "/examples/reference-line-follower.kvp"), reference, le));
+      EXPECT_TRUE(
+          load_program_file(std::string(KOREVO_SOURCE_DIR "/examples/reference-line-follower.kvp"), reference, le));
       program = &reference;
     }
     auto interp = std::make_unique<Interpreter>(setup.profile);
@@ -175,8 +176,9 @@ TEST_F(HilTest, AClosedLoopRunOfAStateProgramAgreesBitForBit) {
   // A low-pass filtered steering: omega depends on every frame before.
   Program program;
   Error le;
-  ASSERT_TRUE(parse_expression("(ROOT (WRITE 1 (ADD (MUL (READ 1) 0.75) (MUL -0.5 (SUB (CoGH (THRESH IMAGE 90)) 0.5)))) 0.1)",
-                               program, le)) << le.to_string();
+  ASSERT_TRUE(parse_expression(
+      "(ROOT (WRITE 1 (ADD (MUL (READ 1) 0.75) (MUL -0.5 (SUB (CoGH (THRESH IMAGE 90)) 0.5)))) 0.1)", program, le))
+      << le.to_string();
   desktop::HilOptions o;
   o.repeats = 2;
   const desktop::HilReport r = closed_loop(c, 1, &program, o);
@@ -311,7 +313,8 @@ TEST_F(HilTest, ALostRobotEndsTheDesktopsRunWithAReason) {
 // route), repeated kSlowRepeats times: slow enough a frame to be stopped or
 // abandoned mid-frame (about 2 s on a 2026 desktop; minutes on the ARM).
 const char* const kSlowProgram =
-    "(ROOT (MMEAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MUL IMAGE 300) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9)) 0)";
+    "(ROOT (MMEAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MUL "
+    "IMAGE 300) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9)) 0)";
 constexpr int kSlowRepeats = hil::kMaxRepeats;
 
 TEST_F(HilTest, ASecondClientIsToldAtOnceThatTheRobotIsBusy) {
@@ -528,8 +531,8 @@ TEST(HilListen, OnlyOneUnicastAddressMayBeListenedOn) {
     EXPECT_FALSE(l.open(e, err)) << bad;
     EXPECT_FALSE(err.message.empty());
   }
-  for (const char* bad : {"127.0.0.1:+17072", "127.0.0.1: 17073", "127.0.0.1:-0", "127.0.0.1:65536",
-                          "127.0.0.1:0x10", "127.0.0.1:", "127.0.0.1:000017072"})
+  for (const char* bad : {"127.0.0.1:+17072", "127.0.0.1: 17073", "127.0.0.1:-0", "127.0.0.1:65536", "127.0.0.1:0x10",
+                          "127.0.0.1:", "127.0.0.1:000017072"})
     EXPECT_FALSE(hil::parse_endpoint(bad, e, err)) << bad;
   ASSERT_TRUE(hil::parse_endpoint("127.0.0.1:0", e, err));
   EXPECT_TRUE(hil::is_listenable(e.address, err)) << err.to_string();

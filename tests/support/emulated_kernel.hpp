@@ -54,21 +54,21 @@ class EmulatedKernel : public hal::Syscalls {
   // ---- the camera ----
   struct Camera {
     bool present = true;
-    std::uint32_t pixelformat = V4L2_PIX_FMT_YUV420;  // what the device offers
+    std::uint32_t pixelformat = V4L2_PIX_FMT_YUV420;      // what the device offers
     int width = 160, height = 120, bytes_per_line = 176;  // padded rows
     std::int64_t period_us = 33'333;
     // Injected faults.
-    int eintr = 0;                   // the next ioctls interrupted
-    int dqbuf_errno = 0;             // the next DQBUF fails with this (EIO, ENODEV), once
+    int eintr = 0;                              // the next ioctls interrupted
+    int dqbuf_errno = 0;                        // the next DQBUF fails with this (EIO, ENODEV), once
     std::uint32_t error_sequence = 0xFFFFFFFF;  // this frame comes flagged V4L2_BUF_FLAG_ERROR
-    bool stalled = false;            // no more frames
+    bool stalled = false;                       // no more frames
     bool pollerr = false;
     int opens = 0;
     std::vector<std::pair<std::uint32_t, std::int32_t>> controls_set;
     // State.
     bool streaming = false;
     std::int64_t stream_start_us = 0;
-    std::uint32_t produced = 0;      // frames the sensor has delivered (dropped ones too)
+    std::uint32_t produced = 0;  // frames the sensor has delivered (dropped ones too)
     std::vector<std::vector<std::uint8_t>> buffers;
     FixedQueue<std::uint32_t, 8> queued;  // buffer indices the driver gave us
     struct Ready {
@@ -81,18 +81,18 @@ class EmulatedKernel : public hal::Syscalls {
   // ---- the I2C bus and its KoreMotors ----
   struct Motor {
     std::array<std::uint8_t, 128> reg{};
-    double speed = 0;                // speed units
-    double position = 0;             // counts
+    double speed = 0;     // speed units
+    double position = 0;  // counts
     double lag_s = 0.05;
-    double accel_units_s2 = 0;          // the profile's acceleration limit (0: none)
-    double units_per_count_s = 7.2;     // speed units per position count a second
+    double accel_units_s2 = 0;       // the profile's acceleration limit (0: none)
+    double units_per_count_s = 7.2;  // speed units per position count a second
     int writes = 0;
   };
-  std::map<int, Motor> motors;       // by 7-bit address
-  int nacks = 0;                     // the next transfers fail (EREMOTEIO)
-  int nack_address = -1;             // ... only those to this address (-1: any)
+  std::map<int, Motor> motors;  // by 7-bit address
+  int nacks = 0;                // the next transfers fail (EREMOTEIO)
+  int nack_address = -1;        // ... only those to this address (-1: any)
   bool nack_forever = false;
-  std::int64_t transfer_us = 100;    // bus time of a transfer
+  std::int64_t transfer_us = 100;  // bus time of a transfer
   std::int64_t now = 1'000'000;
 
   EmulatedKernel() {
@@ -183,9 +183,9 @@ class EmulatedKernel : public hal::Syscalls {
         std::memset(row + 110, 20, 10);
         row[0] = static_cast<std::uint8_t>(seq & 0xFF);
       }
-      camera.ready.push_back({i, seq,
-                              V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | (seq == camera.error_sequence ? V4L2_BUF_FLAG_ERROR : 0u),
-                              camera.stream_start_us + std::int64_t{seq} * camera.period_us});
+      camera.ready.push_back(
+          {i, seq, V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | (seq == camera.error_sequence ? V4L2_BUF_FLAG_ERROR : 0u),
+           camera.stream_start_us + std::int64_t{seq} * camera.period_us});
     }
   }
 
@@ -213,7 +213,8 @@ class EmulatedKernel : public hal::Syscalls {
         f->fmt.pix.sizeimage = static_cast<std::uint32_t>(camera.bytes_per_line * camera.height * 3 / 2);
         return 0;
       }
-      case VIDIOC_S_PARM: return 0;
+      case VIDIOC_S_PARM:
+        return 0;
       case VIDIOC_S_CTRL: {
         auto* c = static_cast<v4l2_control*>(arg);
         camera.controls_set.push_back({c->id, c->value});
@@ -235,7 +236,9 @@ class EmulatedKernel : public hal::Syscalls {
           }
         return fail(EINVAL);
       }
-      case VIDIOC_G_CTRL: static_cast<v4l2_control*>(arg)->value = 128; return 0;
+      case VIDIOC_G_CTRL:
+        static_cast<v4l2_control*>(arg)->value = 128;
+        return 0;
       case VIDIOC_REQBUFS: {
         auto* r = static_cast<v4l2_requestbuffers*>(arg);
         camera.buffers.assign(r->count, std::vector<std::uint8_t>(
@@ -249,13 +252,17 @@ class EmulatedKernel : public hal::Syscalls {
         b->m.offset = b->index * 0x10000;
         return 0;
       }
-      case VIDIOC_QBUF: camera.queued.push_back(static_cast<v4l2_buffer*>(arg)->index); return 0;
+      case VIDIOC_QBUF:
+        camera.queued.push_back(static_cast<v4l2_buffer*>(arg)->index);
+        return 0;
       case VIDIOC_STREAMON:
         camera.streaming = true;
         camera.stream_start_us = now;
         camera.produced = 0;
         return 0;
-      case VIDIOC_STREAMOFF: camera.streaming = false; return 0;
+      case VIDIOC_STREAMOFF:
+        camera.streaming = false;
+        return 0;
       case VIDIOC_DQBUF: {
         if (camera.dqbuf_errno) {
           const int e = camera.dqbuf_errno;
@@ -275,7 +282,8 @@ class EmulatedKernel : public hal::Syscalls {
         b->timestamp.tv_usec = static_cast<decltype(b->timestamp.tv_usec)>(r.t_us % 1'000'000);
         return 0;
       }
-      default: return fail(ENOTTY);
+      default:
+        return fail(ENOTTY);
     }
   }
 

@@ -18,12 +18,14 @@ void add_arena_command(CLI::App& app) {
     std::string out, size = "1000x1000", world;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("arena", "Write the floor of a seeded world (the 5 m x 5 m floor with its spots "
-                                              "and line, north up) as an image to project onto the lab floor");
+  CLI::App* cmd = app.add_subcommand("arena",
+                                     "Write the floor of a seeded world (the 5 m x 5 m floor with its spots "
+                                     "and line, north up) as an image to project onto the lab floor");
   cmd->add_option("--seed", o->seed, "world seed (the same seed gives the same line and spots)")->capture_default_str();
   cmd->add_option("--out", o->out, "output image (PNG or PGM)")->required();
-  cmd->add_option("--world", o->world, "world file (configs/worlds/*.toml; default: the built-in paper world); the "
-                                       "paper scenario's line begins at the start of run 1 of --seed");
+  cmd->add_option("--world", o->world,
+                  "world file (configs/worlds/*.toml; default: the built-in paper world); the "
+                  "paper scenario's line begins at the start of run 1 of --seed");
   cmd->add_option("--size", o->size, "image size WxH in pixels; the square floor is centred, margins black")
       ->capture_default_str();
   cmd->callback([o] {

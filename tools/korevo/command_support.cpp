@@ -39,8 +39,8 @@ std::string read_file_or_throw(const std::string& path, std::size_t max_bytes, c
 void read_telemetry_or_throw(const std::string& path, controller::TelemetryHeader& header,
                              std::vector<controller::TelemetryRecord>& records) {
   Error err;
-  if (!controller::read_telemetry(read_file_or_throw(path, std::size_t{256} << 20, "a telemetry file"), header,
-                                  records, err)) {
+  if (!controller::read_telemetry(read_file_or_throw(path, std::size_t{256} << 20, "a telemetry file"), header, records,
+                                  err)) {
     err.file = path;
     throw CommandError(err.to_string());
   }
@@ -70,9 +70,12 @@ void write_checked_or_throw(const std::string& path, const std::string& text,
 
 std::string duration_text(double s) {
   char b[32];
-  if (s >= 3600) std::snprintf(b, sizeof b, "%dh%02dm", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
-  else if (s >= 60) std::snprintf(b, sizeof b, "%dm%02ds", static_cast<int>(s / 60), static_cast<int>(s) % 60);
-  else std::snprintf(b, sizeof b, "%.0fs", s);
+  if (s >= 3600)
+    std::snprintf(b, sizeof b, "%dh%02dm", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
+  else if (s >= 60)
+    std::snprintf(b, sizeof b, "%dm%02ds", static_cast<int>(s / 60), static_cast<int>(s) % 60);
+  else
+    std::snprintf(b, sizeof b, "%.0fs", s);
   return b;
 }
 
@@ -106,16 +109,21 @@ void WorldOptions::declare(CLI::App* cmd, const char* default_background, bool c
   background = default_background;
   if (camera_option)
     cmd->add_option("--camera", camera, "renderer: planar (ray-plane, fast) or osmesa (rasterised with OSMesa)")
-        ->check(CLI::IsMember({desktop::kPlanarCamera, desktop::kOsmesaCamera}))->capture_default_str();
-  cmd->add_option("--world", file, "world file (configs/worlds/*.toml: floor, spots, line, scenario, fog, camera "
-                                   "noise; default: the built-in paper world)");
-  cmd->add_option("--scenario", scenario, "paper (the line begins at the robot) or search (the line lies on a ring "
-                                          "around the robot's start); default: the world file's")
+        ->check(CLI::IsMember({desktop::kPlanarCamera, desktop::kOsmesaCamera}))
+        ->capture_default_str();
+  cmd->add_option("--world", file,
+                  "world file (configs/worlds/*.toml: floor, spots, line, scenario, fog, camera "
+                  "noise; default: the built-in paper world)");
+  cmd->add_option("--scenario", scenario,
+                  "paper (the line begins at the robot) or search (the line lies on a ring "
+                  "around the robot's start); default: the world file's")
       ->check(CLI::IsMember({"paper", "search"}));
   cmd->add_option("--background", background, "outside the floor: gray (first stage) or black")
-      ->check(CLI::IsMember({"gray", "black"}))->capture_default_str();
-  cmd->add_flag("--fog", fog, "linear fog towards the background with depth (the last stage; needs --background black "
-                              "to be the paper's)");
+      ->check(CLI::IsMember({"gray", "black"}))
+      ->capture_default_str();
+  cmd->add_flag("--fog", fog,
+                "linear fog towards the background with depth (the last stage; needs --background black "
+                "to be the paper's)");
 }
 
 desktop::WorldConfig WorldOptions::load() const {
@@ -134,8 +142,8 @@ void warn_world_provenance(const std::string& program_path, const desktop::World
   const config::Provenance p = config::read_provenance(head);
   const std::string here = desktop::world_hash(world);
   if (!p.world.empty() && p.world != here)
-    std::fprintf(stderr, "warning: %s was evolved in another world (hash %s; this one is %s)\n",
-                 program_path.c_str(), p.world.c_str(), here.c_str());
+    std::fprintf(stderr, "warning: %s was evolved in another world (hash %s; this one is %s)\n", program_path.c_str(),
+                 p.world.c_str(), here.c_str());
 }
 
 desktop::Twin WorldOptions::twin(const config::RobotDescription& robot,
@@ -145,7 +153,8 @@ desktop::Twin WorldOptions::twin(const config::RobotDescription& robot,
 
 desktop::Stage WorldOptions::stage() const {
   if (background == "gray") {
-    if (fog) throw CommandError("--fog with --background gray is no stage of the paper's: use --background black --fog");
+    if (fog)
+      throw CommandError("--fog with --background gray is no stage of the paper's: use --background black --fog");
     return desktop::Stage::Gray;
   }
   return fog ? desktop::Stage::BlackFog : desktop::Stage::Black;

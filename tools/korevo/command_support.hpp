@@ -59,9 +59,9 @@ class ProgressLine {
 // camera. The file wins over the built-in defaults
 // (configs/worlds/paper.toml), an option over the file.
 struct WorldOptions {
-  std::string file;                  // empty: the built-in defaults
-  std::string scenario;              // empty: the file's
-  std::string background = "gray";   // gray (first stage) or black
+  std::string file;                 // empty: the built-in defaults
+  std::string scenario;             // empty: the file's
+  std::string background = "gray";  // gray (first stage) or black
   bool fog = false;
   std::string camera = desktop::kPlanarCamera;
   // With `camera_option`, --camera too; otherwise the twin sees with the planar camera.

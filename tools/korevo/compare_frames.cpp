@@ -24,11 +24,13 @@ void add_compare_frames_command(CLI::App& app) {
     int frames = 20;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand(
-      "compare-frames", "Set frames captured on the robot (korevo-robot capture) beside frames the twin renders: "
-                        "gray levels of floor, spots and line, noise, blur; suggest the world settings that match");
+  CLI::App* cmd =
+      app.add_subcommand("compare-frames",
+                         "Set frames captured on the robot (korevo-robot capture) beside frames the twin renders: "
+                         "gray levels of floor, spots and line, noise, blur; suggest the world settings that match");
   cmd->add_option("dir", o->dir, "folder of frame-NNN.pgm files (korevo-robot capture --out)")->required();
-  cmd->add_option("--frames", o->frames, "frames to render, looking along a seeded line")->check(CLI::Range(1, 1000))
+  cmd->add_option("--frames", o->frames, "frames to render, looking along a seeded line")
+      ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the rendered line and views")->capture_default_str();
   o->world.declare(cmd, "black");
@@ -53,7 +55,8 @@ void add_compare_frames_command(CLI::App& app) {
     for (const std::string& n : names) {
       desktop::GrayImage g;
       Error err;
-      if (!desktop::load_gray_image(n, robot.camera.width, robot.camera.height, g, err)) throw CommandError(err.to_string());
+      if (!desktop::load_gray_image(n, robot.camera.width, robot.camera.height, g, err))
+        throw CommandError(err.to_string());
       if (g.width < 3 || g.height < 3) throw CommandError(n + ": smaller than 3x3");
       captured.push_back(std::move(g));
     }

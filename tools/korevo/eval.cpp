@@ -19,13 +19,12 @@ struct EvalOptions {
 void run_eval(const EvalOptions& o) {
   config::RobotSetup setup;
   Error cerr;
-  if (!config::load_setup(o.config, o.profile, setup, cerr))
-    throw CommandError(cerr.to_string());
+  if (!config::load_setup(o.config, o.profile, setup, cerr)) throw CommandError(cerr.to_string());
   eval::EvalRequest request{o.program, o.list, std::vector<GrayImage>(o.images.size()), o.images};
   for (std::size_t k = 0; k < o.images.size(); ++k) {
     Error err;
-    if (!desktop::load_gray_image(o.images[k], setup.robot.camera.width, setup.robot.camera.height,
-                                  request.frames[k], err))
+    if (!desktop::load_gray_image(o.images[k], setup.robot.camera.width, setup.robot.camera.height, request.frames[k],
+                                  err))
       throw CommandError(err.to_string());
   }
   Error err;
@@ -41,15 +40,16 @@ void add_eval_command(CLI::App& app) {
       "Evaluate a program once on an image and print omega, V, the wheel speeds (equation 3) and the XScale cycles "
       "under the cost profile; prints exactly what `korevo-robot eval` prints on the robot");
   cmd->add_option("program", o->program, "program file (;; korevo-program 1)");
-  cmd->add_option("--list", o->list, "program list instead: one expression a line; prints one line per program and "
-                                     "image: program image omega_raw v_raw cycles");
-  cmd->add_option("--image", o->images, "gray image: PGM, PNG, or a raw .yuv YUV420 frame of the camera's size "
-                                       "(repeat for several)")
+  cmd->add_option("--list", o->list,
+                  "program list instead: one expression a line; prints one line per program and "
+                  "image: program image omega_raw v_raw cycles");
+  cmd->add_option("--image", o->images,
+                  "gray image: PGM, PNG, or a raw .yuv YUV420 frame of the camera's size "
+                  "(repeat for several)")
       ->required()
       ->allow_extra_args(false);  // --image A B: B is the program, as korevo-robot reads it
   o->config = config::kDefaultRobotPath;
-  cmd->add_option("--config", o->config, "robot description, relative to the working directory")
-      ->capture_default_str();
+  cmd->add_option("--config", o->config, "robot description, relative to the working directory")->capture_default_str();
   cmd->add_option("--profile", o->profile, "cost profile (default: the one the robot description names)");
   cmd->callback([o] {
     if (o->program.empty() == o->list.empty())

@@ -48,10 +48,11 @@ void progress(const evolve::EvolutionState& s, const evolve::EvolutionConfig& c,
                 g.stage.c_str(), duration_text(left).c_str());
     if (s.generation == c.generations) std::printf("\n");
   } else {
-    std::printf("generation %d/%d: best %.4f (visited %.4f), mean %.4f, sd %.4f, depth %.1f, size %.1f, %s, %ld "
-                "evaluations (%ld distinct programs) in %.1f s, %s left\n",
-                s.generation, c.generations, g.best, g.best_visited, g.mean, g.sd, g.mean_depth, g.mean_size,
-                g.stage.c_str(), g.evaluations, distinct, g.wall_s, duration_text(left).c_str());
+    std::printf(
+        "generation %d/%d: best %.4f (visited %.4f), mean %.4f, sd %.4f, depth %.1f, size %.1f, %s, %ld "
+        "evaluations (%ld distinct programs) in %.1f s, %s left\n",
+        s.generation, c.generations, g.best, g.best_visited, g.mean, g.sd, g.mean_depth, g.mean_size, g.stage.c_str(),
+        g.evaluations, distinct, g.wall_s, duration_text(left).c_str());
   }
   std::fflush(stdout);
 }
@@ -90,14 +91,14 @@ void check_run_identity(const std::string& dir, const evolve::CheckpointMeta& me
     const std::string line = text.substr(0, text.find('\n'));
     if (line != "korevo-run " + id)
       throw CommandError("evolve --resume: " + dir + "/" + evolve::kCheckpointFile + " is not of the run whose files " +
-                         "are in " + dir + " (" + path + " says '" + text_excerpt(line) + "', the checkpoint's run is " +
-                         id + "): was it copied from another run?");
+                         "are in " + dir + " (" + path + " says '" + text_excerpt(line) +
+                         "', the checkpoint's run is " + id + "): was it copied from another run?");
     return;
   }
   // A new run, or one from before run identities: this checkpoint's.
-  if (!files::write_file(path, "korevo-run " + id + "\nconfig " + meta.config_name + "\nseed " +
-                                               std::to_string(meta.seed) + "\n",
-                                     err))
+  if (!files::write_file(
+          path, "korevo-run " + id + "\nconfig " + meta.config_name + "\nseed " + std::to_string(meta.seed) + "\n",
+          err))
     throw CommandError(err.to_string());
 }
 
@@ -114,20 +115,25 @@ void add_evolve_command(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
-      "evolve", "Evolve line-following controllers in the simulation with the seed paper's setup; a checkpoint after "
-                "every generation (--resume continues a run), statistics, plots and the best programs in --out");
+      "evolve",
+      "Evolve line-following controllers in the simulation with the seed paper's setup; a checkpoint after "
+      "every generation (--resume continues a run), statistics, plots and the best programs in --out");
   cmd->add_option("--config", o->config, "evolution configuration (TOML, docs/evolution.md)")->capture_default_str();
-  cmd->add_option("--out", o->out, "output folder: stats.csv, best.kvp, best/gen-NNN.kvp, plots, paths, "
-                                   "checkpoint.json")->capture_default_str();
-  cmd->add_option("--generations", o->generations, "generations after generation 0 (default: the configuration's); "
-                                                   "with --resume, extends the run (or ends it early, but never before "
-                                                   "the generations done)")
+  cmd->add_option("--out", o->out,
+                  "output folder: stats.csv, best.kvp, best/gen-NNN.kvp, plots, paths, "
+                  "checkpoint.json")
+      ->capture_default_str();
+  cmd->add_option("--generations", o->generations,
+                  "generations after generation 0 (default: the configuration's); "
+                  "with --resume, extends the run (or ends it early, but never before "
+                  "the generations done)")
       ->check(CLI::Range(0, 100000));
   cmd->add_option("--seed", o->seed, "seed of every random stream (default: the configuration's)")
       ->each([o](const std::string&) { o->seed_given = true; });
   cmd->add_option("--workers", o->workers, "evaluation threads (0: all cores)")->capture_default_str();
   cmd->add_option("--shared-subtrees", o->levers.shared_subtrees,
-                  "compute a program's repeated matrix operations and CoGH, CoGV, MMEAN subtrees once a frame (true or false; the results are the "
+                  "compute a program's repeated matrix operations and CoGH, CoGV, MMEAN subtrees once a frame (true or "
+                  "false; the results are the "
                   "same either way, only the speed differs)")
       ->capture_default_str();
   cmd->add_option("--unread-frames", o->levers.unread_frames,
@@ -135,15 +141,19 @@ void add_evolve_command(CLI::App& app) {
                   "results either way)")
       ->capture_default_str();
   cmd->add_option("--profile", o->profile, "cost profile (default: the configuration's, else the robot's)");
-  cmd->add_flag("--no-assess", o->no_assess, "skip the assessment of the run's best on held-out lines at the end "
-                                             "(korevo assess, without the transfer column; about half a minute)");
+  cmd->add_flag("--no-assess", o->no_assess,
+                "skip the assessment of the run's best on held-out lines at the end "
+                "(korevo assess, without the transfer column; about half a minute)");
   cmd->add_option("--assess-lines", o->assess_lines, "held-out lines a scenario for that assessment")
-      ->check(CLI::Range(1, 10000))->capture_default_str();
-  cmd->add_option("--resume", o->resume, "continue the run whose checkpoint is in this folder (its configuration "
-                                         "is the one the run started with)");
-  cmd->add_flag("--mpi", o->mpi, std::string("evaluate on MPI ranks: rank 0 breeds, the others evaluate (start with "
-                                             "mpirun -np K korevo evolve --mpi ...)") +
-                                     (evolve::kMpiAvailable ? "" : "; this build has no MPI"));
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  cmd->add_option("--resume", o->resume,
+                  "continue the run whose checkpoint is in this folder (its configuration "
+                  "is the one the run started with)");
+  cmd->add_flag("--mpi", o->mpi,
+                std::string("evaluate on MPI ranks: rank 0 breeds, the others evaluate (start with "
+                            "mpirun -np K korevo evolve --mpi ...)") +
+                    (evolve::kMpiAvailable ? "" : "; this build has no MPI"));
   cmd->callback([o] {
     evolve::MpiSession mpi(o->mpi);
     evolve::EvolutionConfig cfg;
@@ -154,7 +164,8 @@ void add_evolve_command(CLI::App& app) {
     const bool resuming = !o->resume.empty();
     std::string out = resuming ? o->resume : o->out;
     if (resuming) {
-      if (!evolve::load_checkpoint(out + "/" + evolve::kCheckpointFile, state, meta, err)) throw CommandError(err.to_string());
+      if (!evolve::load_checkpoint(out + "/" + evolve::kCheckpointFile, state, meta, err))
+        throw CommandError(err.to_string());
       if (!evolve::parse_evolution_config(meta.config_text, meta.config_name + " (as saved in the checkpoint)", cfg,
                                           cerr))
         throw CommandError(cerr.to_string());
@@ -196,7 +207,8 @@ void add_evolve_command(CLI::App& app) {
     meta.korevo_version = KOREVO_VERSION;
 
     // Refused before anything is allocated, rather than dying of bad_alloc.
-    const int threads = o->workers > 0 ? o->workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads =
+        o->workers > 0 ? o->workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const std::uint64_t need = evolve::estimated_memory_bytes(cfg, o->mpi ? 1 : threads),
                         have = evolve::physical_memory_bytes();
     if (have > 0 && need > have / 10 * 9)
@@ -228,11 +240,12 @@ void add_evolve_command(CLI::App& app) {
     evolver.on_failure = [&output](int g, const std::string& program, const std::string& reason) {
       output.log_failure(g, program, reason);
     };
-    std::printf("korevo evolve: population %d, %d children a generation, %d runs of %.0f s, %s, %s, seed %llu, "
-                "output %s%s\n",
-                cfg.population, cfg.children(), cfg.runs, cfg.simulation.seconds, cfg.camera.c_str(),
-                evaluator->describe().c_str(), static_cast<unsigned long long>(cfg.seed), out.c_str(),
-                resuming ? (", resuming after generation " + std::to_string(state.generation)).c_str() : "");
+    std::printf(
+        "korevo evolve: population %d, %d children a generation, %d runs of %.0f s, %s, %s, seed %llu, "
+        "output %s%s\n",
+        cfg.population, cfg.children(), cfg.runs, cfg.simulation.seconds, cfg.camera.c_str(),
+        evaluator->describe().c_str(), static_cast<unsigned long long>(cfg.seed), out.c_str(),
+        resuming ? (", resuming after generation " + std::to_string(state.generation)).c_str() : "");
     std::fflush(stdout);
     auto after_generation = [&] {
       output.write_generation(state);

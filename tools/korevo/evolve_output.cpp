@@ -96,16 +96,16 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
         "set output outfile\nset multiplot layout 3,1 title 'korevo evolve: " +
         meta_.config_name + ", seed " + std::to_string(config_.seed) +
         "'\nset key left top\nset grid\nset xlabel 'generation'\n"
-         "set ylabel 'fitness'\nset yrange [0:1]\n"
-         "plot 'stats.csv' every ::1 using 1:3 with lines lw 2 title 'best', "
-         "'' every ::1 using 1:4 with lines lw 2 title 'mean', "
-         "'' every ::1 using 1:($4-$5):($4+$5) with filledcurves fs transparent solid 0.2 noborder title 'mean +- sd'\n"
-         "set autoscale y\nset ylabel 'tree depth'\n"
-         "plot 'stats.csv' every ::1 using 1:7 with lines lw 2 title 'mean', '' every ::1 using 1:8 with lines lw 2 "
-         "title 'max'\n"
-         "set ylabel 'tree size (nodes)'\n"
-         "plot 'stats.csv' every ::1 using 1:9 with lines lw 2 title 'mean', '' every ::1 using 1:10 with lines lw 2 "
-         "title 'max'\nunset multiplot\n";
+        "set ylabel 'fitness'\nset yrange [0:1]\n"
+        "plot 'stats.csv' every ::1 using 1:3 with lines lw 2 title 'best', "
+        "'' every ::1 using 1:4 with lines lw 2 title 'mean', "
+        "'' every ::1 using 1:($4-$5):($4+$5) with filledcurves fs transparent solid 0.2 noborder title 'mean +- sd'\n"
+        "set autoscale y\nset ylabel 'tree depth'\n"
+        "plot 'stats.csv' every ::1 using 1:7 with lines lw 2 title 'mean', '' every ::1 using 1:8 with lines lw 2 "
+        "title 'max'\n"
+        "set ylabel 'tree size (nodes)'\n"
+        "plot 'stats.csv' every ::1 using 1:9 with lines lw 2 title 'mean', '' every ::1 using 1:10 with lines lw 2 "
+        "title 'max'\nunset multiplot\n";
     if (std::string output; !plot_with_gnuplot(dir_, "plots.gp", g, "evolution.png", output))
       std::fprintf(stderr, "korevo evolve: no plots (%s/evolution.png): %s\n", dir_.c_str(), output.c_str());
   }
@@ -134,8 +134,7 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
     desktop::AssessmentConfig ac;
     ac.transfer = false;
     ac.lines = assess_lines;
-    const desktop::Assessment a =
-        desktop::assess(best_program, setup_.profile, last, ac);
+    const desktop::Assessment a = desktop::assess(best_program, setup_.profile, last, ac);
     const std::string text = "program best.kvp, world " + meta_.world_hash + "\n" + desktop::format_assessment(a, ac);
     std::fputs(text.c_str(), stdout);
     if (!files::write_file(dir_ + "/assessment.txt", text, err)) throw CommandError(err.to_string());

@@ -38,8 +38,8 @@ std::string fit_summary(const desktop::ProfileFit& fit) {
   return text;
 }
 
-std::string measured_profile_text(const desktop::ProfileFit& fit, const std::string& source,
-                                  const std::string& machine, long pixels) {
+std::string measured_profile_text(const desktop::ProfileFit& fit, const std::string& source, const std::string& machine,
+                                  long pixels) {
   const std::string summary = "Measured on " + machine + " and fitted by korevo fit-profile from " + source + ": " +
                               fit_summary(fit) + "; entries not measured keep the prior's values";
   std::string text = config::format_profile(fit.profile, config::ProfileInfo{"measured", summary});
@@ -65,18 +65,22 @@ void add_fit_profile_command(CLI::App& app) {
     std::string samples, out, prior, config = config::kDefaultRobotPath;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand(
-      "fit-profile", "Fit a measured cost profile to timing samples of korevo-robot calibrate (robust least "
-                     "squares) and compare it with the estimated one, entry by entry");
+  CLI::App* cmd =
+      app.add_subcommand("fit-profile",
+                         "Fit a measured cost profile to timing samples of korevo-robot calibrate (robust least "
+                         "squares) and compare it with the estimated one, entry by entry");
   cmd->add_option("samples", o->samples, "timing samples (korevo-robot calibrate --out)")->required();
   cmd->add_option("--out", o->out, "measured profile to write (TOML, the estimated one's format)")->required();
-  cmd->add_option("--prior", o->prior, "profile to compare with and keep where nothing was measured (default: the "
-                                       "robot description's)");
+  cmd->add_option("--prior", o->prior,
+                  "profile to compare with and keep where nothing was measured (default: the "
+                  "robot description's)");
   cmd->add_option("--config", o->config, "robot description")->capture_default_str();
   cmd->callback([o] {
     calibration::TimingSamples s;
     Error err;
-    if (!calibration::parse_timing_samples(read_file_or_throw(o->samples, std::size_t{64} << 20, "a samples file"), s, err)) throw CommandError(o->samples + ":" + err.to_string());
+    if (!calibration::parse_timing_samples(read_file_or_throw(o->samples, std::size_t{64} << 20, "a samples file"), s,
+                                           err))
+      throw CommandError(o->samples + ":" + err.to_string());
     const config::RobotSetup setup = load_setup_or_throw(o->config, o->prior);
     CostProfile prior;
     const desktop::ProfileFit fit = fit_profile_or_throw(s, setup.profile_path, prior);
@@ -98,21 +102,26 @@ void add_fit_motors_command(CLI::App& app) {
     std::string samples, out, config = config::kDefaultRobotPath;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand(
-      "fit-motors", "Fit the motor model (gain, lag, acceleration, latency) and the speed-unit constant to motor "
-                    "samples of korevo-robot calibrate --motors; write them into a robot description");
+  CLI::App* cmd =
+      app.add_subcommand("fit-motors",
+                         "Fit the motor model (gain, lag, acceleration, latency) and the speed-unit constant to motor "
+                         "samples of korevo-robot calibrate --motors; write them into a robot description");
   cmd->add_option("samples", o->samples, "motor samples (korevo-robot calibrate --motors --out)")->required();
   cmd->add_option("--config", o->config, "robot description to start from")->capture_default_str();
-  cmd->add_option("--out", o->out, "robot description to write (the input with the [motors] keys replaced)")->required();
+  cmd->add_option("--out", o->out, "robot description to write (the input with the [motors] keys replaced)")
+      ->required();
   cmd->callback([o] {
     calibration::MotorSamples s;
     Error err;
-    if (!calibration::parse_motor_samples(read_file_or_throw(o->samples, std::size_t{64} << 20, "a samples file"), s, err)) throw CommandError(o->samples + ":" + err.to_string());
+    if (!calibration::parse_motor_samples(read_file_or_throw(o->samples, std::size_t{64} << 20, "a samples file"), s,
+                                          err))
+      throw CommandError(o->samples + ":" + err.to_string());
     config::RobotDescription robot;
     Error cerr;
     if (!config::load_robot(o->config, robot, cerr)) throw CommandError(cerr.to_string());
     desktop::MotorFit fit;
-    if (!desktop::fit_motors(s, robot.max_wheel_speed_mps, fit, err)) throw CommandError(o->samples + ": " + err.to_string());
+    if (!desktop::fit_motors(s, robot.max_wheel_speed_mps, fit, err))
+      throw CommandError(o->samples + ": " + err.to_string());
     std::printf("%-6s %8s %9s %12s %11s %9s\n", "wheel", "gain", "lag_s", "accel_mps2", "latency_ms", "rms_mm");
     const char* names[2] = {"left", "right"};
     for (int w = 0; w < 2; ++w)
@@ -122,11 +131,14 @@ void add_fit_motors_command(CLI::App& app) {
                 s.units_per_mps);
     if (std::abs(fit.wheel[0].gain - fit.wheel[1].gain) > 0.05 * (fit.wheel[0].gain + fit.wheel[1].gain) / 2)
       std::printf("warning: the wheels' gains differ by more than 5%%; the description has one constant for both\n");
-    write_checked_or_throw(o->out, desktop::with_motor_fit(read_file_or_throw(o->config, config::kMaxConfigBytes, "a robot description"), fit, o->samples),
-                           [](const std::string& file, Error& why) {
-                             config::RobotDescription check;
-                             return config::load_robot(file, check, why);
-                           });
+    write_checked_or_throw(
+        o->out,
+        desktop::with_motor_fit(read_file_or_throw(o->config, config::kMaxConfigBytes, "a robot description"), fit,
+                                o->samples),
+        [](const std::string& file, Error& why) {
+          config::RobotDescription check;
+          return config::load_robot(file, check, why);
+        });
     std::printf("wrote %s\n", o->out.c_str());
   });
 }

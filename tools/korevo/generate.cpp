@@ -22,8 +22,9 @@ void add_generate_command(CLI::App& app) {
     std::string out;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("generate", "Write random well-typed programs (ramped half-and-half) as a "
-                                                 "program list, one expression a line");
+  CLI::App* cmd = app.add_subcommand("generate",
+                                     "Write random well-typed programs (ramped half-and-half) as a "
+                                     "program list, one expression a line");
   cmd->add_option("--count", o->count, "how many programs")->check(CLI::Range(1, 1000000))->capture_default_str();
   cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
   cmd->add_option("--min-depth", o->min_depth, "smallest tree depth")->check(CLI::Range(2, 17))->capture_default_str();

@@ -38,16 +38,22 @@ void add_hil_command(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
-      "hil", "Hardware in the loop: run PROGRAM on the robot (korevo-robot hil --listen) in the simulated world, "
-             "lock-step; report predicted against measured time and whether every output equals this machine's");
+      "hil",
+      "Hardware in the loop: run PROGRAM on the robot (korevo-robot hil --listen) in the simulated world, "
+      "lock-step; report predicted against measured time and whether every output equals this machine's");
   cmd->add_option("--robot", o->robot, "the robot's ADDRESS:PORT (numeric IPv4)")->required();
   cmd->add_option("program", o->program, "program file (.kvp)")->required();
-  cmd->add_option("--seconds", o->seconds, "robot time of the run")->check(CLI::Range(0.1, 3600.0))->capture_default_str();
-  cmd->add_option("--seed", o->seed, "seed of the line and the start (run 1 of korevo simulate's)")->capture_default_str();
+  cmd->add_option("--seconds", o->seconds, "robot time of the run")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of the line and the start (run 1 of korevo simulate's)")
+      ->capture_default_str();
   o->world.declare(cmd, "black", true);
   cmd->add_option("--repeats", o->repeats, "evaluations the robot times per frame (a coarse robot clock)")
-      ->check(CLI::Range(1, 1000))->capture_default_str();
-  cmd->add_option("--timeout-ms", o->timeout_ms, "longest wait for each answer")->check(CLI::Range(100, 600000))
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--timeout-ms", o->timeout_ms, "longest wait for each answer")
+      ->check(CLI::Range(100, 600000))
       ->capture_default_str();
   cmd->add_option("--config", o->config, "robot description")->capture_default_str();
   cmd->add_option("--profile", o->profile, "cost profile of the prediction (default: the robot description's)");
@@ -94,7 +100,7 @@ void add_hil_command(CLI::App& app) {
                          "); " + o->out + "/hil.csv is left as it was");
     std::string csv =
         "sequence,start_us,predicted_us,measured_us,readout_ns,program_ns,error_pct,identical,cycles_equal,"
-           "omega,v,desktop_omega,desktop_v,round_trip_us\n";
+        "omega,v,desktop_omega,desktop_v,round_trip_us\n";
     std::vector<double> ape, rtt;
     std::size_t identical = 0, cycles_equal = 0;
     double worst = 0;
@@ -128,7 +134,8 @@ void add_hil_command(CLI::App& app) {
     std::printf("round trip: median %.0f us, 95%% %.0f us, worst %.0f us\n", percentile(rtt, 0.5),
                 percentile(rtt, 0.95), percentile(rtt, 1.0));
     if (r.completed)
-      std::printf("fitness %.3f (%d segments visited), path %.2f m\n", r.result.fitness, r.result.visited, r.result.distance_m);
+      std::printf("fitness %.3f (%d segments visited), path %.2f m\n", r.result.fitness, r.result.visited,
+                  r.result.distance_m);
     std::printf("wrote %s/hil.csv\n", o->out.c_str());
     if (!o->fit.empty()) {
       CostProfile prior;

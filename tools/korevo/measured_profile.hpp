@@ -14,8 +14,8 @@ desktop::ProfileFit fit_profile_or_throw(const calibration::TimingSamples& sampl
                                          CostProfile& prior);
 // The profile file's text: kind "measured", a description of the fit, and
 // the comparison with the prior as comments.
-std::string measured_profile_text(const desktop::ProfileFit& fit, const std::string& source,
-                                  const std::string& machine, long pixels);
+std::string measured_profile_text(const desktop::ProfileFit& fit, const std::string& source, const std::string& machine,
+                                  long pixels);
 // One line: samples, residuals, outliers, and whether the prior was scaled.
 std::string fit_summary(const desktop::ProfileFit& fit);
 // For write_checked_or_throw: does `file` load as a cost profile?

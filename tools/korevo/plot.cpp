@@ -19,9 +19,7 @@ bool whole_png(const std::string& path) {
 
 }  // namespace
 
-std::string plot_preamble(const std::string& png) {
-  return "if (!exists(\"outfile\")) outfile = '" + png + "'\n";
-}
+std::string plot_preamble(const std::string& png) { return "if (!exists(\"outfile\")) outfile = '" + png + "'\n"; }
 
 bool plot_with_gnuplot(const std::string& dir, const std::string& script_name, const std::string& script,
                        const std::string& png, std::string& message) {

@@ -20,12 +20,17 @@ void add_render_command(CLI::App& app) {
     WorldOptions world;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("render", "Render the robot camera's view at a pose in a seeded world; writes "
-                                               "the Y plane the program sees (PNG, PGM) or the whole YUV420 frame (.yuv)");
-  cmd->add_option("--pose", o->pose, "X,Y,HEADING: metres from the floor's centre, heading in degrees "
-                                     "counter-clockwise from east")->required();
-  cmd->add_option("--seed", o->seed, "world seed (the world of korevo arena --seed and of korevo simulate --seed's "
-                                     "first run)")->capture_default_str();
+  CLI::App* cmd = app.add_subcommand("render",
+                                     "Render the robot camera's view at a pose in a seeded world; writes "
+                                     "the Y plane the program sees (PNG, PGM) or the whole YUV420 frame (.yuv)");
+  cmd->add_option("--pose", o->pose,
+                  "X,Y,HEADING: metres from the floor's centre, heading in degrees "
+                  "counter-clockwise from east")
+      ->required();
+  cmd->add_option("--seed", o->seed,
+                  "world seed (the world of korevo arena --seed and of korevo simulate --seed's "
+                  "first run)")
+      ->capture_default_str();
   o->world.declare(cmd, "gray", true);
   cmd->add_option("--config", o->config, "robot description (camera geometry)")->capture_default_str();
   cmd->add_option("--out", o->out, "output: .png or .pgm (Y plane), or .yuv (YUV420 frame)")->required();
@@ -55,7 +60,8 @@ void add_render_command(CLI::App& app) {
     if (o->out.size() > 4 && o->out.compare(o->out.size() - 4, 4, ".yuv") == 0) {
       write_file_or_throw(o->out, std::string(frame.begin(), frame.end()));
     } else {
-      const GrayImage y{cd.width, cd.height, std::vector<std::uint8_t>(frame.begin(), frame.begin() + cd.width * cd.height)};
+      const GrayImage y{cd.width, cd.height,
+                        std::vector<std::uint8_t>(frame.begin(), frame.begin() + cd.width * cd.height)};
       Error err;
       if (!desktop::save_gray_png(o->out, y, err)) throw CommandError(err.to_string());
     }

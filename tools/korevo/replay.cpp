@@ -42,8 +42,9 @@ void add_replay_command(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
-      "replay", "Set a robot run's telemetry (korevo-robot run --telemetry) beside a simulated run of the same "
-                "program from the same start: odometry path, commands, measured and predicted step times");
+      "replay",
+      "Set a robot run's telemetry (korevo-robot run --telemetry) beside a simulated run of the same "
+      "program from the same start: odometry path, commands, measured and predicted step times");
   cmd->add_option("telemetry", o->telemetry, "telemetry file of the robot run")->required();
   cmd->add_option("--program", o->program, "the program the robot ran: simulate it too");
   cmd->add_option("--seed", o->seed, "seed of the simulated line and start (the robot's start is placed there)")
@@ -81,15 +82,25 @@ void add_replay_command(CLI::App& app) {
       }
       const double predicted =
           static_cast<double>(r.program_cycles + cost.frame_readout.cycles(pixels) + cost.loop_overhead_cycles) * 1e6 /
-              cost.cpu_hz + cost.motor_command_us;
-      robot_series.push_back({static_cast<double>(r.start_us - recs[0].start_us) * 1e-6, x, y, heading,
-                              r.omega_q16 / 65536.0, r.v_q16 / 65536.0, static_cast<double>(r.end_us - r.start_us),
-                              predicted, {}, r.last_omega_q16, r.last_v_q16});
+              cost.cpu_hz +
+          cost.motor_command_us;
+      robot_series.push_back({static_cast<double>(r.start_us - recs[0].start_us) * 1e-6,
+                              x,
+                              y,
+                              heading,
+                              r.omega_q16 / 65536.0,
+                              r.v_q16 / 65536.0,
+                              static_cast<double>(r.end_us - r.start_us),
+                              predicted,
+                              {},
+                              r.last_omega_q16,
+                              r.last_v_q16});
       copy_state(r.state_q16, robot_series.back().state_q16);
     }
     const double span = robot_series.back().t_s;
     auto write = [&](const std::string& name, const std::vector<Series>& s) {
-      std::string c = "t_s,x_m,y_m,heading_rad,omega,v,step_us,predicted_us,state0,state1,state2,state3,last_omega,last_v\n";
+      std::string c =
+          "t_s,x_m,y_m,heading_rad,omega,v,step_us,predicted_us,state0,state1,state2,state3,last_omega,last_v\n";
       char line[384];
       for (const Series& p : s) {
         std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.1f,%.1f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
@@ -107,9 +118,10 @@ void add_replay_command(CLI::App& app) {
       ape += p.step_us > 0 ? std::abs(p.predicted_us - p.step_us) / p.step_us : 0;
     }
     const double n = static_cast<double>(robot_series.size());
-    std::printf("robot: %zu steps over %.2f s; step %.0f us measured, %.0f us predicted from its cycles (mean "
-                "absolute error %.1f%%)\n",
-                recs.size(), span, measured / n, predicted / n, 100 * ape / n);
+    std::printf(
+        "robot: %zu steps over %.2f s; step %.0f us measured, %.0f us predicted from its cycles (mean "
+        "absolute error %.1f%%)\n",
+        recs.size(), span, measured / n, predicted / n, 100 * ape / n);
     // The state primitives' registers (robot.csv and twin.csv have them all).
     bool stateful = false;
     for (const Series& p : robot_series)
@@ -140,9 +152,17 @@ void add_replay_command(CLI::App& app) {
         const double t = static_cast<double>(s.start_us - steps.front().start_us) * 1e-6;
         while (k + 1 < path.size() && path[k + 1].t <= static_cast<double>(s.start_us) * 1e-6) ++k;
         const desktop::TrajectoryPoint& p = path.empty() ? desktop::TrajectoryPoint{} : path[k];
-        twin_series.push_back({t, p.x, p.y, p.heading, s.command.omega / 65536.0, s.command.v / 65536.0,
-                               static_cast<double>(s.end_us - s.start_us), static_cast<double>(s.end_us - s.start_us),
-                               {}, s.state.last_omega, s.state.last_v});
+        twin_series.push_back({t,
+                               p.x,
+                               p.y,
+                               p.heading,
+                               s.command.omega / 65536.0,
+                               s.command.v / 65536.0,
+                               static_cast<double>(s.end_us - s.start_us),
+                               static_cast<double>(s.end_us - s.start_us),
+                               {},
+                               s.state.last_omega,
+                               s.state.last_v});
         copy_state(s.state.reg, twin_series.back().state_q16);
       }
       write("twin.csv", twin_series);
@@ -162,8 +182,10 @@ void add_replay_command(CLI::App& app) {
       for (const Series& p : twin_series) twin_step += p.step_us;
       std::printf("twin: %zu steps; step %.0f us; mean |omega difference| %.3f rad/s; ", twin_series.size(),
                   twin_series.empty() ? 0.0 : twin_step / static_cast<double>(twin_series.size()), diff_w / n);
-      if (parted >= 0) std::printf("the commands part at %.2f s\n", parted);
-      else std::printf("the commands stay within 10%% of the limits throughout\n");
+      if (parted >= 0)
+        std::printf("the commands part at %.2f s\n", parted);
+      else
+        std::printf("the commands stay within 10%% of the limits throughout\n");
       twin = true;
     }
     {

@@ -81,22 +81,26 @@ void add_simulate_command(CLI::App& app) {
     bool noise = false, video = false, food = false;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand(
-      "simulate", "Run a program on the simulated robot (the robot's controller loop, robot time from the cost "
-                  "profile) on seeded lines; print each run's fitness beside the oracle's and write the "
-                  "trajectories and top views");
+  CLI::App* cmd =
+      app.add_subcommand("simulate",
+                         "Run a program on the simulated robot (the robot's controller loop, robot time from the cost "
+                         "profile) on seeded lines; print each run's fitness beside the oracle's and write the "
+                         "trajectories and top views");
   cmd->add_option("program", o->program, "program file (.kvp)")->required();
   cmd->add_option("--seed", o->seed, "seed of the lines, starts and noise")->capture_default_str();
   cmd->add_option("--runs", o->runs, "runs, each with its own line and start (the paper's q)")
-      ->check(CLI::Range(1, 1000))->capture_default_str();
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   cmd->add_option("--seconds", o->seconds, "test time of a run")->check(CLI::Range(0.1, 3600.0))->capture_default_str();
   o->world.declare(cmd, "gray", true);
   cmd->add_flag("--noise", o->noise, "Jakobi's noise envelope: motor gains, camera noise, pose jitter");
   cmd->add_flag("--food", o->food, "the food variant: each newly visited segment adds 0.1 s to the run");
   cmd->add_option("--config", o->config, "robot description")->capture_default_str();
   cmd->add_option("--profile", o->profile, "cost profile (default: the robot description's)");
-  cmd->add_option("--out", o->out, "folder for run-K.csv (trajectory), run-K.png (top view) and run-K-oracle.png "
-                                   "(the oracle's top view)")->capture_default_str();
+  cmd->add_option("--out", o->out,
+                  "folder for run-K.csv (trajectory), run-K.png (top view) and run-K-oracle.png "
+                  "(the oracle's top view)")
+      ->capture_default_str();
   cmd->add_flag("--video", o->video, "also write the camera frames the program saw, run-K-camera.avi (MJPG)");
   cmd->callback([o] {
     const config::RobotSetup setup = load_setup_or_throw(o->config, o->profile);
@@ -114,9 +118,9 @@ void add_simulate_command(CLI::App& app) {
 
     desktop::DesktopInterpreter interpreter(setup.profile);
     std::printf("program %s, %d runs of %.1f s, %s scenario, camera %s, background %s%s%s, profile %s, world %s\n",
-                o->program.c_str(), o->runs, o->seconds, desktop::scenario_name(world.scenario), twin.camera_name().c_str(),
-                o->world.background.c_str(), o->world.fog ? ", fog" : "", o->noise ? ", noise" : "",
-                setup.profile_path.c_str(), desktop::world_hash(world).c_str());
+                o->program.c_str(), o->runs, o->seconds, desktop::scenario_name(world.scenario),
+                twin.camera_name().c_str(), o->world.background.c_str(), o->world.fog ? ", fog" : "",
+                o->noise ? ", noise" : "", setup.profile_path.c_str(), desktop::world_hash(world).c_str());
     std::printf("%4s %8s %8s %8s %7s %7s %8s %8s %7s\n", "run", "line_m", "fitness", "oracle", "ratio", "frames",
                 "path_m", "near_s", "collin");
     double sum = 0, sum_oracle = 0, sum_near = 0, sum_collinear = 0;
@@ -147,8 +151,8 @@ void add_simulate_command(CLI::App& app) {
       write_csv(stem + "-oracle.csv", oracle->trajectory());
       Error err;
       if (!desktop::save_top_view(stem + ".png", sn.world, sim.visited(), sim.trajectory(), sn.start, 100, err) ||
-          !desktop::save_top_view(stem + "-oracle.png", sn.world, oracle->visited(), oracle->trajectory(),
-                                  sn.start, 100, err))
+          !desktop::save_top_view(stem + "-oracle.png", sn.world, oracle->visited(), oracle->trajectory(), sn.start,
+                                  100, err))
         throw CommandError(err.to_string());
     }
     std::printf("mean fitness %.3f, oracle %.3f (%.0f%% of the oracle)\n", sum / o->runs, sum_oracle / o->runs,

@@ -17,8 +17,9 @@ void add_telemetry_command(CLI::App& app) {
     std::string file, csv;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("telemetry", "Summarise a robot run's telemetry file (korevo-robot run "
-                                                  "--telemetry), or write it as CSV");
+  CLI::App* cmd = app.add_subcommand("telemetry",
+                                     "Summarise a robot run's telemetry file (korevo-robot run "
+                                     "--telemetry), or write it as CSV");
   cmd->add_option("file", o->file, "telemetry file")->required();
   cmd->add_option("--csv", o->csv, "write every record to this CSV file");
   cmd->callback([o] {
@@ -37,25 +38,24 @@ void add_telemetry_command(CLI::App& app) {
       faults += recs[i].status != 0;
     }
     const double n = static_cast<double>(recs.size());
-    std::printf("span %.2f s; mean step %.0f us measured, %.0f us predicted by the profile (%.0f cycles at %d Hz); "
-                "%u frames skipped; %u steps with a fault\n",
-                static_cast<double>(recs.back().end_us - recs.front().start_us) * 1e-6, step_us / n,
-                cycles / n / h.cpu_hz * 1e6, cycles / n, h.cpu_hz, dropped, faults);
+    std::printf(
+        "span %.2f s; mean step %.0f us measured, %.0f us predicted by the profile (%.0f cycles at %d Hz); "
+        "%u frames skipped; %u steps with a fault\n",
+        static_cast<double>(recs.back().end_us - recs.front().start_us) * 1e-6, step_us / n,
+        cycles / n / h.cpu_hz * 1e6, cycles / n, h.cpu_hz, dropped, faults);
     if (o->csv.empty()) return;
     std::string c =
         "sequence,status,capture_us,start_us,end_us,program_cycles,omega,v,left_mps,right_mps,odometry_left,"
-         "odometry_right,state0,state1,state2,state3,last_omega,last_v\n";
+        "odometry_right,state0,state1,state2,state3,last_omega,last_v\n";
     for (const controller::TelemetryRecord& r : recs) {
       char line[384];
-      std::snprintf(line, sizeof line,
-                    "%u,%s,%lld,%lld,%lld,%lld,%.5f,%.5f,%.5f,%.5f,%d,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
-                    r.sequence,
-                    controller::step_status_name(static_cast<controller::StepStatus>(r.status)),
-                    static_cast<long long>(r.capture_us), static_cast<long long>(r.start_us),
-                    static_cast<long long>(r.end_us), static_cast<long long>(r.program_cycles), r.omega_q16 / 65536.0,
-                    r.v_q16 / 65536.0, r.left_q16 / 65536.0, r.right_q16 / 65536.0, r.odometry_left,
-                    r.odometry_right, r.state_q16[0] / 65536.0, r.state_q16[1] / 65536.0, r.state_q16[2] / 65536.0,
-                    r.state_q16[3] / 65536.0, r.last_omega_q16 / 65536.0, r.last_v_q16 / 65536.0);
+      std::snprintf(
+          line, sizeof line, "%u,%s,%lld,%lld,%lld,%lld,%.5f,%.5f,%.5f,%.5f,%d,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
+          r.sequence, controller::step_status_name(static_cast<controller::StepStatus>(r.status)),
+          static_cast<long long>(r.capture_us), static_cast<long long>(r.start_us), static_cast<long long>(r.end_us),
+          static_cast<long long>(r.program_cycles), r.omega_q16 / 65536.0, r.v_q16 / 65536.0, r.left_q16 / 65536.0,
+          r.right_q16 / 65536.0, r.odometry_left, r.odometry_right, r.state_q16[0] / 65536.0, r.state_q16[1] / 65536.0,
+          r.state_q16[2] / 65536.0, r.state_q16[3] / 65536.0, r.last_omega_q16 / 65536.0, r.last_v_q16 / 65536.0);
       c += line;
     }
     write_file_or_throw(o->csv, c);

@@ -265,18 +265,20 @@ int measure_one(Runner& r, const std::string& with, const std::string& without, 
 int main(int argc, char** argv) {
   using namespace korevo;
   using namespace korevo::profile;
-  CLI::App app{"Estimate the PXA255 cost profile from instructions executed under qemu-arm -cpu pxa255, check "
-               "a committed profile against the code, or measure one program against a profile's charge"};
+  CLI::App app{
+      "Estimate the PXA255 cost profile from instructions executed under qemu-arm -cpu pxa255, check "
+      "a committed profile against the code, or measure one program against a profile's charge"};
   std::string harness, qemu = "qemu-arm", out, report, check;
   std::vector<std::string> entries;
   app.add_option("--harness", harness, "korevo-cost-harness of the XScale build")->required();
   app.add_option("--qemu", qemu, "user-mode emulator")->capture_default_str();
   auto* out_opt = app.add_option("--out", out, "profile to write (TOML)");
   app.add_option("--report", report, "Markdown table of instructions and cycles per entry");
-  auto* check_opt = app.add_option("--check", check,
-                 "instead of writing a profile, compare this one with the code's estimate (exit 1, naming each "
-                 "entry that differs by more than 2% or 8 cycles beyond the fit's residual)")
-      ->excludes(out_opt);
+  auto* check_opt =
+      app.add_option("--check", check,
+                     "instead of writing a profile, compare this one with the code's estimate (exit 1, naming each "
+                     "entry that differs by more than 2% or 8 cycles beyond the fit's residual)")
+          ->excludes(out_opt);
   app.add_option("--entries", entries, "with --check: only these entries (names as in the profile: ROOT ADD.SM ...)")
       ->delimiter(',');
   std::string measured, baseline = "(ROOT (MMEAN IMAGE) 0)", size = "160x120", charged_by;
@@ -364,7 +366,8 @@ int main(int argc, char** argv) {
     }
     double a, b;
     line_fit(px, cyc, a, b);
-    p.frame_readout = {static_cast<std::int32_t>(std::lround(std::max(0.0, a))), static_cast<std::int32_t>(std::lround(b * 256))};
+    p.frame_readout = {static_cast<std::int32_t>(std::lround(std::max(0.0, a))),
+                       static_cast<std::int32_t>(std::lround(b * 256))};
     // Not measurable here: the controller loop's own work (an assumption until
     // the loop is measured on the robot) and the I2C set points of both motors:
     // one 6-byte write each at 100 kHz, 9 bits a byte plus start and stop.

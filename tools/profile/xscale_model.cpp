@@ -21,7 +21,8 @@ bool matches(std::string_view m, std::string_view base) {
   if (m.substr(0, base.size()) != base) return false;
   std::string_view rest = m.substr(base.size());
   if (rest.empty() || rest == "s" || is_condition(rest)) return true;
-  if (rest.size() == 3 && ((rest[0] == 's' && is_condition(rest.substr(1))) || (rest[2] == 's' && is_condition(rest.substr(0, 2)))))
+  if (rest.size() == 3 &&
+      ((rest[0] == 's' && is_condition(rest.substr(1))) || (rest[2] == 's' && is_condition(rest.substr(0, 2)))))
     return true;
   // ldm / stm addressing modes: ldmia, ldmfd, ldmdb...
   return false;
@@ -104,18 +105,30 @@ Classified classify(std::string_view m, std::string_view ops) {
 
 int cycles_x10(const Classified& c) {
   switch (c.cls) {
-    case InsnClass::Alu: return 10;
-    case InsnClass::AluRegShift: return 20;
-    case InsnClass::Load: return c.writes_pc ? 70 : 20;
-    case InsnClass::Store: return 10;
-    case InsnClass::LoadMultiple: return 10 + 10 * c.registers + (c.writes_pc ? 50 : 0);
-    case InsnClass::StoreMultiple: return 10 + 10 * c.registers;
-    case InsnClass::Branch: return 15;
-    case InsnClass::PcWrite: return 50;
-    case InsnClass::Mul: return 20;
-    case InsnClass::MulLong: return 30;
-    case InsnClass::MulDsp: return 10;
-    default: return 10;
+    case InsnClass::Alu:
+      return 10;
+    case InsnClass::AluRegShift:
+      return 20;
+    case InsnClass::Load:
+      return c.writes_pc ? 70 : 20;
+    case InsnClass::Store:
+      return 10;
+    case InsnClass::LoadMultiple:
+      return 10 + 10 * c.registers + (c.writes_pc ? 50 : 0);
+    case InsnClass::StoreMultiple:
+      return 10 + 10 * c.registers;
+    case InsnClass::Branch:
+      return 15;
+    case InsnClass::PcWrite:
+      return 50;
+    case InsnClass::Mul:
+      return 20;
+    case InsnClass::MulLong:
+      return 30;
+    case InsnClass::MulDsp:
+      return 10;
+    default:
+      return 10;
   }
 }
 

@@ -17,7 +17,18 @@
 namespace korevo::profile {
 
 enum class InsnClass : std::uint8_t {
-  Alu, AluRegShift, Load, Store, LoadMultiple, StoreMultiple, Branch, PcWrite, Mul, MulLong, MulDsp, Count_
+  Alu,
+  AluRegShift,
+  Load,
+  Store,
+  LoadMultiple,
+  StoreMultiple,
+  Branch,
+  PcWrite,
+  Mul,
+  MulLong,
+  MulDsp,
+  Count_
 };
 inline constexpr int kInsnClassCount = static_cast<int>(InsnClass::Count_);
 inline constexpr const char* kInsnClassNames[kInsnClassCount] = {
@@ -25,7 +36,7 @@ inline constexpr const char* kInsnClassNames[kInsnClassCount] = {
 
 struct Classified {
   InsnClass cls;
-  int registers = 0;   // for LDM / STM: registers transferred
+  int registers = 0;  // for LDM / STM: registers transferred
   bool writes_pc = false;
 };
 

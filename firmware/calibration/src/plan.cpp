@@ -28,9 +28,15 @@ std::vector<CostPlan> cost_plans() {
       out.push_back({entry, with, without, pp});
     };
     switch (s.op) {
-      case Op::ROOT: add(cost_entry(sig), base_scalar, "", false); break;
-      case Op::WRITE: add(cost_entry(sig), "(ROOT (WRITE 0 0.75) 0)", base_scalar, false); break;
-      case Op::CoGH: case Op::CoGV: case Op::MMEAN:
+      case Op::ROOT:
+        add(cost_entry(sig), base_scalar, "", false);
+        break;
+      case Op::WRITE:
+        add(cost_entry(sig), "(ROOT (WRITE 0 0.75) 0)", base_scalar, false);
+        break;
+      case Op::CoGH:
+      case Op::CoGV:
+      case Op::MMEAN:
         add(cost_entry(sig), "(ROOT (" + name + " IMAGE) 0)", base_scalar, true);
         break;
       case Op::EXTRACT:
@@ -43,7 +49,11 @@ std::vector<CostPlan> cost_plans() {
         for (int side : {3, 5, 7})
           add(cost_entry(sig, side), "(ROOT (MMEAN (CONV IMAGE " + mask_literal(side) + ")) 0)", base_matrix, true);
         break;
-      case Op::MAX: case Op::MIN: case Op::MEAN: case Op::MEDIAN: case Op::STDV:
+      case Op::MAX:
+      case Op::MIN:
+      case Op::MEAN:
+      case Op::MEDIAN:
+      case Op::STDV:
         for (int side : {3, 5, 7})
           add(cost_entry(sig, side), "(ROOT (MMEAN (" + name + " IMAGE " + filter_arg(side) + ")) 0)", base_matrix,
               true);
@@ -51,8 +61,7 @@ std::vector<CostPlan> cost_plans() {
         // spans more than 256 values and exceeds 32768 / 9.
         for (int side : {3, 5, 7})
           if (has_wide_entry(s.op, side))
-            add(cost_entry(sig, side, true),
-                "(ROOT (MMEAN (" + name + " (MUL IMAGE 40) " + filter_arg(side) + ")) 0)",
+            add(cost_entry(sig, side, true), "(ROOT (MMEAN (" + name + " (MUL IMAGE 40) " + filter_arg(side) + ")) 0)",
                 "(ROOT (MMEAN (MUL IMAGE 40)) 0)", true);
         break;
       case Op::IfThenElse:

@@ -134,10 +134,14 @@ void format_meta(std::string& out, const std::vector<std::pair<std::string, std:
 
 const char* kind_name(SampleKind k) {
   switch (k) {
-    case SampleKind::Program: return "program";
-    case SampleKind::Readout: return "readout";
-    case SampleKind::Loop: return "loop";
-    case SampleKind::Motor: return "motor";
+    case SampleKind::Program:
+      return "program";
+    case SampleKind::Readout:
+      return "readout";
+    case SampleKind::Loop:
+      return "loop";
+    case SampleKind::Motor:
+      return "motor";
   }
   return "?";
 }
@@ -167,26 +171,35 @@ bool parse_timing_samples(std::string_view text, TimingSamples& out, Error& err)
     const std::vector<std::string_view> f = split(line, '\t');
     std::int64_t v = 0;
     if (f[0] == "cpu_hz") {
-      if (f.size() != 2 || !to_int(f[1], 1'000'000, 2'000'000'000, v)) return fail(err, n, "cpu_hz: expected 1e6 to 2e9");
+      if (f.size() != 2 || !to_int(f[1], 1'000'000, 2'000'000'000, v))
+        return fail(err, n, "cpu_hz: expected 1e6 to 2e9");
       out.cpu_hz = static_cast<std::int32_t>(v), have_hz = true;
     } else if (f[0] == "clock_resolution_ns") {
-      if (f.size() != 2 || !to_int(f[1], 0, 1'000'000'000, v)) return fail(err, n, "clock_resolution_ns: expected 0 to 1e9");
+      if (f.size() != 2 || !to_int(f[1], 0, 1'000'000'000, v))
+        return fail(err, n, "clock_resolution_ns: expected 0 to 1e9");
       out.clock_resolution_ns = v, have_res = true;
     } else if (f[0] == "meta") {
       if (!parse_meta(line, out.meta)) return fail(err, n, "meta: expected 'meta<TAB>KEY<TAB>VALUE'");
     } else if (f[0] == "sample") {
-      if (f.size() != 8) return fail(err, n, "sample: expected 8 tab-separated fields, found " + std::to_string(f.size()));
+      if (f.size() != 8)
+        return fail(err, n, "sample: expected 8 tab-separated fields, found " + std::to_string(f.size()));
       TimingSample s;
-      if (f[1] == "program") s.kind = SampleKind::Program;
-      else if (f[1] == "readout") s.kind = SampleKind::Readout;
-      else if (f[1] == "loop") s.kind = SampleKind::Loop;
-      else if (f[1] == "motor") s.kind = SampleKind::Motor;
-      else return fail(err, n, "sample: unknown kind '" + std::string(f[1]) + "'");
+      if (f[1] == "program")
+        s.kind = SampleKind::Program;
+      else if (f[1] == "readout")
+        s.kind = SampleKind::Readout;
+      else if (f[1] == "loop")
+        s.kind = SampleKind::Loop;
+      else if (f[1] == "motor")
+        s.kind = SampleKind::Motor;
+      else
+        return fail(err, n, "sample: unknown kind '" + std::string(f[1]) + "'");
       std::int64_t w = 0, h = 0;
       if (!to_int(f[2], 0, 4096, w) || !to_int(f[3], 0, 4096, h)) return fail(err, n, "sample: bad image size");
       s.width = static_cast<int>(w), s.height = static_cast<int>(h);
       if (!to_int(f[4], 1, kMaxCount, s.reps)) return fail(err, n, "sample: REPS must be a positive integer");
-      if (!to_int(f[5], 0, kMaxCount * 1000, s.total_ns)) return fail(err, n, "sample: TOTAL_NS must be a non-negative integer");
+      if (!to_int(f[5], 0, kMaxCount * 1000, s.total_ns))
+        return fail(err, n, "sample: TOTAL_NS must be a non-negative integer");
       std::string what;
       if (!parse_counts(f[6], s.counts, what)) return fail(err, n, "sample: " + what);
       s.label = std::string(f[7]);
@@ -226,7 +239,8 @@ bool parse_motor_samples(std::string_view text, MotorSamples& out, Error& err) {
     const std::vector<std::string_view> f = split(line, '\t');
     if (f[0] == "units_per_mps" || f[0] == "counts_per_m") {
       double v = 0;
-      if (f.size() != 2 || !to_double(f[1], v) || !(v > 0)) return fail(err, n, std::string(f[0]) + ": expected a positive number");
+      if (f.size() != 2 || !to_double(f[1], v) || !(v > 0))
+        return fail(err, n, std::string(f[0]) + ": expected a positive number");
       (f[0] == "units_per_mps" ? out.units_per_mps : out.counts_per_m) = v;
     } else if (f[0] == "meta") {
       if (!parse_meta(line, out.meta)) return fail(err, n, "meta: expected 'meta<TAB>KEY<TAB>VALUE'");
@@ -235,7 +249,8 @@ bool parse_motor_samples(std::string_view text, MotorSamples& out, Error& err) {
       if (f.size() != 6) return fail(err, n, "step: expected 6 tab-separated fields");
       if (!to_int(f[1], 0, kMaxCount, v[0])) return fail(err, n, "step: T_US must be a non-negative integer");
       for (int k = 1; k < 5; ++k)
-        if (!to_int(f[k + 1], INT32_MIN, INT32_MAX, v[k])) return fail(err, n, "step: field " + std::to_string(k + 2) + " is not a 32-bit integer");
+        if (!to_int(f[k + 1], INT32_MIN, INT32_MAX, v[k]))
+          return fail(err, n, "step: field " + std::to_string(k + 2) + " is not a 32-bit integer");
       if (v[0] <= last_t) return fail(err, n, "step: times must increase");
       if (last_t >= 0 && v[0] - last_t > 1'000'000) return fail(err, n, "step: more than 1 s after the previous step");
       if (v[0] > 600'000'000) return fail(err, n, "step: more than 10 minutes into the run");
@@ -246,7 +261,8 @@ bool parse_motor_samples(std::string_view text, MotorSamples& out, Error& err) {
       return fail(err, n, "unknown line '" + std::string(f[0]) + "'");
     }
   }
-  if (!(out.units_per_mps > 0) || !(out.counts_per_m > 0)) return fail(err, lines.number, "missing units_per_mps or counts_per_m");
+  if (!(out.units_per_mps > 0) || !(out.counts_per_m > 0))
+    return fail(err, lines.number, "missing units_per_mps or counts_per_m");
   return true;
 }
 

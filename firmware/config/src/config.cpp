@@ -12,9 +12,7 @@
 #include "korevo/config/toml_table.hpp"
 
 namespace korevo::config {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 Fixed to_fixed(double v) {
   const double r = std::round(v * kOne);  // ties away from zero, as everywhere else
@@ -113,7 +111,8 @@ bool parse_robot(const std::string& text, const std::string& path, RobotDescript
             "must be in [0, 1000]");
     for (const auto& [key, value] : {std::pair{"pid_kp", mot.pid_kp}, {"pid_kd", mot.pid_kd}, {"pid_ki", mot.pid_ki}})
       s.check(key, value >= 0 && value <= 65535, "must be in [0, 65535] (a 16-bit register)");
-    s.check("sample_time", mot.sample_time > 0 && mot.sample_time <= 65535, "must be in [1, 65535] (a 16-bit register)");
+    s.check("sample_time", mot.sample_time > 0 && mot.sample_time <= 65535,
+            "must be in [1, 65535] (a 16-bit register)");
     s.check("current_limit", mot.current_limit > 0 && mot.current_limit <= 65535, "must be in [1, 65535]");
     s.check("profile_max_speed", mot.profile_max_speed > 0 && mot.profile_max_speed <= 255,
             "must be in [1, 255] (an 8-bit register)");

@@ -29,8 +29,8 @@ bool file_hash(const std::string& path, std::string& hex) {
 
 std::string format_provenance(const Provenance& p) {
   return "korevo-provenance config=" + p.config + " robot=" + p.robot + " profile=" + p.profile +
-         (p.world.empty() ? "" : " world=" + p.world) +
-         " seed=" + std::to_string(p.seed) + " generation=" + std::to_string(p.generation);
+         (p.world.empty() ? "" : " world=" + p.world) + " seed=" + std::to_string(p.seed) +
+         " generation=" + std::to_string(p.generation);
 }
 
 Provenance read_provenance(std::string_view text) {
@@ -47,12 +47,18 @@ Provenance read_provenance(std::string_view text) {
         const std::size_t eq = w.find('=');
         if (eq == std::string::npos) continue;
         const std::string key = w.substr(0, eq), value = w.substr(eq + 1);
-        if (key == "config") p.config = value;
-        else if (key == "robot") p.robot = value;
-        else if (key == "profile") p.profile = value;
-        else if (key == "world") p.world = value;
-        else if (key == "seed") p.seed = std::strtoull(value.c_str(), nullptr, 10);
-        else if (key == "generation") p.generation = std::atoi(value.c_str());
+        if (key == "config")
+          p.config = value;
+        else if (key == "robot")
+          p.robot = value;
+        else if (key == "profile")
+          p.profile = value;
+        else if (key == "world")
+          p.world = value;
+        else if (key == "seed")
+          p.seed = std::strtoull(value.c_str(), nullptr, 10);
+        else if (key == "generation")
+          p.generation = std::atoi(value.c_str());
       }
       p.present = !p.robot.empty() || !p.profile.empty();
       return p;
@@ -69,8 +75,8 @@ std::vector<std::string> provenance_warnings(const Provenance& p, const std::str
   if (!p.present) return out;
   std::string h;
   if (!p.robot.empty() && file_hash(robot_path, h) && h != p.robot)
-    out.push_back("warning: " + robot_path + " is not the robot description this program was evolved with (hash " +
-                  h + ", evolved with " + p.robot + ")");
+    out.push_back("warning: " + robot_path + " is not the robot description this program was evolved with (hash " + h +
+                  ", evolved with " + p.robot + ")");
   if (!p.profile.empty() && file_hash(profile_path, h) && h != p.profile)
     out.push_back("warning: " + profile_path + " is not the cost profile this program was evolved with (hash " + h +
                   ", evolved with " + p.profile + ")");

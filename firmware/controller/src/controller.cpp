@@ -6,12 +6,18 @@ namespace korevo::controller {
 
 const char* step_status_name(StepStatus s) {
   switch (s) {
-    case StepStatus::Ok: return "ok";
-    case StepStatus::CameraTimeout: return "camera timeout";
-    case StepStatus::CameraFault: return "camera fault";
-    case StepStatus::BadFrame: return "bad frame";
-    case StepStatus::EvalFailed: return "evaluation failed";
-    case StepStatus::MotorFault: return "motor fault";
+    case StepStatus::Ok:
+      return "ok";
+    case StepStatus::CameraTimeout:
+      return "camera timeout";
+    case StepStatus::CameraFault:
+      return "camera fault";
+    case StepStatus::BadFrame:
+      return "bad frame";
+    case StepStatus::EvalFailed:
+      return "evaluation failed";
+    case StepStatus::MotorFault:
+      return "motor fault";
   }
   return "?";
 }

@@ -47,8 +47,9 @@ bool read_gray_file(const std::string& path, int yuv_width, int yuv_height, Gray
   if (ends_with(path, ".yuv")) {
     const std::size_t need = yuv420_bytes(yuv_width, yuv_height, yuv_width);
     if (b.size() != need)
-      return failure(err, {path, 0, 0, "a " + std::to_string(yuv_width) + "x" + std::to_string(yuv_height) + " YUV420 frame has " +
-                   std::to_string(need) + " bytes, this file " + std::to_string(b.size())});
+      return failure(err, {path, 0, 0,
+                           "a " + std::to_string(yuv_width) + "x" + std::to_string(yuv_height) + " YUV420 frame has " +
+                               std::to_string(need) + " bytes, this file " + std::to_string(b.size())});
     out.width = yuv_width;
     out.height = yuv_height;
     out.pixels.assign(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(yuv_width) * yuv_height);

@@ -8,28 +8,36 @@
 namespace korevo {
 namespace {
 
-constexpr std::uint32_t kAllSlots =
-    kMatrixSlots == 32 ? 0xFFFFFFFFu : ((std::uint32_t{1} << kMatrixSlots) - 1);
+constexpr std::uint32_t kAllSlots = kMatrixSlots == 32 ? 0xFFFFFFFFu : ((std::uint32_t{1} << kMatrixSlots) - 1);
 
 // [0, 1] unit of an EXTRACT argument: |s| clamped, in Q16.16.
 constexpr std::int64_t unit(Fixed s) { return std::min<std::int64_t>(fixed_abs(s), kOne); }
 
 kernels::Arith arith_of(Op op) {
   switch (op) {
-    case Op::ADD: return kernels::Arith::Add;
-    case Op::SUB: return kernels::Arith::Sub;
-    case Op::MUL: return kernels::Arith::Mul;
-    default: return kernels::Arith::Div;
+    case Op::ADD:
+      return kernels::Arith::Add;
+    case Op::SUB:
+      return kernels::Arith::Sub;
+    case Op::MUL:
+      return kernels::Arith::Mul;
+    default:
+      return kernels::Arith::Div;
   }
 }
 
 kernels::Filter filter_of(Op op) {
   switch (op) {
-    case Op::MAX: return kernels::Filter::Max;
-    case Op::MIN: return kernels::Filter::Min;
-    case Op::MEAN: return kernels::Filter::Mean;
-    case Op::MEDIAN: return kernels::Filter::Median;
-    default: return kernels::Filter::Stdv;
+    case Op::MAX:
+      return kernels::Filter::Max;
+    case Op::MIN:
+      return kernels::Filter::Min;
+    case Op::MEAN:
+      return kernels::Filter::Mean;
+    case Op::MEDIAN:
+      return kernels::Filter::Median;
+    default:
+      return kernels::Filter::Stdv;
   }
 }
 
@@ -156,10 +164,18 @@ Interpreter::Value Interpreter::eval(const Program& p, int i) {
     const Fixed b = eval(p, c0 + p.nodes[c0].size).scalar;
     charge(cost_entry(n.sig), 0);
     switch (sig.op) {
-      case Op::ADD: out.scalar = fixed_add(a, b); break;
-      case Op::SUB: out.scalar = fixed_sub(a, b); break;
-      case Op::MUL: out.scalar = fixed_mul(a, b); break;
-      default: out.scalar = fixed_div(a, b); break;
+      case Op::ADD:
+        out.scalar = fixed_add(a, b);
+        break;
+      case Op::SUB:
+        out.scalar = fixed_sub(a, b);
+        break;
+      case Op::MUL:
+        out.scalar = fixed_mul(a, b);
+        break;
+      default:
+        out.scalar = fixed_div(a, b);
+        break;
     }
     return out;
   }
@@ -231,9 +247,12 @@ Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Si
     SharedSubtrees::Key key;
     key.sig = p.nodes[i].sig;
     for (int k = 0, m = 0, s = 0; k < sig.arity; ++k) {
-      if (sig.args[k] == Type::Matrix) key.in[m++] = arg[k].vn;
-      else if (sig.args[k] == Type::Mask) key.param[s++] = shared_->canonical_mask(arg[k].scalar);
-      else key.param[s++] = arg[k].scalar;
+      if (sig.args[k] == Type::Matrix)
+        key.in[m++] = arg[k].vn;
+      else if (sig.args[k] == Type::Mask)
+        key.param[s++] = shared_->canonical_mask(arg[k].scalar);
+      else
+        key.param[s++] = arg[k].scalar;
     }
     if (window_filter) key.param[0] = side;  // equal in value: every argument of one side is one window
     costly = window_filter || sig.op == Op::CONV || sig.op == Op::DIV;  // worth one of the few kept buffers
@@ -272,8 +291,7 @@ Interpreter::Value Interpreter::eval_matrix_op(const Program& p, int i, const Si
           kernels::arith_mm(op, a.data, b.data, a.w * a.h, dst);
         } else {
           for (int y = 0; y < out.h; ++y)
-            kernels::arith_mm(op, a.data + (y + ay) * a.w + ax, b.data + (y + by) * b.w + bx, out.w,
-                              dst + y * out.w);
+            kernels::arith_mm(op, a.data + (y + ay) * a.w + ax, b.data + (y + by) * b.w + bx, out.w, dst + y * out.w);
         }
       } else {
         const bool scalar_first = sig.args[0] == Type::Scalar;

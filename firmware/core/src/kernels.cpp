@@ -181,7 +181,7 @@ KOREVO_INLINE void stdv_rows(const Elem* padded, int w, int h, Elem* out, std::i
         s2 += vs2[x + d];
       }
       const U q = 4 * (n * s2 - static_cast<U>(s1 * s1)) / (n * n);  // n S2 >= S1^2
-      U root = 0;  // isqrt(q)
+      U root = 0;                                                    // isqrt(q)
       if (q < kSqrtTableSize) {
         root = kSqrtTable.root[q];
       } else {  // bit by bit: a fixed number of steps, whatever the data
@@ -588,15 +588,15 @@ __attribute__((target("avx2"))) void convolve_pairs_avx2(const Elem* padded, int
         for (int j = 0; j < kPairs; ++j) {
           const int dx = 2 * j;
           const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r + dx));
-          const __m256i b = dx + 1 < K ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r + dx + 1))
-                                       : _mm256_setzero_si256();
+          const __m256i b =
+              dx + 1 < K ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r + dx + 1)) : _mm256_setzero_si256();
           acc_lo = _mm256_add_epi32(acc_lo, _mm256_madd_epi16(_mm256_unpacklo_epi16(a, b), taps[dy][j]));
           acc_hi = _mm256_add_epi32(acc_hi, _mm256_madd_epi16(_mm256_unpackhi_epi16(a, b), taps[dy][j]));
         }
       }
       // floor(sum / 16 + 1/2), saturated to 16 bits, back in pixel order.
-      const __m256i packed = _mm256_packs_epi32(_mm256_srai_epi32(acc_lo, kMaskCoefShift),
-                                                _mm256_srai_epi32(acc_hi, kMaskCoefShift));
+      const __m256i packed =
+          _mm256_packs_epi32(_mm256_srai_epi32(acc_lo, kMaskCoefShift), _mm256_srai_epi32(acc_hi, kMaskCoefShift));
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + x), packed);
     }
     convolve_columns<K>(padded, w, y, blocked, coef, o);
@@ -813,7 +813,7 @@ struct Lanes16 {
   }
   // Lanes of e and o alternating, e first: the low n in `first`, the rest in `second`.
   __attribute__((always_inline, target("avx2"))) static inline void interleave(__m256i e, __m256i o, __m256i& first,
-                                                                                __m256i& second) {
+                                                                               __m256i& second) {
     in_order(_mm256_unpacklo_epi16(e, o), _mm256_unpackhi_epi16(e, o), first, second);
   }
 };
@@ -831,7 +831,7 @@ struct Lanes8 {
                                             0, 2, 4, 6, 8, 10, 12, 14, 1, 3, 5, 7, 9, 11, 13, 15));
   }
   __attribute__((always_inline, target("avx2"))) static inline void interleave(__m256i e, __m256i o, __m256i& first,
-                                                                                __m256i& second) {
+                                                                               __m256i& second) {
     in_order(_mm256_unpacklo_epi8(e, o), _mm256_unpackhi_epi8(e, o), first, second);
   }
 };
@@ -899,8 +899,8 @@ struct MedianPairs {
 // columns. `put` stores a vector of medians, `put_one` a single one.
 template <int K, typename L, typename Put, typename PutOne>
 __attribute__((always_inline, target("avx2"))) inline void median_avx2_rows(const typename L::T* padded, int w, int h,
-                                                                           typename L::T* columns, Put put,
-                                                                           PutOne put_one) {
+                                                                            typename L::T* columns, Put put,
+                                                                            PutOne put_one) {
   using M = Median<K>;
   using T = typename L::T;
   constexpr int n = L::kLanes;
@@ -945,8 +945,8 @@ __attribute__((always_inline, target("avx2"))) inline void median_avx2_rows(cons
         __m256i left[2 * K + 1], right[2 * K + 1];
         for (int j = 0; j <= K; ++j) left[j] = right[j] = v[P::shared.rank_slot[P::kFirst + j]];
         for (int r = 0; r < K; ++r) {
-          left[K + 1 + r] = load256(even + r * hw + i);           // column 2i
-          right[K + 1 + r] = load256(odd + r * hw + i + K / 2);   // column 2i + K (K odd)
+          left[K + 1 + r] = load256(even + r * hw + i);          // column 2i
+          right[K + 1 + r] = load256(odd + r * hw + i + K / 2);  // column 2i + K (K odd)
         }
         NetworkCodeAvx2<P::finish, L>::run(left);
         NetworkCodeAvx2<P::finish, L>::run(right);
@@ -987,8 +987,7 @@ __attribute__((target("avx2"))) void median_avx2_narrow(const Elem* padded, int 
   bytes_above(padded, pw * ph, lo, bytes);
   const __m256i base = _mm256_set1_epi16(lo);
   median_avx2_rows<K, Lanes8>(
-      bytes, w, h, columns,
-      [out, base](int i, __m256i m) __attribute__((always_inline, target("avx2"))) {
+      bytes, w, h, columns, [ out, base ](int i, __m256i m) __attribute__((always_inline, target("avx2"))) {
         const __m256i first = _mm256_cvtepu8_epi16(_mm256_castsi256_si128(m));
         const __m256i second = _mm256_cvtepu8_epi16(_mm256_extracti128_si256(m, 1));
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), _mm256_add_epi16(first, base));
@@ -1003,8 +1002,8 @@ constexpr int root_bits(std::uint32_t u) {
   const int b = (std::bit_width(u) + 1) / 2;
   return b + (((std::uint64_t{1} << (2 * b)) - (std::uint64_t{1} << b)) < u ? 1 : 0);
 }
-static_assert(root_bits(0) == 0 && root_bits(2) == 1 && root_bits(3) == 2 && root_bits(12) == 2 &&
-             root_bits(13) == 3 && root_bits(65280) == 8 && root_bits(65281) == 9);
+static_assert(root_bits(0) == 0 && root_bits(2) == 1 && root_bits(3) == 2 && root_bits(12) == 2 && root_bits(13) == 3 &&
+              root_bits(65280) == 8 && root_bits(65281) == 9);
 
 // One bit of the 16-bit root search: the bit stays set where
 // (r | bit) (r | bit - 1) < u.
@@ -1038,7 +1037,8 @@ __attribute__((always_inline, target("avx2"))) inline std::uint32_t max_epu32(co
 // against a zero high half; the columns past the last whole step as before.
 template <int K>
 __attribute__((always_inline, target("avx2"))) inline void column_sums_down_avx2(const Elem* padded, int pw, int y,
-                                                                                std::int32_t* vs1, std::uint32_t* vs2) {
+                                                                                 std::int32_t* vs1,
+                                                                                 std::uint32_t* vs2) {
   const Elem* in = padded + (y + K - 1) * pw;
   const Elem* gone = padded + (y - 1) * pw;
   int x = 0;
@@ -1116,19 +1116,18 @@ __attribute__((target("avx2"))) void stdv_avx2_narrow(const Elem* padded, int w,
   const __m256i nn = _mm256_set1_epi32(static_cast<int>(n));
   const __m256i three_quarters = _mm256_set1_epi32(static_cast<int>(3 * d / 4));
   // U for the eight pixels from s1p's first.
-  auto bound = [&](const std::int32_t* s1p, const std::uint32_t* s2p)
-                   __attribute__((always_inline, target("avx2"))) {
-                     __m256i s1 = _mm256_setzero_si256(), s2 = _mm256_setzero_si256();
-                     for (int k = 0; k < K; ++k) {
-                       s1 = _mm256_add_epi32(s1, load256(s1p + k));
-                       s2 = _mm256_add_epi32(s2, load256(s2p + k));
-                     }
-                     const __m256i x = _mm256_add_epi32(
-                         _mm256_sub_epi32(_mm256_mullo_epi32(nn, s2), _mm256_mullo_epi32(s1, s1)), three_quarters);
-                     const __m256i even = _mm256_srli_epi64(_mm256_mul_epu32(x, magic), 32 + s);
-                     const __m256i odd = _mm256_srli_epi64(_mm256_mul_epu32(_mm256_srli_epi64(x, 32), magic), s);
-                     return _mm256_blend_epi32(even, odd, 0xaa);  // odd's high halves
-                   };
+  auto bound = [&](const std::int32_t* s1p, const std::uint32_t* s2p) __attribute__((always_inline, target("avx2"))) {
+    __m256i s1 = _mm256_setzero_si256(), s2 = _mm256_setzero_si256();
+    for (int k = 0; k < K; ++k) {
+      s1 = _mm256_add_epi32(s1, load256(s1p + k));
+      s2 = _mm256_add_epi32(s2, load256(s2p + k));
+    }
+    const __m256i x =
+        _mm256_add_epi32(_mm256_sub_epi32(_mm256_mullo_epi32(nn, s2), _mm256_mullo_epi32(s1, s1)), three_quarters);
+    const __m256i even = _mm256_srli_epi64(_mm256_mul_epu32(x, magic), 32 + s);
+    const __m256i odd = _mm256_srli_epi64(_mm256_mul_epu32(_mm256_srli_epi64(x, 32), magic), s);
+    return _mm256_blend_epi32(even, odd, 0xaa);  // odd's high halves
+  };
   const bool byte_range = largest <= 255;
   int bits = 0;
   while ((1 << bits) <= largest) ++bits;
@@ -1138,7 +1137,7 @@ __attribute__((target("avx2"))) void stdv_avx2_narrow(const Elem* padded, int w,
     if (y > 0) column_sums_down_avx2<K>(padded, pw, y, vs1, vs2);
     Elem* o = out + y * w;
     for (int x0 = 0; x0 < w; x0 += kStep) {
-      const int x = std::min(x0, w - kStep);  // the last step overlaps the one before: the same values again
+      const int x = std::min(x0, w - kStep);            // the last step overlaps the one before: the same values again
       if (uniform_block<K>(padded + y * pw + x, pw)) {  // every window here deviates by 0
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + x), _mm256_setzero_si256());
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + x + 16), _mm256_setzero_si256());
@@ -1159,10 +1158,10 @@ __attribute__((target("avx2"))) void stdv_avx2_narrow(const Elem* padded, int w,
           r[v] = _mm256_setzero_si256();
         }
         // Straight-line code from the first bit this step needs (U <= 65025: at most 8).
-#define KOREVO_ROOT_STEP(b)                        \
-  case (b) + 1:                                    \
-    r[0] = root_step16(r[0], u16[0], (b));         \
-    r[1] = root_step16(r[1], u16[1], (b));         \
+#define KOREVO_ROOT_STEP(b)                \
+  case (b) + 1:                            \
+    r[0] = root_step16(r[0], u16[0], (b)); \
+    r[1] = root_step16(r[1], u16[1], (b)); \
     [[fallthrough]];
         switch (root_bits(byte_range ? max_epu16(u16[0], u16[1]) : top)) {
           KOREVO_ROOT_STEP(7)
@@ -1173,7 +1172,8 @@ __attribute__((target("avx2"))) void stdv_avx2_narrow(const Elem* padded, int w,
           KOREVO_ROOT_STEP(2)
           KOREVO_ROOT_STEP(1)
           KOREVO_ROOT_STEP(0)
-          default: break;
+          default:
+            break;
         }
 #undef KOREVO_ROOT_STEP
       } else {
@@ -1211,8 +1211,8 @@ __attribute__((target("avx2"))) bool two_valued(const Elem* src, int n, Elem lo,
   const __m256i all = _mm256_set1_epi8(-1);
   int i = 0;
   for (; i + 64 <= n; i += 64) {
-    const __m256i e = _mm256_and_si256(_mm256_and_si256(either(i), either(i + 16)),
-                                       _mm256_and_si256(either(i + 32), either(i + 48)));
+    const __m256i e =
+        _mm256_and_si256(_mm256_and_si256(either(i), either(i + 16)), _mm256_and_si256(either(i + 32), either(i + 48)));
     if (!_mm256_testc_si256(e, all)) return false;
   }
   for (; i < n; i += 16)  // the last 16, overlapping what came before
@@ -1228,9 +1228,8 @@ __attribute__((target("avx2"))) bool two_valued(const Elem* src, int n, Elem lo,
 // bytes (k <= 49). The robot keeps its general kernel (and its charge): this
 // is a host route for the THRESH outputs late programs feed STDV.
 template <int K>
-__attribute__((target("avx2"))) void stdv_avx2_two_valued(const Elem* padded, int w, int h, Elem lo, Elem hi,
-                                                          Elem* out, std::uint8_t* indicator,
-                                                          std::uint8_t* column_counts) {
+__attribute__((target("avx2"))) void stdv_avx2_two_valued(const Elem* padded, int w, int h, Elem lo, Elem hi, Elem* out,
+                                                          std::uint8_t* indicator, std::uint8_t* column_counts) {
   constexpr int n = K * K;
   constexpr int kTables = (n + 1 + 15) / 16;  // 16 entries a byte shuffle
   alignas(32) std::uint8_t low_bytes[kTables][32] = {}, high_bytes[kTables][32] = {};
@@ -1366,11 +1365,19 @@ template <int K>
 KOREVO_INLINE FilterRoute filter_k(Filter f, const Elem* src, int w, int h, Elem* out, FilterScratch& s) {
   pad_replicate(src, w, h, K / 2, s.padded);
   switch (f) {
-    case Filter::Max: max_min<K, true>(s.padded, w, h, out, s.tmp16); break;
-    case Filter::Min: max_min<K, false>(s.padded, w, h, out, s.tmp16); break;
-    case Filter::Mean: mean<K>(s.padded, w, h, out, s.sum32); break;
-    case Filter::Median: return median_k<K>(src, w, h, out, s);
-    case Filter::Stdv: return stdv<K>(src, w, h, out, s);
+    case Filter::Max:
+      max_min<K, true>(s.padded, w, h, out, s.tmp16);
+      break;
+    case Filter::Min:
+      max_min<K, false>(s.padded, w, h, out, s.tmp16);
+      break;
+    case Filter::Mean:
+      mean<K>(s.padded, w, h, out, s.sum32);
+      break;
+    case Filter::Median:
+      return median_k<K>(src, w, h, out, s);
+    case Filter::Stdv:
+      return stdv<K>(src, w, h, out, s);
   }
   return FilterRoute::Narrow;
 }
@@ -1553,9 +1560,9 @@ __attribute__((target("avx2"))) void divide_avx2(const Elem* a, const Elem* b, i
     }
     // Round half away from zero: r < d <= 32768, so 2r fits; 2r >= d adds one.
     const __m256i up = _mm256_cmpeq_epi16(_mm256_subs_epu16(d, _mm256_add_epi16(r, r)), zero);
-    q = _mm256_sub_epi16(q, up);                                      // q <= 32768
+    q = _mm256_sub_epi16(q, up);  // q <= 32768
     const __m256i negative = _mm256_srai_epi16(_mm256_xor_si256(av, bv), 15);
-    const __m256i positive = _mm256_min_epu16(q, max);                // 32768 saturates
+    const __m256i positive = _mm256_min_epu16(q, max);                              // 32768 saturates
     __m256i v = _mm256_blendv_epi8(positive, _mm256_sub_epi16(zero, q), negative);  // -32768 as 0x8000
     v = _mm256_blendv_epi8(v, one, by_zero);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), v);
@@ -1567,21 +1574,30 @@ __attribute__((target("avx2"))) void divide_avx2(const Elem* a, const Elem* b, i
 }  // namespace
 
 KOREVO_VECTOR_CLONES FilterRoute filter(Filter f, const Elem* src, int w, int h, int side, Elem* out,
-                                         FilterScratch& s) {
+                                        FilterScratch& s) {
   switch (side) {
-    case 3: return filter_k<3>(f, src, w, h, out, s);
-    case 5: return filter_k<5>(f, src, w, h, out, s);
-    default: return filter_k<7>(f, src, w, h, out, s);
+    case 3:
+      return filter_k<3>(f, src, w, h, out, s);
+    case 5:
+      return filter_k<5>(f, src, w, h, out, s);
+    default:
+      return filter_k<7>(f, src, w, h, out, s);
   }
 }
 
 KOREVO_VECTOR_CLONES void convolve(const Elem* src, int w, int h, const std::int8_t* coef, int side, Elem* out,
-              FilterScratch& s) {
+                                   FilterScratch& s) {
   pad_replicate(src, w, h, side / 2, s.padded);
   switch (side) {
-    case 3: convolve_k<3>(src, s.padded, w, h, coef, out, s); break;
-    case 5: convolve_k<5>(src, s.padded, w, h, coef, out, s); break;
-    default: convolve_k<7>(src, s.padded, w, h, coef, out, s); break;
+    case 3:
+      convolve_k<3>(src, s.padded, w, h, coef, out, s);
+      break;
+    case 5:
+      convolve_k<5>(src, s.padded, w, h, coef, out, s);
+      break;
+    default:
+      convolve_k<7>(src, s.padded, w, h, coef, out, s);
+      break;
   }
 }
 
@@ -1788,8 +1804,8 @@ KOREVO_VECTOR_CLONES void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar
 namespace {
 // A row's weighted sum fits in 32 bits at the default image size, which keeps
 // the XScale's inner loop free of 64-bit adds.
-using RowSum = std::conditional_t<std::int64_t{kMaxWidth} * kMaxWidth * kElemMax < INT32_MAX,
-                                  std::int32_t, std::int64_t>;
+using RowSum =
+    std::conditional_t < std::int64_t{kMaxWidth} * kMaxWidth* kElemMax<INT32_MAX, std::int32_t, std::int64_t>;
 // Centre of gravity along one axis: weights max(m, 0); -1 at the first
 // row/column, +1 at the last; 0 for an empty (all non-positive) matrix.
 Fixed normalised_cog(std::int64_t weighted, std::int64_t total, int extent) {

@@ -176,8 +176,9 @@ class Parser {
       type = kSignatures[p_.nodes[i].sig].ret;
       return true;
     }
-    if (op >= 0) return fail_at(at, std::string(op_name(static_cast<Op>(op))) + " takes arguments: write (" +
-                                        op_name(static_cast<Op>(op)) + " ...)");
+    if (op >= 0)
+      return fail_at(at, std::string(op_name(static_cast<Op>(op))) + " takes arguments: write (" +
+                             op_name(static_cast<Op>(op)) + " ...)");
     return fail_at(at, unknown_name(name));
   }
 
@@ -246,8 +247,8 @@ class Parser {
     const std::string_view text = word();
     const bool digit = text.size() == 1 && text[0] >= '0' && text[0] <= '9';
     if (!digit || text[0] - '0' >= kStateRegisters)
-      return fail_at(reg_at, std::string(op_name(op)) + " needs a register 0 to " + std::to_string(kStateRegisters - 1) +
-                                 " first, got '" + text_excerpt(text) + "'");
+      return fail_at(reg_at, std::string(op_name(op)) + " needs a register 0 to " +
+                                 std::to_string(kStateRegisters - 1) + " first, got '" + text_excerpt(text) + "'");
     p_.nodes[i].value = text[0] - '0';
     return true;
   }
@@ -268,7 +269,8 @@ class Parser {
       bool neg = false;
       std::size_t k = 0;
       if (k < text.size() && (text[k] == '-' || text[k] == '+')) neg = text[k++] == '-';
-      if (k == text.size() || text.size() - k > 3) return fail_at(num_at, "bad mask coefficient '" + text_excerpt(text) + "'");
+      if (k == text.size() || text.size() - k > 3)
+        return fail_at(num_at, "bad mask coefficient '" + text_excerpt(text) + "'");
       for (; k < text.size(); ++k) {
         if (text[k] < '0' || text[k] > '9') return fail_at(num_at, "bad mask coefficient '" + text_excerpt(text) + "'");
         v = v * 10 + (text[k] - '0');
@@ -307,10 +309,14 @@ class Parser {
 void format_node(const Program& p, int i, std::string& out) {
   const Signature& sig = p.signature(i);
   switch (sig.op) {
-    case Op::Constant: out += format_fixed(p.nodes[i].value); return;
+    case Op::Constant:
+      out += format_fixed(p.nodes[i].value);
+      return;
     case Op::IMAGE:
     case Op::LASTOMEGA:
-    case Op::LASTV: out += op_name(sig.op); return;
+    case Op::LASTV:
+      out += op_name(sig.op);
+      return;
     case Op::MaskConstant: {
       const Mask& m = p.masks[p.nodes[i].value];
       out += '[';
@@ -321,7 +327,8 @@ void format_node(const Program& p, int i, std::string& out) {
       out += ']';
       return;
     }
-    default: break;
+    default:
+      break;
   }
   out += '(';
   out += op_name(sig.op);
@@ -336,8 +343,8 @@ void format_node(const Program& p, int i, std::string& out) {
   out += ')';
 }
 
-constexpr std::int64_t kPow10[13] = {1,         10,         100,         1000,         10000,         100000, 1000000,
-                                     10000000,  100000000,  1000000000,  10000000000,  100000000000,  1000000000000};
+constexpr std::int64_t kPow10[13] = {1,        10,        100,        1000,        10000,        100000,       1000000,
+                                     10000000, 100000000, 1000000000, 10000000000, 100000000000, 1000000000000};
 
 }  // namespace
 

@@ -50,7 +50,8 @@ void SharedSubtrees::begin(const Program& p) {
     for (int m = 0; m < p.mask_count; ++m) {
       int first = m;
       for (int k = 0; k < m && first == m; ++k)
-        if (p.masks[k].side == p.masks[m].side && std::memcmp(p.masks[k].coef, p.masks[m].coef, sizeof p.masks[m].coef) == 0)
+        if (p.masks[k].side == p.masks[m].side &&
+            std::memcmp(p.masks[k].coef, p.masks[m].coef, sizeof p.masks[m].coef) == 0)
           first = k;
       canonical_mask_[m] = static_cast<std::int8_t>(first);
     }

@@ -44,8 +44,8 @@ bool run_eval(const config::RobotSetup& setup, const EvalRequest& req, std::FILE
       char head[4096];
       const std::size_t n = std::fread(head, 1, sizeof head, f);
       std::fclose(f);
-      for (const std::string& w :
-           config::provenance_warnings(config::read_provenance(std::string_view(head, n)), setup.robot_path, setup.profile_path))
+      for (const std::string& w : config::provenance_warnings(config::read_provenance(std::string_view(head, n)),
+                                                              setup.robot_path, setup.profile_path))
         std::fprintf(stderr, "%s\n", w.c_str());
     }
     if (!set_frame(0)) return false;
@@ -53,9 +53,9 @@ bool run_eval(const config::RobotSetup& setup, const EvalRequest& req, std::FILE
     const DriveCommand c = drive_command(r.omega, r.v, setup.robot.drive_limits());
     std::fputs(format_eval_report(r, c, interp->image_cycles(), setup.profile).c_str(), out);
     if (!r.ok) {
-    err = Error{"", 0, 0, "evaluation failed"};
-    return false;
-  }
+      err = Error{"", 0, 0, "evaluation failed"};
+      return false;
+    }
     return true;
   }
 

@@ -191,8 +191,8 @@ bool write_stream(const Target& t, const std::string& text, const WriteCheck& ch
     ::rmdir(dir);
     if (!accepted) return fail(err, t.path, "not written: " + why.to_string());
   }
-  const int fd = t.kind == Target::Socket ? open_socket(t.path, err)
-                                          : ::open(t.path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+  const int fd =
+      t.kind == Target::Socket ? open_socket(t.path, err) : ::open(t.path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
   if (fd < 0) return t.kind == Target::Socket ? false : fail(err, t.path, errno_text());
   int error = 0;
   bool ok = write_all(fd, text, error);

@@ -107,7 +107,11 @@ std::string to_string(const Endpoint& e) {
 Connection::Connection(int fd) : fd_(fd) { buffer_.resize(kHeaderBytes + kMaxPayloadBytes + kTagBytes); }
 Connection::~Connection() { close(); }
 Connection::Connection(Connection&& o) noexcept
-    : fd_(o.fd_), buffer_(std::move(o.buffer_)), have_(o.have_), need_(o.need_), header_(o.header_),
+    : fd_(o.fd_),
+      buffer_(std::move(o.buffer_)),
+      have_(o.have_),
+      need_(o.need_),
+      header_(o.header_),
       auth_(std::move(o.auth_)) {
   o.fd_ = -1;
 }
@@ -247,8 +251,8 @@ Received Connection::receive(Message& out, int timeout_ms, Error& err) {
         err = Error{"", 0, 0, "nothing received within the deadline"};
         return Received::Timeout;
       }
-      err = Error{"", 0, 0, "a message broke off (" + std::to_string(have_) + " of " + std::to_string(need_) +
-                                " bytes)"};
+      err =
+          Error{"", 0, 0, "a message broke off (" + std::to_string(have_) + " of " + std::to_string(need_) + " bytes)"};
       have_ = 0, need_ = kHeaderBytes;
       return Received::Malformed;
     }
@@ -276,11 +280,15 @@ Received Connection::decode(Message& out, Error& err) {
     return Received::Malformed;
   }
   if (auth_ && !h.tagged && h.type != Type::Error) {
-    err = Error{"", 0, 0, std::string("an unauthenticated ") + type_name(h.type) + ": this side requires the shared key (--key), and the peer sent none"};
+    err = Error{"", 0, 0,
+                std::string("an unauthenticated ") + type_name(h.type) +
+                    ": this side requires the shared key (--key), and the peer sent none"};
     return Received::Malformed;
   }
   if (auth_ && h.tagged && !auth_->verify(head, payload, h.length, tag)) {
-    err = Error{"", 0, 0, std::string("a ") + type_name(h.type) + " whose tag does not verify (another key, or altered, replayed or reordered on the way)"};
+    err = Error{"", 0, 0,
+                std::string("a ") + type_name(h.type) +
+                    " whose tag does not verify (another key, or altered, replayed or reordered on the way)"};
     return Received::Malformed;
   }
   out.authenticated = auth_ && h.tagged;

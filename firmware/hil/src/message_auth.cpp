@@ -63,8 +63,9 @@ bool load_shared_key(const std::string& path, SharedKey& out, Error& err) {
   }
   sodium_memzero(text, sizeof text);
   if (!good)
-    return fail(err, path, "expected 64 hexadecimal digits (32 bytes) and at most a newline; make one with\n"
-                           "  od -An -N32 -tx1 /dev/urandom | tr -d ' \\n' > KEY && chmod 600 KEY");
+    return fail(err, path,
+                "expected 64 hexadecimal digits (32 bytes) and at most a newline; make one with\n"
+                "  od -An -N32 -tx1 /dev/urandom | tr -d ' \\n' > KEY && chmod 600 KEY");
   return true;
 }
 
@@ -112,7 +113,8 @@ void MessageAuth::tag(const std::uint8_t* head, const std::uint8_t* payload, std
   compute(send_key_, sent_++, head, payload, n, out);
 }
 
-bool MessageAuth::verify(const std::uint8_t* head, const std::uint8_t* payload, std::size_t n, const std::uint8_t* tag) {
+bool MessageAuth::verify(const std::uint8_t* head, const std::uint8_t* payload, std::size_t n,
+                         const std::uint8_t* tag) {
   std::uint8_t expected[kTagBytes];
   compute(receive_key_, received_, head, payload, n, expected);
   if (sodium_memcmp(expected, tag, kTagBytes) != 0) return false;

@@ -65,12 +65,18 @@ bool has_nul(const std::uint8_t* p, std::size_t n) { return std::memchr(p, 0, n)
 
 const char* type_name(Type t) {
   switch (t) {
-    case Type::Hello: return "Hello";
-    case Type::Ready: return "Ready";
-    case Type::Frame: return "Frame";
-    case Type::Answer: return "Answer";
-    case Type::Bye: return "Bye";
-    case Type::Error: return "Error";
+    case Type::Hello:
+      return "Hello";
+    case Type::Ready:
+      return "Ready";
+    case Type::Frame:
+      return "Frame";
+    case Type::Answer:
+      return "Answer";
+    case Type::Bye:
+      return "Bye";
+    case Type::Error:
+      return "Error";
   }
   return "?";
 }
@@ -82,24 +88,36 @@ bool decode_header(const std::uint8_t* bytes, Header& out, Error& err) {
   const std::uint8_t type = r.u8(), flags = r.u8();
   out.length = r.u32();
   if (out.version != kVersion)
-    return fail(err, "protocol version " + std::to_string(out.version) + ", this side speaks " +
-                         std::to_string(kVersion));
+    return fail(err,
+                "protocol version " + std::to_string(out.version) + ", this side speaks " + std::to_string(kVersion));
   if (type < 1 || type > 6) return fail(err, "unknown message type " + std::to_string(type));
   if (flags & ~kFlagTagged) return fail(err, "unknown flags " + std::to_string(flags));
   out.type = static_cast<Type>(type);
   out.tagged = (flags & kFlagTagged) != 0;
   std::size_t lo = 0, hi = 0;
   switch (out.type) {
-    case Type::Hello: lo = 28, hi = 28 + kMaxProgramBytes; break;
-    case Type::Ready: lo = 32, hi = 32 + kMaxTextBytes; break;
-    case Type::Frame: lo = 9, hi = 8 + std::size_t{kMaxPixels}; break;
-    case Type::Answer: lo = hi = kAnswerBytes; break;
-    case Type::Bye: lo = hi = 0; break;
-    case Type::Error: lo = 4, hi = 4 + kMaxTextBytes; break;
+    case Type::Hello:
+      lo = 28, hi = 28 + kMaxProgramBytes;
+      break;
+    case Type::Ready:
+      lo = 32, hi = 32 + kMaxTextBytes;
+      break;
+    case Type::Frame:
+      lo = 9, hi = 8 + std::size_t{kMaxPixels};
+      break;
+    case Type::Answer:
+      lo = hi = kAnswerBytes;
+      break;
+    case Type::Bye:
+      lo = hi = 0;
+      break;
+    case Type::Error:
+      lo = 4, hi = 4 + kMaxTextBytes;
+      break;
   }
   if (out.length < lo || out.length > hi)
-    return fail(err, std::string(type_name(out.type)) + " of " + std::to_string(out.length) +
-                         " bytes (allowed " + std::to_string(lo) + " to " + std::to_string(hi) + ")");
+    return fail(err, std::string(type_name(out.type)) + " of " + std::to_string(out.length) + " bytes (allowed " +
+                         std::to_string(lo) + " to " + std::to_string(hi) + ")");
   return true;
 }
 
@@ -119,8 +137,8 @@ bool decode_payload(const Header& h, const std::uint8_t* payload, Message& out, 
         return fail(err, "Hello: image " + std::to_string(m.width) + "x" + std::to_string(m.height) +
                              " outside 1x1 to " + std::to_string(kMaxWidth) + "x" + std::to_string(kMaxHeight));
       if (m.repeats < 1 || m.repeats > kMaxRepeats)
-        return fail(err, "Hello: repeats " + std::to_string(m.repeats) + " outside 1 to " +
-                             std::to_string(kMaxRepeats));
+        return fail(err,
+                    "Hello: repeats " + std::to_string(m.repeats) + " outside 1 to " + std::to_string(kMaxRepeats));
       if (std::size_t{n} + 28 != h.length) return fail(err, "Hello: program length disagrees with the message's");
       if (has_nul(r.p, n)) return fail(err, "Hello: program text holds a NUL byte");
       m.program.assign(reinterpret_cast<const char*>(r.p), n);
@@ -148,8 +166,8 @@ bool decode_payload(const Header& h, const std::uint8_t* payload, Message& out, 
         return fail(err, "Frame: image " + std::to_string(m.width) + "x" + std::to_string(m.height) +
                              " outside the interpreter's limits");
       if (8 + std::size_t{m.width} * m.height != h.length)
-        return fail(err, "Frame: " + std::to_string(h.length - 8) + " bytes for a " + std::to_string(m.width) +
-                             "x" + std::to_string(m.height) + " image");
+        return fail(err, "Frame: " + std::to_string(h.length - 8) + " bytes for a " + std::to_string(m.width) + "x" +
+                             std::to_string(m.height) + " image");
       m.gray = r.p;
       return true;
     }
@@ -169,7 +187,8 @@ bool decode_payload(const Header& h, const std::uint8_t* payload, Message& out, 
         return fail(err, "Answer: cycles or times out of range");
       return true;
     }
-    case Type::Bye: return true;
+    case Type::Bye:
+      return true;
     case Type::Error: {
       const std::uint16_t n = r.u16(), reserved = r.u16();
       if (reserved != 0) return fail(err, "Error: reserved field not 0");

@@ -99,7 +99,8 @@ bool KoreMotors::read_multi(int address, std::uint8_t reg, int bytes, std::uint3
 
 bool KoreMotors::start_up(int a) {
   using namespace kmot;
-  return write_reg(a, kMode, kModeIdle) && write_multi(a, kSampleTime, static_cast<std::uint32_t>(settings_.sample_time), 2) &&
+  return write_reg(a, kMode, kModeIdle) &&
+         write_multi(a, kSampleTime, static_cast<std::uint32_t>(settings_.sample_time), 2) &&
          write_reg(a, kNearMargin, 6) && write_reg(a, kErrorFlags, 0) && write_reg(a, kBlockedTime, 10) &&
          write_multi(a, kSpeedKp, static_cast<std::uint32_t>(settings_.pid_kp), 2) &&
          write_multi(a, kSpeedKd, static_cast<std::uint32_t>(settings_.pid_kd), 2) &&

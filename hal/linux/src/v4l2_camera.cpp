@@ -51,8 +51,8 @@ bool V4l2Camera::open() {
   const std::uint32_t caps = (cap.capabilities & V4L2_CAP_DEVICE_CAPS) ? cap.device_caps : cap.capabilities;
   if (!(caps & V4L2_CAP_VIDEO_CAPTURE) || !(caps & V4L2_CAP_STREAMING))
     return fail("the device cannot capture video by streaming");
-  driver_ = std::string(reinterpret_cast<const char*>(cap.driver)) + " (" +
-            reinterpret_cast<const char*>(cap.card) + ")";
+  driver_ =
+      std::string(reinterpret_cast<const char*>(cap.driver)) + " (" + reinterpret_cast<const char*>(cap.card) + ")";
 
   // Format first, then the frame rate.
   v4l2_format fmt{};
@@ -64,7 +64,8 @@ bool V4l2Camera::open() {
   if (xioctl(VIDIOC_S_FMT, &fmt) < 0) return fail(std::string("VIDIOC_S_FMT failed: ") + std::strerror(errno));
   if (fmt.fmt.pix.pixelformat != V4L2_PIX_FMT_YUV420)
     return fail("the camera does not offer YUV420 (YU12); build the libv4l2 back-end (KOREVO_LIBV4L2) to convert");
-  if (static_cast<int>(fmt.fmt.pix.width) != settings_.width || static_cast<int>(fmt.fmt.pix.height) != settings_.height)
+  if (static_cast<int>(fmt.fmt.pix.width) != settings_.width ||
+      static_cast<int>(fmt.fmt.pix.height) != settings_.height)
     return fail("the driver gave " + std::to_string(fmt.fmt.pix.width) + "x" + std::to_string(fmt.fmt.pix.height) +
                 " instead of " + std::to_string(settings_.width) + "x" + std::to_string(settings_.height));
   width_ = settings_.width;
@@ -87,8 +88,8 @@ bool V4l2Camera::open() {
   const bool controls_set =
       (settings_.exposure < 0 || (set_control(V4L2_CID_EXPOSURE_AUTO, V4L2_EXPOSURE_MANUAL, "manual exposure") &&
                                   set_control(V4L2_CID_EXPOSURE_ABSOLUTE, settings_.exposure, "exposure"))) &&
-      (settings_.gain < 0 || (set_control(V4L2_CID_AUTOGAIN, 0, "manual gain") &&
-                              set_control(V4L2_CID_GAIN, settings_.gain, "gain"))) &&
+      (settings_.gain < 0 ||
+       (set_control(V4L2_CID_AUTOGAIN, 0, "manual gain") && set_control(V4L2_CID_GAIN, settings_.gain, "gain"))) &&
       (settings_.white_balance < 0 ||
        (set_control(V4L2_CID_AUTO_WHITE_BALANCE, 0, "manual white balance") &&
         set_control(V4L2_CID_WHITE_BALANCE_TEMPERATURE, settings_.white_balance, "white balance")));

@@ -3,9 +3,7 @@
 namespace korevo::hal {
 
 SimulatedBoard::SimulatedBoard(SimulatedWorld& world, const SimulatedCameraTiming& timing)
-    : world_(world),
-      timing_(timing),
-      frame_(static_cast<std::size_t>(timing.width) * timing.height * 3 / 2) {}
+    : world_(world), timing_(timing), frame_(static_cast<std::size_t>(timing.width) * timing.height * 3 / 2) {}
 
 void SimulatedBoard::wait_until_ns(std::int64_t t_ns) {
   if (t_ns < now_ns_) return;
@@ -46,8 +44,9 @@ CameraStatus SimulatedBoard::next_frame(std::int64_t deadline_us, Frame& out) {
   world_.render(sequence, frame_.data());
   last_sequence_ = newest;
   ++delivered_;
-  out = Frame{frame_.data(), frame_.size(), timing_.width, timing_.height, timing_.width,
-              capture_time_ns(sequence) / 1000, sequence};
+  out = Frame{frame_.data(),  frame_.size(), timing_.width,
+              timing_.height, timing_.width, capture_time_ns(sequence) / 1000,
+              sequence};
   return CameraStatus::Ok;
 }
 

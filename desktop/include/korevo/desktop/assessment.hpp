@@ -20,14 +20,14 @@
 namespace korevo::desktop {
 
 struct AssessmentConfig {
-  std::uint64_t seed = 1;       // of the assessment lines (LineDomain::Assessment: disjoint from evolution's)
-  int lines = 30;               // lines per scenario; each line is met in every stage
-  double seconds = 20.0;        // test time of a run
+  std::uint64_t seed = 1;  // of the assessment lines (LineDomain::Assessment: disjoint from evolution's)
+  int lines = 30;          // lines per scenario; each line is met in every stage
+  double seconds = 20.0;   // test time of a run
   std::vector<ScenarioKind> scenarios{ScenarioKind::Paper, ScenarioKind::Search};
-  bool transfer = true;         // the transfer column (slower: the OSMesa camera)
-  double transfer_motor_gain = 0.9;       // wheels 10% slower than commanded
+  bool transfer = true;                     // the transfer column (slower: the OSMesa camera)
+  double transfer_motor_gain = 0.9;         // wheels 10% slower than commanded
   double transfer_extra_latency_s = 0.033;  // one frame later
-  int threads = 0;              // 0: all cores
+  int threads = 0;                          // 0: all cores
   // Called after each line of a scenario is done (from the worker threads,
   // one call at a time): lines done and lines in all, for a progress line.
   std::function<void(int done, int total)> progress;
@@ -46,11 +46,11 @@ struct AssessmentConfig {
 struct StageResult {
   ScenarioKind scenario;
   Stage stage;
-  double fitness = 0, oracle = 0;   // means over the lines
+  double fitness = 0, oracle = 0;  // means over the lines
   // The same runs with the noise envelope on: a program that leans on the
   // noise evolution met (STDV of a flat floor, say) scores far apart.
   double noisy_fitness = 0;
-  double transfer_fitness = -1;     // < 0: not measured
+  double transfer_fitness = -1;  // < 0: not measured
   double share() const { return oracle > 0 ? fitness / oracle : 0; }
   double noisy_share() const { return oracle > 0 ? noisy_fitness / oracle : 0; }
   double transfer_share() const { return oracle > 0 && transfer_fitness >= 0 ? transfer_fitness / oracle : -1; }
@@ -70,8 +70,7 @@ struct Assessment {
 
 // The twin gives the robot and the world (its scenario, stage, simulation
 // settings and camera are the assessment's own).
-Assessment assess(const Program& program, const CostProfile& profile, const Twin& twin,
-                  const AssessmentConfig& config);
+Assessment assess(const Program& program, const CostProfile& profile, const Twin& twin, const AssessmentConfig& config);
 
 // The assessment as a table for people (and the file beside best.kvp).
 std::string format_assessment(const Assessment& a, const AssessmentConfig& config);

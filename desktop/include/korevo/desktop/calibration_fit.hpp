@@ -17,21 +17,21 @@
 namespace korevo::desktop {
 
 struct EntryFit {
-  bool measured = false;         // some sample charged this entry
+  bool measured = false;  // some sample charged this entry
   double base = 0, per_pixel = 0;
   double prior_base = 0, prior_per_pixel = 0;
 };
 
 struct ProfileFit {
-  CostProfile profile;           // the prior's values where nothing was measured
-  std::vector<EntryFit> ops;     // one per cost entry
-  EntryFit readout, loop;        // loop: base only (overhead cycles)
+  CostProfile profile;        // the prior's values where nothing was measured
+  std::vector<EntryFit> ops;  // one per cost entry
+  EntryFit readout, loop;     // loop: base only (overhead cycles)
   bool motor_measured = false;
   double motor_us = 0, prior_motor_us = 0;
-  int samples = 0, outliers = 0;  // outliers: weight below 0.5 at the end
-  int skipped = 0;               // samples shorter than 20 clock ticks, not used
+  int samples = 0, outliers = 0;                 // outliers: weight below 0.5 at the end
+  int skipped = 0;                               // samples shorter than 20 clock ticks, not used
   double median_residual = 0, max_residual = 0;  // |relative|, over the timing samples
-  int clamped = 0;               // coefficients fitted negative, fixed at 0 and the rest refitted
+  int clamped = 0;                               // coefficients fitted negative, fixed at 0 and the rest refitted
   // False when the samples cannot tell the coefficients apart (a HIL run:
   // every frame charges the same entries). The prior is then scaled: every
   // program entry by scale_program, the read-out by scale_readout.
@@ -42,21 +42,20 @@ struct ProfileFit {
 // `prior`: the profile to compare with and to keep where nothing was
 // measured (the estimated one). Leaves (IMAGE, constants, masks) keep the
 // prior's cost: the calibration programs cannot separate them from ROOT.
-bool fit_profile(const calibration::TimingSamples& samples, const CostProfile& prior, ProfileFit& out,
-                 Error& err);
+bool fit_profile(const calibration::TimingSamples& samples, const CostProfile& prior, ProfileFit& out, Error& err);
 
 // A Markdown comparison, entry by entry: prior and measured base and per-pixel
 // cost and their cycles on a `pixels`-pixel image.
 std::string profile_comparison(const ProfileFit& fit, long pixels);
 
 struct WheelFit {
-  double gain = 1;               // wheel speed / commanded speed, in steady state
+  double gain = 1;  // wheel speed / commanded speed, in steady state
   double lag_s = 0, acceleration_mps2 = 0, latency_s = 0;
-  double rms_m = 0;              // position residual
+  double rms_m = 0;  // position residual
 };
 struct MotorFit {
-  WheelFit wheel[2];             // left, right
-  double units_per_mps = 0;      // corrected so that the mean gain becomes 1
+  WheelFit wheel[2];                                       // left, right
+  double units_per_mps = 0;                                // corrected so that the mean gain becomes 1
   double lag_s = 0, acceleration_mps2 = 0, latency_s = 0;  // the wheels' mean
 };
 

@@ -40,7 +40,7 @@ std::string with_frame_fit(const std::string& world_text, const FrameComparison&
 // `count` frames of the twin's world, from poses a little behind points
 // along its line, facing along it with a seeded turn of up to +-0.3 rad (what
 // a line follower sees).
-std::vector<GrayImage> render_line_views(const World& world, ViewCamera& camera, const ViewSettings& view,
-                                         int count, std::uint64_t seed);
+std::vector<GrayImage> render_line_views(const World& world, ViewCamera& camera, const ViewSettings& view, int count,
+                                         std::uint64_t seed);
 
 }  // namespace korevo::desktop

@@ -27,21 +27,21 @@ struct HilOptions {
 
 struct HilStep {
   std::uint32_t sequence = 0;
-  std::int64_t start_us = 0;                // robot time
-  std::int64_t predicted_cycles = 0;        // read-out and evaluation under the desktop's profile
-  double predicted_us = 0, measured_us = 0; // the same, predicted and measured on the robot
+  std::int64_t start_us = 0;                 // robot time
+  std::int64_t predicted_cycles = 0;         // read-out and evaluation under the desktop's profile
+  double predicted_us = 0, measured_us = 0;  // the same, predicted and measured on the robot
   std::uint64_t readout_ns = 0, program_ns = 0;
-  bool identical = false;                   // ok, omega and V equal the desktop's bit for bit
-  bool cycles_equal = false;                // the robot's cycle count equals the desktop's
-  std::int32_t omega_q16 = 0, v_q16 = 0;    // the robot's
+  bool identical = false;                 // ok, omega and V equal the desktop's bit for bit
+  bool cycles_equal = false;              // the robot's cycle count equals the desktop's
+  std::int32_t omega_q16 = 0, v_q16 = 0;  // the robot's
   std::int32_t desktop_omega_q16 = 0, desktop_v_q16 = 0;
-  double round_trip_us = 0;                 // wall time of Frame to Answer
-  calibration::SampleCounts counts;         // what the profile charged (for a refit)
+  double round_trip_us = 0;          // wall time of Frame to Answer
+  calibration::SampleCounts counts;  // what the profile charged (for a refit)
 };
 
 struct HilReport {
-  bool completed = false;          // the run reached its end and the robot said Bye
-  std::string error;               // why not
+  bool completed = false;  // the run reached its end and the robot said Bye
+  std::string error;       // why not
   hil::Ready robot;
   std::vector<HilStep> steps;
   RunResult result;

@@ -12,8 +12,8 @@
 namespace korevo::desktop {
 
 struct LineDistance {
-  int segment = -1;        // segment holding the nearest point of the line; -1: farther than reach
-  double distance = 1e9;   // metres from the query point to the line
+  int segment = -1;                     // segment holding the nearest point of the line; -1: farther than reach
+  double distance = 1e9;                // metres from the query point to the line
   double tangent_x = 0, tangent_y = 0;  // unit tangent of the line there (towards the line's end)
 };
 

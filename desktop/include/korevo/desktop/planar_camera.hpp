@@ -34,8 +34,8 @@ class PlanarCamera final : public ViewCamera {
   // A mip level as 8-bit texels with a one-texel border that repeats the
   // edge, so bilinear taps near the floor's edge need no clamping.
   struct Level {
-    int size = 0;                       // texels a side, without the border
-    std::vector<std::uint8_t> texels;   // (size + 2)^2, texel (c, r) at (r + 1) * (size + 2) + c + 1
+    int size = 0;                      // texels a side, without the border
+    std::vector<std::uint8_t> texels;  // (size + 2)^2, texel (c, r) at (r + 1) * (size + 2) + c + 1
     // For the vector kernel only: at texel index i, the four bilinear taps
     // i, i + 1, i + stride and i + stride + 1 as one word (low byte first),
     // so that one gather fetches a pixel's taps (gathers are the kernel's

@@ -19,7 +19,7 @@ namespace korevo::desktop {
 // Run `run` of a seed: its own line and its own start (Twin::scenario
 // draws them in the twin's world).
 struct Scenario {
-  std::uint64_t seed = 0;   // the run's seed: noise streams come from it
+  std::uint64_t seed = 0;  // the run's seed: noise streams come from it
   World world;
   LineIndex index;
   Pose start;
@@ -65,10 +65,10 @@ RunResult run_program(Simulation& sim, const Program& program, Interpreter& inte
 // motor model: straight to an entry point on the line, then along the line
 // one way to its end, then back to the other end.
 struct OracleConfig {
-  double lookahead_m = 0.12;      // target point this far along the line ahead of the nearest point
+  double lookahead_m = 0.12;  // target point this far along the line ahead of the nearest point
   double control_period_s = 0.01;
-  double entry = -1;              // where to join the line, as a fraction of its length; < 0: its nearest point
-  int first_direction = 1;        // +1: towards the line's last segment first; -1: towards its first
+  double entry = -1;        // where to join the line, as a fraction of its length; < 0: its nearest point
+  int first_direction = 1;  // +1: towards the line's last segment first; -1: towards its first
 };
 RunResult run_oracle(Simulation& sim, const OracleConfig& config = {});
 

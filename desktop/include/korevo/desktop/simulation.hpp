@@ -30,14 +30,14 @@ struct NoiseConfig {
   // controller cannot come to lean on the noise being there (Jakobi's
   // envelope varies what the robot must not depend on)
   double camera_sd_run_spread = 0.0;
-  double pose_jitter_m = 0.002;      // per frame: the camera's position, sd on each axis
-  double heading_jitter_deg = 0.5;   // per frame: the camera's heading, sd
+  double pose_jitter_m = 0.002;     // per frame: the camera's position, sd on each axis
+  double heading_jitter_deg = 0.5;  // per frame: the camera's heading, sd
 };
 
 struct SimulationConfig {
-  double seconds = 20.0;             // test time of a run (the paper's 20 s)
-  double physics_step_s = 0.002;     // fixed integration step (at most 5 ms)
-  double visit_distance_m = 0.10;    // a segment counts when the robot is this close to it
+  double seconds = 20.0;           // test time of a run (the paper's 20 s)
+  double physics_step_s = 0.002;   // fixed integration step (at most 5 ms)
+  double visit_distance_m = 0.10;  // a segment counts when the robot is this close to it
   // The paper's proposed "food" variant: each newly visited segment adds this
   // much time to the run (0: off), up to max_seconds.
   double food_seconds_per_segment = 0.0;
@@ -46,7 +46,7 @@ struct SimulationConfig {
   // Both wheels run at this multiple of their set point: a miscalibrated
   // units_per_mps, as the assessment's transfer column tries.
   double motor_gain = 1.0;
-  bool record_trajectory = false;    // keep the pose at every physics step
+  bool record_trajectory = false;  // keep the pose at every physics step
 };
 
 // The robot as the simulator needs it, from the robot description, which
@@ -68,25 +68,25 @@ RobotModel robot_model(const config::RobotDescription& robot);
 
 struct TrajectoryPoint {
   double t, x, y, heading, left_mps, right_mps;
-  int segment;                       // nearest segment within reach, or -1
-  double distance;                   // to the line, when within reach
+  int segment;      // nearest segment within reach, or -1
+  double distance;  // to the line, when within reach
 };
 
 struct RunResult {
-  int visited = 0;                   // segments visited
+  int visited = 0;  // segments visited
   int segments = 0;
-  double fitness = 0;                // phi = visited / segments
-  double seconds = 0;                // robot time simulated
-  double distance_m = 0;             // path length of the robot's centre
-  double time_near_s = 0;            // time within visit_distance of the line
-  double collinearity = 0;           // mean |cos| between heading and line while near it (0 if never)
+  double fitness = 0;       // phi = visited / segments
+  double seconds = 0;       // robot time simulated
+  double distance_m = 0;    // path length of the robot's centre
+  double time_near_s = 0;   // time within visit_distance of the line
+  double collinearity = 0;  // mean |cos| between heading and line while near it (0 if never)
   std::uint32_t frames_captured = 0, frames_used = 0, steps = 0;
 };
 
 class Simulation final : public hal::SimulatedWorld {
  public:
-  Simulation(const LineIndex& index, ViewCamera& camera, const RobotModel& robot,
-             const ViewSettings& view, const SimulationConfig& config, const Pose& start, std::uint64_t seed);
+  Simulation(const LineIndex& index, ViewCamera& camera, const RobotModel& robot, const ViewSettings& view,
+             const SimulationConfig& config, const Pose& start, std::uint64_t seed);
 
   // hal::SimulatedWorld
   void advance_to(std::int64_t t_ns) override;

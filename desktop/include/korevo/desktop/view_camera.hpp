@@ -16,7 +16,7 @@ struct CameraGeometry {
   double height_m = config::CameraDescription{}.height_m;  // lens above the floor
   double tilt_deg = config::CameraDescription{}.tilt_deg;  // optical axis below the horizontal
   double hfov_deg = config::CameraDescription{}.hfov_deg;  // horizontal field of view
-  double forward_m = 0.0;   // lens ahead of the robot's centre
+  double forward_m = 0.0;                                  // lens ahead of the robot's centre
 };
 
 struct Pose {
@@ -26,7 +26,7 @@ struct Pose {
 // What one stage of the world looks like to the camera; stage_view
 // (world.hpp) builds it from the world's settings.
 struct ViewSettings {
-  int background_gray = 128;   // WorldConfig::background_gray_medium or _black
+  int background_gray = 128;  // WorldConfig::background_gray_medium or _black
   bool fog = false;
   double fog_start_m = 0.2;    // depth where the fog begins (no blending nearer)
   double fog_end_m = 2.5;      // depth where only the background remains

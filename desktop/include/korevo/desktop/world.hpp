@@ -34,35 +34,35 @@ bool parse_scenario(const std::string& name, ScenarioKind& out);
 struct WorldConfig {
   ScenarioKind scenario = ScenarioKind::Paper;
   // [floor]
-  double floor_size_m = 5.0;      // the floor is a square centred on the origin
-  int floor_gray = 200;           // clear gray floor
+  double floor_size_m = 5.0;  // the floor is a square centred on the origin
+  int floor_gray = 200;       // clear gray floor
   // [spots]
-  int spot_count = 60;            // darker gray spots, uniformly placed on the floor
+  int spot_count = 60;  // darker gray spots, uniformly placed on the floor
   double spot_radius_min_m = 0.05, spot_radius_max_m = 0.25;
   int spot_gray_min = 150, spot_gray_max = 185;
   // [line]
-  double line_width_m = 0.02;     // black tape
+  double line_width_m = 0.02;  // black tape
   int line_gray = 20;
-  int line_control_points = 7;    // cubic NURBS
+  int line_control_points = 7;  // cubic NURBS
   double line_weight_min = 0.5, line_weight_max = 2.0;
-  int segments = 200;             // the paper's 200 fragments of equal length
+  int segments = 200;  // the paper's 200 fragments of equal length
   // [line.search] control points on a noisy arc around the centre
   double line_radius_min_m = 0.8, line_radius_max_m = 1.8;    // control points' distance from the centre
   double line_sweep_min_deg = 240, line_sweep_max_deg = 330;  // angle the control points span around the centre
   // [line.paper] control points by a random walk from the robot's start
   double line_step_min_m = 0.7, line_step_max_m = 1.0;  // between consecutive control points
-  double line_turn_max_deg = 45;    // the walk's heading changes by up to this much at each control point
+  double line_turn_max_deg = 45;          // the walk's heading changes by up to this much at each control point
   double line_start_heading_sd_deg = 10;  // the line's first direction against the robot's heading
   double line_start_offset_m = 0.03;      // the line's first point this far from the robot's centre, at most
-  double line_region_m = 1.6;       // the walk turns back towards the centre beyond this distance
+  double line_region_m = 1.6;             // the walk turns back towards the centre beyond this distance
   // [start] each coordinate normal around the centre, clamped; heading uniform
   double start_sd_m = 0.3, start_clamp_m = 0.75;
   // [background] outside the floor
   int background_gray_medium = 128;  // the first stage
   int background_gray_black = 0;     // later stages (the real scene)
   // [fog] linear blend towards the background with depth (figure 4)
-  double fog_start_m = 0.2;    // no blending nearer
-  double fog_end_m = 2.5;      // only the background from here
+  double fog_start_m = 0.2;  // no blending nearer
+  double fog_end_m = 2.5;    // only the background from here
   // [camera]
   double camera_noise_sd = 2.0;  // gray levels a pixel, when the noise envelope is on
 };
@@ -94,8 +94,8 @@ struct Spot {
 
 struct World {
   NurbsCurve line;
-  std::vector<double> segment_u;    // segments + 1 parameters: segment k spans [u_k, u_k+1]
-  std::vector<Vec2> polyline;       // the line sampled densely (8 points a segment), for rasterising
+  std::vector<double> segment_u;  // segments + 1 parameters: segment k spans [u_k, u_k+1]
+  std::vector<Vec2> polyline;     // the line sampled densely (8 points a segment), for rasterising
   std::vector<Spot> spots;
   WorldConfig config;
   std::uint64_t seed = 0;

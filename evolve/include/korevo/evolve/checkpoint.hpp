@@ -17,17 +17,16 @@ namespace korevo::evolve {
 inline constexpr const char* kCheckpointFile = "checkpoint.json";
 
 struct CheckpointMeta {
-  std::string config_text;   // the evolution configuration, as read
-  std::string config_name;   // where it was read from
-  std::uint64_t seed = 0;    // the run's seed and cost profile (the configuration's, or the command line's)
+  std::string config_text;  // the evolution configuration, as read
+  std::string config_name;  // where it was read from
+  std::uint64_t seed = 0;   // the run's seed and cost profile (the configuration's, or the command line's)
   std::string profile;
   std::string robot_hash, profile_hash, world_hash;
-  int generations = -1;      // the run's length as it was started or last extended (-1: the configuration's)
+  int generations = -1;  // the run's length as it was started or last extended (-1: the configuration's)
   std::string korevo_version;
 };
 
-bool save_checkpoint(const std::string& dir, const EvolutionState& state, const CheckpointMeta& meta,
-                     Error& err);
+bool save_checkpoint(const std::string& dir, const EvolutionState& state, const CheckpointMeta& meta, Error& err);
 bool load_checkpoint(const std::string& path, EvolutionState& state, CheckpointMeta& meta, Error& err);
 // The same from the file's text (`path` for messages); save_checkpoint reads
 // every checkpoint back with it before the file is replaced.

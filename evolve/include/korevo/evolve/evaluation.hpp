@@ -26,7 +26,7 @@ struct GenerationWork {
   int generation = 0;
   std::vector<desktop::Twin> twins;  // per scenario
   std::vector<desktop::Scenario> scenarios;
-  std::vector<double> oracle;  // per scenario; empty unless fitness.oracle_share
+  std::vector<double> oracle;                                        // per scenario; empty unless fitness.oracle_share
   std::vector<std::unique_ptr<desktop::ViewCamera>> shared_cameras;  // planar only; OSMesa cameras are per worker
 };
 GenerationWork make_generation_work(const EvolutionConfig& config, const config::RobotSetup& setup, int generation);
@@ -35,10 +35,10 @@ inline int validation_generation(int g) { return -1 - g; }
 int line_epoch(const EvolutionConfig& config, int generation);
 
 struct Evaluation {
-  double fitness = 0;          // the weighted fitness terms, mean over the runs
-  double visited = 0;          // phi, mean over the runs (the paper's fitness)
-  std::vector<double> cases;   // each run's score (the terms of the fitness), for lexicase selection
-  std::string failure;         // why the individual could not be evaluated (it then has fitness 0)
+  double fitness = 0;         // the weighted fitness terms, mean over the runs
+  double visited = 0;         // phi, mean over the runs (the paper's fitness)
+  std::vector<double> cases;  // each run's score (the terms of the fitness), for lexicase selection
+  std::string failure;        // why the individual could not be evaluated (it then has fitness 0)
 };
 
 // Exact speed levers: each changes how fast an evaluation runs, never its

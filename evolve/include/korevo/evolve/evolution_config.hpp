@@ -31,21 +31,24 @@ struct EvolutionConfig {
   int population = 100;              // N, the parents kept by decimation
   int generations = 50;              // generations after generation 0
   double oversize_ratio = 7.0;       // the oversize operator's ratio
-  bool ratio_counts_parents = true;  // true: ratio x N individuals in all, (ratio - 1) N children (Open BEAGLE >= 3.0.2); false: ratio x N children
+  bool ratio_counts_parents = true;  // true: ratio x N individuals in all, (ratio - 1) N children (Open BEAGLE
+                                     // >= 3.0.2); false: ratio x N children
   // Who survives: "decimate" keeps the N best by fitness (the paper's);
   // "lexicase" keeps the best, then draws the other N - 1 from parents and
   // children by epsilon-lexicase without replacement, so that no single
   // strategy fills the population.
   Survival survival = Survival::Decimate;
   // [initialisation]
-  GeneratorConfig generator;         // ramped half-and-half depths 2..5
+  GeneratorConfig generator;  // ramped half-and-half depths 2..5
   // [operators]
   BreedingConfig breeding;
   // [evaluation]
-  int runs = 3;                      // q: runs per individual, each on its own line and start
-  bool reevaluate_parents = true;    // parents meet the generation's new lines too (the paper tests every individual every generation)
-  int lines_every = 1;               // new training lines every this many generations (1: the paper's, new each generation)
-  int validation_lines = 0;          // > 0: the run's best is the one of validation_candidates best on this many validation lines
+  int runs = 3;  // q: runs per individual, each on its own line and start
+  bool reevaluate_parents =
+      true;  // parents meet the generation's new lines too (the paper tests every individual every generation)
+  int lines_every = 1;  // new training lines every this many generations (1: the paper's, new each generation)
+  int validation_lines =
+      0;  // > 0: the run's best is the one of validation_candidates best on this many validation lines
   int validation_candidates = 10;
   // The stages of the validation lines. False ("newest"): the last
   // generation's, as its runs met them. True ("every"): gray, black and
@@ -59,12 +62,12 @@ struct EvolutionConfig {
   // best is not a controller that works only when the camera is noisy
   // (clean runs are what `korevo assess` reports first).
   bool validate_without_noise = false;
-  std::string camera = "planar";     // planar or osmesa
+  std::string camera = "planar";         // planar or osmesa
   desktop::SimulationConfig simulation;  // test time 20 s, physics step, visit distance, food, noise
   FitnessWeights fitness;
   // [stages] the paper's incremental realism
-  int black_background_from = 15;    // medium gray background before this generation, black from it
-  int fog_from = 30;                 // linear fog from this generation (not before the black background)
+  int black_background_from = 15;  // medium gray background before this generation, black from it
+  int fog_from = 30;               // linear fog from this generation (not before the black background)
   // True: once a later stage is reached the runs keep meeting the earlier
   // ones, and so do the validation lines, so that what is bred and picked
   // for the final stage still works in the first. Run k takes the k-th
@@ -74,20 +77,19 @@ struct EvolutionConfig {
   bool keep_earlier = false;
   int newest_weight = 1;
   // [world]
-  std::string world_file;            // world file (configs/worlds/*.toml); empty: the built-in paper world
-  desktop::WorldConfig world;        // read from world_file
+  std::string world_file;      // world file (configs/worlds/*.toml); empty: the built-in paper world
+  desktop::WorldConfig world;  // read from world_file
   // [robot]
   std::string robot = config::kDefaultRobotPath;  // robot description
-  std::string profile;               // cost profile; empty: the robot description's
+  std::string profile;                            // cost profile; empty: the robot description's
 
-  int children() const;              // children bred each generation
+  int children() const;  // children bred each generation
 };
 
 // Reads an evolution configuration strictly: an unknown, ill-typed or
 // out-of-range key is refused with file:line:column and its key path.
 bool load_evolution_config(const std::string& path, EvolutionConfig& out, Error& err);
-bool parse_evolution_config(const std::string& text, const std::string& source_name, EvolutionConfig& out,
-                            Error& err);
+bool parse_evolution_config(const std::string& text, const std::string& source_name, EvolutionConfig& out, Error& err);
 
 // The visual stage of a generation, and what the camera sees in it.
 desktop::Stage stage_of(const EvolutionConfig& c, int generation);

@@ -16,14 +16,14 @@ namespace korevo::evolve {
 
 struct GenerationStats {
   int generation = 0;
-  std::string stage;                   // the visual stage: gray, black, black+fog
-  double best = 0, mean = 0, sd = 0;   // fitness of the population kept
-  double best_visited = 0;             // the best individual's phi
+  std::string stage;                  // the visual stage: gray, black, black+fog
+  double best = 0, mean = 0, sd = 0;  // fitness of the population kept
+  double best_visited = 0;            // the best individual's phi
   double mean_depth = 0, mean_size = 0;
   int max_depth = 0, max_size = 0;
-  long evaluations = 0;                // this generation's
-  int failures = 0;                    // individuals that could not be evaluated
-  double wall_s = 0;                   // this generation's wall time
+  long evaluations = 0;  // this generation's
+  int failures = 0;      // individuals that could not be evaluated
+  double wall_s = 0;     // this generation's wall time
 };
 
 // The time the generations left will take: the last three's mean wall time
@@ -40,12 +40,12 @@ double seconds_left(const std::vector<GenerationStats>& stats, int generations);
 double final_seconds(const GenerationStats& last, const EvolutionConfig& c, int assess_lines);
 
 struct EvolutionState {
-  int generation = -1;                 // the last generation completed
-  std::vector<Program> population;     // sorted best first
+  int generation = -1;              // the last generation completed
+  std::vector<Program> population;  // sorted best first
   std::vector<double> fitness, visited;
   std::vector<std::vector<double>> cases;  // each individual's run scores (lexicase selection)
-  std::vector<GenerationStats> stats;  // one per completed generation
-  long evaluations = 0;                // in all
+  std::vector<GenerationStats> stats;      // one per completed generation
+  long evaluations = 0;                    // in all
 };
 
 class Evolver {

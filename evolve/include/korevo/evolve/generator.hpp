@@ -11,7 +11,7 @@
 namespace korevo::evolve {
 
 struct GeneratorConfig {
-  int min_depth = 2;              // ramped half-and-half: depth drawn in [min_depth, max_depth]
+  int min_depth = 2;  // ramped half-and-half: depth drawn in [min_depth, max_depth]
   int max_depth = 5;
   double unit_constant_share = 0.5;  // ephemeral scalars: share drawn in [-1, 1]; the rest are gray levels 0..255
   // Of the ephemeral scalars, this share first (before the two kinds above)

@@ -15,15 +15,15 @@
 namespace korevo::evolve {
 
 struct OperatorConfig {
-  int max_depth = kMaxDepth;           // tree depth limit (a single node has depth 1)
-  double internal_point_share = 0.9;   // crossover: a point is internal with this probability (Koza's 90/10)
-  int mutation_max_depth = 5;          // standard mutation: new subtrees at most this deep
+  int max_depth = kMaxDepth;          // tree depth limit (a single node has depth 1)
+  double internal_point_share = 0.9;  // crossover: a point is internal with this probability (Koza's 90/10)
+  int mutation_max_depth = 5;         // standard mutation: new subtrees at most this deep
   // Every operator first picks ROOT's omega or V branch (even odds), then its
   // point inside it; crossover swaps omega with omega, V with V. Off (the
   // paper): points are drawn over the whole tree, where the omega branch is
   // often one leaf against a V branch of dozens of nodes.
   bool branch_first = false;
-  GeneratorConfig generator;           // for the subtrees and constants that mutations draw
+  GeneratorConfig generator;  // for the subtrees and constants that mutations draw
 };
 
 // Per-node facts of a program, in one pass: depth (root = 1), height of the

@@ -11,9 +11,9 @@ struct Frame {
   const std::uint8_t* data = nullptr;  // V4L2_PIX_FMT_YUV420: Y plane, then Cb, then Cr
   std::size_t size = 0;                // bytes in the buffer
   int width = 0, height = 0;
-  int bytes_per_line = 0;              // the Y plane's stride
-  std::int64_t capture_us = 0;         // robot time of the capture (Clock::now_us's time base)
-  std::uint32_t sequence = 0;          // the driver's frame counter; gaps are dropped frames
+  int bytes_per_line = 0;       // the Y plane's stride
+  std::int64_t capture_us = 0;  // robot time of the capture (Clock::now_us's time base)
+  std::uint32_t sequence = 0;   // the driver's frame counter; gaps are dropped frames
 };
 
 enum class CameraStatus : std::uint8_t {

@@ -10,10 +10,10 @@
 namespace korevo::calibration {
 
 struct CostPlan {
-  int entry;              // cost_entry() index
-  std::string with;       // a program executing the entry once
-  std::string without;    // its baseline; empty for ROOT
-  bool per_pixel;         // measured at several image sizes
+  int entry;            // cost_entry() index
+  std::string with;     // a program executing the entry once
+  std::string without;  // its baseline; empty for ROOT
+  bool per_pixel;       // measured at several image sizes
 };
 
 // Every entry except the leaves (IMAGE, constants, masks, READ), which cost nothing

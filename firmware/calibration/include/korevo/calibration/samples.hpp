@@ -39,10 +39,10 @@ struct SampleCounts {
 
 struct TimingSample {
   SampleKind kind = SampleKind::Program;
-  int width = 0, height = 0;   // the image
-  std::int64_t reps = 0;       // repetitions timed together
-  std::int64_t total_ns = 0;   // their time
-  SampleCounts counts;         // of one repetition
+  int width = 0, height = 0;  // the image
+  std::int64_t reps = 0;      // repetitions timed together
+  std::int64_t total_ns = 0;  // their time
+  SampleCounts counts;        // of one repetition
   std::string label;
 };
 
@@ -58,8 +58,8 @@ std::string format_timing_samples(const TimingSamples& s);
 bool parse_timing_samples(std::string_view text, TimingSamples& out, Error& err);
 
 struct MotorSample {
-  std::int64_t t_us = 0;                     // since the first sample
-  std::int32_t left_q16 = 0, right_q16 = 0;  // the wheel set points in force (m/s, Q16.16)
+  std::int64_t t_us = 0;                           // since the first sample
+  std::int32_t left_q16 = 0, right_q16 = 0;        // the wheel set points in force (m/s, Q16.16)
   std::int32_t left_counts = 0, right_counts = 0;  // position registers (sign as the wheels drive)
 };
 

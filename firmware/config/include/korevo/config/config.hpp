@@ -20,15 +20,14 @@ inline constexpr const char* kDefaultRobotPath = "configs/korebot.toml";
 // The most a configuration file (TOML: robot, profile, evolution, world) may hold.
 inline constexpr std::size_t kMaxConfigBytes = 1u << 20;
 
-
 struct CameraDescription {
   std::string device = "/dev/video0";
   int width = 160, height = 120;
   int fps = 30;
-  double height_m = 0.10;        // lens above the floor
-  double tilt_deg = 12.0;        // below the horizontal
-  double hfov_deg = 50.0;        // horizontal field of view
-  double latency_ms = 33.0;      // capture to delivery
+  double height_m = 0.10;                            // lens above the floor
+  double tilt_deg = 12.0;                            // below the horizontal
+  double hfov_deg = 50.0;                            // horizontal field of view
+  double latency_ms = 33.0;                          // capture to delivery
   int exposure = -1, gain = -1, white_balance = -1;  // fixed controls; -1 leaves the driver's value
 };
 
@@ -74,12 +73,11 @@ std::string profile_path(const std::string& robot_path, const RobotDescription& 
 std::string resolve_path(const std::string& from_file, const std::string& name);
 
 struct ProfileInfo {
-  std::string kind;         // "estimated" or "measured"
+  std::string kind;  // "estimated" or "measured"
   std::string description;
 };
 bool load_profile(const std::string& path, CostProfile& out, ProfileInfo& info, Error& err);
-bool parse_profile(const std::string& text, const std::string& name, CostProfile& out, ProfileInfo& info,
-                   Error& err);
+bool parse_profile(const std::string& text, const std::string& name, CostProfile& out, ProfileInfo& info, Error& err);
 // TOML text of a profile, in the format load_profile reads. per-pixel costs are
 // written in cycles (the file) and held in 1/256 cycles (CostTerm).
 std::string format_profile(const CostProfile& p, const ProfileInfo& info);

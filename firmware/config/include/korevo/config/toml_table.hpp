@@ -47,7 +47,10 @@ class Table {
       }
       fail(n->source(), name(key) + ": expected a number");
     } else if constexpr (std::is_same_v<T, bool>) {
-      if (auto v = n->value_exact<bool>()) { out = *v; return; }
+      if (auto v = n->value_exact<bool>()) {
+        out = *v;
+        return;
+      }
       fail(n->source(), name(key) + ": expected true or false");
     } else if constexpr (std::is_same_v<T, std::uint64_t>) {
       if (auto v = n->value_exact<std::int64_t>()) {
@@ -64,7 +67,10 @@ class Table {
       }
       fail(n->source(), name(key) + ": expected an integer");
     } else {
-      if (auto v = n->value_exact<std::string>()) { out = *v; return; }
+      if (auto v = n->value_exact<std::string>()) {
+        out = *v;
+        return;
+      }
       fail(n->source(), name(key) + ": expected a string");
     }
   }
@@ -151,17 +157,22 @@ inline bool check_toml_limits(const std::string& text, const std::string& name, 
       continue;
     }
     switch (in) {
-      case In::Comment: break;
+      case In::Comment:
+        break;
       case In::Basic:
-        if (c == '\\') ++i, ++column;
-        else if (c == '"') in = In::Text, last = '"';
+        if (c == '\\')
+          ++i, ++column;
+        else if (c == '"')
+          in = In::Text, last = '"';
         break;
       case In::Literal:
         if (c == '\'') in = In::Text, last = '\'';
         break;
       case In::MultiBasic:
-        if (c == '\\') ++i, ++column;
-        else if (at(i, "\"\"\"")) in = In::Text, i += 2, column += 2, last = '"';
+        if (c == '\\')
+          ++i, ++column;
+        else if (at(i, "\"\"\""))
+          in = In::Text, i += 2, column += 2, last = '"';
         break;
       case In::MultiLiteral:
         if (at(i, "'''")) in = In::Text, i += 2, column += 2, last = '\'';

@@ -22,13 +22,13 @@ namespace korevo::controller {
 
 struct StepReport {
   StepStatus status = StepStatus::Ok;
-  std::uint32_t sequence = 0;     // the frame used
-  std::int64_t capture_us = 0;    // its capture time
-  std::int64_t start_us = 0;      // robot time when the frame was taken
-  std::int64_t end_us = 0;        // robot time after the motor command
+  std::uint32_t sequence = 0;   // the frame used
+  std::int64_t capture_us = 0;  // its capture time
+  std::int64_t start_us = 0;    // robot time when the frame was taken
+  std::int64_t end_us = 0;      // robot time after the motor command
   std::int64_t program_cycles = 0;
-  DriveCommand command;           // what was sent (zero when stopped)
-  ProgramState state;             // the state registers after the evaluation
+  DriveCommand command;  // what was sent (zero when stopped)
+  ProgramState state;    // the state registers after the evaluation
 };
 
 // A camera silent this long is a fault (the robot's loop sets its own,
@@ -42,12 +42,12 @@ struct ControllerConfig {
 
 // The program's outputs for one frame and the robot cycles they took.
 struct FrameOutputs {
-  bool frame_ok = true;              // the evaluator could take the frame (else BadFrame)
-  bool ok = false;                   // the program ran (else EvalFailed)
+  bool frame_ok = true;  // the evaluator could take the frame (else BadFrame)
+  bool ok = false;       // the program ran (else EvalFailed)
   Fixed omega = 0, v = 0;
-  std::int64_t readout_cycles = 0;   // the frame's read-out into the interpreter
-  std::int64_t program_cycles = 0;   // the evaluation
-  ProgramState state;                // the state primitives' registers after it
+  std::int64_t readout_cycles = 0;  // the frame's read-out into the interpreter
+  std::int64_t program_cycles = 0;  // the evaluation
+  ProgramState state;               // the state primitives' registers after it
 };
 
 class FrameEvaluator {

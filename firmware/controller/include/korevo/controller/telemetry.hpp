@@ -27,25 +27,25 @@ inline constexpr std::uint32_t kTelemetryRecordSizeV1 = 64;
 
 struct TelemetryHeader {
   char magic[8];
-  std::uint32_t record_size;   // sizeof(TelemetryRecord)
-  std::uint32_t capacity;      // records in the ring
-  std::uint64_t written;       // records written in all; the newest is (written - 1) % capacity
-  std::int32_t cpu_hz;         // of the cost profile the cycles are counted with
+  std::uint32_t record_size;  // sizeof(TelemetryRecord)
+  std::uint32_t capacity;     // records in the ring
+  std::uint64_t written;      // records written in all; the newest is (written - 1) % capacity
+  std::int32_t cpu_hz;        // of the cost profile the cycles are counted with
   std::uint32_t reserved;
 };
 static_assert(sizeof(TelemetryHeader) == 32);
 
 struct TelemetryRecord {
-  std::uint32_t sequence;      // the frame's
-  std::uint8_t status;         // controller::StepStatus
+  std::uint32_t sequence;  // the frame's
+  std::uint8_t status;     // controller::StepStatus
   std::uint8_t reserved[3];
-  std::int64_t capture_us;     // the frame's capture time (CLOCK_MONOTONIC)
-  std::int64_t start_us;       // the step's start and end
+  std::int64_t capture_us;  // the frame's capture time (CLOCK_MONOTONIC)
+  std::int64_t start_us;    // the step's start and end
   std::int64_t end_us;
-  std::int64_t program_cycles; // the evaluation's cycles under the cost profile
+  std::int64_t program_cycles;                         // the evaluation's cycles under the cost profile
   std::int32_t omega_q16, v_q16, left_q16, right_q16;  // the command sent
   std::int32_t odometry_left, odometry_right;          // position registers after the command
-  std::int32_t state_q16[4];   // the state primitives' registers after the evaluation (format 2)
+  std::int32_t state_q16[4];  // the state primitives' registers after the evaluation (format 2)
   // What LASTOMEGA and LASTV read in the next step: the program's unclamped
   // outputs of its last evaluation that succeeded (format 3).
   std::int32_t last_omega_q16, last_v_q16;
@@ -101,19 +101,21 @@ inline bool read_telemetry(const std::string& bytes, TelemetryHeader& header, st
   const int format = std::memcmp(header.magic, kTelemetryMagic, sizeof header.magic) == 0     ? 3
                      : std::memcmp(header.magic, kTelemetryMagicV2, sizeof header.magic) == 0 ? 2
                      : std::memcmp(header.magic, kTelemetryMagicV1, sizeof header.magic) == 0 ? 1
-                                                                                                : 0;
+                                                                                              : 0;
   if (format == 0) return failure(err, {"", 0, 0, "not a korevo telemetry file"});
   const std::uint32_t record_size = format == 3   ? sizeof(TelemetryRecord)
                                     : format == 2 ? kTelemetryRecordSizeV2
                                                   : kTelemetryRecordSizeV1;
   if (header.record_size != record_size)
-    return failure(err, {"", 0, 0, "record size " + std::to_string(header.record_size) + ", expected " +
-                                       std::to_string(record_size) + " (format " + std::to_string(format) + ")"});
+    return failure(err, {"", 0, 0,
+                         "record size " + std::to_string(header.record_size) + ", expected " +
+                             std::to_string(record_size) + " (format " + std::to_string(format) + ")"});
   if (header.capacity == 0)
     return failure(err, {"", 0, 0, "the header's capacity is 0 records: a telemetry ring holds at least one"});
   if (bytes.size() < sizeof(TelemetryHeader) + std::size_t{header.capacity} * record_size)
     return failure(err, {"", 0, 0, "truncated: the header promises " + std::to_string(header.capacity) + " records"});
-  if (header.cpu_hz <= 0) return failure(err, {"", 0, 0, "clock rate " + std::to_string(header.cpu_hz) + " Hz: not a robot's"});
+  if (header.cpu_hz <= 0)
+    return failure(err, {"", 0, 0, "clock rate " + std::to_string(header.cpu_hz) + " Hz: not a robot's"});
   const std::uint64_t n = header.written < header.capacity ? header.written : header.capacity;
   out.clear();
   // Microsecond times of a monotonic clock: non-negative, under 2^52 (142
@@ -128,17 +130,19 @@ inline bool read_telemetry(const std::string& bytes, TelemetryHeader& header, st
         r.capture_us > kMaxUs || r.program_cycles < 0 || r.program_cycles > kMaxUs)
       return failure(err, {"", 0, 0, which + ": times or cycles no robot run can have written"});
     if (r.status >= kStepStatusCount)
-      return failure(err, {"", 0, 0, which + ": unknown status " + std::to_string(r.status) + " (0 to " +
-                                         std::to_string(kStepStatusCount - 1) + " are a step's)"});
+      return failure(err, {"", 0, 0,
+                           which + ": unknown status " + std::to_string(r.status) + " (0 to " +
+                               std::to_string(kStepStatusCount - 1) + " are a step's)"});
     // A ring that wrapped has every slot written.
     if (header.written > header.capacity && std::memcmp(&r, &never_written, record_size) == 0)
-      return failure(err, {"", 0, 0, which + ": never written, though the header counts " +
-                                         std::to_string(header.written) + " records in " +
-                                         std::to_string(header.capacity) + " slots"});
+      return failure(err, {"", 0, 0,
+                           which + ": never written, though the header counts " + std::to_string(header.written) +
+                               " records in " + std::to_string(header.capacity) + " slots"});
     if (!out.empty() && r.start_us < out.back().start_us)
-      return failure(err, {"", 0, 0, which + ": starts at " + std::to_string(r.start_us) + " us, before " +
-                                         "the record before it (" + std::to_string(out.back().start_us) +
-                                         " us): times that run backwards"});
+      return failure(err,
+                     {"", 0, 0,
+                      which + ": starts at " + std::to_string(r.start_us) + " us, before " + "the record before it (" +
+                          std::to_string(out.back().start_us) + " us): times that run backwards"});
     out.push_back(r);
   }
   return true;

@@ -14,17 +14,14 @@ namespace korevo {
 struct CostTerm {
   std::int32_t base = 0;
   std::int32_t per_pixel_q8 = 0;
-  constexpr std::int64_t cycles(std::int64_t pixels) const {
-    return base + (per_pixel_q8 * pixels) / 256;
-  }
+  constexpr std::int64_t cycles(std::int64_t pixels) const { return base + (per_pixel_q8 * pixels) / 256; }
 };
 
 // One cost entry per signature, and for the windowed filters one per mask side.
 // Entry names (the profile's keys) are the operator and its argument letters,
 // with the side for filters: "ADD.MS", "MEDIAN.5", "CoGH", "IMAGE".
 constexpr bool is_windowed(Op op) {
-  return op == Op::MAX || op == Op::MIN || op == Op::MEAN || op == Op::MEDIAN || op == Op::STDV ||
-         op == Op::CONV;
+  return op == Op::MAX || op == Op::MIN || op == Op::MEAN || op == Op::MEDIAN || op == Op::STDV || op == Op::CONV;
 }
 
 // Leaves cost nothing by convention: their parent's base includes fetching

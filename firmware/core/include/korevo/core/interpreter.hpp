@@ -18,11 +18,11 @@ namespace korevo {
 class SharedSubtrees;
 
 struct EvalResult {
-  Fixed omega = 0;          // ROOT's first argument, rad/s (Q16.16), unclamped
-  Fixed v = 0;              // ROOT's second argument, m/s (Q16.16), unclamped
-  std::int64_t cycles = 0;  // XScale cycles of the executed primitives
-  bool ok = true;           // false: no image yet, limits broken or interrupted (outputs are 0)
-  bool interrupted = false; // abandoned because the interrupt flag was set
+  Fixed omega = 0;           // ROOT's first argument, rad/s (Q16.16), unclamped
+  Fixed v = 0;               // ROOT's second argument, m/s (Q16.16), unclamped
+  std::int64_t cycles = 0;   // XScale cycles of the executed primitives
+  bool ok = true;            // false: no image yet, limits broken or interrupted (outputs are 0)
+  bool interrupted = false;  // abandoned because the interrupt flag was set
 };
 
 // What the state primitives read in the next frame: the registers (READ,
@@ -45,9 +45,7 @@ class Interpreter {
   int image_height() const { return image_h_; }
 
   // Cycles of set_image under the profile (the frame read-out).
-  std::int64_t image_cycles() const {
-    return profile_.frame_readout.cycles(std::int64_t{image_w_} * image_h_);
-  }
+  std::int64_t image_cycles() const { return profile_.frame_readout.cycles(std::int64_t{image_w_} * image_h_); }
 
   // Evaluates p, which must have passed check_program. With `tally`, also
   // counts what each cost entry was charged for (calibration fits on it).
@@ -112,8 +110,8 @@ class Interpreter {
   Elem slots_[kMatrixSlots][kMaxPixels];
   kernels::FilterScratch scratch_;
   // The state primitives' registers (touched a few times a frame at most).
-  ProgramState state_;       // what READ gives during a run
-  ProgramState next_state_;  // what WRITE sets, committed when the run succeeds
+  ProgramState state_;          // what READ gives during a run
+  ProgramState next_state_;     // what WRITE sets, committed when the run succeeds
   bool state_written_ = false;  // next_state_ holds this run's writes
 };
 

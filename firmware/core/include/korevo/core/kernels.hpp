@@ -26,7 +26,7 @@ struct FilterScratch {
   std::int32_t sum32[kPaddedRow];
   std::uint32_t sum32b[kPaddedRow];
   std::uint64_t sum64[kPaddedRow];
-  std::uint8_t bytes[kPaddedPixels];  // MEDIAN's histogram route: the padded input less its minimum
+  std::uint8_t bytes[kPaddedPixels];   // MEDIAN's histogram route: the padded input less its minimum
   std::uint8_t counts[kMedianCounts];  // and its counts, fine then coarse
 };
 
@@ -44,8 +44,7 @@ enum class FilterRoute : std::uint8_t { Narrow, Wide };
 // MAX / MIN / MEAN / MEDIAN / STDV over a side x side window (3, 5 or 7).
 FilterRoute filter(Filter f, const Elem* src, int w, int h, int side, Elem* out, FilterScratch& s);
 // CONV: out = round(sum(coef * pixel) / 16), coef row-major side x side.
-void convolve(const Elem* src, int w, int h, const std::int8_t* coef, int side, Elem* out,
-              FilterScratch& s);
+void convolve(const Elem* src, int w, int h, const std::int8_t* coef, int side, Elem* out, FilterScratch& s);
 // THRESH: 255 where the element exceeds t, else 0 (cv::threshold THRESH_BINARY).
 void threshold(const Elem* src, int n, Fixed t, Elem* out);
 

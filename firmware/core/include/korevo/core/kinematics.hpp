@@ -14,8 +14,8 @@ struct DriveLimits {
 };
 
 struct DriveCommand {
-  Fixed omega = 0, v = 0;       // after clamping
-  Fixed left = 0, right = 0;    // wheel speeds, m/s
+  Fixed omega = 0, v = 0;     // after clamping
+  Fixed left = 0, right = 0;  // wheel speeds, m/s
 };
 
 constexpr Fixed clamp_fixed(Fixed x, Fixed limit) { return x > limit ? limit : x < -limit ? -limit : x; }

@@ -27,8 +27,8 @@ struct Network {
   static constexpr int kCapacity = 600;
   Step steps[kCapacity]{};
   int count = 0;
-  int out = 0;          // slot of the median after all steps
-  int rank_slot[N]{};   // slot of each rank after all steps (meaningful for sorts)
+  int out = 0;         // slot of the median after all steps
+  int rank_slot[N]{};  // slot of each rank after all steps (meaningful for sorts)
   constexpr int min_max_ops() const {
     int n = 0;
     for (int i = 0; i < count; ++i) n += steps[i].kind == Kind::Exchange ? 2 : 1;
@@ -48,7 +48,9 @@ constexpr int next_pow2(int n) {
 template <int N, int P>
 constexpr Network<N> prune_batcher(int (&slot_of)[P], int first_run, const bool (&wanted_wire)[P]) {
   constexpr int kNegInf = -1, kPosInf = -2;
-  struct Raw { int a, b; };
+  struct Raw {
+    int a, b;
+  };
   Raw raw[1400]{};
   int raw_count = 0;
   auto exchange = [&](int i, int j) {  // min to wire i, max to wire j
@@ -84,7 +86,8 @@ constexpr Network<N> prune_batcher(int (&slot_of)[P], int first_run, const bool 
     live[a] = live[b] = true;
   }
   for (int s = 0; s < raw_count; ++s)
-    if (keep[s]) net.steps[net.count++] = {static_cast<std::uint8_t>(raw[s].a), static_cast<std::uint8_t>(raw[s].b), kind[s]};
+    if (keep[s])
+      net.steps[net.count++] = {static_cast<std::uint8_t>(raw[s].a), static_cast<std::uint8_t>(raw[s].b), kind[s]};
   return net;
 }
 
@@ -138,7 +141,7 @@ constexpr Network<C * K> build_columns_ranks() {
 template <int K>
 constexpr Network<K * K> build_columns_median() {
   constexpr int m = (K * K - 1) / 2;
-  Network<K * K> net = build_columns_ranks<K, K, m, m>();
+  Network<K* K> net = build_columns_ranks<K, K, m, m>();
   net.out = net.rank_slot[m];
   return net;
 }

@@ -9,12 +9,30 @@ namespace korevo {
 enum class Type : std::uint8_t { Scalar, Matrix, Mask, Root };
 
 enum class Op : std::uint8_t {
-  ADD, SUB, MUL, DIV, IfThenElse,
-  MAX, MIN, MEAN, MEDIAN, STDV, CONV, THRESH,
-  CoGH, CoGV, MMEAN, EXTRACT,
-  IMAGE, Constant, MaskConstant, ROOT,
-  READ, WRITE,  // state primitives (program format 2): registers kept between frames
-  LASTOMEGA, LASTV,  // state terminals (program format 2): the program's outputs of the frame before
+  ADD,
+  SUB,
+  MUL,
+  DIV,
+  IfThenElse,
+  MAX,
+  MIN,
+  MEAN,
+  MEDIAN,
+  STDV,
+  CONV,
+  THRESH,
+  CoGH,
+  CoGV,
+  MMEAN,
+  EXTRACT,
+  IMAGE,
+  Constant,
+  MaskConstant,
+  ROOT,
+  READ,
+  WRITE,  // state primitives (program format 2): registers kept between frames
+  LASTOMEGA,
+  LASTV,  // state terminals (program format 2): the program's outputs of the frame before
   Count_
 };
 inline constexpr int kOpCount = static_cast<int>(Op::Count_);
@@ -82,11 +100,10 @@ inline constexpr int kSignatureCount = sizeof(kSignatures) / sizeof(kSignatures[
 
 // The text names, as the paper spells them. Constants have no name: they are
 // written as numbers and [mask] literals.
-inline constexpr const char* kOpNames[kOpCount] = {
-    "ADD", "SUB", "MUL", "DIV", "IfThenElse",
-    "MAX", "MIN", "MEAN", "MEDIAN", "STDV", "CONV", "THRESH",
-    "CoGH", "CoGV", "MMEAN", "EXTRACT",
-    "IMAGE", "<constant>", "<mask>", "ROOT", "READ", "WRITE", "LASTOMEGA", "LASTV"};
+inline constexpr const char* kOpNames[kOpCount] = {"ADD",    "SUB",  "MUL",    "DIV",     "IfThenElse", "MAX",
+                                                   "MIN",    "MEAN", "MEDIAN", "STDV",    "CONV",       "THRESH",
+                                                   "CoGH",   "CoGV", "MMEAN",  "EXTRACT", "IMAGE",      "<constant>",
+                                                   "<mask>", "ROOT", "READ",   "WRITE",   "LASTOMEGA",  "LASTV"};
 
 // Primitives whose value depends on earlier frames (program format 2).
 constexpr bool is_state_op(Op op) {

@@ -10,16 +10,16 @@
 namespace korevo {
 
 struct Node {
-  std::uint8_t sig;     // index into kSignatures (operator and types)
+  std::uint8_t sig;  // index into kSignatures (operator and types)
   std::uint8_t unused = 0;
-  std::uint16_t size;   // nodes in the subtree rooted here, itself included
-  std::int32_t value;   // Constant: Q16.16 value; MaskConstant: index into masks
+  std::uint16_t size;  // nodes in the subtree rooted here, itself included
+  std::int32_t value;  // Constant: Q16.16 value; MaskConstant: index into masks
 };
 static_assert(sizeof(Node) == 8);
 
 struct Mask {
-  std::uint8_t side;                                   // 3, 5 or 7
-  std::int8_t coef[kMaxMaskSide * kMaxMaskSide];       // row-major, c / 16
+  std::uint8_t side;                              // 3, 5 or 7
+  std::int8_t coef[kMaxMaskSide * kMaxMaskSide];  // row-major, c / 16
 };
 
 struct Program {
@@ -41,8 +41,8 @@ struct ProgramCheck {
 
 // Facts computed by a check, used by the loader, the generator and the evolver.
 struct ProgramShape {
-  int depth = 0;           // tree depth, a single node = 1
-  int matrix_slots = 0;    // matrix temporaries the interpreter will hold at once
+  int depth = 0;         // tree depth, a single node = 1
+  int matrix_slots = 0;  // matrix temporaries the interpreter will hold at once
 };
 
 // Structural and type check of a whole program against the interpreter's limits:

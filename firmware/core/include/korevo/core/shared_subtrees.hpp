@@ -38,19 +38,19 @@ namespace korevo {
 
 class SharedSubtrees {
  public:
-  static constexpr int kMaxKept = 8;   // results kept a frame
-  static constexpr int kUnused = -2;   // an input slot the operator does not have
-  static constexpr int kNone = -1;     // no value number (not sharing)
-  static constexpr int kImage = 0;     // IMAGE's value number
+  static constexpr int kMaxKept = 8;  // results kept a frame
+  static constexpr int kUnused = -2;  // an input slot the operator does not have
+  static constexpr int kNone = -1;    // no value number (not sharing)
+  static constexpr int kImage = 0;    // IMAGE's value number
 
   // What identifies a matrix operation's result.
   struct Key {
     std::uint8_t sig = 0;
     std::int16_t in[2] = {kUnused, kUnused};  // the matrix inputs' value numbers
-    Fixed param[4] = {0, 0, 0, 0};        // scalars, the window side, or the mask's canonical index
+    Fixed param[4] = {0, 0, 0, 0};            // scalars, the window side, or the mask's canonical index
     bool operator==(const Key& o) const {
-      return sig == o.sig && in[0] == o.in[0] && in[1] == o.in[1] && param[0] == o.param[0] &&
-             param[1] == o.param[1] && param[2] == o.param[2] && param[3] == o.param[3];
+      return sig == o.sig && in[0] == o.in[0] && in[1] == o.in[1] && param[0] == o.param[0] && param[1] == o.param[1] &&
+             param[2] == o.param[2] && param[3] == o.param[3];
     }
   };
 

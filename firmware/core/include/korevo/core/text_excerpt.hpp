@@ -18,10 +18,14 @@ inline std::string text_excerpt(std::string_view text, std::size_t max_chars = 4
     const unsigned char c = static_cast<unsigned char>(text[i]);
     // The length of a well-formed UTF-8 sequence starting here, or 0.
     std::size_t n = 0;
-    if (c >= 0x20 && c < 0x7f) n = 1;
-    else if (c >= 0xc2 && c <= 0xdf) n = 2;
-    else if (c >= 0xe0 && c <= 0xef) n = 3;
-    else if (c >= 0xf0 && c <= 0xf4) n = 4;
+    if (c >= 0x20 && c < 0x7f)
+      n = 1;
+    else if (c >= 0xc2 && c <= 0xdf)
+      n = 2;
+    else if (c >= 0xe0 && c <= 0xef)
+      n = 3;
+    else if (c >= 0xf0 && c <= 0xf4)
+      n = 4;
     for (std::size_t k = 1; k < n; ++k)
       if (i + k >= text.size() || (static_cast<unsigned char>(text[i + k]) & 0xc0) != 0x80) n = 0;
     if (n > 0) {

@@ -9,9 +9,9 @@ namespace korevo {
 
 struct Yuv420Frame {
   const std::uint8_t* data = nullptr;
-  std::size_t size = 0;      // bytes in the buffer (the driver's bytesused)
+  std::size_t size = 0;  // bytes in the buffer (the driver's bytesused)
   int width = 0, height = 0;
-  int bytes_per_line = 0;    // the Y plane's stride, as the driver reports it
+  int bytes_per_line = 0;  // the Y plane's stride, as the driver reports it
 };
 
 // Bytes a frame of this geometry needs: Y plane plus both chroma planes.

@@ -10,10 +10,8 @@
 
 namespace korevo::files {
 
-
 // False with `err` naming the file and the reason ("larger than N MiB, the
 // limit for WHAT", "a device, not WHAT", "cannot open: ...").
-bool read_file_bounded(const std::string& path, std::size_t max_bytes, const char* what, std::string& out,
-                       Error& err);
+bool read_file_bounded(const std::string& path, std::size_t max_bytes, const char* what, std::string& out, Error& err);
 
 }  // namespace korevo::files

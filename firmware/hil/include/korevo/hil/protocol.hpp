@@ -51,8 +51,8 @@ const char* type_name(Type t);
 struct Header {
   std::uint16_t version = kVersion;
   Type type = Type::Bye;
-  bool tagged = false;                  // a kTagBytes tag follows the payload
-  std::uint32_t length = 0;             // of the payload, without the tag
+  bool tagged = false;       // a kTagBytes tag follows the payload
+  std::uint32_t length = 0;  // of the payload, without the tag
 };
 
 struct Hello {
@@ -62,19 +62,19 @@ struct Hello {
   Nonce nonce{};                        // fresh and random on a keyed session, else zeros
 };
 struct Ready {
-  std::int32_t cpu_hz = 0;              // of the robot's cost profile
+  std::int32_t cpu_hz = 0;  // of the robot's cost profile
   std::uint32_t clock_resolution_ns = 0;
-  std::string robot;                    // version, kernel, machine
+  std::string robot;                       // version, kernel, machine
   std::uint32_t frame_budget_ms = 60'000;  // a frame's evaluations longer than this are abandoned
   Nonce nonce{};
 };
 struct Frame {
   std::uint32_t sequence = 0;
   std::uint16_t width = 0, height = 0;
-  const std::uint8_t* gray = nullptr;   // width * height bytes, rows packed; points into the payload
+  const std::uint8_t* gray = nullptr;  // width * height bytes, rows packed; points into the payload
 };
 enum class AnswerStatus : std::uint8_t {
-  Failed = 0,      // the evaluation broke the interpreter's limits; outputs are 0
+  Failed = 0,  // the evaluation broke the interpreter's limits; outputs are 0
   Ok = 1,
   OverBudget = 2,  // abandoned at the frame budget; outputs are 0, times are the budget's
 };
@@ -82,15 +82,15 @@ struct Answer {
   std::uint32_t sequence = 0;
   AnswerStatus status = AnswerStatus::Failed;
   std::int32_t omega_q16 = 0, v_q16 = 0;
-  std::int64_t cycles = 0;              // the robot's count under its profile
-  std::uint64_t readout_ns = 0;         // measured: set_image, mean over the repeats
-  std::uint64_t program_ns = 0;         // measured: the evaluation, mean over the repeats
+  std::int64_t cycles = 0;       // the robot's count under its profile
+  std::uint64_t readout_ns = 0;  // measured: set_image, mean over the repeats
+  std::uint64_t program_ns = 0;  // measured: the evaluation, mean over the repeats
 };
 
 // A decoded message: `type` says which member holds it.
 struct Message {
   Type type = Type::Bye;
-  bool authenticated = false;           // its tag was checked (Connection, on a keyed session)
+  bool authenticated = false;  // its tag was checked (Connection, on a keyed session)
   Hello hello;
   Ready ready;
   Frame frame;

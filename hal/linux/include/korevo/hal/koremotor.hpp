@@ -20,10 +20,9 @@ namespace korevo::hal {
 
 // The registers the driver uses (kmot.h).
 namespace kmot {
-inline constexpr std::uint8_t kVersion = 0x00, kMode = 0x28, kControlType = 0x2C, kErrorFlags = 0x2D,
-                              kSetPoint = 0x2F, kPosition = 0x34, kSpeedKp = 0x3E, kSpeedKd = 0x40, kSpeedKi = 0x42,
-                              kSampleTime = 0x44, kBlockedTime = 0x46, kAcceleration = 0x52, kNearMargin = 0x60,
-                              kMaxSpeed = 0x6D;
+inline constexpr std::uint8_t kVersion = 0x00, kMode = 0x28, kControlType = 0x2C, kErrorFlags = 0x2D, kSetPoint = 0x2F,
+                              kPosition = 0x34, kSpeedKp = 0x3E, kSpeedKd = 0x40, kSpeedKi = 0x42, kSampleTime = 0x44,
+                              kBlockedTime = 0x46, kAcceleration = 0x52, kNearMargin = 0x60, kMaxSpeed = 0x6D;
 inline constexpr std::uint8_t kModeIdle = 0, kModeNormal = 1, kModeStop = 2;
 inline constexpr std::uint8_t kSpeedWithProfile = 4;
 }  // namespace kmot
@@ -36,11 +35,11 @@ struct KoreMotorSettings {
   std::string device;
   int left_address = 0, right_address = 0;
   bool invert_left = false, invert_right = false;
-  double units_per_mps = 0;          // speed units per m/s
+  double units_per_mps = 0;  // speed units per m/s
   int pid_kp = 0, pid_kd = 0, pid_ki = 0;
   int sample_time = 0;
   int profile_max_speed = 0, profile_acceleration = 0;
-  int retries = 3;                   // attempts of a transfer before giving up
+  int retries = 3;  // attempts of a transfer before giving up
 };
 
 struct KoreMotorStats {

@@ -25,9 +25,9 @@ struct V4l2Settings {
   std::string device;
   int width = 0, height = 0;
   int fps = 0;
-  int buffers = 3;                                 // 2 to 4
+  int buffers = 3;                                   // 2 to 4
   int exposure = -1, gain = -1, white_balance = -1;  // fixed controls; -1 leaves the driver's value
-  std::int64_t reopen_backoff_us = 100'000;        // first back-off; doubles up to 2 s
+  std::int64_t reopen_backoff_us = 100'000;          // first back-off; doubles up to 2 s
 };
 
 struct CameraControl {

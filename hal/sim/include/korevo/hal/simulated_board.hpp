@@ -56,7 +56,7 @@ class SimulatedBoard final : public Camera, public Motors, public Clock {
   std::int64_t cycle_remainder_ = 0;  // cycles * 1e9 not yet a whole nanosecond
   std::uint32_t captured_ = 0;        // frames 0 .. captured_ - 1 have been captured
   std::uint32_t delivered_ = 0;
-  std::int64_t last_sequence_ = -1;   // last frame returned
+  std::int64_t last_sequence_ = -1;  // last frame returned
 };
 
 }  // namespace korevo::hal
