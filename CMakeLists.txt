@@ -11,6 +11,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(KOREVO_FUZZ "Build only the core and its libFuzzer targets (clang)" OFF)
+option(KOREVO_WERROR "Warnings are errors in korevo's own code (the presets the test command builds)" OFF)
 option(KOREVO_BENCH "Build the benchmarks (Google Benchmark; the sanitizer build leaves them out)" ON)
 set(KOREVO_MAX_WIDTH 160 CACHE STRING "Widest camera image the interpreter's storage is sized for")
 set(KOREVO_MAX_HEIGHT 120 CACHE STRING "Tallest camera image the interpreter's storage is sized for")
@@ -24,7 +25,8 @@ endif()
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   # gcc 12 reports std::string concatenations as overlapping copies (a known
   # false positive, gcc bug 105651).
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
+  $<$<BOOL:${KOREVO_WERROR}>:-Werror>)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 

@@ -10,6 +10,8 @@ packages=(
   g++-arm-linux-gnueabi binutils-arm-linux-gnueabi qemu-user
   # fuzzing: clang 14 with libFuzzer and the sanitizer runtimes
   clang-14 libclang-rt-14-dev
+  # the style check (.clang-format, scripts/format.sh)
+  clang-format
   # tests and benchmarks (file: the deployment test checks the binary is static)
   googletest libgtest-dev libgmock-dev libbenchmark-dev file
   # independent oracles for the image primitives, and image files

@@ -4,7 +4,13 @@ if(CMAKE_CROSSCOMPILING)
   # Debian ships GoogleTest's sources; build them with the cross compiler.
   set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
   set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+  # Built with our warnings, but they are not its errors: -Werror is for korevo's own code.
+  get_directory_property(_korevo_options COMPILE_OPTIONS)
+  set(_gtest_options ${_korevo_options})
+  list(FILTER _gtest_options EXCLUDE REGEX "Werror")
+  set_directory_properties(PROPERTIES COMPILE_OPTIONS "${_gtest_options}")
   add_subdirectory(/usr/src/googletest ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  set_directory_properties(PROPERTIES COMPILE_OPTIONS "${_korevo_options}")
   set(KOREVO_GTEST_MAIN gtest_main)
 else()
   find_package(GTest REQUIRED)
@@ -212,3 +218,5 @@ endif()
 
 # The layers stay as documented, and the documentation's links resolve.
 add_test(NAME structure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/structure.sh ${PROJECT_SOURCE_DIR})
+# The sources in the project's style (.clang-format).
+add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)

@@ -98,7 +98,8 @@ void ProgressLine::update(long done, long total) {
   const double now = monotonic_s();
   if (done < total && now - last_s_ < 0.25) return;  // a few redraws a second
   last_s_ = now;
-  const double spent = now - start_s_, left = done > 0 ? spent / done * (total - done) : 0;
+  const double spent = now - start_s_,
+               left = done > 0 ? spent / static_cast<double>(done) * static_cast<double>(total - done) : 0;
   std::fprintf(stderr, "\r\033[K%s: %ld/%ld %s, %s left", what_.c_str(), done, total, unit_.c_str(),
                done > 0 ? duration_text(left).c_str() : "?");
   std::fflush(stderr);
