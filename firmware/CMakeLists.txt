@@ -2,7 +2,17 @@
 # library only; builds for the host and the XScale.
 add_library(korevo_core STATIC
   core/src/interpreter.cpp
-  core/src/kernels.cpp
+  # The image kernels by family; each family's AVX2 routes in a file of its
+  # own, empty but on x86-64 (core/src/kernels/avx2.hpp).
+  core/src/kernels/filters.cpp
+  core/src/kernels/convolution.cpp
+  core/src/kernels/arithmetic.cpp
+  core/src/kernels/reductions.cpp
+  core/src/kernels/median_avx2.cpp
+  core/src/kernels/stdv_avx2.cpp
+  core/src/kernels/convolution_avx2.cpp
+  core/src/kernels/arithmetic_avx2.cpp
+  core/src/kernels/reductions_avx2.cpp
   core/src/program.cpp
   core/src/program_text.cpp
   core/src/gray_file.cpp

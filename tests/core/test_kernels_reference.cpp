@@ -387,7 +387,7 @@ TEST(KernelsReference, MedianNetworksSelectTheMedianOfEveryInput) {
   EXPECT_LE(net9.min_max_ops(), 40);  // optimal: 19 compare-exchanges
 }
 
-// The host's paired 5x5 and 7x7 medians (kernels.cpp, MedianPairs): the
+// The host's paired 5x5 and 7x7 medians (kernels/median_avx2.cpp, MedianPairs): the
 // shared columns' K + 1 middle ranks, then each window's merge with its own
 // column. By the 0-1 principle on sorted columns (a column of 0s and 1s is
 // its count of 1s), exhaustively: every count of the K - 1 shared columns,

@@ -121,7 +121,7 @@ constexpr Network<N> build_sort() {
 // r-th smallest of column c): rank_slot[First..Last] name their slots. Two
 // neighbouring K x K windows share K - 1 columns, and only K + 1 ranks of
 // those K (K - 1) values can be either window's median (see MedianPairs in
-// kernels.cpp), so the pair merges them once.
+// kernels/median_avx2.cpp), so the pair merges them once.
 template <int C, int K, int First, int Last>
 constexpr Network<C * K> build_columns_ranks() {
   static_assert(0 <= First && First <= Last && Last < C * K);
