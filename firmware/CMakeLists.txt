@@ -64,7 +64,8 @@ target_include_directories(korevo_controller PUBLIC controller/include)
 target_link_libraries(korevo_controller PUBLIC korevo_core korevo_hal)
 
 # The robot program.
-add_library(korevo_robot_run STATIC robot/robot_run.cpp robot/calibration.cpp robot/hil_server.cpp)
+add_library(korevo_robot_run STATIC robot/robot_run.cpp robot/stop_signals.cpp robot/telemetry_file.cpp
+  robot/calibration.cpp robot/hil_server.cpp)
 target_include_directories(korevo_robot_run PUBLIC robot)
 find_package(Threads REQUIRED)
 target_link_libraries(korevo_robot_run PUBLIC korevo_controller korevo_config korevo_hal_linux korevo_calibration korevo_hil

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "korevo/core/program_text.hpp"
-#include "robot_run.hpp"
+#include "stop_signals.hpp"
 
 namespace korevo::robot {
 namespace {

@@ -17,68 +17,9 @@
 
 #include "korevo/controller/controller.hpp"
 #include "korevo/controller/telemetry.hpp"
+#include "telemetry_file.hpp"
 
 namespace korevo::robot {
-namespace {
-
-// What a signal handler may write: the XScale (ARMv5) has no atomic
-// instructions, so the flag is the standard volatile sig_atomic_t.
-volatile std::sig_atomic_t g_signal = 0;
-// The interpreter's interrupt flag (a stop, or the frame budget's alarm) and
-// whether the budget was what set it.
-volatile std::sig_atomic_t g_interrupt = 0;
-volatile std::sig_atomic_t g_budget_expired = 0;
-
-void on_signal(int s) {
-  g_signal = s;
-  g_interrupt = 1;
-}
-void on_alarm(int) {
-  g_budget_expired = 1;
-  g_interrupt = 1;
-}
-
-// For a fatal signal: the bus and the addresses, set once the motors are
-// open, so that the handler can stop the wheels with raw ioctls before the
-// process dies.
-volatile int g_bus_fd = -1;
-int g_left_address = 0, g_right_address = 0;
-
-void on_fatal_signal(int s) {
-  hal::stop_motors_raw(g_bus_fd, g_left_address, g_right_address);
-  std::signal(s, SIG_DFL);
-  std::raise(s);
-}
-
-}  // namespace
-
-void install_stop_handlers() {
-  g_signal = 0;
-  g_interrupt = 0;
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  struct sigaction alarm {};
-  alarm.sa_handler = on_alarm;
-  sigemptyset(&alarm.sa_mask);
-  sigaction(SIGALRM, &alarm, nullptr);
-  // Ending the run: a terminal closed (SIGHUP, an ssh or WiFi drop), a stop
-  // key (SIGTSTP would freeze the watchdog with the wheels turning).
-  for (const int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGTSTP}) sigaction(s, &sa, nullptr);
-  std::signal(SIGPIPE, SIG_IGN);  // a closed log pipe is not a reason to die
-  struct sigaction fatal {};
-  fatal.sa_handler = on_fatal_signal;
-  sigemptyset(&fatal.sa_mask);
-  fatal.sa_flags = SA_RESETHAND;
-  for (const int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) sigaction(s, &fatal, nullptr);
-}
-
-void arm_fatal_motor_stop(int bus_fd, int left_address, int right_address) {
-  g_left_address = left_address;
-  g_right_address = right_address;
-  g_bus_fd = bus_fd;
-}
-
 namespace {
 
 std::int64_t real_monotonic_us() {
@@ -108,7 +49,7 @@ class GuardedMotors final : public hal::Motors {
   }
   bool set_wheel_speeds(std::int32_t l, std::int32_t r) override {
     std::lock_guard<std::mutex> g(mutex_);
-    if (g_signal != 0) {  // stopping: a step that was under way must not start the wheels again
+    if (stop_requested()) {  // stopping: a step that was under way must not start the wheels again
       m_.stop();
       return true;
     }
@@ -161,11 +102,11 @@ class Watchdog {
       const std::uint32_t beat = last_beat_ms_.load();
       const auto since = static_cast<std::int32_t>(static_cast<std::uint32_t>(real_monotonic_us() / 1000) - beat);
       const std::int64_t late = std::int64_t{since > 0 ? since : 0} * 1000;
-      if ((late > deadline_us_ || g_signal != 0) && !tripped) {
+      if ((late > deadline_us_ || stop_requested()) && !tripped) {
         motors_.stop();
-        trips_.fetch_add(g_signal != 0 ? 0 : 1);
+        trips_.fetch_add(stop_requested() ? 0 : 1);
         tripped = true;
-      } else if (late <= deadline_us_ && g_signal == 0) {
+      } else if (late <= deadline_us_ && !stop_requested()) {
         tripped = false;
       }
       timespec ts{0, 10'000'000};  // 10 ms
@@ -179,66 +120,6 @@ class Watchdog {
   std::atomic<std::uint32_t> trips_{0};
   std::atomic<bool> done_{false};
   std::thread thread_;
-};
-
-// The telemetry ring in a file mapped shared: the records reach the file
-// even if the process dies. The file's blocks are allocated first, so a full
-// disk is an error at the start rather than a SIGBUS mid-run. Where a shared
-// writable mapping is not allowed (JFFS2 flash), the ring lives in memory
-// and each record is written through with pwrite.
-class TelemetryFile {
- public:
-  bool open(const std::string& path, std::uint32_t capacity, std::int32_t cpu_hz, Error& err) {
-    bytes_ = controller::telemetry_bytes(capacity);
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd_ < 0) return fail(path, "cannot create the telemetry file", err);
-    const int e = posix_fallocate(fd_, 0, static_cast<off_t>(bytes_));
-    if (e != 0 && e != EOPNOTSUPP && e != EINVAL) {
-      errno = e;
-      return fail(path, "cannot allocate the telemetry file (disk full?)", err);
-    }
-    if (e != 0 && ::ftruncate(fd_, static_cast<off_t>(bytes_)) != 0)
-      return fail(path, "cannot size the telemetry file", err);
-    region_ = ::mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_SHARED, fd_, 0);
-    if (region_ == MAP_FAILED) {  // written through instead
-      region_ = nullptr;
-      memory_.assign(bytes_, 0);
-      ring_ = std::make_unique<controller::TelemetryRing>(memory_.data(), capacity, cpu_hz);
-      capacity_ = capacity;
-      return write_through(0);
-    }
-    ring_ = std::make_unique<controller::TelemetryRing>(region_, capacity, cpu_hz);
-    return true;
-  }
-  ~TelemetryFile() {
-    if (region_) {
-      ::msync(region_, bytes_, MS_SYNC);
-      ::munmap(region_, bytes_);
-    }
-    if (fd_ >= 0) ::close(fd_);
-  }
-  void append(const controller::TelemetryRecord& r) {
-    ring_->append(r);
-    if (!region_) write_through((ring_->written() - 1) % capacity_);
-  }
-
- private:
-  static bool fail(const std::string& path, const char* what, Error& err) {
-    return failure(err, {path, 0, 0, std::string(what) + ": " + std::strerror(errno)});
-  }
-  bool write_through(std::uint64_t slot) {
-    const std::size_t at =
-        sizeof(controller::TelemetryHeader) + static_cast<std::size_t>(slot) * sizeof(controller::TelemetryRecord);
-    return ::pwrite(fd_, memory_.data() + at, sizeof(controller::TelemetryRecord), static_cast<off_t>(at)) >= 0 &&
-           ::pwrite(fd_, memory_.data(), sizeof(controller::TelemetryHeader), 0) >= 0;
-  }
-
-  int fd_ = -1;
-  void* region_ = nullptr;
-  std::size_t bytes_ = 0;
-  std::uint32_t capacity_ = 1;
-  std::vector<char> memory_;
-  std::unique_ptr<controller::TelemetryRing> ring_;
 };
 
 }  // namespace
@@ -270,42 +151,6 @@ hal::KoreMotorSettings motor_settings(const config::RobotDescription& r) {
   m.profile_max_speed = r.motors.profile_max_speed;
   m.profile_acceleration = r.motors.profile_acceleration;
   return m;
-}
-
-bool stop_requested() { return g_signal != 0; }
-void request_stop(int signal) {
-  g_signal = signal;
-  g_interrupt = 1;
-}
-const volatile std::sig_atomic_t* interrupt_flag() { return &g_interrupt; }
-
-namespace {
-timer_t g_budget_timer{};
-bool g_budget_armed = false;
-}  // namespace
-
-void start_frame_budget(int ms) {
-  g_budget_expired = 0;
-  g_interrupt = 0;
-  if (g_signal != 0) g_interrupt = 1;  // a stop that came just before
-  // SIGALRM to this thread only (the evaluating one), so that no other
-  // thread's blocking call is interrupted by it.
-  sigevent ev{};
-  ev.sigev_notify = SIGEV_THREAD_ID;
-  ev.sigev_signo = SIGALRM;
-  ev._sigev_un._tid = static_cast<pid_t>(syscall(SYS_gettid));  // sigev_notify_thread_id
-  g_budget_armed = timer_create(CLOCK_MONOTONIC, &ev, &g_budget_timer) == 0;
-  if (!g_budget_armed) return;
-  itimerspec t{};
-  t.it_value.tv_sec = ms / 1000;
-  t.it_value.tv_nsec = static_cast<long>(ms % 1000) * 1'000'000;
-  timer_settime(g_budget_timer, 0, &t, nullptr);
-}
-
-bool end_frame_budget() {
-  if (g_budget_armed) timer_delete(g_budget_timer);
-  g_budget_armed = false;
-  return g_budget_expired != 0;
 }
 
 RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const Program& program, const RunOptions& opt,
@@ -398,12 +243,12 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
   guarded.stop();
   arm_fatal_motor_stop(-1, 0, 0);
   if (report.stopped_by.empty())
-    report.stopped_by = g_signal == 0         ? "time limit"
-                        : g_signal == SIGTERM ? "SIGTERM"
-                        : g_signal == SIGINT  ? "SIGINT"
-                        : g_signal == SIGHUP  ? "SIGHUP"
-                        : g_signal == SIGQUIT ? "SIGQUIT"
-                                              : "SIGTSTP";
+    report.stopped_by = !stop_requested()          ? "time limit"
+                        : stop_signal() == SIGTERM ? "SIGTERM"
+                        : stop_signal() == SIGINT  ? "SIGINT"
+                        : stop_signal() == SIGHUP  ? "SIGHUP"
+                        : stop_signal() == SIGQUIT ? "SIGQUIT"
+                                                   : "SIGTSTP";
   std::fprintf(log,
                "korevo-robot run: %llu steps, stopped by %s; camera: %u frames, %u dropped, %u faults, %u reopens; "
                "watchdog trips %u; motors stopped\n",

@@ -16,6 +16,7 @@
 #include "korevo/hal/koremotor.hpp"
 #include "korevo/hal/syscalls.hpp"
 #include "korevo/hal/v4l2_camera.hpp"
+#include "stop_signals.hpp"
 
 namespace korevo::robot {
 
@@ -43,22 +44,5 @@ RunReport run_robot(hal::Syscalls& sys, const config::RobotSetup& setup, const P
 // The drivers' settings from the robot description.
 hal::V4l2Settings camera_settings(const config::RobotDescription& robot);
 hal::KoreMotorSettings motor_settings(const config::RobotDescription& robot);
-
-// The flag the signal handlers set; run_robot installs them, and every
-// command that moves or serves installs them with install_stop_handlers():
-// SIGINT, SIGTERM, SIGHUP, SIGQUIT and SIGTSTP set the flag (and interrupt
-// blocking calls); SIGPIPE is ignored; a fatal signal stops the motors armed
-// with arm_fatal_motor_stop (bus -1: none) with raw ioctls, then kills.
-bool stop_requested();
-void request_stop(int signal);
-// For Interpreter::set_interrupt: set by a stop signal and by an expired
-// frame budget. start_frame_budget arms SIGALRM after `ms` (the handlers
-// must be installed) and clears an old expiry; end_frame_budget disarms it
-// and says whether it expired.
-const volatile std::sig_atomic_t* interrupt_flag();
-void start_frame_budget(int ms);
-bool end_frame_budget();
-void install_stop_handlers();
-void arm_fatal_motor_stop(int bus_fd, int left_address, int right_address);
 
 }  // namespace korevo::robot
