@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "korevo/files/core_files.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/core/program_text.hpp"
 #include "korevo/core/shared_subtrees.hpp"
@@ -50,7 +51,7 @@ const Bench& bench() {
       throw std::runtime_error(err.to_string());
     out.twin = Twin(out.setup.robot, pinned_world());
     Error lerr;
-    if (!load_program_file(root + "/bench/workload/reference-line-follower-2026-12-15.kvp", out.reference, lerr))
+    if (!files::load_program_file(root + "/bench/workload/reference-line-follower-2026-12-15.kvp", out.reference, lerr))
       throw std::runtime_error(lerr.to_string());
     return out;
   }();

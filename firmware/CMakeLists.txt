@@ -28,7 +28,7 @@ target_include_directories(korevo_hil_protocol PUBLIC hil/include)
 target_link_libraries(korevo_hil_protocol PUBLIC korevo_core)
 
 # Whole files: read with a bound on their size, written atomically (POSIX).
-add_library(korevo_files STATIC files/src/file_read.cpp files/src/file_write.cpp)
+add_library(korevo_files STATIC files/src/file_read.cpp files/src/file_write.cpp files/src/core_files.cpp)
 target_include_directories(korevo_files PUBLIC files/include)
 target_link_libraries(korevo_files PUBLIC korevo_core)
 

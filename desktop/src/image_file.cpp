@@ -4,6 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "image_write.hpp"
+#include "korevo/files/core_files.hpp"
 #include "korevo/files/file_read.hpp"
 
 namespace korevo::desktop {
@@ -18,7 +19,8 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 }  // namespace
 
 bool load_gray_image(const std::string& path, int yuv_width, int yuv_height, GrayImage& out, Error& err) {
-  if (ends_with(path, ".yuv") || ends_with(path, ".pgm")) return read_gray_file(path, yuv_width, yuv_height, out, err);
+  if (ends_with(path, ".yuv") || ends_with(path, ".pgm"))
+    return files::read_gray_file(path, yuv_width, yuv_height, out, err);
   // A PNG's size is read from its header before anything is decoded: a
   // small file can claim 20000x20000 pixels (800 MB decoded).
   std::string bytes;

@@ -6,6 +6,7 @@
 #include "korevo/config/config.hpp"
 #include "korevo/eval/eval_session.hpp"
 #include "korevo/core/gray_file.hpp"
+#include "korevo/files/core_files.hpp"
 
 namespace korevo::robot {
 
@@ -65,7 +66,8 @@ int eval_command(int argc, char** argv) {
   eval::EvalRequest request{program_path, list_path, std::vector<GrayImage>(images.size()), images};
   for (std::size_t k = 0; k < images.size(); ++k) {
     Error err;
-    if (!read_gray_file(images[k], setup.robot.camera.width, setup.robot.camera.height, request.frames[k], err)) {
+    if (!files::read_gray_file(images[k], setup.robot.camera.width, setup.robot.camera.height, request.frames[k],
+                               err)) {
       std::fprintf(stderr, "korevo-robot eval: %s\n", err.to_string().c_str());
       return 1;
     }

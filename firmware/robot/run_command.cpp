@@ -1,6 +1,5 @@
 // korevo-robot run: drive the robot with a program.
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <string>
 
@@ -9,6 +8,7 @@
 #include "korevo/config/config.hpp"
 #include "korevo/config/provenance.hpp"
 #include "korevo/core/program_text.hpp"
+#include "korevo/files/core_files.hpp"
 #include "robot_run.hpp"
 
 namespace korevo::robot {
@@ -33,16 +33,13 @@ int run_command(int argc, char** argv) {
   if (!load("run", a, setup)) return 2;
   auto program = std::make_unique<Program>();
   Error le;
-  if (!load_program_file(a.positional, *program, le)) {
+  std::string text;
+  if (!files::load_program_file(a.positional, *program, le, &text)) {
     std::fprintf(stderr, "korevo-robot run: %s\n", le.to_string().c_str());
     return 2;
   }
-  std::ifstream f(a.positional, std::ios::binary);
-  std::string head(4096, '\0');
-  f.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(f.gcount()));
   for (const std::string& w :
-       config::provenance_warnings(config::read_provenance(head), setup.robot_path, setup.profile_path))
+       config::provenance_warnings(config::read_provenance(text), setup.robot_path, setup.profile_path))
     std::fprintf(stderr, "korevo-robot run: %s\n", w.c_str());
   RunOptions opt;
   opt.seconds = a.seconds;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Checks that keep the structure as docs describe it: nothing in firmware/
 # or hal/ includes the desktop, evolver or tools headers (the core and the
-# HAL depend on nothing above them), and every relative link in README.md
+# HAL depend on nothing above them), the core opens no file, and every relative link in README.md
 # and docs/ names a file that exists, and each #anchor a heading in it.
 # usage: structure.sh SOURCE_DIR
 set -euo pipefail
@@ -9,6 +9,10 @@ cd "$1"
 status=0
 if bad=$(grep -rnE '#include *"korevo/(desktop|evolve)/|#include *"(\.\./)*tools/' firmware hal); then
   echo "firmware/ or hal/ reaches up:"; echo "$bad"; status=1
+fi
+# The core parses; it opens no file (firmware/files reads them, bounded).
+if bad=$(grep -rnE '<fstream>|std::fopen|[^a-z_]fopen\(|::open\(' firmware/core); then
+  echo "firmware/core opens files (read them through korevo/files):"; echo "$bad"; status=1
 fi
 for doc in README.md docs/*.md; do
   dir=$(dirname "$doc")

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "../support/counting_allocator.hpp"
+#include "korevo/files/core_files.hpp"
 #include "korevo/config/config.hpp"
 #include "korevo/controller/controller.hpp"
 #include "korevo/core/program_text.hpp"
@@ -34,7 +35,7 @@ const Fixture& fixture() {
       throw std::runtime_error(err.to_string());
     out.model = robot_model(out.robot.robot);
     Error lerr;
-    if (!load_program_file(root + "/examples/reference-line-follower.kvp", out.reference, lerr))
+    if (!files::load_program_file(root + "/examples/reference-line-follower.kvp", out.reference, lerr))
       throw std::runtime_error(lerr.to_string());
     return out;
   }();

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "hil_server.hpp"
+#include "korevo/files/core_files.hpp"
 #include "korevo/core/program_text.hpp"
 #include "korevo/desktop/twin.hpp"
 #include "korevo/desktop/hil_run.hpp"
@@ -98,8 +99,8 @@ struct HilTest : ::testing::Test {
     Program reference;
     Error le;
     if (!program) {
-      EXPECT_TRUE(
-          load_program_file(std::string(KOREVO_SOURCE_DIR "/examples/reference-line-follower.kvp"), reference, le));
+      EXPECT_TRUE(files::load_program_file(std::string(KOREVO_SOURCE_DIR "/examples/reference-line-follower.kvp"),
+                                           reference, le));
       program = &reference;
     }
     auto interp = std::make_unique<Interpreter>(setup.profile);

@@ -13,6 +13,7 @@
 
 #include "../support/emulated_kernel.hpp"
 #include "../support/counting_allocator.hpp"
+#include "korevo/files/core_files.hpp"
 #include "korevo/controller/controller.hpp"
 #include "korevo/controller/telemetry.hpp"
 #include "korevo/core/program_text.hpp"
@@ -37,7 +38,8 @@ struct RobotRunTest : ::testing::Test {
     const std::string root = KOREVO_SOURCE_DIR;
     ASSERT_TRUE(config::load_setup(root + "/configs/korebot.toml", "", setup, err)) << err.to_string();
     Error le;
-    ASSERT_TRUE(load_program_file(root + "/examples/reference-line-follower.kvp", program, le)) << le.to_string();
+    ASSERT_TRUE(files::load_program_file(root + "/examples/reference-line-follower.kvp", program, le))
+        << le.to_string();
     opt.seconds = 2;
     opt.telemetry_path = telemetry;
     opt.telemetry_capacity = 1000;

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "korevo/files/core_files.hpp"
 #include "korevo/files/file_read.hpp"
 #include "korevo/files/file_write.hpp"
 #include "korevo/config/provenance.hpp"
@@ -26,7 +27,7 @@ config::RobotSetup load_setup_or_throw(const std::string& robot_path, const std:
 
 void load_program_or_throw(const std::string& path, Program& out) {
   Error err;
-  if (!load_program_file(path, out, err)) throw CommandError(err.to_string());
+  if (!files::load_program_file(path, out, err)) throw CommandError(err.to_string());
 }
 
 std::string read_file_or_throw(const std::string& path, std::size_t max_bytes, const char* what) {
@@ -136,11 +137,10 @@ desktop::WorldConfig WorldOptions::load() const {
 }
 
 void warn_world_provenance(const std::string& program_path, const desktop::WorldConfig& world) {
-  std::ifstream f(program_path, std::ios::binary);
-  std::string head(4096, '\0');
-  f.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, f.gcount())));
-  const config::Provenance p = config::read_provenance(head);
+  std::string text;
+  Error unread;  // a program that does not read is refused where it is loaded
+  if (!files::read_file_bounded(program_path, kMaxProgramFileBytes, "a program file", text, unread)) return;
+  const config::Provenance p = config::read_provenance(text);
   const std::string here = desktop::world_hash(world);
   if (!p.world.empty() && p.world != here)
     std::fprintf(stderr, "warning: %s was evolved in another world (hash %s; this one is %s)\n", program_path.c_str(),

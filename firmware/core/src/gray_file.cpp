@@ -1,7 +1,6 @@
 #include "korevo/core/gray_file.hpp"
 
 #include <cstdio>
-#include <fstream>
 #include <iterator>
 
 #include "korevo/core/yuv420.hpp"
@@ -33,17 +32,9 @@ bool pgm_int(const std::vector<std::uint8_t>& b, std::size_t& i, int& out) {
 
 }  // namespace
 
-bool read_gray_file(const std::string& path, int yuv_width, int yuv_height, GrayImage& out, Error& err) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return failure(err, {path, 0, 0, "cannot open"});
-  const std::size_t limit = 16u << 20;
-  std::vector<std::uint8_t> b;
-  b.reserve(1 << 16);
-  char chunk[65536];
-  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
-    b.insert(b.end(), chunk, chunk + in.gcount());
-    if (b.size() > limit) return failure(err, {path, 0, 0, "larger than 16 MiB"});
-  }
+bool parse_gray_file(std::string_view bytes, const std::string& path, int yuv_width, int yuv_height, GrayImage& out,
+                     Error& err) {
+  const std::vector<std::uint8_t> b(bytes.begin(), bytes.end());
   if (ends_with(path, ".yuv")) {
     const std::size_t need = yuv420_bytes(yuv_width, yuv_height, yuv_width);
     if (b.size() != need)

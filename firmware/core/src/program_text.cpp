@@ -3,7 +3,6 @@
 
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 
 namespace korevo {
 namespace {
@@ -416,22 +415,6 @@ bool parse_expression(std::string_view text, Program& out, Error& err, std::stri
   if (parser.expression()) return true;
   err.file = source;
   return false;
-}
-
-bool load_program_file(const std::string& path, Program& out, Error& err) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    err = {path, 0, 0, "cannot open the program file"};
-    return false;
-  }
-  std::string text(kMaxProgramFileBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (in.bad()) {
-    err = {path, 0, 0, "error reading the program file"};
-    return false;
-  }
-  return parse_program(text, out, err, path);
 }
 
 bool is_list_filler(std::string_view line) {

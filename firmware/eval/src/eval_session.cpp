@@ -1,9 +1,9 @@
 #include "korevo/eval/eval_session.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <memory>
 
+#include "korevo/files/core_files.hpp"
 #include "korevo/files/file_read.hpp"
 #include "korevo/config/provenance.hpp"
 #include "korevo/core/eval_report.hpp"
@@ -35,19 +35,15 @@ bool run_eval(const config::RobotSetup& setup, const EvalRequest& req, std::FILE
 
   if (!req.program_path.empty()) {
     Error le;
-    if (!load_program_file(req.program_path, *program, le)) {
+    std::string text;
+    if (!files::load_program_file(req.program_path, *program, le, &text)) {
       err = le;
       return false;
     }
     // An evolved program says what it was evolved with; warn when this differs.
-    if (std::FILE* f = std::fopen(req.program_path.c_str(), "rb")) {
-      char head[4096];
-      const std::size_t n = std::fread(head, 1, sizeof head, f);
-      std::fclose(f);
-      for (const std::string& w : config::provenance_warnings(config::read_provenance(std::string_view(head, n)),
-                                                              setup.robot_path, setup.profile_path))
-        std::fprintf(stderr, "%s\n", w.c_str());
-    }
+    for (const std::string& w :
+         config::provenance_warnings(config::read_provenance(text), setup.robot_path, setup.profile_path))
+      std::fprintf(stderr, "%s\n", w.c_str());
     if (!set_frame(0)) return false;
     const EvalResult r = interp->run(*program);
     const DriveCommand c = drive_command(r.omega, r.v, setup.robot.drive_limits());

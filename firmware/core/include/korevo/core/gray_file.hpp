@@ -5,6 +5,7 @@
 // both sides see the same pixels.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "korevo/core/error.hpp"
@@ -16,8 +17,10 @@ struct GrayImage {  // an 8-bit gray image
   std::vector<std::uint8_t> pixels;  // width * height, row-major
 };
 
-// Reads a P5 PGM, or (name ending in .yuv) a YUV420 frame of yuv_width x
-// yuv_height, keeping its Y plane. On failure err names the file and the reason.
-bool read_gray_file(const std::string& path, int yuv_width, int yuv_height, GrayImage& out, Error& err);
+// A P5 PGM's bytes, or (`path` ending in .yuv) a YUV420 frame of yuv_width x
+// yuv_height, keeping its Y plane. On failure err names `path` and the
+// reason. (From disk: korevo/files/core_files.hpp, files::read_gray_file.)
+bool parse_gray_file(std::string_view bytes, const std::string& path, int yuv_width, int yuv_height, GrayImage& out,
+                     Error& err);
 
 }  // namespace korevo

@@ -32,8 +32,7 @@ inline constexpr std::size_t kMaxProgramFileBytes = 1 << 20;
 bool parse_program(std::string_view text, Program& out, Error& err, std::string_view source = {});
 // One expression without the header (a line of a program list).
 bool parse_expression(std::string_view text, Program& out, Error& err, std::string_view source = {});
-// Reads and parses a file, refusing files over kMaxProgramFileBytes.
-bool load_program_file(const std::string& path, Program& out, Error& err);
+// (Program files on disk: korevo/files/core_files.hpp, files::load_program_file.)
 
 // A program list's line that holds no program: empty, or a ';' comment from
 // its first character (a line of whitespace is an error).
