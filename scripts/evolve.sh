@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's main job as one command, on a fresh Debian 12 as on a machine
-# that has run it before: installs the packages that are missing
-# (scripts/install-deps.sh: nothing when all are present), configures and
+# that has run it before: installs the packages the host build needs that
+# are missing (scripts/install-deps.sh --host: nothing when all are
+# present; no cross toolchain, emulator or clang), configures and
 # builds the desktop command when it is missing or older than the sources
 # (only `korevo`, not the tests), then evolves.
 #
@@ -14,7 +15,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-bash scripts/install-deps.sh
+bash scripts/install-deps.sh --host
 [ -f build/host/build.ninja ] || cmake --preset host
 cmake --build --preset host --target korevo -j "$(nproc 2>/dev/null || echo 2)"
 

@@ -1,20 +1,22 @@
 #!/usr/bin/env bash
 # Installs every Debian package korevo needs to build and test, on Debian 12.
 # Idempotent: packages already present are left alone. Runs as root or via sudo.
+#
+# usage: scripts/install-deps.sh          everything the test command needs
+#        scripts/install-deps.sh --host   only the host build of `korevo` (scripts/evolve.sh):
+#                                         no cross toolchain, emulator, clang or armel libraries
 set -euo pipefail
 
+host_only=false
+[ "${1:-}" = "--host" ] && host_only=true
+
+# The host build: the desktop command, its libraries, and what its
+# configure step looks for (GoogleTest and Google Benchmark are found even
+# when only `korevo` is built).
 packages=(
-  # host build
   build-essential cmake ninja-build pkg-config
-  # cross build for the KoreBot (XScale PXA255, ARMv5TE, soft float) and its emulator
-  g++-arm-linux-gnueabi binutils-arm-linux-gnueabi qemu-user
-  # fuzzing: clang 14 with libFuzzer and the sanitizer runtimes
-  clang-14 libclang-rt-14-dev
-  # the style check (.clang-format, scripts/format.sh)
-  clang-format
-  # tests and benchmarks (file: the deployment test checks the binary is static)
-  googletest libgtest-dev libgmock-dev libbenchmark-dev file
-  # independent oracles for the image primitives, and image files
+  googletest libgtest-dev libgmock-dev libbenchmark-dev
+  # image files and the kernels' independent oracles
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   # the one configuration library (header-only, shared by desktop and robot)
   libtomlplusplus-dev
@@ -25,6 +27,18 @@ packages=(
   # HIL message authentication (the host's side; the robot's is below)
   libsodium-dev
 )
+if ! $host_only; then
+  packages+=(
+    # cross build for the KoreBot (XScale PXA255, ARMv5TE, soft float) and its emulator
+    g++-arm-linux-gnueabi binutils-arm-linux-gnueabi qemu-user
+    # fuzzing: clang 14 with libFuzzer and the sanitizer runtimes
+    clang-14 libclang-rt-14-dev
+    # the style check (.clang-format, scripts/format.sh)
+    clang-format
+    # the deployment test checks the binary is static
+    file
+  )
+fi
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -36,7 +50,7 @@ export DEBIAN_FRONTEND=noninteractive
 # needed. CMake finds it there (KOREVO_ARMEL_ROOT).
 armel_root=/opt/korevo/armel
 armel_packages=(libsodium-dev)
-if [ ! -f "$armel_root/usr/lib/arm-linux-gnueabi/libsodium.a" ]; then
+if ! $host_only && [ ! -f "$armel_root/usr/lib/arm-linux-gnueabi/libsodium.a" ]; then
   echo "install-deps: unpacking ${armel_packages[*]} (armel) into $armel_root"
   if ! dpkg --print-foreign-architectures | grep -qx armel; then
     $SUDO dpkg --add-architecture armel
