@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Cross-builds, strips and copies korevo-robot, the robot description, its
 # cost profile and a program to a KoreBot over ssh/scp (the robot's WiFi),
-# optionally with a start-up script. See docs/robot.md, "Deploying (\"flashing\") to the KoreBot".
+# optionally with a start-up script. See docs/robot.md, section 'Deploying ("flashing") to the KoreBot'.
 #
 # usage: scripts/deploy.sh [options] DESTINATION
 #   DESTINATION          user@robot:/path (ssh) or a local folder (--transport local)

@@ -202,6 +202,11 @@ if(KOREVO_XSCALE_BUILD_DIR AND EXISTS ${KOREVO_XSCALE_BUILD_DIR}/firmware/korevo
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/profile_check.sh $<TARGET_FILE:korevo-estimate-profile>
                    ${KOREVO_XSCALE_BUILD_DIR}/tools/korevo-cost-harness ${KOREVO_QEMU_ARM} ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/profile-check)
+  # The system calls the robot program makes, each in docs/robot.md's table with the kernel it needs.
+  add_test(NAME robot_syscalls_are_documented
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/robot_syscalls.sh $<TARGET_FILE:korevo>
+                   ${KOREVO_XSCALE_BUILD_DIR}/firmware/korevo-robot ${KOREVO_QEMU_ARM} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/robot-syscalls)
   add_test(NAME deploy_local_then_run_under_qemu
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/deploy.sh ${PROJECT_SOURCE_DIR} ${KOREVO_XSCALE_BUILD_DIR}
                    "${KOREVO_QEMU_ARM} -cpu pxa255" ${CMAKE_CURRENT_BINARY_DIR}/deploy)
