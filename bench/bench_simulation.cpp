@@ -22,9 +22,9 @@ namespace {
 using namespace korevo;
 using namespace korevo::desktop;
 
-// The pinned workload (issue 12): the world, the reference controller and
-// the cost profile of 2026-12-15 (commit fed8a27, the search scenario), so
-// that this binary and the baseline's run the same 20 s with the same frames
+// The pinned workload: the world, the reference controller and the cost
+// profile as the speed baseline had them (bench/workload/, the search
+// scenario), so that this binary and the baseline's run the same 20 s with the same frames
 // (scripts/bench-baseline.sh). The profile is pinned because the robot's
 // kernels changed since: cheaper primitives give costly programs more
 // frames, which would change the workload, not its speed.
@@ -46,12 +46,12 @@ const Bench& bench() {
     Bench out;
     Error err;
     const std::string root = KOREVO_SOURCE_DIR;
-    if (!config::load_setup(root + "/configs/korebot.toml", root + "/bench/workload/pxa255-estimated-2026-12-15.toml",
+    if (!config::load_setup(root + "/configs/korebot.toml", root + "/bench/workload/pxa255-estimated.toml",
                             out.setup, err))
       throw std::runtime_error(err.to_string());
     out.twin = Twin(out.setup.robot, pinned_world());
     Error lerr;
-    if (!files::load_program_file(root + "/bench/workload/reference-line-follower-2026-12-15.kvp", out.reference, lerr))
+    if (!files::load_program_file(root + "/bench/workload/reference-line-follower.kvp", out.reference, lerr))
       throw std::runtime_error(lerr.to_string());
     return out;
   }();

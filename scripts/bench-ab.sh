@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Two korevo-bench binaries side by side: both run at the same time, each
 # pinned to one core, then again with the cores swapped, so that both meet
-# the same neighbours on a shared machine (one after the other, a VM's
-# speed can drift by 2x within minutes). Prints each benchmark's median for
+# the same neighbours on a shared machine (one after the other, a virtual
+# machine's speed can drift by 2x within minutes). Prints each benchmark's median for
 # both placements and the ratios old / new.
 # usage: scripts/bench-ab.sh OLD_BENCH NEW_BENCH FILTER [REPETITIONS]   (default 3)
 # e.g.   scripts/bench-ab.sh /tmp/old/korevo-bench build/host/bench/korevo-bench 'CoGH|run20s/reference$'

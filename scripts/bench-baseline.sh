@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Builds the speed baseline (commit fed8a27, 2026-12-15: the last commit
-# before the speed work of issue 12 and the world changes of issue 11) beside
-# this tree, runs the benchmarks both binaries share on the same pinned
-# workload (the search world, the reference controller of that day), one
+# Builds the speed baseline (the commit `baseline` below: the tree before
+# the speed work and the world files) beside this tree, runs the benchmarks
+# both binaries share on the same pinned workload (the search world and the
+# reference controller as the baseline had them, bench/workload/), one
 # binary after the other in one run, and prints the medians and their ratios.
 # usage: scripts/bench-baseline.sh [REPETITIONS]   (default 5, at least 2)
 set -euo pipefail

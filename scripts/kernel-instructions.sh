@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The robot's kernels as issue 12 measures them: ARM instructions and modelled
+# The robot's kernels as the speed goals measure them: ARM instructions and modelled
 # XScale cycles a pixel for each costly matrix primitive at 160x120, counted
 # under qemu-arm -cpu pxa255 on the camera-like frame and on a THRESH output
 # of it (0 and 255), beside what the committed profile charges

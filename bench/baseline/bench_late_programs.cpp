@@ -1,5 +1,6 @@
 // The late-programs benchmark (bench/bench_simulation.cpp, run20s/late-programs)
-// written against the baseline's interfaces (commit fed8a27), so that
+// written against the baseline's interfaces (the commit scripts/bench-baseline.sh
+// names), so that
 // scripts/bench-baseline.sh measures the same workload in both binaries: it
 // copies this file into the baseline's worktree and builds it into that
 // korevo-bench. Not built in this tree.

@@ -312,7 +312,7 @@ TEST_F(HilTest, ALostRobotEndsTheDesktopsRunWithAReason) {
 
 // Twelve chained 7x7 medians of an input wider than a byte (the 16-bit
 // route), repeated kSlowRepeats times: slow enough a frame to be stopped or
-// abandoned mid-frame (about 2 s on a 2026 desktop; minutes on the ARM).
+// abandoned mid-frame (about 2 s on a desktop; minutes on the ARM).
 const char* const kSlowProgram =
     "(ROOT (MMEAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MEDIAN (MUL "
     "IMAGE 300) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9) 0.9)) 0)";

@@ -39,7 +39,7 @@ class PlanarCamera final : public ViewCamera {
     // For the vector kernel only: at texel index i, the four bilinear taps
     // i, i + 1, i + stride and i + stride + 1 as one word (low byte first),
     // so that one gather fetches a pixel's taps (gathers are the kernel's
-    // cost on a Zen 2: two of them were half of it); and the reach: the
+    // cost: two of them were half of it, measured); and the reach: the
     // chessboard distance (up to 255) from i to the nearest texel whose four
     // taps differ. Samples whose top-left taps lie nearer i than its reach
     // all read texel i's gray (the open floor, a spot's inside), so the

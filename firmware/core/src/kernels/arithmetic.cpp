@@ -59,7 +59,7 @@ KOREVO_VECTOR_CLONES void arith_mm(Arith op, const Elem* a, const Elem* b, int n
 namespace {
 // out[i] = table[m[i]] for n elements all within 0..255, one at a time:
 // gcc's vectorisation of the loop (lanes extracted and inserted one by one)
-// and AVX2's gathers both ran slower than scalar loads on a Zen 2. (Only
+// and AVX2's gathers both ran slower than scalar loads, measured. (Only
 // gcc builds the host's release; clang, the fuzz build's, may vectorise.)
 #if defined(__GNUC__) && !defined(__clang__)
 __attribute__((optimize("no-tree-vectorize")))
@@ -143,7 +143,7 @@ KOREVO_VECTOR_CLONES void arith_ms(Arith op, const Elem* m, Fixed s, bool scalar
           // whole matrix each of those is divided once, up front (the same
           // function: the same results), and the elements are looked up.
           // (Filling the table as values appeared, behind a check per
-          // element, ran at half this speed on a Zen 2.) Short vectors
+          // element, ran at half this speed.) Short vectors
           // keep the plain loop; the robot keeps it too, as its profile
           // measured.
           std::array<Elem, 256> table;
