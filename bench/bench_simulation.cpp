@@ -46,8 +46,8 @@ const Bench& bench() {
     Bench out;
     Error err;
     const std::string root = KOREVO_SOURCE_DIR;
-    if (!config::load_setup(root + "/configs/korebot.toml", root + "/bench/workload/pxa255-estimated.toml",
-                            out.setup, err))
+    if (!config::load_setup(root + "/configs/korebot.toml", root + "/bench/workload/pxa255-estimated.toml", out.setup,
+                            err))
       throw std::runtime_error(err.to_string());
     out.twin = Twin(out.setup.robot, pinned_world());
     Error lerr;
