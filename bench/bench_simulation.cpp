@@ -106,12 +106,11 @@ void BM_generated_runs(benchmark::State& st) {
 // Every tenth of a final population, one 20 s run each on one line in the
 // final stage, with the shared-subtree lever off (0) and on (1). The
 // programs, not the camera, take the time here, as in a late generation.
-std::vector<Program> every_tenth(const std::string& run) {
+std::vector<Program> every_tenth(const std::string& checkpoint) {
   evolve::EvolutionState s;
   evolve::CheckpointMeta meta;
   Error err;
-  if (!evolve::load_checkpoint(std::string(KOREVO_SOURCE_DIR) + "/docs/results/" + run + "/checkpoint.json", s, meta,
-                               err))
+  if (!evolve::load_checkpoint(std::string(KOREVO_SOURCE_DIR) + "/bench/workload/" + checkpoint, s, meta, err))
     throw std::runtime_error(err.to_string());
   std::vector<Program> out;
   for (std::size_t i = 0; i < s.population.size(); i += 10) out.push_back(s.population[i]);
@@ -141,19 +140,20 @@ void run_population(benchmark::State& st, const std::vector<Program>& programs) 
               std::to_string(static_cast<double>(shared->reuses()) / static_cast<double>(frames)));
 }
 
-// The late programs of the pinned workload: the final population of
-// docs/results/paper-seed1 (generation 50, 63 nodes and 4.2 STDV a program
-// on average).
+// The late programs of the pinned workload: the final population of a run
+// of configs/paper.toml (bench/workload/paper-late-population.json:
+// generation 50, 63 nodes and 4.2 STDV a program on average).
 void BM_late_programs(benchmark::State& st) {
-  static const std::vector<Program> programs = every_tenth("paper-seed1");
+  static const std::vector<Program> programs = every_tenth("paper-late-population.json");
   run_population(st, programs);
 }
 
 // The improved configuration's late programs, which set the main job's
-// time: the final population of docs/results/improved20-nobranch-seed1
-// (generation 20, at the depth limit of 12, 72 nodes on average).
+// time: a final population of 20 generations
+// (bench/workload/improved-late-population.json: at the depth limit of 12,
+// 72 nodes on average).
 void BM_improved_programs(benchmark::State& st) {
-  static const std::vector<Program> programs = every_tenth("improved20-nobranch-seed1");
+  static const std::vector<Program> programs = every_tenth("improved-late-population.json");
   run_population(st, programs);
 }
 

@@ -223,5 +223,7 @@ endif()
 
 # The layers stay as documented, and the documentation's links resolve.
 add_test(NAME structure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/structure.sh ${PROJECT_SOURCE_DIR})
+# docs/results.md is what the run folders give (scripts/results-page.sh).
+add_test(NAME results_page COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/results-page.sh --check)
 # The sources in the project's style (.clang-format).
 add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)

@@ -21,7 +21,8 @@ namespace {
 using namespace korevo;
 using namespace korevo::desktop;
 
-// Every tenth program of the final population of docs/results/paper-seed1,
+// Every tenth program of the final population of docs/results/paper-seed1 in
+// the baseline's tree (bench/workload/paper-late-population.json in this one),
 // one 20 s run each on line (1, 0) of the search world, black background
 // and fog: the baseline has no lever, so only the "off" case.
 void BM_late_programs_baseline(benchmark::State& st) {
