@@ -223,6 +223,10 @@ endif()
 
 # The layers stay as documented, and the documentation's links resolve.
 add_test(NAME structure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/structure.sh ${PROJECT_SOURCE_DIR})
+# README.md's example outputs are what the commands print.
+add_test(NAME readme_examples
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/readme_examples.sh $<TARGET_FILE:korevo> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/readme-examples)
 # docs/results.md is what the run folders give (scripts/results-page.sh).
 add_test(NAME results_page COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/results-page.sh --check)
 # The sources in the project's style (.clang-format).
