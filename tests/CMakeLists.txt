@@ -48,7 +48,7 @@ korevo_test(test_fixed core/test_fixed.cpp)
 korevo_test(test_program_text core/test_program_text.cpp)
 korevo_test(test_interpreter core/test_interpreter.cpp)
 korevo_test(test_shared_subtrees core/test_shared_subtrees.cpp)
-korevo_test(test_kernels_reference core/test_kernels_reference.cpp)
+korevo_test(test_kernels_reference core/test_kernels_reference.cpp core/test_kernels_arithmetic.cpp)
 korevo_test(test_no_allocation core/test_no_allocation.cpp
   support/counting_allocator.cpp)
 target_link_libraries(test_no_allocation PRIVATE korevo_controller)
@@ -229,5 +229,7 @@ add_test(NAME readme_examples
                  ${CMAKE_CURRENT_BINARY_DIR}/readme-examples)
 # docs/results.md is what the run folders give (scripts/results-page.sh).
 add_test(NAME results_page COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/results-page.sh --check)
+# docs/benchmarks.md is what docs/benchmarks/ gives (scripts/benchmarks-page.sh).
+add_test(NAME benchmarks_page COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/benchmarks-page.sh --check)
 # The sources in the project's style (.clang-format).
 add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
