@@ -14,7 +14,13 @@ else
 fi
 status=0
 for f in "${files[@]}"; do
-  clang-tidy -p build/host --quiet "$f" 2> /dev/null | grep -E 'warning:|error:' && status=1
+  # gcc's own warning flags are unknown to clang's front end: not findings.
+  found=$(clang-tidy -p build/host --quiet --extra-arg=-Wno-unknown-warning-option "$f" 2> /dev/null |
+    grep -E 'warning:|error:' || true)
+  if [ -n "$found" ]; then
+    echo "$found"
+    status=1
+  fi
 done
 [ $status -eq 0 ] && echo "tidy: ${#files[@]} files, no findings"
 exit $status
