@@ -173,6 +173,7 @@ if(CMAKE_BUILD_TYPE STREQUAL "Debug")
   # repeats that show results do not depend on the thread count are the
   # optimised build's (they triple the run's time here).
   set_tests_properties(evolve_command PROPERTIES ENVIRONMENT KOREVO_SKIP_REPEATS=1)
+  set_tests_properties(world_ranges PROPERTIES ENVIRONMENT KOREVO_SANITIZED=1)
 endif()
 
 # The twin: the same programs give the same outputs on the host and on the ARM
@@ -215,6 +216,7 @@ endif()
 # The longest tests first, so that two cores stay busy to the end (ctest
 # orders by COST when it has no timings of its own yet, as on a fresh clone).
 set_tests_properties(evolve_command PROPERTIES COST 100)
+set_tests_properties(world_ranges PROPERTIES COST 90)
 set_tests_properties(eval_host_matches_robot_program calibration_hil_host PROPERTIES COST 40)
 set_tests_properties(simulate_command PROPERTIES COST 15)
 if(TEST calibration_hil_arm)

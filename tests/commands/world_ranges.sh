@@ -3,7 +3,12 @@
 # "World files") runs through `korevo assess` and `korevo simulate`, and the
 # harshest through `korevo evolve`: what a world file may say, the code
 # behind it must carry out, never abort. Just past an end, the reader refuses
-# with the key named, before any run folder is made.
+# with the key named, before any run folder is made. With KOREVO_SANITIZED
+# set (the sanitizer build), assess alone runs the harshest ends (the
+# largest floor, the most spots, control points and segments, the widest
+# ring and sweep, the farthest fog, the most noise) and evolve one (the most
+# control points, a cheap one): the sanitizers look for memory and
+# arithmetic errors, which these reach, in a third of the time.
 # usage: world_ranges.sh KOREVO SOURCE_DIR WORK_DIR
 set -euo pipefail
 korevo=$1 src=$2 work=$3
@@ -84,9 +89,12 @@ write_world() {  # FILE SECTION BODY
   fi
 }
 
-n=0
+harshest=" 2 6 15 20 22 24 35 36 "
+n=0 ran=0
 for w in "${worlds[@]}"; do
   n=$((n + 1))
+  [ -n "${KOREVO_SANITIZED:-}" ] && [[ $harshest != *" $n "* ]] && continue
+  ran=$((ran + 1))
   section=${w%%|*} body=${w#*|}
   file="$work/world-$n.toml"
   write_world "$file" "$section" "$body"
@@ -94,6 +102,7 @@ for w in "${worlds[@]}"; do
   "$korevo" assess "$program" --world "$file" --lines 1 --seconds 0.5 --no-transfer --threads 1 \
     > "$work/assess-$n.txt" 2>&1 || { cat "$work/assess-$n.txt"; echo "assess failed on world $n"; exit 1; }
   grep -q "fog" "$work/assess-$n.txt" || { cat "$work/assess-$n.txt"; exit 1; }
+  [ -n "${KOREVO_SANITIZED:-}" ] && continue
   # assess ran both scenarios; simulate (which also draws its files) the one the setting is of.
   scenario=paper
   [ "$section" = line.search ] && scenario=search
@@ -104,7 +113,9 @@ done
 
 # Evolution in the harshest worlds: the most segments, the largest floor,
 # the most spots.
-for n in 2 6 20; do
+evolve_worlds=(2 6 20)
+[ -n "${KOREVO_SANITIZED:-}" ] && evolve_worlds=(15)
+for n in "${evolve_worlds[@]}"; do
   cat > "$work/evolve-$n.toml" <<EOF
 format = "korevo-evolution 1"
 [evolution]
@@ -155,4 +166,4 @@ for p in "${past[@]}"; do
   [ ! -e "$work/past-run" ] || { echo "evolve made its folder for a refused world"; exit 1; }
   [ ! -e "$work/past-out" ] || { echo "a refused world left output"; exit 1; }
 done
-echo "world ranges: ${#worlds[@]} worlds at the ends of every range ran; just past them, refused: ok"
+echo "world ranges: $ran of the ${#worlds[@]} worlds at the ends of the ranges ran; just past them, refused: ok"
