@@ -144,7 +144,8 @@ EOF
   echo
   echo "## The test command's time"
   echo
-  echo "\`scripts/test-all.sh\` on a fresh clone, 2 cores, as it prints each preset's times (the budget: 15 minutes):"
+  echo "\`scripts/test-all.sh\` on a fresh clone (its packages installed already), 2 cores, as it prints each"
+  echo "preset's times (the budget: 15 minutes):"
   echo
   sed 's/^/    /' "$out/test-command.txt"
 }
