@@ -20,7 +20,7 @@ tables() {
   table "The main job over seeds" \
     "The README's main job: 10 generations of \`configs/improved.toml\` in the paper scenario, where the line begins at the robot." \
     "scripts/evolve.sh --seed N --out runs/main-seedN" \
-    improved10-seed1 improved10-seed2 improved10-seed3
+    improved10-seed1 improved10-seed2 improved10-seed3 improved10-seed4 improved10-seed5
   table "The improved configuration's full budget" \
     "20 generations (25 where a run was carried on with \`--resume DIR --generations 25\`) of the settings that became \`configs/improved.toml\`, over five seeds; each folder holds its configuration." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --seed N --out runs/DIR" \
@@ -53,7 +53,7 @@ tables() {
 }
 
 # A share of the oracle from an assessment: SCENARIO STAGE COLUMN (5: share, 6: noisy).
-share() { awk -v sc="$2" -v st="$3" -v col="$4" '$1 == sc && $2 == st { print $col }' "$1"; }
+share() { awk -v sc="$2" -v st="$3" -v col="$4" '$1 == sc && $2 == st { print ($col == "" ? "-" : $col) }' "$1"; }
 
 table() {
   local title=$1 what=$2 command=$3
@@ -97,17 +97,18 @@ hand_table() {
   echo
   echo "    $command"
   echo
-  echo "| program | paper gray | paper black | paper black+fog | noisy black+fog | search gray | search black | search black+fog | omega | oracle's raw fitness, paper and search |"
-  echo "|---|---|---|---|---|---|---|---|---|---|"
+  echo "| program | paper gray | paper black | paper black+fog | noisy black+fog | search gray | search black | search black+fog | search black+fog, no state | omega | oracle's raw fitness, paper and search |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
   local dir
   for dir in "$@"; do
     local a=$results/$dir/assessment.txt omega
     [ -f "$a" ] || { echo "results-page: $a is missing" >&2; exit 1; }
     omega=$(grep -q "FLAG: omega does not respond" "$a" && echo "**flagged**" || echo "follows")
-    printf '| [%s](results/%s) | %s | %s | %s | %s | %s | %s | %s | %s | %s, %s |\n' "${dir#hand-}" "$dir" \
+    printf '| [%s](results/%s) | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s, %s |\n' "${dir#hand-}" "$dir" \
       "$(share "$a" paper gray 5)" "$(share "$a" paper black 5)" "$(share "$a" paper black+fog 5)" \
       "$(share "$a" paper black+fog 6)" "$(share "$a" search gray 5)" "$(share "$a" search black 5)" \
-      "$(share "$a" search black+fog 5)" "$omega" "$(share "$a" paper gray 4)" "$(share "$a" search gray 4)"
+      "$(share "$a" search black+fog 5)" "$(share "$a" search black+fog 7)" "$omega" "$(share "$a" paper gray 4)" \
+      "$(share "$a" search gray 4)"
   done
   echo
 }
@@ -122,7 +123,9 @@ seed 1, a seed domain evolution never draws from), in every stage of the
 paper (gray, black, black + fog) and in both scenarios: the paper's, where
 the line begins at the robot, and the search scenario, where the robot
 starts away from the line. "noisy": the same runs with the noise envelope
-on, as evolution met them. "omega": whether the best's omega responds to
+on, as evolution met them. "no state": the same clean runs with READ,
+LASTOMEGA and LASTV zeroed before every frame, for a program that reads
+them ("-": it reads none; assessments made before the column have none). "omega": whether the best's omega responds to
 the line at all (`korevo assess`'s behavioural probe; a flagged best
 steers the same whatever it sees). "wall": the generations' time as the
 run's stats.csv records it, on the machine that made the run.

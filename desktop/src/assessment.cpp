@@ -23,7 +23,16 @@ struct LineResult {
   double fitness[kStageCount] = {0, 0, 0};
   double noisy[kStageCount] = {0, 0, 0};
   double transfer[kStageCount] = {-1, -1, -1};
+  double stateless[kStageCount] = {-1, -1, -1};
 };
+
+// Whether the program reads what earlier frames left: the registers (READ)
+// or its own last outputs (LASTOMEGA, LASTV).
+bool reads_state(const Program& p) {
+  for (int i = 0; i < p.count; ++i)
+    if (p.op(i) == Op::READ || p.op(i) == Op::LASTOMEGA || p.op(i) == Op::LASTV) return true;
+  return false;
+}
 
 // Omega with the line on the left minus omega with it on the right, over
 // poses beside the line, heading along it, at each of the probe's offsets
@@ -84,6 +93,7 @@ Assessment assess(const Program& program, const CostProfile& profile, const Twin
   const Twin noisy_twin = clean_twin.with_simulation(noisy);
   const Twin transfer_twin = twin.with_simulation(transfer).with_robot(late).with_camera(kOsmesaCamera);
 
+  const bool stateful = reads_state(program);
   std::atomic<std::size_t> next{0};
   std::mutex progress_mu;
   int done = 0;
@@ -101,6 +111,10 @@ Assessment assess(const Program& program, const CostProfile& profile, const Twin
         r.fitness[s] = run_program(sim, program, *interp).fitness;
         Simulation with_noise = noisy_here.at_stage(kStages[s]).new_simulation(sn, *planar);
         r.noisy[s] = run_program(with_noise, program, *interp).fitness;
+        if (stateful) {
+          Simulation forgetting = here.at_stage(kStages[s]).new_simulation(sn, *planar);
+          r.stateless[s] = run_program(forgetting, program, *interp, nullptr, true).fitness;
+        }
       }
       if (c.transfer) {
         const Twin there = transfer_twin.in_scenario(c.scenarios[items[i].scenario]);
@@ -123,38 +137,55 @@ Assessment assess(const Program& program, const CostProfile& profile, const Twin
   Assessment a;
   a.lines = c.lines;
   a.seed = c.seed;
+  a.reads_state = stateful;
   for (std::size_t s = 0; s < c.scenarios.size(); ++s)
     for (int st = 0; st < kStageCount; ++st) {
       StageResult sr{c.scenarios[s], kStages[st]};
-      double transfer_sum = 0;
+      double transfer_sum = 0, stateless_sum = 0;
       for (std::size_t i = 0; i < items.size(); ++i) {
         if (items[i].scenario != s) continue;
         sr.fitness += results[i].fitness[st] / c.lines;
+        stateless_sum += results[i].stateless[st] / c.lines;
         sr.noisy_fitness += results[i].noisy[st] / c.lines;
         sr.oracle += results[i].oracle / c.lines;
         transfer_sum += results[i].transfer[st] / c.lines;
       }
       if (c.transfer) sr.transfer_fitness = transfer_sum;
+      if (stateful) sr.stateless_fitness = stateless_sum;
       a.stages.push_back(sr);
     }
 
-  // The probe, on the paper scenario's lines (the line in view), final stage.
-  const Twin probe = clean_twin.in_scenario(ScenarioKind::Paper).at_stage(Stage::BlackFog);
+  const OmegaResponse r = omega_response(program, profile, twin, seed, c);
+  a.omega_response = r.response;
+  a.omega_response_offset_m = r.offset_m;
+  a.omega_responds = r.responds;
+  return a;
+}
+
+OmegaResponse omega_response(const Program& program, const CostProfile& profile, const Twin& twin,
+                             std::uint64_t lines_seed, const AssessmentConfig& c) {
+  // The paper scenario's lines (the line in view), final stage, clean.
+  SimulationConfig clean;
+  clean.seconds = c.seconds;
+  clean.max_seconds = std::max(clean.max_seconds, c.seconds);
+  const Twin probe =
+      twin.with_simulation(clean).with_camera(kPlanarCamera).in_scenario(ScenarioKind::Paper).at_stage(Stage::BlackFog);
   DesktopInterpreter interp(profile);
   std::vector<double> sums(c.probe_offsets_m.size(), 0.0);
   for (int k = 0; k < c.probe_lines; ++k) {
-    const std::vector<double> r = probe_responses(program, *interp, probe, probe.scenario(seed, k), c);
+    const std::vector<double> r = probe_responses(program, *interp, probe, probe.scenario(lines_seed, k), c);
     for (std::size_t j = 0; j < sums.size(); ++j) sums[j] += r[j];
   }
+  OmegaResponse out;
   for (std::size_t j = 0; j < sums.size(); ++j) {
     const double response = c.probe_lines > 0 ? sums[j] / c.probe_lines : 0;
-    if (j == 0 || response > a.omega_response) {
-      a.omega_response = response;
-      a.omega_response_offset_m = c.probe_offsets_m[j];
+    if (j == 0 || response > out.response) {
+      out.response = response;
+      out.offset_m = c.probe_offsets_m[j];
     }
   }
-  a.omega_responds = a.omega_response >= c.probe_min_response;
-  return a;
+  out.responds = out.response >= c.probe_min_response;
+  return out;
 }
 
 std::string format_assessment(const Assessment& a, const AssessmentConfig& c) {
@@ -165,22 +196,32 @@ std::string format_assessment(const Assessment& a, const AssessmentConfig& c) {
                 "%.0f s runs\n",
                 a.lines, static_cast<unsigned long long>(a.seed), c.seconds);
   out += b;
-  std::snprintf(b, sizeof b, "%-8s %-10s %8s %8s %7s %7s %9s\n", "scenario", "stage", "fitness", "oracle", "share",
-                "noisy", c.transfer ? "transfer" : "");
+  std::snprintf(b, sizeof b, "%-8s %-10s %8s %8s %7s %7s%s%s\n", "scenario", "stage", "fitness", "oracle", "share",
+                "noisy", c.transfer ? "  transfer" : "",
+                a.reads_state ? "  no state"
+                : c.transfer  ? ""
+                              : "          ");
   out += b;
   for (const StageResult& s : a.stages) {
-    if (c.transfer)
-      std::snprintf(b, sizeof b, "%-8s %-10s %8.3f %8.3f %6.1f%% %6.1f%% %8.1f%%\n", scenario_name(s.scenario),
-                    stage_name(s.stage), s.fitness, s.oracle, 100 * s.share(), 100 * s.noisy_share(),
-                    100 * s.transfer_share());
-    else
-      std::snprintf(b, sizeof b, "%-8s %-10s %8.3f %8.3f %6.1f%% %6.1f%%\n", scenario_name(s.scenario),
-                    stage_name(s.stage), s.fitness, s.oracle, 100 * s.share(), 100 * s.noisy_share());
+    std::snprintf(b, sizeof b, "%-8s %-10s %8.3f %8.3f %6.1f%% %6.1f%%", scenario_name(s.scenario), stage_name(s.stage),
+                  s.fitness, s.oracle, 100 * s.share(), 100 * s.noisy_share());
     out += b;
+    if (c.transfer) {
+      std::snprintf(b, sizeof b, " %8.1f%%", 100 * s.transfer_share());
+      out += b;
+    }
+    if (a.reads_state) {
+      std::snprintf(b, sizeof b, " %8.1f%%", 100 * s.stateless_share());
+      out += b;
+    }
+    out += "\n";
   }
   out +=
       "noisy: the same runs with the noise envelope on (motor gains, camera noise, pose jitter), as evolution "
       "met them\n";
+  out += a.reads_state ? "no state: the clean runs with READ, LASTOMEGA and LASTV zeroed before every frame (what the "
+                         "program's memory is worth)\n"
+                       : "state: the program reads none (READ, LASTOMEGA, LASTV): it acts on each frame alone\n";
   if (c.transfer) {
     std::snprintf(b, sizeof b,
                   "transfer: noise envelope on, OSMesa camera, wheels at %.0f%% of their set point, "

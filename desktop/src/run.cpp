@@ -35,7 +35,7 @@ hal::SimulatedCameraTiming camera_timing(const RobotModel& robot) {
 }
 
 RunResult run_program(Simulation& sim, const Program& program, Interpreter& interpreter,
-                      std::vector<controller::StepReport>* steps) {
+                      std::vector<controller::StepReport>* steps, bool forget_state) {
   hal::SimulatedBoard board(sim, camera_timing(sim.robot()));
   controller::ControllerConfig cc;
   cc.limits = sim.robot().limits;
@@ -43,6 +43,7 @@ RunResult run_program(Simulation& sim, const Program& program, Interpreter& inte
   controller::Controller loop(board.board(), local, cc);
   interpreter.reset_state();  // every run starts with the state primitives' registers at zero
   while (!sim.finished()) {
+    if (forget_state) interpreter.reset_state();
     const controller::StepReport r = loop.step(program);
     if (steps) steps->push_back(r);
   }

@@ -211,18 +211,38 @@ void Evolver::next_generation(EvolutionState& s) {
   s.stats.push_back(summarise(s, g, static_cast<long>(batch.size()), failures, seconds_since(t0)));
 }
 
-int Evolver::pick_best(const EvolutionState& s, double* score) {
+int Evolver::pick_best(const EvolutionState& s, double* score, const std::function<bool(const Program&)>& acceptable,
+                       bool* accepted) {
   if (score) *score = -1;
-  if (config_.validation_lines <= 0 || s.population.empty()) return 0;
-  const int n = std::min<int>(config_.validation_candidates, static_cast<int>(s.population.size()));
-  std::vector<const Program*> batch;
-  for (int i = 0; i < n; ++i) batch.push_back(&s.population[static_cast<std::size_t>(i)]);
-  std::vector<Evaluation> evals;
-  evaluator_.evaluate(batch, validation_generation(s.generation), evals);
-  int best = 0;
-  for (int i = 1; i < n; ++i)
-    if (evals[static_cast<std::size_t>(i)].fitness > evals[static_cast<std::size_t>(best)].fitness) best = i;
-  if (score) *score = evals[static_cast<std::size_t>(best)].fitness;
+  if (accepted) *accepted = true;
+  const int n = config_.validation_lines > 0
+                    ? std::min<int>(config_.validation_candidates, static_cast<int>(s.population.size()))
+                    : std::min<int>(1, static_cast<int>(s.population.size()));
+  if (n <= 0) return 0;
+  std::vector<double> fitness(static_cast<std::size_t>(n), 0.0);
+  if (config_.validation_lines > 0) {
+    std::vector<const Program*> batch;
+    for (int i = 0; i < n; ++i) batch.push_back(&s.population[static_cast<std::size_t>(i)]);
+    std::vector<Evaluation> evals;
+    evaluator_.evaluate(batch, validation_generation(s.generation), evals);
+    for (int i = 0; i < n; ++i) fitness[static_cast<std::size_t>(i)] = evals[static_cast<std::size_t>(i)].fitness;
+  }
+  // Best first; a tie keeps the population's order.
+  std::vector<int> order(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return fitness[static_cast<std::size_t>(a)] > fitness[static_cast<std::size_t>(b)];
+  });
+  int best = order.front();
+  if (acceptable) {
+    const auto found = std::find_if(order.begin(), order.end(),
+                                    [&](int i) { return acceptable(s.population[static_cast<std::size_t>(i)]); });
+    if (found != order.end())
+      best = *found;
+    else if (accepted)
+      *accepted = false;
+  }
+  if (score && config_.validation_lines > 0) *score = fitness[static_cast<std::size_t>(best)];
   return best;
 }
 

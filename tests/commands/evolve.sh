@@ -21,10 +21,11 @@ same() {
 
 "$korevo" evolve --config $config --out "$work/one" --workers 1 --assess-lines 3 > "$work/one.txt"
 cat "$work/one.txt"
-for f in stats.csv best.kvp best/gen-000.kvp best/gen-003.kvp checkpoint.json paths/line-1.png evolution.png; do
+for f in stats.csv best.kvp best/gen-000.kvp best/gen-003.kvp checkpoint.json paths/line-1.png evolution.png config.toml run-identity; do
   [ -s "$work/one/$f" ] || { echo "missing $f"; exit 1; }
 done
 [ "$(wc -l < "$work/one/stats.csv")" -eq 5 ] || { echo "stats.csv: expected 4 generations"; exit 1; }
+cmp "$work/one/config.toml" "$config" || { echo "config.toml is not the configuration the run read"; exit 1; }
 grep -q "^; korevo-provenance config=[0-9a-f]* robot=[0-9a-f]* profile=[0-9a-f]* world=[0-9a-f]* seed=7 generation=3$" "$work/one/best.kvp"
 cut -d, -f2 "$work/one/stats.csv" | tr '\n' ' ' | grep -q "stage gray black black+fog black+fog" \
   || { echo "stages do not switch as configured"; cat "$work/one/stats.csv"; exit 1; }

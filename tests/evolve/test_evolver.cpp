@@ -65,6 +65,51 @@ TEST(Evolver, IdenticalProgramsAreEvaluatedOnceAndShareTheirScore) {
   EXPECT_GT(duplicates, 0) << "breeding makes some clones (failed operations pass the parent on)";
 }
 
+// The run's best: the best validation candidate, unless the acceptance
+// test (the behavioural probe, in korevo evolve) refuses it, when the next
+// best it accepts wins; if it accepts none, the best, flagged.
+TEST(Evolver, TheBestIsTheBestCandidateTheProbeAccepts) {
+  EvolutionConfig c;
+  Error err;
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
+      << err.to_string();
+  c.validation_lines = 2;
+  c.validation_candidates = 5;
+  TextEvaluator ev;
+  Evolver evolver(c, ev);
+  EvolutionState s;
+  evolver.initialise(s);
+  auto score_of = [](const Program& p) {
+    return static_cast<double>(std::hash<std::string>{}(format_expression(p)) % 1000) / 1000.0;
+  };
+  double plain = -1;
+  const int first = evolver.pick_best(s, &plain);
+  for (int i = 0; i < c.validation_candidates; ++i)
+    EXPECT_GE(plain, score_of(s.population[static_cast<std::size_t>(i)]));
+  EXPECT_DOUBLE_EQ(plain, score_of(s.population[static_cast<std::size_t>(first)]));
+
+  const std::string refused = format_expression(s.population[static_cast<std::size_t>(first)]);
+  bool accepted = false;
+  double second_score = -1;
+  const int second = evolver.pick_best(
+      s, &second_score, [&](const Program& p) { return format_expression(p) != refused; }, &accepted);
+  EXPECT_TRUE(accepted);
+  EXPECT_NE(format_expression(s.population[static_cast<std::size_t>(second)]), refused);
+  EXPECT_LE(second_score, plain);
+  for (int i = 0; i < c.validation_candidates; ++i) {
+    const Program& p = s.population[static_cast<std::size_t>(i)];
+    if (format_expression(p) != refused) {
+      EXPECT_GE(second_score, score_of(p));
+    }
+  }
+  double none_score = -1;
+  EXPECT_EQ(evolver.pick_best(
+                s, &none_score, [](const Program&) { return false; }, &accepted),
+            first);
+  EXPECT_FALSE(accepted);
+  EXPECT_DOUBLE_EQ(none_score, plain);
+}
+
 // tests/evolve/tiny.toml with `runs` runs, `validation_lines` validation
 // lines and every run in its generation's stage, and its robot.
 void load_tiny(int runs, int validation_lines, EvolutionConfig& c, config::RobotSetup& setup) {

@@ -26,6 +26,7 @@
 #include "korevo/config/provenance.hpp"
 #include "korevo/core/program_text.hpp"
 #include "korevo/core/text_excerpt.hpp"
+#include "korevo/desktop/assessment.hpp"
 #include "korevo/evolve/checkpoint.hpp"
 #include "korevo/evolve/evolver.hpp"
 #include "korevo/evolve/mpi_evaluator.hpp"
@@ -34,6 +35,9 @@ namespace korevo::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The random stream of the lines the run's best is probed on.
+constexpr std::uint64_t kProbeStream = 0x9B0BE;
 
 // A progress bar on a terminal, a plain log line otherwise. The time left
 // comes from the recent generations (evolve::seconds_left).
@@ -235,6 +239,9 @@ void add_evolve_command(CLI::App& app) {
     if (!resuming && fs::exists(out + "/" + evolve::kCheckpointFile))
       throw CommandError(out + " holds a run already: continue it with --resume " + out + " or choose another --out");
     check_run_identity(out, meta, resuming);
+    // The configuration as the run read it, beside its results (the
+    // checkpoint holds the same text; this is for people and results-page.sh).
+    if (!fs::exists(out + "/config.toml")) write_file_or_throw(out + "/config.toml", meta.config_text);
     EvolveOutput output(out, cfg, meta, setup);
     evolve::Evolver evolver(cfg, *evaluator);
     evolver.on_failure = [&output](int g, const std::string& program, const std::string& reason) {
@@ -260,8 +267,24 @@ void add_evolve_command(CLI::App& app) {
       evolver.next_generation(state);
       after_generation();
     }
+    // A best whose omega ignores the line cannot win while a candidate
+    // follows it: the behavioural probe on validation-domain lines (never
+    // the assessment's), in the last generation's world.
+    const desktop::Twin probe_twin = evolve::run_twin(cfg, setup.robot, state.generation, 0);
+    const std::uint64_t probe_lines =
+        desktop::domain_seed(desktop::LineDomain::Validation, Rng::derive(cfg.seed, kProbeStream).next());
+    const desktop::AssessmentConfig probe_config;
+    const auto follows = [&](const Program& p) {
+      return desktop::omega_response(p, setup.profile, probe_twin, probe_lines, probe_config).responds;
+    };
     double validation = -1;
-    const int best = evolver.pick_best(state, &validation);
+    bool follower = true;
+    const int best = evolver.pick_best(state, &validation, follows, &follower);
+    if (!follower)
+      std::printf(
+          "the run's best is flagged: no candidate's omega responds to the line (carry the run on with "
+          "--resume %s --generations N)\n",
+          out.c_str());
     output.write_final(state, best, validation, o->no_assess ? 0 : o->assess_lines);
   });
 }

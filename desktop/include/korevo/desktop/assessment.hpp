@@ -51,9 +51,13 @@ struct StageResult {
   // noise evolution met (STDV of a flat floor, say) scores far apart.
   double noisy_fitness = 0;
   double transfer_fitness = -1;  // < 0: not measured
+  // The same clean runs with READ, LASTOMEGA and LASTV zeroed before every
+  // frame: what the program's memory is worth (< 0: it reads none).
+  double stateless_fitness = -1;
   double share() const { return oracle > 0 ? fitness / oracle : 0; }
   double noisy_share() const { return oracle > 0 ? noisy_fitness / oracle : 0; }
   double transfer_share() const { return oracle > 0 && transfer_fitness >= 0 ? transfer_fitness / oracle : -1; }
+  double stateless_share() const { return oracle > 0 && stateless_fitness >= 0 ? stateless_fitness / oracle : -1; }
 };
 
 struct Assessment {
@@ -64,9 +68,21 @@ struct Assessment {
   double omega_response = 0;
   double omega_response_offset_m = 0;  // that offset
   bool omega_responds = false;
+  bool reads_state = false;  // some node is READ, LASTOMEGA or LASTV: the "no state" column is measured
   int lines = 0;
   std::uint64_t seed = 0;
 };
+
+// The behavioural probe alone (AssessmentConfig's probe_*), on the paper
+// scenario's lines of `lines_seed` (a domain seed: the assessment's, or the
+// validation lines' when evolution picks its best), final stage, clean.
+struct OmegaResponse {
+  double response = 0;  // rad/s, at the offset where it is largest
+  double offset_m = 0;
+  bool responds = false;  // response >= probe_min_response
+};
+OmegaResponse omega_response(const Program& program, const CostProfile& profile, const Twin& twin,
+                             std::uint64_t lines_seed, const AssessmentConfig& config);
 
 // The twin gives the robot and the world (its scenario, stage, simulation
 // settings and camera are the assessment's own).

@@ -57,9 +57,12 @@ struct DesktopInterpreter {
 // `program` (checked) drives the robot for the run through
 // korevo::controller::Controller on a hal::SimulatedBoard; robot time
 // advances by the program's cycles under the interpreter's cost profile.
-// With `steps`, every step's report is appended to it.
+// With `steps`, every step's report is appended to it. With `forget_state`,
+// the state primitives' registers and last outputs are zeroed before every
+// frame: the program as it would run without memory (korevo assess's "no
+// state" column).
 RunResult run_program(Simulation& sim, const Program& program, Interpreter& interpreter,
-                      std::vector<controller::StepReport>* steps = nullptr);
+                      std::vector<controller::StepReport>* steps = nullptr, bool forget_state = false);
 
 // Pure pursuit on the true line at the robot's top speed, through the same
 // motor model: straight to an entry point on the line, then along the line

@@ -60,8 +60,12 @@ class Evolver {
   // The run's best: with validation_lines, the best of the population's
   // validation_candidates on the validation lines (never trained on) in the
   // last generation's stage; else the population's first. `score` is its
-  // mean validation fitness (-1 without validation).
-  int pick_best(const EvolutionState& state, double* score = nullptr);
+  // mean validation fitness (-1 without validation). With `acceptable`, the
+  // candidates are tried best first and the first it accepts wins (a
+  // follower over a program whose omega ignores the line); when it accepts
+  // none, the best again, and `accepted` (when given) says so.
+  int pick_best(const EvolutionState& state, double* score = nullptr,
+                const std::function<bool(const Program&)>& acceptable = nullptr, bool* accepted = nullptr);
 
   // Called for each individual that could not be evaluated.
   std::function<void(int generation, const std::string& program, const std::string& reason)> on_failure;
