@@ -103,6 +103,8 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("seed", c.seed);
     s.get("population", c.population);
     s.get("generations", c.generations);
+    s.get("extend_below_validation", c.extend_below_validation);
+    s.get("extend_to_generations", c.extend_to_generations);
     s.get("oversize_ratio", c.oversize_ratio);
     s.get("ratio_counts_parents", c.ratio_counts_parents);
     std::string survival = c.survival == Survival::Lexicase ? "lexicase" : "decimate";
@@ -114,6 +116,11 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
           "evolution.population: must be in [2, 100000] (it is " + number(c.population) + ")");
     range(s, c.generations >= 0 && c.generations <= 100000,
           "evolution.generations: must be in [0, 100000] (it is " + number(c.generations) + ")");
+    range(s, c.extend_below_validation >= 0 && c.extend_below_validation <= 1,
+          "evolution.extend_below_validation: must be in [0, 1] (it is " + number(c.extend_below_validation) + ")");
+    range(s, c.extend_to_generations >= 0 && c.extend_to_generations <= 100000,
+          "evolution.extend_to_generations: must be in [0, 100000] (it is " + std::to_string(c.extend_to_generations) +
+              ")");
     range(s, c.oversize_ratio >= 1.01 && c.oversize_ratio <= 100,
           "evolution.oversize_ratio: must be in [1.01, 100] (it is " + number(c.oversize_ratio) + ")");
   });

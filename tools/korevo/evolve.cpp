@@ -279,7 +279,23 @@ void add_evolve_command(CLI::App& app) {
     };
     double validation = -1;
     bool follower = true;
-    const int best = evolver.pick_best(state, &validation, follows, &follower);
+    int best = evolver.pick_best(state, &validation, follows, &follower);
+    // The adaptive budget: a best below the validation share, or one that
+    // ignores the line, earns the run another generation (up to the limit).
+    const auto wanting = [&] {
+      return cfg.extend_below_validation > 0 && state.generation < cfg.extend_to_generations &&
+             (!follower || (validation >= 0 && validation < cfg.extend_below_validation));
+    };
+    while (wanting()) {
+      std::printf(
+          "the run's best holds %.3f of the oracle on the validation lines%s, under %.2f: one more "
+          "generation (up to %d)\n",
+          validation, follower ? "" : " and ignores the line", cfg.extend_below_validation, cfg.extend_to_generations);
+      cfg.generations = meta.generations = state.generation + 1;  // a resume goes on from here
+      evolver.next_generation(state);
+      after_generation();
+      best = evolver.pick_best(state, &validation, follows, &follower);
+    }
     if (!follower)
       std::printf(
           "the run's best is flagged: no candidate's omega responds to the line (carry the run on with "

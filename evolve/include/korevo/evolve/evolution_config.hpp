@@ -27,9 +27,15 @@ enum class Survival : std::uint8_t { Decimate, Lexicase };
 
 struct EvolutionConfig {
   // [evolution]
-  std::uint64_t seed = 1;            // every random stream derives from it
-  int population = 100;              // N, the parents kept by decimation
-  int generations = 50;              // generations after generation 0
+  std::uint64_t seed = 1;  // every random stream derives from it
+  int population = 100;    // N, the parents kept by decimation
+  int generations = 50;    // generations after generation 0
+  // A run whose best holds less than this share of the oracle on the
+  // validation lines after its generations, or whose omega ignores the
+  // line, goes on a generation at a time until it does, up to
+  // extend_to_generations (0: off, the paper's fixed budget).
+  double extend_below_validation = 0.0;
+  int extend_to_generations = 0;
   double oversize_ratio = 7.0;       // the oversize operator's ratio
   bool ratio_counts_parents = true;  // true: ratio x N individuals in all, (ratio - 1) N children (Open BEAGLE
                                      // >= 3.0.2); false: ratio x N children
