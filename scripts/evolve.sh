@@ -7,10 +7,11 @@
 # (only `korevo`, not the tests), then evolves.
 #
 # usage: scripts/evolve.sh [korevo evolve options]
-#   no options: --config configs/improved.toml --generations 10 --out runs/quick
-#   (the main job; --resume runs/quick --generations 20 carries it to the
+#   the main job: --config configs/improved.toml --generations 10 --out runs/quick,
+#   each unless given (--resume runs/quick --generations 20 carries it to the
 #   configuration's full budget)
-#   e.g. scripts/evolve.sh --config configs/paper.toml --out runs/paper
+#   e.g. scripts/evolve.sh --seed 2 --out runs/seed2   (the main job on seed 2)
+#        scripts/evolve.sh --config configs/paper.toml --generations 50 --out runs/paper
 #        scripts/evolve.sh --resume runs/quick
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,5 +20,18 @@ bash scripts/install-deps.sh --host
 [ -f build/host/build.ninja ] || cmake --preset host
 cmake --build --preset host --target korevo -j "$(nproc 2>/dev/null || echo 2)"
 
-if [ $# -eq 0 ]; then set -- --config configs/improved.toml --generations 10 --out runs/quick; fi
+# The main job's settings, each unless the command line gives its own:
+# options add to the main job (--seed 2 is the main job on seed 2), and
+# --resume continues a run with the settings it started with.
+has() {
+  local flag=$1 a
+  shift
+  for a in "$@"; do [ "$a" = "$flag" ] || [[ $a == "$flag="* ]] && return 0; done
+  return 1
+}
+if ! has --resume "$@"; then
+  has --config "$@" || set -- --config configs/improved.toml "$@"
+  has --generations "$@" || set -- --generations 10 "$@"
+  has --out "$@" || set -- --out runs/quick "$@"
+fi
 exec build/host/tools/korevo evolve "$@"

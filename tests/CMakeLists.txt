@@ -164,7 +164,7 @@ if(CMAKE_BINARY_DIR STREQUAL "${PROJECT_SOURCE_DIR}/build/host")
   set(_run ${CMAKE_CURRENT_BINARY_DIR}/evolve-script)
   add_test(NAME evolve_script
            COMMAND bash -c "rm -rf '${_run}' && exec bash '${PROJECT_SOURCE_DIR}/scripts/evolve.sh' \
---config tests/evolve/tiny.toml --out '${_run}' --workers 1 --assess-lines 3")
+--config tests/evolve/tiny.toml --generations 3 --out '${_run}' --workers 1 --assess-lines 3")
   set_tests_properties(evolve_script PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
     PASS_REGULAR_EXPRESSION "wrote .*evolve-script: stats.csv, best.kvp")
 endif()
