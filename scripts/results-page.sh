@@ -18,8 +18,12 @@ tables() {
     "build/host/tools/korevo assess examples/NAME.kvp --no-transfer --out docs/results/hand-NAME/assessment.txt" \
     hand-reference-line-follower hand-steer-to-dark hand-go-straight
   table "The main job over seeds" \
-    "The README's main job: 10 generations of \`configs/improved.toml\` in the paper scenario, where the line begins at the robot." \
+    "The README's main job: 10 generations of \`configs/improved.toml\` in the paper scenario, where the line begins at the robot, and more (up to 20) while the best holds under 80% of the oracle on the validation lines or ignores the line (the adaptive budget)." \
     "scripts/evolve.sh --seed N --out runs/main-seedN" \
+    main-seed1 main-seed2 main-seed3 main-seed4 main-seed5
+  table "The main job with a fixed budget" \
+    "The same ten generations without the adaptive budget (\`configs/improved.toml\` before it; each folder holds its configuration); seeds 1 to 3 on a slower machine than 4 and 5." \
+    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
     improved10-seed1 improved10-seed2 improved10-seed3 improved10-seed4 improved10-seed5
   table "The improved configuration's full budget" \
     "20 generations (25 where a run was carried on with \`--resume DIR --generations 25\`) of the settings that became \`configs/improved.toml\`, over five seeds; each folder holds its configuration." \
