@@ -59,15 +59,14 @@ tables() {
 # A share of the oracle from an assessment: SCENARIO STAGE COLUMN (5: share, 6: noisy).
 share() { awk -v sc="$2" -v st="$3" -v col="$4" '$1 == sc && $2 == st { print ($col == "" ? "-" : $col) }' "$1"; }
 
+# A table's heading: its title, what its runs answer, the command.
+heading() {
+  printf '## %s\n\n%s\n\n    %s\n\n' "$1" "$2" "$3"
+}
+
 table() {
-  local title=$1 what=$2 command=$3
+  heading "$1" "$2" "$3"
   shift 3
-  echo "## $title"
-  echo
-  echo "$what"
-  echo
-  echo "    $command"
-  echo
   echo "| run | seed | gen. | wall | paper gray | paper black | paper black+fog | noisy black+fog | search gray | search black | search black+fog | omega | best, mean (last 10 gen.) |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   local dir
@@ -93,14 +92,8 @@ table() {
 
 # Programs written by hand: an assessment alone, no evolution.
 hand_table() {
-  local title=$1 what=$2 command=$3
+  heading "$1" "$2" "$3"
   shift 3
-  echo "## $title"
-  echo
-  echo "$what"
-  echo
-  echo "    $command"
-  echo
   echo "| program | paper gray | paper black | paper black+fog | noisy black+fog | search gray | search black | search black+fog | search black+fog, no state | omega | oracle's raw fitness, paper and search |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
   local dir
