@@ -26,8 +26,8 @@ NurbsCurve ring_line(Rng& rng, const WorldConfig& c) {
   const double direction = rng.chance(0.5) ? 1.0 : -1.0;
   std::vector<Vec2> control;
   std::vector<double> weights;
-  for (int i = 0; i < c.line_control_points; ++i) {
-    const double a = start + direction * sweep * i / (c.line_control_points - 1);
+  for (int i = 0; i < c.line_ring_control_points; ++i) {
+    const double a = start + direction * sweep * i / (c.line_ring_control_points - 1);
     const double r = uniform(rng, c.line_radius_min_m, c.line_radius_max_m);
     control.emplace_back(r * std::cos(a), r * std::sin(a));
     weights.push_back(uniform(rng, c.line_weight_min, c.line_weight_max));
@@ -47,7 +47,7 @@ NurbsCurve walk_line(Rng& rng, const WorldConfig& c, const Pose& start) {
   const double turn_max = c.line_turn_max_deg * M_PI / 180;
   std::vector<Vec2> control{p};
   std::vector<double> weights{uniform(rng, c.line_weight_min, c.line_weight_max)};
-  for (int i = 1; i < c.line_control_points; ++i) {
+  for (int i = 1; i < c.line_walk_control_points; ++i) {
     const double step = uniform(rng, c.line_step_min_m, c.line_step_max_m);
     if (i > 1) heading += uniform(rng, -turn_max, turn_max);
     Vec2 next = p + step * Vec2(std::cos(heading), std::sin(heading));

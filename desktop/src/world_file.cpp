@@ -47,7 +47,10 @@ ViewSettings stage_view(const WorldConfig& c, Stage s) {
 
 namespace {
 
-constexpr const char* kFormat = "korevo-world 1";
+// Format 2 gave each scenario its own count of control points; a format 1
+// file's [line].control_points is read as both.
+constexpr const char* kFormat = "korevo-world 2";
+constexpr const char* kFormat1 = "korevo-world 1";
 
 std::string number(double v) {
   char b[40];
@@ -87,14 +90,15 @@ constexpr WorldKey kWorldKeys[] = {
     {"spots", "gray_max", nullptr, &WorldConfig::spot_gray_max},
     {"line", "width_m", &WorldConfig::line_width_m, nullptr},
     {"line", "gray", nullptr, &WorldConfig::line_gray},
-    {"line", "control_points", nullptr, &WorldConfig::line_control_points},
     {"line", "weight_min", &WorldConfig::line_weight_min, nullptr},
     {"line", "weight_max", &WorldConfig::line_weight_max, nullptr},
     {"line", "segments", nullptr, &WorldConfig::segments},
+    {"line.search", "control_points", nullptr, &WorldConfig::line_ring_control_points},
     {"line.search", "radius_min_m", &WorldConfig::line_radius_min_m, nullptr},
     {"line.search", "radius_max_m", &WorldConfig::line_radius_max_m, nullptr},
     {"line.search", "sweep_min_deg", &WorldConfig::line_sweep_min_deg, nullptr},
     {"line.search", "sweep_max_deg", &WorldConfig::line_sweep_max_deg, nullptr},
+    {"line.paper", "control_points", nullptr, &WorldConfig::line_walk_control_points},
     {"line.paper", "step_min_m", &WorldConfig::line_step_min_m, nullptr},
     {"line.paper", "step_max_m", &WorldConfig::line_step_max_m, nullptr},
     {"line.paper", "turn_max_deg", &WorldConfig::line_turn_max_deg, nullptr},
@@ -135,7 +139,15 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
   if (!config::parse_text(text, name, root, err)) return false;
   WorldConfig c;
   Table t(name, root, "", err);
-  if (!config::check_format(t, kFormat)) return false;
+  std::string format;
+  t.get("format", format, true);
+  if (!t.ok()) return false;
+  const bool format1 = format == kFormat1;
+  if (!format1 && format != kFormat) {
+    t.check("format", false,
+            "is '" + text_excerpt(format) + "', expected '" + kFormat + "' (or '" + kFormat1 + "', also read)");
+    return false;
+  }
   std::string scenario = scenario_name(c.scenario);
   t.get("scenario", scenario);
   if (t.ok() && !parse_scenario(scenario, c.scenario))
@@ -182,8 +194,13 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
           "line.width_m: must be in [0.002, 0.5] (it is " + shown(c.line_width_m) + ")");
     range(s, c.line_gray >= 0 && c.line_gray <= 255, s.source(),
           "line.gray: must be in [0, 255] (it is " + shown(c.line_gray) + ")");
-    range(s, c.line_control_points >= 4 && c.line_control_points <= 64, s.source(),
-          "line.control_points: must be in [4, 64] (a cubic NURBS) (it is " + shown(c.line_control_points) + ")");
+    if (format1) {
+      int both = c.line_ring_control_points;
+      s.get("control_points", both);
+      range(s, both >= 4 && both <= 64, s.source(),
+            "line.control_points: must be in [4, 64] (a cubic NURBS) (it is " + shown(both) + ")");
+      c.line_ring_control_points = c.line_walk_control_points = both;
+    }
     range(s, c.line_weight_min > 0 && c.line_weight_min <= c.line_weight_max && c.line_weight_max <= 100, s.source(),
           "line: 0 < weight_min <= weight_max <= 100 is required (weight_min " + shown(c.line_weight_min) +
               ", weight_max " + shown(c.line_weight_max) + ")");
@@ -191,6 +208,9 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
     range(s, c.segments >= 10 && c.segments <= 10000, s.source(),
           "line.segments: must be in [10, 10000] (it is " + std::to_string(c.segments) + ")");
     section(s, "search", "line.search", [&](Table& q) {
+      range(q, c.line_ring_control_points >= 4 && c.line_ring_control_points <= 64, q.source(),
+            "line.search.control_points: must be in [4, 64] (a cubic NURBS) (it is " +
+                shown(c.line_ring_control_points) + ")");
       // A ring of radius 0 is a line of no length at the robot's start.
       range(q, c.line_radius_min_m >= 0.1 && c.line_radius_min_m <= c.line_radius_max_m && c.line_radius_max_m <= 25,
             q.source(),
@@ -202,6 +222,9 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
                 shown(c.line_sweep_min_deg) + ", sweep_max_deg " + shown(c.line_sweep_max_deg) + ")");
     });
     section(s, "paper", "line.paper", [&](Table& q) {
+      range(q, c.line_walk_control_points >= 4 && c.line_walk_control_points <= 64, q.source(),
+            "line.paper.control_points: must be in [4, 64] (a cubic NURBS) (it is " +
+                shown(c.line_walk_control_points) + ")");
       range(q, c.line_step_min_m > 0.01 && c.line_step_min_m <= c.line_step_max_m && c.line_step_max_m <= 10,
             q.source(),
             "line.paper: 0.01 < step_min_m <= step_max_m <= 10 is required (step_min_m " + shown(c.line_step_min_m) +

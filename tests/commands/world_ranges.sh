@@ -36,8 +36,12 @@ gray_max = 255"
   "line|width_m = 0.002"
   "line|width_m = 0.5"
   "line|gray = 255"
-  "line|control_points = 4"
-  "line|control_points = 64"
+  "line.search|control_points = 4
+[line.paper]
+control_points = 4"
+  "line.paper|control_points = 64
+[line.search]
+control_points = 64"
   "line|weight_min = 0.001
 weight_max = 0.001"
   "line|weight_min = 100.0
@@ -83,9 +87,9 @@ write_world() {  # FILE SECTION BODY
   # A floor smaller than the default start region needs a smaller clamp.
   if [[ $body == *clamp_m_placeholder* ]]; then
     body=${body/clamp_m_placeholder/}
-    printf 'format = "korevo-world 1"\n[start]\nclamp_m = 0.4\n[%s]\n%s\n' "$2" "$body" > "$1"
+    printf 'format = "korevo-world 2"\n[start]\nclamp_m = 0.4\n[%s]\n%s\n' "$2" "$body" > "$1"
   else
-    printf 'format = "korevo-world 1"\n[%s]\n%s\n' "$2" "$body" > "$1"
+    printf 'format = "korevo-world 2"\n[%s]\n%s\n' "$2" "$body" > "$1"
   fi
 }
 
@@ -141,6 +145,7 @@ done
 # Just past the ends: refused, naming the key, with nothing made.
 past=(
   "line|segments = 9|line.segments: must be in [10, 10000] (it is 9)"
+  "line.paper|control_points = 3|line.paper.control_points: must be in [4, 64] (a cubic NURBS) (it is 3)"
   "line|segments = 10001|line.segments: must be in [10, 10000] (it is 10001)"
   "floor|size_m = 20.5|floor.size_m: must be in [1, 20]"
   "line.search|radius_min_m = 0.0|line.search: 0.1 <= radius_min_m"

@@ -142,7 +142,10 @@ TEST(Runs, ReferenceControllerReachesEightyPercentOfTheOracleInEveryStage) {
   std::printf("%s", format_assessment(a, c).c_str());
   ASSERT_EQ(a.stages.size(), 3u);
   for (const StageResult& r : a.stages) {
-    EXPECT_GT(r.oracle, 0.9) << stage_name(r.stage);  // the line begins at the robot: the oracle visits most of it
+    // The line begins at the robot, and is longer than a 20 s run covers:
+    // the oracle visits most of it, not all (docs/simulation.md).
+    EXPECT_GT(r.oracle, 0.8) << stage_name(r.stage);
+    EXPECT_LT(r.oracle, 0.95) << stage_name(r.stage);
     EXPECT_GE(r.share(), 0.8) << stage_name(r.stage);
     EXPECT_GE(r.noisy_share(), 0.7) << stage_name(r.stage);        // it does not lean on clean images
     EXPECT_NE(r.noisy_fitness, r.fitness) << stage_name(r.stage);  // the noisy runs are runs of their own
@@ -151,7 +154,7 @@ TEST(Runs, ReferenceControllerReachesEightyPercentOfTheOracleInEveryStage) {
   EXPECT_GT(a.omega_response, 1.0);
 }
 
-TEST(Runs, GoingStraightScoresAsFigureSevensAndIsFlagged) {
+TEST(Runs, PaperLinesOutlastARunAndGoingStraightIsFlagged) {
   const Fixture& s = fixture();
   Program straight, blind;
   Error err;
@@ -159,9 +162,13 @@ TEST(Runs, GoingStraightScoresAsFigureSevensAndIsFlagged) {
   ASSERT_TRUE(parse_expression("(ROOT (MUL 0 (CoGH IMAGE)) (ADD 0.2 (MUL 0.1 (CoGH IMAGE))))", blind, err));
   AssessmentConfig c = paper_assessment(4, 30, 3);
   const Assessment a = assess(straight, s.robot.profile, Twin(s.robot.robot, WorldConfig{}), c);
-  // The paper scenario is calibrated on figure 7: going straight scores
-  // between 0.15 and 0.45 (the paper's scored 0.40 on its three lines).
-  EXPECT_GE(a.stages[0].fitness, 0.15);
+  // The paper scenario's lines are calibrated to the paper's: a 20 s run
+  // at top speed along the line visits 0.80-0.92 of it, and going straight
+  // visits its first stretch (figure 7's "wrong behavior" scored 0.40; on
+  // these longer lines it scores 0.12-0.18, docs/simulation.md).
+  EXPECT_GE(a.stages[0].oracle, 0.80);
+  EXPECT_LE(a.stages[0].oracle, 0.92);
+  EXPECT_GE(a.stages[0].fitness, 0.10);
   EXPECT_LE(a.stages[0].fitness, 0.45);
   EXPECT_FALSE(a.omega_responds);
   EXPECT_EQ(a.omega_response, 0.0);

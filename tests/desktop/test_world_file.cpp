@@ -33,8 +33,35 @@ TEST(WorldFile, PaperWorldIsTheBuiltInDefault) {
   EXPECT_EQ(world_hash(paper), world_hash(WorldConfig{}));
   EXPECT_EQ(format_world(paper), format_world(WorldConfig{}));
   // The canonical text is the world's identity in every checkpoint and
-  // evolved program so far (docs/results/*): it must not change silently.
-  EXPECT_EQ(world_hash(WorldConfig{}), "34dc4c7363de513d");
+  // evolved program (docs/results/*): it must not change silently.
+  EXPECT_EQ(world_hash(WorldConfig{}), "013f7e0af1120515");
+}
+
+// Format 1 had one count of control points for both scenarios; format 2
+// gives each its own, and a format 2 file may not use the old key.
+TEST(WorldFile, FormatOneIsReadWithItsControlPointsForBothScenarios) {
+  WorldConfig c;
+  Error err;
+  ASSERT_TRUE(parse_world("format = \"korevo-world 1\"\n[line]\ncontrol_points = 7\n", "old.toml", c, err))
+      << err.to_string();
+  EXPECT_EQ(c.line_ring_control_points, 7);
+  EXPECT_EQ(c.line_walk_control_points, 7);
+  EXPECT_EQ(c.line_step_min_m, WorldConfig{}.line_step_min_m);
+  EXPECT_NE(refusal("format = \"korevo-world 1\"\n[line]\ncontrol_points = 3\n")
+                .find("line.control_points: must be in [4, 64] (a cubic NURBS) (it is 3)"),
+            std::string::npos);
+  EXPECT_NE(
+      refusal("format = \"korevo-world 2\"\n[line]\ncontrol_points = 7\n").find("line.control_points: unknown key"),
+      std::string::npos);
+  ASSERT_TRUE(
+      parse_world("format = \"korevo-world 2\"\n[line.paper]\ncontrol_points = 5\n[line.search]\ncontrol_points = 9\n",
+                  "new.toml", c, err))
+      << err.to_string();
+  EXPECT_EQ(c.line_walk_control_points, 5);
+  EXPECT_EQ(c.line_ring_control_points, 9);
+  EXPECT_NE(refusal("format = \"korevo-world 2\"\n[line.search]\ncontrol_points = 65\n")
+                .find("line.search.control_points: must be in [4, 64] (a cubic NURBS) (it is 65)"),
+            std::string::npos);
 }
 
 TEST(WorldFile, SearchWorldDiffersOnlyInItsScenario) {
@@ -57,21 +84,23 @@ TEST(WorldFile, CanonicalTextRoundTrips) {
   EXPECT_EQ(format_world(back), format_world(c));
   EXPECT_EQ(back.fog_end_m, 3.75);
   // A key left out keeps its default; comments and order do not matter.
-  ASSERT_TRUE(parse_world("format = \"korevo-world 1\"\n[fog]\nend_m = 3.75 # later\n", "short", back, err))
+  ASSERT_TRUE(parse_world("format = \"korevo-world 2\"\n[fog]\nend_m = 3.75 # later\n", "short", back, err))
       << err.to_string();
   EXPECT_EQ(back.fog_end_m, 3.75);
   EXPECT_EQ(back.floor_gray, WorldConfig{}.floor_gray);
 }
 
 TEST(WorldFile, BadInputIsRefusedNamingTheKey) {
-  const std::string head = "format = \"korevo-world 1\"\n";
+  const std::string head = "format = \"korevo-world 2\"\n";
   EXPECT_NE(refusal(head + "[fog]\nstart_m = 3.0\nend_m = 2.0\n").find("fog"), std::string::npos);
   EXPECT_NE(refusal(head + "[floor]\ngray = 300\n").find("floor.gray"), std::string::npos);
   EXPECT_NE(refusal(head + "[line]\nwidht_m = 0.02\n").find("line.widht_m: unknown key"), std::string::npos);
   EXPECT_NE(refusal(head + "[line.paper]\nturn_max_deg = \"45\"\n").find("line.paper.turn_max_deg: expected a number"),
             std::string::npos);
   EXPECT_NE(refusal(head + "scenario = \"ring\"\n").find("scenario"), std::string::npos);
-  EXPECT_NE(refusal("format = \"korevo-evolution 1\"\n").find("expected 'korevo-world 1'"), std::string::npos);
+  EXPECT_NE(
+      refusal("format = \"korevo-evolution 1\"\n").find("expected 'korevo-world 2' (or 'korevo-world 1', also read)"),
+      std::string::npos);
   EXPECT_NE(refusal(head + "[fog\n").find("w.toml:"), std::string::npos);
   EXPECT_NE(refusal(head + "[start]\nclamp_m = 3.0\n").find("start.clamp_m"), std::string::npos);
   // The error names the file, line and column.
@@ -82,7 +111,7 @@ TEST(WorldFile, BadInputIsRefusedNamingTheKey) {
 // given: a line of one segment (crossing it anywhere scores it all), a
 // search ring of radius 0 (a line of no length at the start).
 TEST(WorldFile, DegenerateWorldsAreRefusedWithTheirValues) {
-  const std::string head = "format = \"korevo-world 1\"\n";
+  const std::string head = "format = \"korevo-world 2\"\n";
   EXPECT_NE(refusal(head + "[line]\nsegments = 1\n").find("line.segments: must be in [10, 10000] (it is 1)"),
             std::string::npos);
   EXPECT_NE(refusal(head + "[line]\nsegments = 10001\n").find("(it is 10001)"), std::string::npos);
@@ -97,17 +126,17 @@ TEST(WorldFile, DegenerateWorldsAreRefusedWithTheirValues) {
 
 TEST(WorldFile, DeeplyNestedKeysAreRefusedBeforeParsing) {
   // toml++ recurses once a level: 300,000 levels overflowed its stack.
-  std::string deep = "format = \"korevo-world 1\"\n";
+  std::string deep = "format = \"korevo-world 2\"\n";
   for (int k = 0; k < 300000; ++k) deep += "a.";
   deep += "a = 1\n";
   EXPECT_NE(refusal(deep).find(": keys nested deeper than 32 levels"), std::string::npos);
-  std::string header = "format = \"korevo-world 1\"\n[";
+  std::string header = "format = \"korevo-world 2\"\n[";
   for (int k = 0; k < 20000; ++k) header += "a.";
   EXPECT_NE(refusal(header + "a]\n").find("nested deeper"), std::string::npos);
   // Dots in strings and comments are not keys.
   WorldConfig c;
   Error err;
-  EXPECT_TRUE(parse_world("format = \"korevo-world 1\" # " + std::string(100, '.') + "\n", "w.toml", c, err))
+  EXPECT_TRUE(parse_world("format = \"korevo-world 2\" # " + std::string(100, '.') + "\n", "w.toml", c, err))
       << err.to_string();
   EXPECT_NE(refusal(std::string(2u << 20, ' ')).find("larger than 1 MiB"), std::string::npos);
 }

@@ -43,14 +43,17 @@ struct WorldConfig {
   // [line]
   double line_width_m = 0.02;  // black tape
   int line_gray = 20;
-  int line_control_points = 7;  // cubic NURBS
   double line_weight_min = 0.5, line_weight_max = 2.0;
   int segments = 200;  // the paper's 200 fragments of equal length
   // [line.search] control points on a noisy arc around the centre
+  int line_ring_control_points = 7;                           // cubic NURBS
   double line_radius_min_m = 0.8, line_radius_max_m = 1.8;    // control points' distance from the centre
   double line_sweep_min_deg = 240, line_sweep_max_deg = 330;  // angle the control points span around the centre
-  // [line.paper] control points by a random walk from the robot's start
-  double line_step_min_m = 0.7, line_step_max_m = 1.0;  // between consecutive control points
+  // [line.paper] control points by a random walk from the robot's start.
+  // Ten points of 0.65-0.95 m make a line a 20 s run cannot cover: the
+  // oracle visits 0.80-0.92 of it, as the paper's lines (docs/simulation.md).
+  int line_walk_control_points = 10;                      // cubic NURBS
+  double line_step_min_m = 0.65, line_step_max_m = 0.95;  // between consecutive control points
   double line_turn_max_deg = 45;          // the walk's heading changes by up to this much at each control point
   double line_start_heading_sd_deg = 10;  // the line's first direction against the robot's heading
   double line_start_offset_m = 0.03;      // the line's first point this far from the robot's centre, at most
@@ -67,7 +70,7 @@ struct WorldConfig {
   double camera_noise_sd = 2.0;  // gray levels a pixel, when the noise envelope is on
 };
 
-// The settings as a world file's text (format "korevo-world 1"): every key,
+// The settings as a world file's text (format "korevo-world 2"): every key,
 // in a fixed order and notation, so the text is the settings' identity.
 std::string format_world(const WorldConfig& c);
 // FNV-1a of format_world: equal settings, equal hash, whatever the file's
