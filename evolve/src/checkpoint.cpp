@@ -86,6 +86,7 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
   body["robot_hash"] = meta.robot_hash;
   body["profile_hash"] = meta.profile_hash;
   body["world_hash"] = meta.world_hash;
+  if (!meta.held_out_world_hash.empty()) body["held_out_world_hash"] = meta.held_out_world_hash;
   body["generations"] = meta.generations;
   body["generation"] = s.generation;
   body["evaluations"] = s.evaluations;
@@ -138,7 +139,8 @@ bool parse_checkpoint(const std::string& text, const std::string& path, Evolutio
     m.profile = body.at("profile").get<std::string>();
     m.robot_hash = body.at("robot_hash").get<std::string>();
     m.profile_hash = body.at("profile_hash").get<std::string>();
-    m.world_hash = body.value("world_hash", std::string());  // empty: a run from before world files
+    m.world_hash = body.value("world_hash", std::string());                    // empty: a run from before world files
+    m.held_out_world_hash = body.value("held_out_world_hash", std::string());  // empty: held out in its own world
     m.generations = body.value("generations", -1);
     m.korevo_version = body.at("korevo").get<std::string>();
     r.generation = body.at("generation").get<int>();

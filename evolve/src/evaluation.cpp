@@ -29,7 +29,7 @@ GenerationWork make_generation_work(const EvolutionConfig& c, const config::Robo
   desktop::SimulationConfig clean = c.simulation;
   clean.noise.enabled = false;
   for (int k = 0; k < runs; ++k) {
-    w.twins.push_back(validation ? stage_twin(c, setup.robot, validation_stage(c, stage_generation, k))
+    w.twins.push_back(validation ? held_out_twin(c, setup.robot, validation_stage(c, stage_generation, k))
                                  : run_twin(c, setup.robot, generation, k));
     // Line k meets stage k mod 3 with validation_stages "every": k / 3 odd
     // leaves every stage half its lines without the envelope.

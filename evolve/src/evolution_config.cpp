@@ -65,6 +65,10 @@ desktop::Twin stage_twin(const EvolutionConfig& c, const config::RobotDescriptio
   return desktop::Twin(robot, c.world, stage, c.simulation, c.camera);
 }
 
+desktop::Twin held_out_twin(const EvolutionConfig& c, const config::RobotDescription& robot, desktop::Stage stage) {
+  return desktop::Twin(robot, c.held_out_world, stage, c.simulation, c.camera);
+}
+
 desktop::Twin run_twin(const EvolutionConfig& c, const config::RobotDescription& robot, int g, int run) {
   return stage_twin(c, robot, run_stage(c, g, run));
 }
@@ -268,7 +272,10 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     range(s, c.black_background_from >= 0 && c.fog_from >= c.black_background_from,
           "stages: 0 <= black_background_from <= fog_from is required (the paper's gray, black, black + fog)");
   });
-  section("world", [&](Table& s) { s.get("file", c.world_file); });
+  section("world", [&](Table& s) {
+    s.get("file", c.world_file);
+    s.get("held_out_file", c.held_out_world_file);
+  });
   section("robot", [&](Table& s) {
     s.get("description", c.robot);
     s.get("profile", c.profile);
@@ -276,11 +283,17 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
   c.robot = config::resolve_path(name, c.robot);
   c.profile = config::resolve_path(name, c.profile);
   if (!c.world_file.empty()) c.world_file = config::resolve_path(name, c.world_file);
+  if (!c.held_out_world_file.empty()) c.held_out_world_file = config::resolve_path(name, c.held_out_world_file);
   if (!t.ok()) return false;
   t.finish();
   if (!t.ok()) return false;
   if (!c.world_file.empty() && !desktop::load_world(c.world_file, c.world, err)) {
     err = Error{name, 0, 0, "world.file: " + err.to_string()};
+    return false;
+  }
+  c.held_out_world = c.world;
+  if (!c.held_out_world_file.empty() && !desktop::load_world(c.held_out_world_file, c.held_out_world, err)) {
+    err = Error{name, 0, 0, "world.held_out_file: " + err.to_string()};
     return false;
   }
   return true;

@@ -182,4 +182,26 @@ grep -q "needs about [0-9]* MiB, more than this machine's" "$work/huge.txt" || {
 sed -i 's/^gray = 200/gray = 190/' "$work/world.toml"
 if "$korevo" evolve --resume "$work/imp1" --generations 4 2> "$work/world.txt"; then echo "resumed in another world"; exit 1; fi
 grep -q "is not the one the run started in" "$work/world.txt" || { cat "$work/world.txt"; exit 1; }
+# A run judged on other lines than it trains on: the validation, probe,
+# paths and assessment are of world.held_out_file's world, and a resume
+# with that world changed is refused.
+cp "$src/configs/worlds/short-lines.toml" "$work/train.toml"
+cp "$src/configs/worlds/paper.toml" "$work/held.toml"
+sed -e 's|^file = .*|file = "'"$work"'/train.toml"\nheld_out_file = "'"$work"'/held.toml"|' "$work/improved.toml" \
+  > "$work/held-out.toml"
+"$korevo" evolve --config "$work/held-out.toml" --out "$work/held" --generations 1 --workers 1 --assess-lines 1 \
+  > "$work/held.txt"
+world_of() { "$korevo" simulate examples/go-straight.kvp --world "$1" --runs 1 --seconds 0.1 --out "$work/sim-world" |
+  sed -n 's/.*, world \([0-9a-f]*\)$/\1/p'; }
+held=$(world_of "$work/held.toml") train=$(world_of "$work/train.toml")
+[ -n "$held" ] && [ "$held" != "$train" ] || { echo "the two worlds' hashes: '$held' '$train'"; exit 1; }
+[ "$(head -n 1 "$work/held/assessment.txt")" = "program best.kvp, world $held" ] ||
+  { head -n 1 "$work/held/assessment.txt"; echo "the assessment is not of the held-out world $held"; exit 1; }
+grep -q " world=$train " "$work/held/best.kvp" || { echo "the best's provenance is not the training world"; exit 1; }
+sed -i 's/^gray = 200/gray = 190/' "$work/held.toml"
+if "$korevo" evolve --resume "$work/held" --generations 2 2> "$work/held-resume.txt"; then
+  echo "resumed with another held-out world"; exit 1
+fi
+grep -q "the held-out world .* is not the one the run started with" "$work/held-resume.txt" ||
+  { cat "$work/held-resume.txt"; exit 1; }
 echo "evolve: ok"

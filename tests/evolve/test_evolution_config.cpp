@@ -145,6 +145,28 @@ TEST(EvolutionConfig, BadConfigurationsAreRefusedWithTheKeyNamed) {
             std::string::npos);
 }
 
+// The held-out lines may be of another world than the training lines; left
+// out, they are of the run's own.
+TEST(EvolutionConfig, HeldOutLinesAreOfTheirOwnWorldOrTheRunsOwn) {
+  EvolutionConfig c;
+  Error err;
+  const std::string src = KOREVO_SOURCE_DIR;
+  ASSERT_TRUE(parse_evolution_config(kHeader + "[world]\nfile = \"" + src + "/configs/worlds/short-lines.toml\"\n",
+                                     "t.toml", c, err))
+      << err.to_string();
+  EXPECT_EQ(desktop::world_hash(c.held_out_world), desktop::world_hash(c.world));
+  EXPECT_EQ(c.world.line_walk_control_points, 7);
+  ASSERT_TRUE(parse_evolution_config(kHeader + "[world]\nfile = \"" + src +
+                                         "/configs/worlds/short-lines.toml\"\nheld_out_file = \"" + src +
+                                         "/configs/worlds/paper.toml\"\n",
+                                     "t.toml", c, err))
+      << err.to_string();
+  EXPECT_EQ(desktop::world_hash(c.held_out_world), desktop::world_hash(desktop::WorldConfig{}));
+  EXPECT_NE(desktop::world_hash(c.held_out_world), desktop::world_hash(c.world));
+  EXPECT_NE(refusal(kHeader + "[world]\nheld_out_file = \"no-such-world.toml\"\n").find("world.held_out_file: "),
+            std::string::npos);
+}
+
 // What would make a run that cannot mean anything is refused, the message
 // naming every bound and the values given.
 TEST(EvolutionConfig, DegenerateRunsAreRefusedWithTheirValues) {

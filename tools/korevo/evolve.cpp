@@ -84,7 +84,8 @@ constexpr const char* kRunIdentityFile = "run-identity";
 
 std::string run_identity(const evolve::CheckpointMeta& m) {
   return config::hash_hex(m.config_text + "\nseed " + std::to_string(m.seed) + "\nrobot " + m.robot_hash +
-                          "\nprofile " + m.profile_hash + "\nworld " + m.world_hash);
+                          "\nprofile " + m.profile_hash + "\nworld " + m.world_hash +
+                          (m.held_out_world_hash.empty() ? "" : "\nheld-out world " + m.held_out_world_hash));
 }
 
 void check_run_identity(const std::string& dir, const evolve::CheckpointMeta& meta, bool resuming) {
@@ -204,6 +205,13 @@ void add_evolve_command(CLI::App& app) {
       throw CommandError("evolve --resume: the world (" + (cfg.world_file.empty() ? "built-in" : cfg.world_file) +
                          ", hash " + world_hash + ") is not the one the run started in (hash " + meta.world_hash + ")");
     meta.world_hash = world_hash;
+    const std::string held_out_hash = cfg.held_out_world_file.empty() ? "" : desktop::world_hash(cfg.held_out_world);
+    if (resuming && held_out_hash != meta.held_out_world_hash)
+      throw CommandError("evolve --resume: the held-out world (" +
+                         (cfg.held_out_world_file.empty() ? "the run's own" : cfg.held_out_world_file) + ", hash " +
+                         (held_out_hash.empty() ? "none" : held_out_hash) + ") is not the one the run started with (" +
+                         (meta.held_out_world_hash.empty() ? "none" : meta.held_out_world_hash) + ")");
+    meta.held_out_world_hash = held_out_hash;
     meta.seed = cfg.seed;
     meta.profile = cfg.profile;
     meta.robot_hash = robot_hash;
@@ -269,8 +277,9 @@ void add_evolve_command(CLI::App& app) {
     }
     // A best whose omega ignores the line cannot win while a candidate
     // follows it: the behavioural probe on validation-domain lines (never
-    // the assessment's), in the last generation's world.
-    const desktop::Twin probe_twin = evolve::run_twin(cfg, setup.robot, state.generation, 0);
+    // the assessment's), in the held-out world at the last generation's stage.
+    const desktop::Twin probe_twin =
+        evolve::held_out_twin(cfg, setup.robot, evolve::run_stage(cfg, state.generation, 0));
     const std::uint64_t probe_lines =
         desktop::domain_seed(desktop::LineDomain::Validation, Rng::derive(cfg.seed, kProbeStream).next());
     const desktop::AssessmentConfig probe_config;

@@ -112,7 +112,7 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
   // Figure 6: the best individual on three lines it never met.
   fs::create_directories(dir_ + "/paths");
   auto interpreter = std::make_unique<Interpreter>(setup_.profile);
-  const desktop::Twin last = evolve::run_twin(config_, setup_.robot, s.generation, 0);
+  const desktop::Twin last = evolve::held_out_twin(config_, setup_.robot, evolve::run_stage(config_, s.generation, 0));
   desktop::SimulationConfig with_path = config_.simulation;
   with_path.record_trajectory = true;
   const desktop::Twin twin = last.with_simulation(with_path);
@@ -135,7 +135,8 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
     ac.transfer = false;
     ac.lines = assess_lines;
     const desktop::Assessment a = desktop::assess(best_program, setup_.profile, last, ac);
-    const std::string text = "program best.kvp, world " + meta_.world_hash + "\n" + desktop::format_assessment(a, ac);
+    const std::string text = "program best.kvp, world " + desktop::world_hash(config_.held_out_world) + "\n" +
+                             desktop::format_assessment(a, ac);
     std::fputs(text.c_str(), stdout);
     if (!files::write_file(dir_ + "/assessment.txt", text, err)) throw CommandError(err.to_string());
   }

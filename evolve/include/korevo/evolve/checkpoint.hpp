@@ -22,7 +22,8 @@ struct CheckpointMeta {
   std::uint64_t seed = 0;   // the run's seed and cost profile (the configuration's, or the command line's)
   std::string profile;
   std::string robot_hash, profile_hash, world_hash;
-  int generations = -1;  // the run's length as it was started or last extended (-1: the configuration's)
+  std::string held_out_world_hash;  // world.held_out_file's world (empty: the run's own)
+  int generations = -1;             // the run's length as it was started or last extended (-1: the configuration's)
   std::string korevo_version;
 };
 

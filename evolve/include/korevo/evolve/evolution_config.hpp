@@ -85,6 +85,12 @@ struct EvolutionConfig {
   // [world]
   std::string world_file;      // world file (configs/worlds/*.toml); empty: the built-in paper world
   desktop::WorldConfig world;  // read from world_file
+  // The world of the held-out lines: the validation that picks the run's
+  // best, the behavioural probe, the best's paths and the final assessment.
+  // A run may train on easier lines than those it is judged on (a
+  // curriculum); empty: world_file's.
+  std::string held_out_world_file;
+  desktop::WorldConfig held_out_world;  // read from held_out_world_file, or world
   // [robot]
   std::string robot = config::kDefaultRobotPath;  // robot description
   std::string profile;                            // cost profile; empty: the robot description's
@@ -119,5 +125,7 @@ std::uint64_t physical_memory_bytes();
 desktop::Twin run_twin(const EvolutionConfig& c, const config::RobotDescription& robot, int generation, int run);
 // The same in a given stage.
 desktop::Twin stage_twin(const EvolutionConfig& c, const config::RobotDescription& robot, desktop::Stage stage);
+// The held-out lines' twin in a given stage: stage_twin's in held_out_world.
+desktop::Twin held_out_twin(const EvolutionConfig& c, const config::RobotDescription& robot, desktop::Stage stage);
 
 }  // namespace korevo::evolve
