@@ -69,8 +69,14 @@ desktop::Twin held_out_twin(const EvolutionConfig& c, const config::RobotDescrip
   return desktop::Twin(robot, c.held_out_world, stage, c.simulation, c.camera);
 }
 
+desktop::ScenarioKind run_scenario(const EvolutionConfig& c, int g, int run) {
+  if (c.search_from < 0 || g < c.search_from) return c.world.scenario;
+  const int searching = std::max(1, static_cast<int>(std::lround(c.search_share * c.runs)));
+  return run >= c.runs - searching ? desktop::ScenarioKind::Search : c.world.scenario;
+}
+
 desktop::Twin run_twin(const EvolutionConfig& c, const config::RobotDescription& robot, int g, int run) {
-  return stage_twin(c, robot, run_stage(c, g, run));
+  return stage_twin(c, robot, run_stage(c, g, run)).in_scenario(run_scenario(c, g, run));
 }
 
 namespace {
@@ -267,6 +273,12 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("fog_from", c.fog_from);
     s.get("keep_earlier", c.keep_earlier);
     s.get("newest_weight", c.newest_weight);
+    s.get("search_from", c.search_from);
+    s.get("search_share", c.search_share);
+    range(s, c.search_from >= -1,
+          "stages.search_from: must be -1 (off) or a generation (it is " + std::to_string(c.search_from) + ")");
+    range(s, c.search_share > 0 && c.search_share <= 1,
+          "stages.search_share: must be in (0, 1] (it is " + number(c.search_share) + ")");
     range(s, c.newest_weight >= 1 && c.newest_weight <= 100,
           "stages.newest_weight: must be in [1, 100] (it is " + number(c.newest_weight) + ")");
     range(s, c.black_background_from >= 0 && c.fog_from >= c.black_background_from,

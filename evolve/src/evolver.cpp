@@ -188,10 +188,13 @@ void Evolver::next_generation(EvolutionState& s) {
   }
   // Evaluate on this generation's lines: the children, and the parents again
   // unless their old scores are kept. Parents that meet the same lines in the
-  // same stage as last generation would score the same (an evaluation is a
-  // function of the program and the lines): they are not evaluated again.
-  const bool same_lines =
-      line_epoch(config_, g) == line_epoch(config_, g - 1) && stage_of(config_, g) == stage_of(config_, g - 1);
+  // same stage and scenarios as last generation would score the same (an
+  // evaluation is a function of the program and the lines): they are not
+  // evaluated again.
+  const int last_run = config_.runs - 1;
+  const bool same_lines = line_epoch(config_, g) == line_epoch(config_, g - 1) &&
+                          stage_of(config_, g) == stage_of(config_, g - 1) &&
+                          run_scenario(config_, g, last_run) == run_scenario(config_, g - 1, last_run);
   const std::size_t first = config_.reevaluate_parents && !same_lines ? 0 : s.population.size();
   std::vector<const Program*> batch;
   for (std::size_t i = first; i < programs.size(); ++i) batch.push_back(&programs[i]);

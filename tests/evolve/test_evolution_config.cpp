@@ -167,6 +167,38 @@ TEST(EvolutionConfig, HeldOutLinesAreOfTheirOwnWorldOrTheRunsOwn) {
             std::string::npos);
 }
 
+// The scenario curriculum: before search_from every run in the world's
+// scenario; from it, the last search_share of the runs in the search
+// scenario, and their twins' worlds say so.
+TEST(EvolutionConfig, SearchRunsBeginAtTheirGenerationForTheirShareOfTheRuns) {
+  EvolutionConfig c;
+  Error err;
+  ASSERT_TRUE(parse_evolution_config(
+      kHeader + "[evaluation]\nruns = 6\n[stages]\nsearch_from = 4\nsearch_share = 0.5\n", "t.toml", c, err))
+      << err.to_string();
+  const config::RobotDescription robot;
+  for (int g : {0, 3, 4, 9})
+    for (int run = 0; run < 6; ++run) {
+      const bool search = g >= 4 && run >= 3;
+      EXPECT_EQ(run_scenario(c, g, run), search ? desktop::ScenarioKind::Search : desktop::ScenarioKind::Paper)
+          << g << " " << run;
+      EXPECT_EQ(run_twin(c, robot, g, run).world().scenario, run_scenario(c, g, run));
+    }
+  // The default: never; a share rounds to at least one run.
+  EvolutionConfig d;
+  ASSERT_TRUE(parse_evolution_config(kHeader, "t.toml", d, err));
+  EXPECT_EQ(run_scenario(d, 100, 2), desktop::ScenarioKind::Paper);
+  ASSERT_TRUE(parse_evolution_config(
+      kHeader + "[evaluation]\nruns = 3\n[stages]\nsearch_from = 0\nsearch_share = 0.01\n", "t.toml", c, err));
+  EXPECT_EQ(run_scenario(c, 0, 1), desktop::ScenarioKind::Paper);
+  EXPECT_EQ(run_scenario(c, 0, 2), desktop::ScenarioKind::Search);
+  EXPECT_NE(
+      refusal(kHeader + "[stages]\nsearch_share = 0.0\n").find("stages.search_share: must be in (0, 1] (it is 0)"),
+      std::string::npos);
+  EXPECT_NE(refusal(kHeader + "[stages]\nsearch_from = -2\n").find("stages.search_from: must be -1 (off)"),
+            std::string::npos);
+}
+
 // What would make a run that cannot mean anything is refused, the message
 // naming every bound and the values given.
 TEST(EvolutionConfig, DegenerateRunsAreRefusedWithTheirValues) {

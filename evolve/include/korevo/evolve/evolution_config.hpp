@@ -82,6 +82,13 @@ struct EvolutionConfig {
   // stage (the paper's).
   bool keep_earlier = false;
   int newest_weight = 1;
+  // A curriculum of scenarios: from generation search_from, the last
+  // search_share of each individual's runs start away from the line (the
+  // search scenario) and the others in the world's own scenario, so that a
+  // population that has learnt to follow the line learns to find it while it
+  // keeps following. -1: every run in the world's scenario.
+  int search_from = -1;
+  double search_share = 1.0;
   // [world]
   std::string world_file;      // world file (configs/worlds/*.toml); empty: the built-in paper world
   desktop::WorldConfig world;  // read from world_file
@@ -108,6 +115,10 @@ desktop::Stage stage_of(const EvolutionConfig& c, int generation);
 // The stage run `run` of a generation meets: the generation's, or with
 // stages.keep_earlier the run-th of the cycle over the stages met so far.
 desktop::Stage run_stage(const EvolutionConfig& c, int generation, int run);
+// The scenario a generation's run `run` is in: the world's, or the search
+// scenario once stages.search_from is reached (for the last search_share of
+// the runs).
+desktop::ScenarioKind run_scenario(const EvolutionConfig& c, int generation, int run);
 // The stage validation line `line` meets after `generation`: run_stage's, or
 // with evaluation.validation_stages = "every" each stage in turn.
 desktop::Stage validation_stage(const EvolutionConfig& c, int generation, int line);
