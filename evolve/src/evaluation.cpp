@@ -15,6 +15,26 @@ constexpr double kMinOracle = 0.05;  // an oracle share over a line the oracle h
 
 int line_epoch(const EvolutionConfig& c, int generation) { return generation / std::max(1, c.lines_every); }
 
+std::uint64_t program_hash(const Program& p) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the nodes
+  auto mix = [&](std::uint64_t v) { h = (h ^ v) * 1099511628211ull; };
+  for (int i = 0; i < p.count; ++i)
+    mix(p.nodes[i].sig), mix(p.nodes[i].size), mix(static_cast<std::uint32_t>(p.nodes[i].value));
+  mix(p.mask_count);
+  return h;
+}
+
+std::vector<int> pool_lines(const Program& program, int generation, int pool, int runs) {
+  std::vector<int> order(static_cast<std::size_t>(pool));
+  for (int i = 0; i < pool; ++i) order[static_cast<std::size_t>(i)] = i;
+  Rng rng = Rng::derive(program_hash(program), static_cast<std::uint64_t>(generation));
+  for (int i = 0; i < runs; ++i)  // the first `runs` of a Fisher-Yates shuffle
+    std::swap(order[static_cast<std::size_t>(i)],
+              order[static_cast<std::size_t>(i + static_cast<int>(rng.below(static_cast<std::uint32_t>(pool - i))))]);
+  order.resize(static_cast<std::size_t>(runs));
+  return order;
+}
+
 GenerationWork make_generation_work(const EvolutionConfig& c, const config::RobotSetup& setup, int generation) {
   const bool validation = generation < 0;
   const int stage_generation = validation ? -1 - generation : generation;
@@ -25,7 +45,7 @@ GenerationWork make_generation_work(const EvolutionConfig& c, const config::Robo
           : desktop::domain_seed(
                 desktop::LineDomain::Training,
                 Rng::derive(c.seed, kScenarioStream, static_cast<std::uint64_t>(line_epoch(c, generation))).next());
-  const int runs = validation ? c.validation_lines : c.runs;
+  const int runs = validation ? c.validation_lines : (c.line_pool > 0 ? c.line_pool : c.runs);
   desktop::SimulationConfig clean = c.simulation;
   clean.noise.enabled = false;
   for (int k = 0; k < runs; ++k) {
@@ -74,8 +94,14 @@ Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) 
     const bool draw = !levers_.unread_frames || reads_image(program);
     const FitnessWeights& w = config_.fitness;
     double sum = 0, visited = 0;
-    e.cases.reserve(work.scenarios.size());
-    for (std::size_t k = 0; k < work.scenarios.size(); ++k) {
+    std::vector<int> lines;
+    if (config_.line_pool > 0 && work.generation >= 0)
+      lines = pool_lines(program, work.generation, config_.line_pool, config_.runs);
+    else
+      for (std::size_t k = 0; k < work.scenarios.size(); ++k) lines.push_back(static_cast<int>(k));
+    e.cases.reserve(lines.size());
+    for (const int line : lines) {
+      const std::size_t k = static_cast<std::size_t>(line);
       const desktop::Scenario& s = work.scenarios[k];
       desktop::ViewCamera& camera = work.shared_cameras.empty() ? *own_cameras_[k] : *work.shared_cameras[k];
       desktop::Simulation sim = work.twins[k].new_simulation(s, camera);
@@ -89,7 +115,7 @@ Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) 
       sum += score;
       visited += r.fitness;
     }
-    const double n = static_cast<double>(work.scenarios.size());
+    const double n = static_cast<double>(lines.size());
     e.fitness = sum / n;
     e.visited = visited / n;
   } catch (const std::exception& ex) {

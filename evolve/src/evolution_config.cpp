@@ -209,6 +209,7 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("max_seconds", sim.max_seconds);
     s.get("reevaluate_parents", c.reevaluate_parents);
     s.get("lines_every", c.lines_every);
+    s.get("line_pool", c.line_pool);
     s.get("validation_lines", c.validation_lines);
     s.get("validation_candidates", c.validation_candidates);
     std::string validation_stages = c.validate_every_stage ? "every" : "newest";
@@ -229,6 +230,13 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
           "evaluation.validation_candidates: must be in [1, 100000] (it is " + number(c.validation_candidates) + ")");
     s.get("camera", c.camera);
     range(s, c.runs >= 1 && c.runs <= 1000, "evaluation.runs: must be in [1, 1000] (it is " + number(c.runs) + ")");
+    range(s, c.line_pool == 0 || (c.line_pool >= c.runs && c.line_pool <= 1000),
+          "evaluation.line_pool: must be 0 or in [runs, 1000] (it is " + number(c.line_pool) + ", runs " +
+              number(c.runs) + ")");
+    range(s,
+          c.line_pool == 0 ||
+              (c.survival != Survival::Lexicase && c.breeding.parent_selection != ParentSelection::Lexicase),
+          "evaluation.line_pool: lexicase's cases are the runs, which a line pool gives each individual its own of");
     range(s, sim.seconds >= 0.1 && sim.seconds <= 3600,
           "evaluation.seconds: must be in [0.1, 3600] (it is " + number(sim.seconds) + "; a run is frames long)");
     range(s, sim.physics_step_s >= 1e-4 && sim.physics_step_s <= 0.005,

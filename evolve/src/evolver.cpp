@@ -116,15 +116,6 @@ bool same_program(const Program& a, const Program& b) {
   return true;
 }
 
-std::uint64_t program_hash(const Program& p) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the nodes
-  auto mix = [&](std::uint64_t v) { h = (h ^ v) * 1099511628211ull; };
-  for (int i = 0; i < p.count; ++i)
-    mix(p.nodes[i].sig), mix(p.nodes[i].size), mix(static_cast<std::uint32_t>(p.nodes[i].value));
-  mix(p.mask_count);
-  return h;
-}
-
 }  // namespace
 
 void Evolver::evaluate_distinct(const std::vector<const Program*>& batch, int generation,

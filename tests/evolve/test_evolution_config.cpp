@@ -167,6 +167,20 @@ TEST(EvolutionConfig, HeldOutLinesAreOfTheirOwnWorldOrTheRunsOwn) {
             std::string::npos);
 }
 
+TEST(EvolutionConfig, ALinePoolHoldsTheRunsAndIsNotForLexicase) {
+  EvolutionConfig c;
+  Error err;
+  ASSERT_TRUE(parse_evolution_config(kHeader + "[evaluation]\nruns = 3\nline_pool = 30\n", "t.toml", c, err))
+      << err.to_string();
+  EXPECT_EQ(c.line_pool, 30);
+  EXPECT_NE(refusal(kHeader + "[evaluation]\nruns = 3\nline_pool = 2\n")
+                .find("evaluation.line_pool: must be 0 or in [runs, 1000] (it is 2, runs 3)"),
+            std::string::npos);
+  EXPECT_NE(refusal(kHeader + "[evolution]\nsurvival = \"lexicase\"\n[evaluation]\nline_pool = 30\n")
+                .find("evaluation.line_pool: lexicase's cases are the runs"),
+            std::string::npos);
+}
+
 // The scenario curriculum: before search_from every run in the world's
 // scenario; from it, the last search_share of the runs in the search
 // scenario, and their twins' worlds say so.

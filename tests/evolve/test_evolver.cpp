@@ -34,6 +34,28 @@ class TextEvaluator final : public Evaluator {
   std::vector<std::string> asked;
 };
 
+// A line pool gives each individual its own lines: distinct, in the pool,
+// the same for the same program and generation, others for others.
+TEST(Evolver, ALinePoolGivesEachProgramItsOwnLines) {
+  Program a, b;
+  Error err;
+  ASSERT_TRUE(parse_expression("(ROOT 0 0.3)", a, err));
+  ASSERT_TRUE(parse_expression("(ROOT 0.1 0.3)", b, err));
+  std::set<std::vector<int>> seen;
+  for (int g = 0; g < 20; ++g) {
+    const std::vector<int> lines = pool_lines(a, g, 30, 3);
+    ASSERT_EQ(lines.size(), 3u);
+    EXPECT_EQ(std::set<int>(lines.begin(), lines.end()).size(), 3u) << g;
+    for (const int k : lines) EXPECT_TRUE(k >= 0 && k < 30) << k;
+    EXPECT_EQ(pool_lines(a, g, 30, 3), lines);
+    seen.insert(lines);
+    seen.insert(pool_lines(b, g, 30, 3));
+  }
+  EXPECT_GT(seen.size(), 30u);  // 40 draws of 3 lines from 30: hardly any twice
+  const std::vector<int> all = pool_lines(a, 5, 4, 4);
+  EXPECT_EQ(std::set<int>(all.begin(), all.end()), (std::set<int>{0, 1, 2, 3}));
+}
+
 TEST(Evolver, IdenticalProgramsAreEvaluatedOnceAndShareTheirScore) {
   EvolutionConfig c;
   Error err;

@@ -22,6 +22,13 @@ namespace korevo::evolve {
 // planar cameras over them (read-only, shared by every worker). A negative
 // generation -1 - g names the validation lines met in generation g's stages
 // (LineDomain::Validation).
+// FNV-1a over a program's nodes: equal programs, equal hash.
+std::uint64_t program_hash(const Program& program);
+// The lines of a line pool (evaluation.line_pool) an individual runs on in
+// `generation`: `runs` distinct indices into the pool, a function of the
+// program and the generation only.
+std::vector<int> pool_lines(const Program& program, int generation, int pool, int runs);
+
 struct GenerationWork {
   int generation = 0;
   std::vector<desktop::Twin> twins;  // per scenario

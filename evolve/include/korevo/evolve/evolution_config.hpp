@@ -53,6 +53,13 @@ struct EvolutionConfig {
   bool reevaluate_parents =
       true;  // parents meet the generation's new lines too (the paper tests every individual every generation)
   int lines_every = 1;  // new training lines every this many generations (1: the paper's, new each generation)
+  // > 0: the generation draws this many lines, and each individual runs on
+  // `runs` of them of its own (chosen from its program's hash, so that the
+  // same program meets the same lines), as the paper's evaluation placed
+  // every individual's robots at random. 0: every individual on the same
+  // `runs` lines (korevo's fair comparison). Not with lexicase, whose cases
+  // are the runs.
+  int line_pool = 0;
   int validation_lines =
       0;  // > 0: the run's best is the one of validation_candidates best on this many validation lines
   int validation_candidates = 10;
