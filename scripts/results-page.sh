@@ -13,12 +13,14 @@ results=docs/results
 # The tables: a title, what the runs answer, the command that reproduces a
 # run (N: its seed), then the folders, one a row.
 tables() {
+  goals_table
+  calibration_table
   hand_table "Hand-written programs" \
     "The examples, assessed the same way: the reference controller (a centre of gravity of the lower image, with a search from the state primitives: a frame counter and the last omega), steering towards the dark side, and going straight (figure 7 of the paper). The oracle's raw fitness is the fraction of the line a 20 s run can visit at all." \
     "build/host/tools/korevo assess examples/NAME.kvp --no-transfer --out docs/results/hand-NAME/assessment.txt" \
     hand-reference-line-follower hand-steer-to-dark hand-go-straight
   table "The main job over seeds" \
-    "The README's main job: 10 generations of \`configs/improved.toml\` in the paper scenario, where the line begins at the robot, and more (up to 20) while the best holds under 80% of the oracle on the validation lines or ignores the line (the adaptive budget)." \
+    "The README's main job: 10 generations of \`configs/improved.toml\` in the paper scenario, where the line begins at the robot, trained on the short lines and its best picked on the paper world's, and more (up to 20) while the best holds under 80% of the oracle on the validation lines or ignores the line (the adaptive budget)." \
     "scripts/evolve.sh --seed N --out runs/main-seedN" \
     main-seed1 main-seed2 main-seed3 main-seed4 main-seed5
   table "The main job with a fixed budget" \
@@ -32,14 +34,22 @@ tables() {
     improved20-keep-spread-seed4 improved20-keep-spread-seed5 \
     improved20-spread-seed1 improved20-spread-seed3 improved20-spread-seed4 improved20-spread-seed5 \
     improved25-spread-seed3 improved25-spread-seed5
-  table "Searching for the line" \
-    "Evolution in the search scenario, where the robot starts away from the line: \`configs/improved-search.toml\` (the state primitives) and its variants without state (nostate) or with the last outputs (last), 10 or 20 generations." \
+  table "The search configuration" \
+    "\`configs/improved-search.toml\`, 20 generations: the main job with the state registers, following the line until generation 8 and finding it from there, its best picked on and assessed in the search world. search-half: the same with half the runs in search from generation 8 (its folder holds its configuration)." \
+    "build/host/tools/korevo evolve --config configs/improved-search.toml --seed N --out runs/search-seedN" \
+    search-seed1 search-half-seed1
+  table "Searching for the line from the first generation" \
+    "Earlier attempts at the search scenario, where the robot starts away from the line: evolution there from the first generation, with the state primitives (improved-search), without state (nostate) or with the last outputs (last), 10 or 20 generations; each folder holds its configuration." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --seed N --out runs/DIR" \
     improved-search-seed1 improved-search-seed2 improved-search-nostate-seed1 improved-search-nostate-seed2 \
     improved-search-last-seed1 improved20-search-seed1
   table "The paper's evolution" \
-    "\`configs/paper.toml\` (Table 1: 50 generations, decimation, 3 runs an individual) in the paper scenario. Figure 5 of the paper: the best a little over 0.70 and the population mean about 0.35, stalling after about 25 generations." \
+    "\`configs/paper.toml\` (Table 1: 50 generations, decimation, 3 runs an individual) in the calibrated paper world. Figure 5 of the paper: the best a little over 0.70 and the population mean about 0.35, stalling after about 25 generations. The last column is the raw fitness (visited segments), as in figure 5." \
     "build/host/tools/korevo evolve --config configs/paper.toml --seed N --out runs/paper-seedN" \
+    paper-seed1
+  table "The paper's evolution before the calibration" \
+    "The same configuration in the paper world whose lines a follower covers in 20 s (\`[line.paper]\` with 7 control points 0.7 to 1.0 m apart): the fitness saturates, the best is 1.000 from the first generations and the mean converges on it." \
+    "build/host/tools/korevo evolve --config configs/paper.toml --seed N --out runs/paper-seedN (in that world)" \
     paper-paperscenario-seed1 paper-paperscenario-seed2 paper-paperscenario-seed3
   table "The improved settings one at a time" \
     "10 generations of a smaller population (50), each variant one setting away from the full set: without branch-first crossover (nobranch), without lexicase selection (nolexicase), without the noise envelope (nonoise), with the paper's 3 runs an individual (paperruns)." \
@@ -67,25 +77,115 @@ heading() {
 table() {
   heading "$1" "$2" "$3"
   shift 3
-  echo "| run | seed | gen. | wall | paper gray | paper black | paper black+fog | noisy black+fog | search gray | search black | search black+fog | omega | best, mean (last 10 gen.) |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| run | seed | gen. | wall | paper gray | paper black | paper black+fog | noisy black+fog | search gray | search black | search black+fog | search black+fog, no state | omega | best, mean (last 10 gen.) |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   local dir
   for dir in "$@"; do
     local d=$results/$dir a=$results/$dir/assessment.txt s=$results/$dir/stats.csv
     for f in "$a" "$s" "$d/run-identity" "$d/config.toml"; do
       [ -f "$f" ] || { echo "results-page: $f is missing" >&2; exit 1; }
     done
-    local seed generations wall omega last10
+    local seed generations wall omega best mean
     seed=$(sed -n 's/^seed //p' "$d/run-identity")
     generations=$(tail -n 1 "$s" | cut -d, -f1)
     wall=$(awk -F, 'NR > 1 { s += $13 } END { printf "%.0f min", s / 60 }' "$s")
     omega=$(grep -q "FLAG: omega does not respond" "$a" && echo "**flagged**" || echo "follows")
-    last10=$(awk -F, -v g="$generations" 'NR > 1 && $1 > g - 10 { b += $3; m += $4; n++ }
-                                          END { printf "%.3f, %.3f", b / n, m / n }' "$s")
-    printf '| [%s](results/%s) | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$dir" "$dir" \
+    read -r best mean <<< "$(last10 "$d")"
+    printf '| [%s](results/%s) | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$dir" "$dir" \
       "$seed" "$generations" "$wall" "$(share "$a" paper gray 5)" "$(share "$a" paper black 5)" \
       "$(share "$a" paper black+fog 5)" "$(share "$a" paper black+fog 6)" "$(share "$a" search gray 5)" \
-      "$(share "$a" search black 5)" "$(share "$a" search black+fog 5)" "$omega" "$last10"
+      "$(share "$a" search black 5)" "$(share "$a" search black+fog 5)" "$(share "$a" search black+fog 7)" "$omega" \
+      "$best, $mean"
+  done
+  echo
+}
+
+# A run's best and population mean over its last 10 generations (stats.csv).
+last10() {
+  local s=$1/stats.csv generations
+  generations=$(tail -n 1 "$s" | cut -d, -f1)
+  awk -F, -v g="$generations" 'NR > 1 && $1 > g - 10 { b += $3; m += $4; n++ } END { printf "%.3f %.3f", b / n, m / n }' "$s"
+}
+
+# Whether X lies in [LO, HI]: "met" or "**missed**".
+verdict() { awk -v x="$1" -v lo="$2" -v hi="$3" 'BEGIN { print (x >= lo && x <= hi) ? "met" : "**missed**" }'; }
+
+# The black + fog shares of SCENARIO in the folders' FILE (assessment.txt,
+# or assessment-seed29.txt), "flagged" where omega ignores the line, and how
+# many reach AT_LEAST: "LIST|PASSED|MEASURED".
+shares_of() {
+  local file=$1 scenario=$2 at_least=$3 list="" pass=0 n=0 dir a x flag
+  shift 3
+  for dir in "$@"; do
+    a=$results/$dir/$file
+    [ -f "$a" ] || continue
+    x=$(share "$a" "$scenario" black+fog 5) flag=""
+    grep -q "FLAG: omega does not respond" "$a" && flag=" (flagged)"
+    list="$list${list:+, }$x$flag" n=$((n + 1))
+    [ "$(verdict "${x%\%}" "$at_least" 1000)" = met ] && [ -z "$flag" ] && pass=$((pass + 1))
+  done
+  echo "${list:-not run}|$pass|$n"
+}
+
+# The goals, each measured from the folders that answer it on assessment
+# seed 1 and on seed 29, which no choice looked at; a folder not yet made
+# counts as not run.
+goals_table() {
+  heading "Against the goals" \
+    "Each goal with what the folders below give: black + fog, share of the oracle unless said, on the 30 lines of assessment seed 1 (the tables below) and of seed 29, which no choice of world, configuration or best looked at (each folder's assessment-seed29.txt). \"met\" and \"missed\" are computed, not typed, on seed 29." \
+    "build/host/tools/korevo assess docs/results/DIR/best.kvp --no-transfer --seed 29 --out docs/results/DIR/assessment-seed29.txt"
+  echo "| goal | target | seed 1 | seed 29 | |"
+  echo "|---|---|---|---|---|"
+  local a=$results/hand-go-straight/assessment.txt b=$results/hand-go-straight/assessment-seed29.txt
+  echo "| paper world: the oracle's raw fitness | 0.80 to 0.92 | $(share "$a" paper gray 4) | $(share "$b" paper gray 4) | $(verdict "$(share "$b" paper gray 4)" 0.80 0.92) |"
+  echo "| paper world: going straight's raw fitness | 0.15 to 0.45 (figure 7: 0.40) | $(share "$a" paper gray 3) | $(share "$b" paper gray 3) | $(verdict "$(share "$b" paper gray 3)" 0.15 0.45) |"
+  local main="main-seed1 main-seed2 main-seed3 main-seed4 main-seed5"
+  local search="search-seed1 search-seed2 search-seed3 search-seed4 search-seed5"
+  local one two
+  # shellcheck disable=SC2086
+  one=$(shares_of assessment.txt paper 90 $main) two=$(shares_of assessment-seed29.txt paper 90 $main)
+  echo "| the README's main job, seeds 1 to 5, paper scenario | 90% or more in all 5, none flagged | ${one%%|*} | ${two%%|*} | $(IFS='|' read -r _ p n <<< "$two"; [ "$n" = 5 ] && [ "$p" = 5 ] && echo met || echo "**missed** ($p of 5)") |"
+  local list="" pass=0 n=0 dir bst mean
+  for dir in paper-seed1 paper-seed2 paper-seed3; do
+    [ -f "$results/$dir/stats.csv" ] || continue
+    read -r bst mean <<< "$(last10 "$results/$dir")"
+    list="$list${list:+; }$bst, $mean" n=$((n + 1))
+    [ "$(verdict "$bst" 0.65 1)" = met ] && [ "$(verdict "$mean" 0.25 0.45)" = met ] && pass=$((pass + 1))
+  done
+  echo "| the paper's configuration, 3 seeds: figure 5's best, mean (last 10 generations, raw, on its training lines) | best 0.65 or more, mean 0.25 to 0.45 | ${list:-not run} | | $([ "$n" = 3 ] && [ "$pass" = 3 ] && echo met || echo "**missed** ($pass of 3)") |"
+  # shellcheck disable=SC2086
+  one=$(shares_of assessment.txt search 80 $search) two=$(shares_of assessment-seed29.txt search 80 $search)
+  echo "| the search configuration, 5 seeds, search scenario | 80% or more in 4 of 5 | ${one%%|*} | ${two%%|*} | $(IFS='|' read -r _ p _ <<< "$two"; [ "$p" -ge 4 ] && echo met || echo "**missed** ($p of 5)") |"
+  local reference29
+  reference29=$(share "$results/hand-reference-line-follower/assessment-seed29.txt" search black+fog 5)
+  # shellcheck disable=SC2086
+  two=$(shares_of assessment-seed29.txt search "${reference29%\%}" $search)
+  echo "| a search best at or above the reference, search scenario | at least one (the reference: $(share "$results/hand-reference-line-follower/assessment.txt" search black+fog 5) and $reference29) | | $(IFS='|' read -r _ p _ <<< "$two"; echo "$p of the search bests") | $(IFS='|' read -r _ p _ <<< "$two"; [ "$p" -ge 1 ] && echo met || echo "**missed**") |"
+  local both=0 worst top=0
+  for dir in $search; do
+    a=$results/$dir/assessment-seed29.txt
+    [ -f "$a" ] || continue
+    worst=$(awk -v p="$(share "$a" paper black+fog 5)" -v q="$(share "$a" search black+fog 5)" \
+      'BEGIN { p += 0; q += 0; print (p < q ? p : q) }')
+    [ "$(verdict "$worst" 85 1000)" = met ] && both=$((both + 1))
+    top=$(awk -v a="$top" -v b="$worst" 'BEGIN { print (b > a ? b : a) }')
+  done
+  echo "| one program for both scenarios | a search best at 85% or more in both | | the best's worse scenario: ${top}% | $([ "$both" -ge 1 ] && echo met || echo "**missed**") |"
+  echo
+}
+
+# The paper world's calibration: the oracle and two hand-written programs
+# on the assessment lines, from their assessments.
+calibration_table() {
+  heading "The paper world's calibration" \
+    "Lines as long, against what a robot covers in 20 s, as the paper's (docs/simulation.md; chosen on assessment seeds 501 to 503): raw fitness, the fraction of the line's 200 segments visited, mean over the 30 assessment lines of the paper scenario, gray stage." \
+    "build/host/tools/korevo assess examples/NAME.kvp --no-transfer [--seed 29] --out docs/results/hand-NAME/assessment.txt"
+  echo "| assessment seed | oracle | going straight | reference line follower | steer to dark |"
+  echo "|---|---|---|---|---|"
+  local file seed
+  for file in assessment.txt assessment-seed29.txt; do
+    seed=$(sed -n 's/^assessment: .* assessment seed \([0-9]*\) .*/\1/p' "$results/hand-go-straight/$file")
+    echo "| $seed | $(share "$results/hand-go-straight/$file" paper gray 4) | $(share "$results/hand-go-straight/$file" paper gray 3) | $(share "$results/hand-reference-line-follower/$file" paper gray 3) | $(share "$results/hand-steer-to-dark/$file" paper gray 3) |"
   done
   echo
 }
@@ -110,7 +210,22 @@ hand_table() {
   echo
 }
 
+# The assessments' worlds: the paper world, and the search world for runs
+# that evolved in it (the same world but for its scenario, which assess
+# replaces). More than two, and the page's figures are not comparable.
+worlds_of_assessments() {
+  local worlds
+  worlds=$(cat $results/*/assessment.txt | sed -n 's/^program .*, world \([0-9a-f]*\)$/\1/p' | sort -u)
+  if [ "$(wc -l <<< "$worlds")" -gt 2 ]; then
+    echo "results-page: the assessments are of more than two worlds ($(echo $worlds)): assess them again" >&2
+    exit 1
+  fi
+  echo $worlds | sed 's/ / and /'
+}
+
 page() {
+  local world
+  world=$(worlds_of_assessments)
   cat <<'EOF'
 # Results
 
@@ -135,6 +250,12 @@ differs from what the folders give. Check any row with
 or on other held-out lines with `--seed S --lines L`.
 
 EOF
+  echo "Every assessment is in the calibrated worlds of \`configs/worlds/\` (world $world: the paper world, and the"
+  echo "search world for runs picked there). The runs other than main-seedN, paper-seedN and search-* were evolved"
+  echo "before the calibration, in the paper world whose lines a follower covers in 20 s (\`[line.paper]\` with 7"
+  echo "control points 0.7 to 1.0 m apart, today's \`configs/worlds/short-lines.toml\`); their \`config.toml\`"
+  echo "names \`configs/worlds/paper.toml\` as it was then: they are assessed, not resumed, in today's."
+  echo
   tables
 }
 
