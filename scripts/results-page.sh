@@ -46,7 +46,7 @@ tables() {
   table "The paper's evolution" \
     "\`configs/paper.toml\` (Table 1: 50 generations, decimation, 3 runs an individual) in the calibrated paper world. Figure 5 of the paper: the best a little over 0.70 and the population mean about 0.35, stalling after about 25 generations. The last column is the raw fitness (visited segments), as in figure 5." \
     "build/host/tools/korevo evolve --config configs/paper.toml --seed N --out runs/paper-seedN" \
-    paper-seed1 paper-seed2
+    paper-seed1 paper-seed2 paper-seed3
   table "The paper's evolution before the calibration" \
     "The same configuration in the paper world whose lines a follower covers in 20 s (\`[line.paper]\` with 7 control points 0.7 to 1.0 m apart): the fitness saturates, the best is 1.000 from the first generations and the mean converges on it." \
     "build/host/tools/korevo evolve --config configs/paper.toml --seed N --out runs/paper-seedN (in that world)" \
