@@ -24,6 +24,11 @@ inline std::int32_t round_int(double x) { return static_cast<std::int32_t>(x >= 
 
 // The pixel range [lo, hi) where a + b u lies strictly inside (-half, half).
 void inside_range(double a, double b, double half, int width, int& lo, int& hi) {
+  // Both ends well inside (most rows of a robot on the floor): the roots lie
+  // beyond [0, width] by far more than their rounding, so the range is
+  // unchanged, as the divisions below would find.
+  constexpr double kMargin = 1e-6;  // metres; the divisions' error is below 1e-12
+  if (std::abs(a) < half - kMargin && std::abs(a + b * width) < half - kMargin) return;
   if (std::abs(b) < 1e-12) {
     if (std::abs(a) >= half) lo = hi = 0;
     return;
@@ -245,6 +250,10 @@ void PlanarCamera::render_gray(const Pose& pose, const ViewSettings& view, std::
     int fog_q8 = 256;  // the scene's share; depth is the same along the row
     if (view.fog)
       fog_q8 = round_int(std::clamp((view.fog_end_m - t) / (view.fog_end_m - view.fog_start_m), 0.0, 1.0) * 256);
+    if (fog_q8 == 0) {  // beyond the fog's end: the blend below gives bg exactly
+      std::fill(out, out + g.width, static_cast<std::uint8_t>(bg));
+      continue;
+    }
     // The floor point of pixel u: (ax + bx u, ay + by u).
     const double r0 = (0.5 - g.width / 2.0) / focal_px_, dr = 1 / focal_px_;
     const double x0 = camx + t * fwd * ch, y0 = camy + t * fwd * sh;

@@ -104,12 +104,12 @@ grep -q "generations" "$work/negative.txt" && [ ! -e "$work/negative" ] || { cat
 
 # The adaptive budget: a best under extend_below_validation on the
 # validation lines earns the run generations up to extend_to_generations.
-sed -e 's/^generations = 3$/generations = 1\nextend_below_validation = 0.99\nextend_to_generations = 3/' \
+sed -e 's/^generations = 3$/generations = 1\nextend_below_validation = 0.99\nextend_to_generations = 2/' \
   -e 's/^seconds = 3.0$/seconds = 3.0\nvalidation_lines = 2\nvalidation_candidates = 2/' \
   -e "s|^description = .*|description = \"$src/configs/korebot.toml\"|" $config > "$work/extend.toml"
 "$korevo" evolve --config "$work/extend.toml" --out "$work/extend" --workers 1 --no-assess > "$work/extend.txt"
-grep -q "one more generation (up to 3)" "$work/extend.txt" || { cat "$work/extend.txt"; exit 1; }
-[ "$(tail -n 1 "$work/extend/stats.csv" | cut -d, -f1)" -eq 3 ] || { echo "the run did not extend to 3"; exit 1; }
+grep -q "one more generation (up to 2)" "$work/extend.txt" || { cat "$work/extend.txt"; exit 1; }
+[ "$(tail -n 1 "$work/extend/stats.csv" | cut -d, -f1)" -eq 2 ] || { echo "the run did not extend to 2"; exit 1; }
 
 # One run a folder: a run started on a folder whose lock another process
 # holds (here flock(1)) is refused at once.

@@ -113,5 +113,32 @@ TEST(PlanarCamera, FastestAndPortableKernelsAgreeBitForBit) {
   }
 }
 
+// The frames themselves, pinned: a digest of 400 views over the floor, its
+// edges and beyond it, with and without fog, so that a faster camera is
+// proven to draw the same pixels (every evolution result depends on them).
+TEST(PlanarCamera, FramesAreThePinnedOnes) {
+  const World w = generate_world(6);
+  for (const auto kernel : {PlanarCamera::Kernel::Fastest, PlanarCamera::Kernel::Portable}) {
+    const PlanarCamera camera(w, CameraGeometry{}, 200, kernel);
+    std::vector<std::uint8_t> frame(160 * 120);
+    Rng rng(9);
+    std::uint64_t digest = 14695981039346656037ull;  // FNV-1a over every frame's bytes
+    for (int k = 0; k < 400; ++k) {
+      Pose pose{-3.0 + 6.0 * rng.unit(), -3.0 + 6.0 * rng.unit(), 2 * M_PI * rng.unit()};
+      if (k % 4 == 1) {  // on the line, where the texels change
+        const Vec2& on = w.polyline[static_cast<std::size_t>(rng.unit() * static_cast<double>(w.polyline.size() - 1))];
+        pose.x = on.x();
+        pose.y = on.y();
+      }
+      ViewSettings view;
+      view.fog = k % 2 == 1;
+      view.background_gray = k % 3 == 0 ? 0 : (k % 3 == 1 ? 128 : 255);
+      camera.render_gray(pose, view, frame.data());
+      for (const std::uint8_t b : frame) digest = (digest ^ b) * 1099511628211ull;
+    }
+    EXPECT_EQ(digest, 16689714651530663351ull) << "kernel " << static_cast<int>(kernel);
+  }
+}
+
 }  // namespace
 }  // namespace korevo::desktop

@@ -4,8 +4,9 @@ add_executable(fuzz_program_loader fuzz_program_loader.cpp)
 target_link_libraries(fuzz_program_loader PRIVATE korevo_core)
 target_link_options(fuzz_program_loader PRIVATE -fsanitize=fuzzer,address,undefined)
 
-# Five targets share two minutes, so that the test command stays near its budget.
-set(KOREVO_FUZZ_SECONDS 24 CACHE STRING "How long ctest runs each fuzz target")
+# Five targets, two at a time on two cores: three rounds of 16 s, so that the
+# test command keeps its 10 minutes.
+set(KOREVO_FUZZ_SECONDS 16 CACHE STRING "How long ctest runs each fuzz target")
 set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 add_test(NAME fuzz_program_loader
          COMMAND bash -c "mkdir -p '${corpus}' && cp '${PROJECT_SOURCE_DIR}'/examples/*.kvp '${PROJECT_SOURCE_DIR}'/tests/commands/programs/*.kvp '${corpus}/' && \
