@@ -38,7 +38,8 @@ json stats_json(const GenerationStats& g) {
               {"max_size", g.max_size},
               {"evaluations", g.evaluations},
               {"failures", g.failures},
-              {"wall_s", g.wall_s}};
+              {"wall_s", g.wall_s},
+              {"children_mean", g.children_mean}};
 }
 
 GenerationStats stats_from(const json& j) {
@@ -56,6 +57,7 @@ GenerationStats stats_from(const json& j) {
   g.evaluations = j.at("evaluations").get<long>();
   g.failures = j.at("failures").get<int>();
   g.wall_s = j.at("wall_s").get<double>();
+  if (j.contains("children_mean")) g.children_mean = j.at("children_mean").get<double>();  // later checkpoints
   return g;
 }
 
@@ -73,7 +75,7 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
                            std::to_string(s.generation - 1) + " is kept");
   for (const GenerationStats& g : s.stats)
     if (!finite(g.best) || !finite(g.mean) || !finite(g.sd) || !finite(g.best_visited) || !finite(g.mean_depth) ||
-        !finite(g.mean_size) || !finite(g.wall_s))
+        !finite(g.mean_size) || !finite(g.wall_s) || !finite(g.children_mean))
       return fail(
           err, "generation " + std::to_string(g.generation) + ": non-finite statistics; the last checkpoint is kept");
   json body;

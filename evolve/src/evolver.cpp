@@ -22,7 +22,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 Evolver::Evolver(const EvolutionConfig& config, Evaluator& evaluator) : config_(config), evaluator_(evaluator) {}
 
 GenerationStats Evolver::summarise(const EvolutionState& s, int generation, long evaluations, int failures,
-                                   double wall_s) const {
+                                   double children_mean, double wall_s) const {
   GenerationStats g;
   g.generation = generation;
   g.stage = desktop::stage_name(stage_of(config_, generation));
@@ -47,10 +47,19 @@ GenerationStats Evolver::summarise(const EvolutionState& s, int generation, long
   g.evaluations = evaluations;
   g.failures = failures;
   g.wall_s = wall_s;
+  g.children_mean = children_mean;
   return g;
 }
 
 namespace {
+
+// The mean fitness of evals[first, end): the children before survival.
+double mean_fitness(const std::vector<Evaluation>& evals, std::size_t first) {
+  if (first >= evals.size()) return 0;
+  double sum = 0;
+  for (std::size_t i = first; i < evals.size(); ++i) sum += evals[i].fitness;
+  return sum / static_cast<double>(evals.size() - first);
+}
 
 // Keeps `keep` of the candidates, best first: the best by fitness
 // (decimation), or the best and then lexicase's choice (rng used only then).
@@ -155,12 +164,13 @@ void Evolver::initialise(EvolutionState& s) {
   std::vector<Evaluation> evals;
   evaluate_distinct(batch, 0, evals);
   const int failures = report_failures(programs, evals, 0, on_failure);
+  const double children_mean = mean_fitness(evals, 0);
   Rng survive = Rng::derive(config_.seed, kSurviveStream, 0);
   keep_best(config_, survive, programs, evals, config_.population, s);
   s.generation = 0;
   s.evaluations = static_cast<long>(batch.size());
   s.stats.clear();
-  s.stats.push_back(summarise(s, 0, static_cast<long>(batch.size()), failures, seconds_since(t0)));
+  s.stats.push_back(summarise(s, 0, static_cast<long>(batch.size()), failures, children_mean, seconds_since(t0)));
 }
 
 void Evolver::next_generation(EvolutionState& s) {
@@ -197,12 +207,13 @@ void Evolver::next_generation(EvolutionState& s) {
   for (std::size_t i = first; i < programs.size(); ++i) evals[i] = fresh[i - first];
   std::vector<Program> evaluated(programs.begin() + static_cast<std::ptrdiff_t>(first), programs.end());
   const int failures = report_failures(evaluated, fresh, g, on_failure);
+  const double children_mean = mean_fitness(evals, s.population.size());
   // Decimation.
   Rng survive = Rng::derive(config_.seed, kSurviveStream, static_cast<std::uint64_t>(g));
   keep_best(config_, survive, programs, evals, config_.population, s);
   s.generation = g;
   s.evaluations += static_cast<long>(batch.size());
-  s.stats.push_back(summarise(s, g, static_cast<long>(batch.size()), failures, seconds_since(t0)));
+  s.stats.push_back(summarise(s, g, static_cast<long>(batch.size()), failures, children_mean, seconds_since(t0)));
 }
 
 int Evolver::pick_best(const EvolutionState& s, double* score, const std::function<bool(const Program&)>& acceptable,

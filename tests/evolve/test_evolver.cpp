@@ -87,6 +87,32 @@ TEST(Evolver, IdenticalProgramsAreEvaluatedOnceAndShareTheirScore) {
   EXPECT_GT(duplicates, 0) << "breeding makes some clones (failed operations pass the parent on)";
 }
 
+// children_mean is the mean of the children as evaluated, before
+// decimation keeps the best of parents and children: never above the kept
+// population's mean, and below it once selection bites. Generation 0 keeps
+// every initial program, so there the two agree.
+TEST(Evolver, TheChildrenMeanIsTakenBeforeSurvival) {
+  EvolutionConfig c;
+  Error err;
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
+      << err.to_string();
+  ASSERT_EQ(c.survival, Survival::Decimate);
+  TextEvaluator ev;
+  Evolver evolver(c, ev);
+  EvolutionState s;
+  evolver.initialise(s);
+  EXPECT_DOUBLE_EQ(s.stats[0].children_mean, s.stats[0].mean);
+  bool below = false;
+  for (int g = 1; g <= 3; ++g) {
+    evolver.next_generation(s);
+    const GenerationStats& st = s.stats.back();
+    EXPECT_GE(st.children_mean, 0);
+    EXPECT_LE(st.children_mean, st.mean + 1e-12) << "generation " << g;
+    below = below || st.children_mean < st.mean - 0.01;
+  }
+  EXPECT_TRUE(below) << "decimation kept no better population than its children";
+}
+
 // The run's best: the best validation candidate, unless the acceptance
 // test (the behavioural probe, in korevo evolve) refuses it, when the next
 // best it accepts wins; if it accepts none, the best, flagged.

@@ -64,13 +64,16 @@ void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
   if (!files::write_file(dir_ + name, program_file(s, s.generation), err)) throw CommandError(err.to_string());
   std::string csv =
       "generation,stage,best,mean,sd,best_visited,mean_depth,max_depth,mean_size,max_size,evaluations,failures,"
-      "wall_s\n";
+      "wall_s,children_mean\n";
   for (const evolve::GenerationStats& g : s.stats) {
     // Sized by a first pass, so that no row is ever cut.
+    // children_mean is empty for generations of a checkpoint that had none.
+    char children[32] = "";
+    if (g.children_mean >= 0) std::snprintf(children, sizeof children, "%.6f", g.children_mean);
     auto row = [&](char* out, std::size_t n) {
-      return std::snprintf(out, n, "%d,%s,%.6f,%.6f,%.6f,%.6f,%.3f,%d,%.3f,%d,%ld,%d,%.3f\n", g.generation,
+      return std::snprintf(out, n, "%d,%s,%.6f,%.6f,%.6f,%.6f,%.3f,%d,%.3f,%d,%ld,%d,%.3f,%s\n", g.generation,
                            g.stage.c_str(), g.best, g.mean, g.sd, g.best_visited, g.mean_depth, g.max_depth,
-                           g.mean_size, g.max_size, g.evaluations, g.failures, g.wall_s);
+                           g.mean_size, g.max_size, g.evaluations, g.failures, g.wall_s, children);
     };
     std::string line(static_cast<std::size_t>(row(nullptr, 0)) + 1, '\0');
     line.resize(static_cast<std::size_t>(row(line.data(), line.size())));
@@ -99,6 +102,7 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
         "set ylabel 'fitness'\nset yrange [0:1]\n"
         "plot 'stats.csv' every ::1 using 1:3 with lines lw 2 title 'best', "
         "'' every ::1 using 1:4 with lines lw 2 title 'mean', "
+        "'' every ::1 using 1:14 with lines lw 1 dt 2 title 'children mean (before survival)', "
         "'' every ::1 using 1:($4-$5):($4+$5) with filledcurves fs transparent solid 0.2 noborder title 'mean +- sd'\n"
         "set autoscale y\nset ylabel 'tree depth'\n"
         "plot 'stats.csv' every ::1 using 1:7 with lines lw 2 title 'mean', '' every ::1 using 1:8 with lines lw 2 "

@@ -24,6 +24,12 @@ struct GenerationStats {
   long evaluations = 0;  // this generation's
   int failures = 0;      // individuals that could not be evaluated
   double wall_s = 0;     // this generation's wall time
+  // The mean fitness of the generation's children as evaluated, before
+  // survival keeps the population (generation 0: the initial programs):
+  // the statistic of a population that still holds the oversize's children,
+  // as Open BEAGLE's statistics after an oversize step are. Negative: not
+  // recorded (checkpoints written before it was).
+  double children_mean = -1;
 };
 
 // The time the generations left will take: the last three's mean wall time
@@ -77,7 +83,7 @@ class Evolver {
 
  private:
   void evaluate_distinct(const std::vector<const Program*>& batch, int generation, std::vector<Evaluation>& out);
-  GenerationStats summarise(const EvolutionState& s, int generation, long evaluations, int failures,
+  GenerationStats summarise(const EvolutionState& s, int generation, long evaluations, int failures, double children_mean,
                             double wall_s) const;
 
   const EvolutionConfig& config_;
