@@ -83,8 +83,8 @@ class Evolver {
 
  private:
   void evaluate_distinct(const std::vector<const Program*>& batch, int generation, std::vector<Evaluation>& out);
-  GenerationStats summarise(const EvolutionState& s, int generation, long evaluations, int failures, double children_mean,
-                            double wall_s) const;
+  GenerationStats summarise(const EvolutionState& s, int generation, long evaluations, int failures,
+                            double children_mean, double wall_s) const;
 
   const EvolutionConfig& config_;
   Evaluator& evaluator_;
