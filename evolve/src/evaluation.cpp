@@ -106,7 +106,9 @@ Evaluation Worker::evaluate(const Program& program, const GenerationWork& work) 
       desktop::ViewCamera& camera = work.shared_cameras.empty() ? *own_cameras_[k] : *work.shared_cameras[k];
       desktop::Simulation sim = work.twins[k].new_simulation(s, camera);
       sim.draw_frames(draw);
+      sim.stop_when_complete(levers_.complete_runs_stop && w.near == 0 && w.collinearity == 0);
       const desktop::RunResult r = desktop::run_program(sim, program, *interpreter_);
+      if (sim.time_ns() < sim.end_ns()) ++runs_stopped_complete_;
       const double near = r.seconds > 0 ? r.time_near_s / r.seconds : 0;
       double score = w.visited * r.fitness + w.near * near + w.collinearity * r.collinearity * near;
       // A share of what the line allows: a hard line weighs as much as an easy one.

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # korevo evolve end to end: results do not depend on how the work is spread
 # (1 thread, 2 threads, MPI with 3 ranks give bit-identical populations) or
-# on the speed levers (shared subtrees, unread frames: on and off), a
+# on the speed levers (shared subtrees, unread frames, complete runs: on and off), a
 # run killed with SIGKILL and resumed equals one never interrupted, a damaged
 # or mismatched checkpoint is refused, and the outputs are there.
 # usage: evolve.sh KOREVO SOURCE_DIR WORK_DIR [MPIRUN]
@@ -51,6 +51,7 @@ fi
 
 # The exact speed levers change the speed, never the result.
 "$korevo" evolve --config $config --out "$work/levers-off" --workers 1 --shared-subtrees false --unread-frames false \
+  --complete-runs-stop false \
   --no-assess > /dev/null
 same "$work/one" "$work/levers-off"
 echo "the levers on = off"

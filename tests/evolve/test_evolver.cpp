@@ -14,6 +14,7 @@
 #include "korevo/evolve/evaluation.hpp"
 #include "korevo/evolve/evolution_config.hpp"
 #include "korevo/evolve/evolver.hpp"
+#include "korevo/files/core_files.hpp"
 
 namespace korevo::evolve {
 namespace {
@@ -173,6 +174,41 @@ void load_tiny(int runs, int validation_lines, EvolutionConfig& c, config::Robot
 // Parses a configuration of one [evaluation] key.
 bool parse_evaluation(const std::string& body, EvolutionConfig& c, Error& err) {
   return parse_evolution_config("format = \"korevo-evolution 1\"\n[evaluation]\n" + body, "v.toml", c, err);
+}
+
+// A run that has visited every segment ends there (the complete-runs lever):
+// on short lines that the reference controller covers in a few seconds its
+// runs end early, and every run's score is what the full 20 s give.
+TEST(Worker, CompleteRunsStopWithTheScoresOfFullRuns) {
+  EvolutionConfig c;
+  config::RobotSetup setup;
+  ASSERT_NO_FATAL_FAILURE(load_tiny(4, 0, c, setup));
+  c.simulation.seconds = 20;
+  c.world.segments = 20;
+  c.world.line_walk_control_points = 4;  // lines of about 1.5 m
+  c.world.line_step_min_m = 0.4;
+  c.world.line_step_max_m = 0.5;
+  Program reference;
+  Error err;
+  ASSERT_TRUE(files::load_program_file(KOREVO_SOURCE_DIR "/examples/reference-line-follower.kvp", reference, err))
+      << err.to_string();
+  const GenerationWork work = make_generation_work(c, setup, 2);
+  EvaluationLevers off;
+  off.complete_runs_stop = false;
+  Worker stopping(c, setup), full(c, setup, off);
+  const Evaluation a = stopping.evaluate(reference, work), b = full.evaluate(reference, work);
+  ASSERT_TRUE(a.failure.empty()) << a.failure;
+  EXPECT_GT(a.fitness, 0.5) << "the reference follows these lines";
+  EXPECT_GT(stopping.runs_stopped_complete(), 0) << "no run was complete: the test shows nothing";
+  EXPECT_EQ(full.runs_stopped_complete(), 0);
+  EXPECT_EQ(a.fitness, b.fitness);
+  EXPECT_EQ(a.visited, b.visited);
+  EXPECT_EQ(a.cases, b.cases);
+  // With the time near the line in the fitness, the rest of a run counts: no stop.
+  c.fitness.near = 0.5;
+  Worker weighted(c, setup);
+  weighted.evaluate(reference, work);
+  EXPECT_EQ(weighted.runs_stopped_complete(), 0);
 }
 
 // With stages.keep_earlier a generation's runs, and its validation lines,

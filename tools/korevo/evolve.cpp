@@ -145,6 +145,10 @@ void add_evolve_command(CLI::App& app) {
                   "skip drawing the camera's frames for programs that never read IMAGE (true or false; the same "
                   "results either way)")
       ->capture_default_str();
+  cmd->add_option("--complete-runs-stop", o->levers.complete_runs_stop,
+                  "end a run once every segment of its line is visited, when the fitness counts visited segments "
+                  "alone (true or false; the same results either way)")
+      ->capture_default_str();
   cmd->add_option("--profile", o->profile, "cost profile (default: the configuration's, else the robot's)");
   cmd->add_flag("--no-assess", o->no_assess,
                 "skip the assessment of the run's best on held-out lines at the end "

@@ -100,13 +100,20 @@ class Simulation final : public hal::SimulatedWorld {
   // run is the same either way, and the camera's time is saved. Each
   // frame's noise has its own stream, so nothing later depends on it.
   void draw_frames(bool on) { draw_frames_ = on; }
+  // On: the run ends once every segment is visited, when nothing left in it
+  // can change the share of segments visited (nor, with food, the time it
+  // earns). For a fitness of visited segments alone: the time near the line,
+  // collinearity, distance and frames of the rest of the run are not counted.
+  void stop_when_complete(bool on) { stop_when_complete_ = on; }
 
   // Commands in m/s (the oracle's way in).
   void command_wheels_mps(double left, double right);
 
   // The run ends here; with food, later as segments are found.
   std::int64_t end_ns() const { return end_ns_; }
-  bool finished() const { return time_ns_ >= end_ns_; }
+  bool finished() const {
+    return time_ns_ >= end_ns_ || (stop_when_complete_ && stats_.visited >= stats_.segments);
+  }
   std::int64_t time_ns() const { return time_ns_; }
   const Pose& pose() const { return pose_; }
   const RobotModel& robot() const { return robot_; }
@@ -133,6 +140,7 @@ class Simulation final : public hal::SimulatedWorld {
   std::vector<bool> visited_;
   RunResult stats_;
   bool draw_frames_ = true;
+  bool stop_when_complete_ = false;
   double collinearity_sum_ = 0;
   std::uint32_t near_steps_ = 0;
   std::vector<TrajectoryPoint> trajectory_;

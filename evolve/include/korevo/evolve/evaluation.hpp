@@ -54,6 +54,10 @@ struct Evaluation {
 struct EvaluationLevers {
   bool shared_subtrees = true;  // repeated matrix subtrees computed once a frame (core/shared_subtrees.hpp)
   bool unread_frames = true;    // no drawing of frames for programs that never read IMAGE (Simulation::draw_frames)
+  // A run ends once every segment is visited (Simulation::stop_when_complete),
+  // when the fitness is of visited segments alone (fitness.near and
+  // fitness.collinearity 0): the rest of the run cannot change its score.
+  bool complete_runs_stop = true;
 };
 
 // One worker's own interpreter and cameras.
@@ -61,6 +65,8 @@ class Worker {
  public:
   Worker(const EvolutionConfig& config, const config::RobotSetup& setup, const EvaluationLevers& levers = {});
   Evaluation evaluate(const Program& program, const GenerationWork& work);
+  // Runs this worker ended early, complete (EvaluationLevers::complete_runs_stop).
+  long runs_stopped_complete() const { return runs_stopped_complete_; }
 
  private:
   const EvolutionConfig& config_;
@@ -68,6 +74,7 @@ class Worker {
   std::unique_ptr<Interpreter> interpreter_;
   std::unique_ptr<SharedSubtrees> shared_;
   int cameras_generation_ = -1;
+  long runs_stopped_complete_ = 0;
   std::vector<std::unique_ptr<desktop::ViewCamera>> own_cameras_;  // OSMesa: one context per worker
 };
 
