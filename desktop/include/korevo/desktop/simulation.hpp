@@ -111,9 +111,7 @@ class Simulation final : public hal::SimulatedWorld {
 
   // The run ends here; with food, later as segments are found.
   std::int64_t end_ns() const { return end_ns_; }
-  bool finished() const {
-    return time_ns_ >= end_ns_ || (stop_when_complete_ && stats_.visited >= stats_.segments);
-  }
+  bool finished() const { return time_ns_ >= end_ns_ || (stop_when_complete_ && stats_.visited >= stats_.segments); }
   std::int64_t time_ns() const { return time_ns_; }
   const Pose& pose() const { return pose_; }
   const RobotModel& robot() const { return robot_; }
