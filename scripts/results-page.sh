@@ -77,7 +77,7 @@ heading() {
 table() {
   heading "$1" "$2" "$3"
   shift 3
-  echo "| run | seed | gen. | wall | paper gray | paper black | paper black+fog | noisy black+fog | search gray | search black | search black+fog | search black+fog, no state | omega | best, mean (last 10 gen.) |"
+  echo "| run | seed | gen. | wall | paper gray | paper black | paper black+fog | noisy black+fog | search gray | search black | search black+fog | search black+fog, no state | omega | best, mean (last 10 gen.; the children's mean before survival where recorded) |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   local dir
   for dir in "$@"; do
@@ -90,7 +90,8 @@ table() {
     generations=$(tail -n 1 "$s" | cut -d, -f1)
     wall=$(awk -F, 'NR > 1 { s += $13 } END { printf "%.0f min", s / 60 }' "$s")
     omega=$(grep -q "FLAG: omega does not respond" "$a" && echo "**flagged**" || echo "follows")
-    read -r best mean <<< "$(last10 "$d")"
+    read -r best mean children <<< "$(last10 "$d")"
+    [ "$children" = - ] || mean="$mean, children $children"
     printf '| [%s](results/%s) | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$dir" "$dir" \
       "$seed" "$generations" "$wall" "$(share "$a" paper gray 5)" "$(share "$a" paper black 5)" \
       "$(share "$a" paper black+fog 5)" "$(share "$a" paper black+fog 6)" "$(share "$a" search gray 5)" \
@@ -100,11 +101,13 @@ table() {
   echo
 }
 
-# A run's best and population mean over its last 10 generations (stats.csv).
+# A run's best, population mean and children's mean (before survival; "-"
+# where stats.csv has no such column) over its last 10 generations.
 last10() {
   local s=$1/stats.csv generations
   generations=$(tail -n 1 "$s" | cut -d, -f1)
-  awk -F, -v g="$generations" 'NR > 1 && $1 > g - 10 { b += $3; m += $4; n++ } END { printf "%.3f %.3f", b / n, m / n }' "$s"
+  awk -F, -v g="$generations" 'NR > 1 && $1 > g - 10 { b += $3; m += $4; n++; if ($14 != "") { c += $14; k++ } }
+    END { printf "%.3f %.3f %s", b / n, m / n, (k == n ? sprintf("%.3f", c / k) : "-") }' "$s"
 }
 
 # Whether X lies in [LO, HI]: "met" or "**missed**".
@@ -148,7 +151,7 @@ goals_table() {
   local list="" pass=0 n=0 dir bst mean
   for dir in paper-seed1 paper-seed2 paper-seed3; do
     [ -f "$results/$dir/stats.csv" ] || continue
-    read -r bst mean <<< "$(last10 "$results/$dir")"
+    read -r bst mean _ <<< "$(last10 "$results/$dir")"
     list="$list${list:+; }$bst, $mean" n=$((n + 1))
     [ "$(verdict "$bst" 0.65 1)" = met ] && [ "$(verdict "$mean" 0.25 0.45)" = met ] && pass=$((pass + 1))
   done

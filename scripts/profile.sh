@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Where the evaluation's time goes: `perf record` on the pinned late
+# generation (korevo-bench run20s/late-programs/1, one thread) and on the
+# README's main job as a user runs it (korevo evolve with configs/improved.toml
+# for its 10 generations on every core, no final assessment), and the ten
+# functions with the largest shares of each, written to
+# docs/benchmarks/profile-late-generation.txt and profile-main-job.txt for
+# docs/benchmarks.md (scripts/benchmarks-page.sh). Shares, not times: they
+# hold on a busy machine too, but the main job takes its 5-10 minutes.
+#
+# usage: scripts/profile.sh    (installs linux-perf when perf is missing)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=docs/benchmarks
+command -v perf > /dev/null || DEBIAN_FRONTEND=noninteractive apt-get install -y -q linux-perf > /dev/null
+[ -f build/host/build.ninja ] || cmake --preset host > /dev/null
+cmake --build --preset host --target korevo korevo-bench > /dev/null
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+
+# The top ten symbols of a recording as "share<TAB>function", names shorn of
+# the namespaces, anonymous namespaces, clones and arguments.
+top_ten() {
+  perf report -i "$1" --no-children --sort symbol --stdio -q 2> /dev/null |
+    awk '$1 ~ /%$/ { share = $1; $1 = ""; $2 = ""; sub(/^ +/, ""); sub(/ +-? +-? *$/, ""); print share "\t" $0 }' |
+    sed -E 's/korevo::|\(anonymous namespace\)::| \[clone [^]]*\]//g; s/\(.*\)( const)?$//' | head -n 10
+}
+
+perf record -q -o "$scratch/late.data" build/host/bench/korevo-bench \
+  --benchmark_filter='^run20s/late-programs/1$' --benchmark_min_time=5 > /dev/null 2>&1
+top_ten "$scratch/late.data" > "$out/profile-late-generation.txt"
+
+perf record -q -F 499 -o "$scratch/main.data" build/host/tools/korevo evolve --config configs/improved.toml \
+  --generations 10 --no-assess --out "$scratch/main-job" > /dev/null 2>&1
+top_ten "$scratch/main.data" > "$out/profile-main-job.txt"
+echo "wrote $out/profile-late-generation.txt and $out/profile-main-job.txt"
