@@ -35,19 +35,16 @@ NurbsCurve ring_line(Rng& rng, const WorldConfig& c) {
   return NurbsCurve::clamped_uniform(std::move(control), std::move(weights), 3);
 }
 
-// The paper scenario: the line begins at the robot's start and walks
-// through the centre region. Its first direction is the robot's heading, give
-// or take start_heading_sd_deg; each later control point turns the walk by
-// up to turn_max_deg, and beyond region_m from the centre the walk turns back
-// towards it, so that the line stays "around the center region" (section 3).
-NurbsCurve walk_line(Rng& rng, const WorldConfig& c, const Pose& start) {
-  const double offset_angle = uniform(rng, 0.0, 2 * M_PI), offset = uniform(rng, 0.0, c.line_start_offset_m);
-  Vec2 p(start.x + offset * std::cos(offset_angle), start.y + offset * std::sin(offset_angle));
-  double heading = start.heading + c.line_start_heading_sd_deg * M_PI / 180 * gaussian(rng);
+// One walk of `points` control points from p, first along `heading`,
+// appended to control and weights (p's own only when they are empty).
+void walk(Rng& rng, const WorldConfig& c, Vec2 p, double heading, int points, std::vector<Vec2>& control,
+          std::vector<double>& weights) {
   const double turn_max = c.line_turn_max_deg * M_PI / 180;
-  std::vector<Vec2> control{p};
-  std::vector<double> weights{uniform(rng, c.line_weight_min, c.line_weight_max)};
-  for (int i = 1; i < c.line_walk_control_points; ++i) {
+  if (control.empty()) {
+    control.push_back(p);
+    weights.push_back(uniform(rng, c.line_weight_min, c.line_weight_max));
+  }
+  for (int i = 1; i < points; ++i) {
     const double step = uniform(rng, c.line_step_min_m, c.line_step_max_m);
     if (i > 1) heading += uniform(rng, -turn_max, turn_max);
     Vec2 next = p + step * Vec2(std::cos(heading), std::sin(heading));
@@ -66,6 +63,30 @@ NurbsCurve walk_line(Rng& rng, const WorldConfig& c, const Pose& start) {
     control.push_back(p);
     weights.push_back(uniform(rng, c.line_weight_min, c.line_weight_max));
   }
+}
+
+// The paper scenario: the line begins at the robot's start and walks
+// through the centre region. Its first direction is the robot's heading, give
+// or take start_heading_sd_deg; each later control point turns the walk by
+// up to turn_max_deg, and beyond region_m from the centre the walk turns back
+// towards it, so that the line stays "around the center region" (section 3).
+NurbsCurve walk_line(Rng& rng, const WorldConfig& c, const Pose& start) {
+  const double offset_angle = uniform(rng, 0.0, 2 * M_PI), offset = uniform(rng, 0.0, c.line_start_offset_m);
+  const Vec2 p(start.x + offset * std::cos(offset_angle), start.y + offset * std::sin(offset_angle));
+  double heading = start.heading + c.line_start_heading_sd_deg * M_PI / 180 * gaussian(rng);
+  std::vector<Vec2> control;
+  std::vector<double> weights;
+  if (c.line_walk_back_control_points == 0) {
+    walk(rng, c, p, heading, c.line_walk_control_points, control, weights);
+    return NurbsCurve::clamped_uniform(std::move(control), std::move(weights), 3);
+  }
+  // Through the start: the back walk, reversed, then the first walk; the
+  // robot faces the back walk on even odds.
+  if (rng.chance(0.5)) heading += M_PI;
+  walk(rng, c, p, heading + M_PI, c.line_walk_back_control_points, control, weights);
+  std::reverse(control.begin(), control.end());
+  std::reverse(weights.begin(), weights.end());
+  walk(rng, c, p, heading, c.line_walk_control_points, control, weights);
   return NurbsCurve::clamped_uniform(std::move(control), std::move(weights), 3);
 }
 

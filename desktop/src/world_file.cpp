@@ -79,6 +79,7 @@ struct WorldKey {
   const char* key;
   double WorldConfig::*real;
   int WorldConfig::*whole;
+  bool written_unless_zero = false;  // a later key: left out of the text at 0 (off)
 };
 constexpr WorldKey kWorldKeys[] = {
     {"floor", "size_m", &WorldConfig::floor_size_m, nullptr},
@@ -105,6 +106,7 @@ constexpr WorldKey kWorldKeys[] = {
     {"line.paper", "start_heading_sd_deg", &WorldConfig::line_start_heading_sd_deg, nullptr},
     {"line.paper", "start_offset_m", &WorldConfig::line_start_offset_m, nullptr},
     {"line.paper", "region_m", &WorldConfig::line_region_m, nullptr},
+    {"line.paper", "back_control_points", nullptr, &WorldConfig::line_walk_back_control_points, true},
     {"start", "sd_m", &WorldConfig::start_sd_m, nullptr},
     {"start", "clamp_m", &WorldConfig::start_clamp_m, nullptr},
     {"background", "gray_medium", nullptr, &WorldConfig::background_gray_medium},
@@ -121,6 +123,7 @@ std::string format_world(const WorldConfig& c) {
   o << "scenario = \"" << scenario_name(c.scenario) << "\"\n";
   std::string section;
   for (const WorldKey& k : kWorldKeys) {
+    if (k.written_unless_zero && (k.real ? c.*k.real == 0 : c.*k.whole == 0)) continue;
     if (section != k.section) section = k.section, o << "\n[" << section << "]\n";
     o << k.key << " = ";
     if (k.real)
@@ -237,6 +240,12 @@ bool parse_world(const std::string& text, const std::string& name, WorldConfig& 
             "line.paper.start_offset_m: must be in [0, 1] (it is " + shown(c.line_start_offset_m) + ")");
       range(q, c.line_region_m > 0 && c.line_region_m <= 25, q.source(),
             "line.paper.region_m: must be in (0, 25] (it is " + shown(c.line_region_m) + ")");
+      range(q,
+            c.line_walk_back_control_points == 0 ||
+                (c.line_walk_back_control_points >= 2 && c.line_walk_back_control_points <= 64),
+            q.source(),
+            "line.paper.back_control_points: must be 0 (off) or in [2, 64] (it is " +
+                shown(c.line_walk_back_control_points) + ")");
     });
   });
   section(t, "start", "start", [&](Table& s) {

@@ -80,6 +80,8 @@ end_m = 0.001"
   "fog|start_m = 99.0
 end_m = 100.0"
   "camera|noise_sd = 64.0"
+  "line.paper|back_control_points = 2"
+  "line.paper|back_control_points = 64"
 )
 
 write_world() {  # FILE SECTION BODY
@@ -146,6 +148,7 @@ done
 past=(
   "line|segments = 9|line.segments: must be in [10, 10000] (it is 9)"
   "line.paper|control_points = 3|line.paper.control_points: must be in [4, 64] (a cubic NURBS) (it is 3)"
+  "line.paper|back_control_points = 1|line.paper.back_control_points: must be 0 (off) or in [2, 64] (it is 1)"
   "line|segments = 10001|line.segments: must be in [10, 10000] (it is 10001)"
   "floor|size_m = 20.5|floor.size_m: must be in [1, 20]"
   "line.search|radius_min_m = 0.0|line.search: 0.1 <= radius_min_m"

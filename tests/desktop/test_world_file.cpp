@@ -88,6 +88,12 @@ TEST(WorldFile, CanonicalTextRoundTrips) {
       << err.to_string();
   EXPECT_EQ(back.fog_end_m, 3.75);
   EXPECT_EQ(back.floor_gray, WorldConfig{}.floor_gray);
+  // A later key is written only when it is on, so that other worlds keep their hash.
+  EXPECT_EQ(format_world(WorldConfig{}).find("back_control_points"), std::string::npos);
+  c.line_walk_back_control_points = 3;
+  ASSERT_TRUE(parse_world(format_world(c), "canonical", back, err)) << err.to_string();
+  EXPECT_EQ(back.line_walk_back_control_points, 3);
+  EXPECT_NE(world_hash(back), world_hash(WorldConfig{}));
 }
 
 TEST(WorldFile, BadInputIsRefusedNamingTheKey) {
@@ -115,6 +121,9 @@ TEST(WorldFile, DegenerateWorldsAreRefusedWithTheirValues) {
   EXPECT_NE(refusal(head + "[line]\nsegments = 1\n").find("line.segments: must be in [10, 10000] (it is 1)"),
             std::string::npos);
   EXPECT_NE(refusal(head + "[line]\nsegments = 10001\n").find("(it is 10001)"), std::string::npos);
+  EXPECT_NE(refusal(head + "[line.paper]\nback_control_points = 1\n")
+                .find("line.paper.back_control_points: must be 0 (off) or in [2, 64] (it is 1)"),
+            std::string::npos);
   EXPECT_NE(refusal(head + "[line.search]\nradius_min_m = 0.0\nradius_max_m = 0.0\n")
                 .find("0.1 <= radius_min_m <= radius_max_m <= 25 is required (radius_min_m 0, radius_max_m 0)"),
             std::string::npos);
@@ -152,6 +161,26 @@ TEST(Scenario, PaperLinesBeginAtTheRobotAndStayOnTheFloor) {
     EXPECT_LT(std::abs(against), 60 * M_PI / 180) << k;  // 10 degrees sd
     for (const Vec2& p : sn.world.polyline) ASSERT_LT(p.cwiseAbs().maxCoeff(), c.floor_size_m / 2) << k;
   }
+}
+
+// [line.paper] back_control_points: the line runs through the start, the
+// robot on it away from both ends, facing either way on even odds.
+TEST(Scenario, LinesThroughTheStartPassUnderTheRobotFacingEitherWay) {
+  WorldConfig c;
+  c.line_walk_control_points = 7;
+  c.line_walk_back_control_points = 3;
+  int facing_back = 0;
+  for (int k = 0; k < 40; ++k) {
+    const Scenario sn = make_scenario(5, k, c);
+    const LineDistance d = sn.index.nearest_exhaustive(sn.start.x, sn.start.y);
+    EXPECT_LT(d.distance, 0.15) << k;  // a cubic NURBS passes near its control points, not through them
+    EXPECT_GT(d.segment, 10) << k;     // not at an end
+    EXPECT_LT(d.segment, 190) << k;
+    facing_back += std::cos(sn.start.heading) * d.tangent_x + std::sin(sn.start.heading) * d.tangent_y < 0;
+    for (const Vec2& p : sn.world.polyline) ASSERT_LT(p.cwiseAbs().maxCoeff(), c.floor_size_m / 2) << k;
+  }
+  EXPECT_GE(facing_back, 10);
+  EXPECT_LE(facing_back, 30);
 }
 
 TEST(Scenario, SearchLinesLieOnARingAwayFromTheStart) {

@@ -58,6 +58,12 @@ struct WorldConfig {
   double line_start_heading_sd_deg = 10;  // the line's first direction against the robot's heading
   double line_start_offset_m = 0.03;      // the line's first point this far from the robot's centre, at most
   double line_region_m = 1.6;             // the walk turns back towards the centre beyond this distance
+  // 0: the line begins at the robot (the paper's). From 2: a second walk of
+  // this many control points (the start's among them) leaves the start the
+  // other way, and the line runs from its end through the start to the
+  // first walk's end; the robot faces either walk with even odds, so that a
+  // follower meets the line's middle, as a robot that finds a line does.
+  int line_walk_back_control_points = 0;
   // [start] each coordinate normal around the centre, clamped; heading uniform
   double start_sd_m = 0.3, start_clamp_m = 0.75;
   // [background] outside the floor
@@ -71,7 +77,9 @@ struct WorldConfig {
 };
 
 // The settings as a world file's text (format "korevo-world 2"): every key,
-// in a fixed order and notation, so the text is the settings' identity.
+// in a fixed order and notation, so the text is the settings' identity
+// (keys added later are written only when they are not off, so that the
+// worlds that do not use them keep their identity).
 std::string format_world(const WorldConfig& c);
 // FNV-1a of format_world: equal settings, equal hash, whatever the file's
 // comments or order.
