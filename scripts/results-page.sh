@@ -148,14 +148,20 @@ goals_table() {
   # shellcheck disable=SC2086
   one=$(shares_of assessment.txt paper 90 $main) two=$(shares_of assessment-seed29.txt paper 90 $main)
   echo "| the README's main job, seeds 1 to 5, paper scenario | 90% or more in all 5, none flagged | ${one%%|*} | ${two%%|*} | $(IFS='|' read -r _ p n <<< "$two"; [ "$n" = 5 ] && [ "$p" = 5 ] && echo met || echo "**missed** ($p of 5)") |"
-  local list="" pass=0 n=0 dir bst mean
+  # Figure 5's mean twice: of the population kept, and of the children
+  # before survival (Open BEAGLE's statistics of a deme the oversize step has filled).
+  local list="" pass=0 n=0 dir bst mean children clist="" cpass=0 cn=0
   for dir in paper-seed1 paper-seed2 paper-seed3; do
     [ -f "$results/$dir/stats.csv" ] || continue
-    read -r bst mean _ <<< "$(last10 "$results/$dir")"
+    read -r bst mean children <<< "$(last10 "$results/$dir")"
     list="$list${list:+; }$bst, $mean" n=$((n + 1))
     [ "$(verdict "$bst" 0.65 1)" = met ] && [ "$(verdict "$mean" 0.25 0.45)" = met ] && pass=$((pass + 1))
+    [ "$children" = - ] && continue
+    clist="$clist${clist:+; }$bst, $children" cn=$((cn + 1))
+    [ "$(verdict "$bst" 0.65 1)" = met ] && [ "$(verdict "$children" 0.25 0.45)" = met ] && cpass=$((cpass + 1))
   done
-  echo "| the paper's configuration, 3 seeds: figure 5's best, mean (last 10 generations, raw, on its training lines) | best 0.65 or more, mean 0.25 to 0.45 | ${list:-not run} | | $([ "$n" = 3 ] && [ "$pass" = 3 ] && echo met || echo "**missed** ($pass of 3)") |"
+  echo "| the paper's configuration, 3 seeds: figure 5's best, and the mean of the population kept (last 10 generations, raw, on its training lines) | best 0.65 or more, mean 0.25 to 0.45 | ${list:-not run} | | $([ "$n" = 3 ] && [ "$pass" = 3 ] && echo met || echo "**missed** ($pass of 3)") |"
+  echo "| the same, with the mean of each generation's children before survival (figure 5's statistic if the paper's were taken, as Open BEAGLE's statistics operator can be, of the deme the oversize step fills: the paper does not give its operators' order) | best 0.65 or more, mean 0.25 to 0.45 | ${clist:-not recorded} | | $([ "$cn" = 3 ] && [ "$cpass" = 3 ] && echo met || echo "**missed** ($cpass of 3; $cn recorded)") |"
   # shellcheck disable=SC2086
   one=$(shares_of assessment.txt search 80 $search) two=$(shares_of assessment-seed29.txt search 80 $search)
   echo "| the search configuration, 5 seeds, search scenario | 80% or more in 4 of 5 | ${one%%|*} | ${two%%|*} | $(IFS='|' read -r _ p _ <<< "$two"; [ "$p" -ge 4 ] && echo met || echo "**missed** ($p of 5)") |"

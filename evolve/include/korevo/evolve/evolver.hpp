@@ -26,8 +26,9 @@ struct GenerationStats {
   double wall_s = 0;     // this generation's wall time
   // The mean fitness of the generation's children as evaluated, before
   // survival keeps the population (generation 0: the initial programs):
-  // the statistic of a population that still holds the oversize's children,
-  // as Open BEAGLE's statistics after an oversize step are. Negative: not
+  // the statistic of a deme that still holds the oversize step's children,
+  // which Open BEAGLE's statistics operator gives when it runs before the
+  // decimation (the paper does not say where it ran). Negative: not
   // recorded (checkpoints written before it was).
   double children_mean = -1;
 };
