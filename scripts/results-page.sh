@@ -34,10 +34,17 @@ tables() {
     improved20-keep-spread-seed4 improved20-keep-spread-seed5 \
     improved20-spread-seed1 improved20-spread-seed3 improved20-spread-seed4 improved20-spread-seed5 \
     improved25-spread-seed3 improved25-spread-seed5
+  # shellcheck disable=SC2046
   table "The search configuration" \
-    "\`configs/improved-search.toml\`, 20 generations: the main job with the state registers, following the line until generation 8 and finding it from there, its best picked on and assessed in the search world. search-half: the same with half the runs in search from generation 8 (its folder holds its configuration)." \
+    "\`configs/improved-search.toml\`, 20 generations: the main job with the state registers, following the line until generation 8 and finding it from there, its best picked on and assessed in the search world. The seeds run so far." \
     "build/host/tools/korevo evolve --config configs/improved-search.toml --seed N --out runs/search-seedN" \
-    search-seed1 search-half-seed1
+    $(present search-seed1 search-seed2 search-seed3 search-seed4 search-seed5)
+  # shellcheck disable=SC2046
+  table "Attempts at the search configuration" \
+    "One setting away from it, each folder with its configuration: half the runs in search from generation 8 (search-half); seed 1 carried on to 40 generations (search40, \`korevo evolve --resume\` with \`--generations 40\`); the state terminals LASTOMEGA and LASTV on (search-last, \`initialisation.last_outputs\`); training lines through the robot's start until the search begins (search-through: \`configs/worlds/through-lines.toml\`, where a follower that takes the short way must turn round at the line's end). Their wall times include other runs that shared the machine." \
+    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --seed N --out runs/DIR" \
+    $(present search-half-seed1 search40-seed1 search-last-seed1 search-through-seed1 search-through-seed2 \
+      search-through-seed3 search-through-seed4 search-through-seed5)
   table "Searching for the line from the first generation" \
     "Earlier attempts at the search scenario, where the robot starts away from the line: evolution there from the first generation, with the state primitives (improved-search), without state (nostate) or with the last outputs (last), 10 or 20 generations; each folder holds its configuration." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --seed N --out runs/DIR" \
@@ -99,6 +106,12 @@ table() {
       "$best, $mean"
   done
   echo
+}
+
+# The folders among the arguments that exist (runs not yet made are left out).
+present() {
+  local d
+  for d in "$@"; do [ -d "$results/$d" ] && echo "$d"; done
 }
 
 # A run's best, population mean and children's mean (before survival; "-"
