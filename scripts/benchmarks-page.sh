@@ -4,7 +4,9 @@
 # Benchmark, medians of 5 repetitions, one thread; the 20 s runs apart), arm-kernels.md (scripts/kernel-instructions.sh:
 # instructions and modelled cycles under qemu-arm -cpu pxa255),
 # test-command.txt (the lines scripts/test-all.sh prints of its presets'
-# times, on a fresh clone) and machine.txt (where they were measured).
+# times, on a fresh clone), profile-late-generation.txt and
+# profile-main-job.txt (scripts/profile.sh) and machine.txt (where they were
+# measured).
 #
 # usage: scripts/benchmarks-page.sh            the page from the committed outputs
 #        scripts/benchmarks-page.sh --check    fail when the page differs from them (the test command)
@@ -101,6 +103,45 @@ camera_table() {
   done
 }
 
+# The two profiles side by side, rank by rank (scripts/profile.sh).
+profile_table() {
+  echo "| rank | pinned late generation: function | share | the main job: function | share |"
+  echo "|---|---|---|---|---|"
+  paste -d '\t' "$out/profile-late-generation.txt" "$out/profile-main-job.txt" |
+    awk -F'\t' '{ printf "| %d | `%s` | %s | `%s` | %s |\n", NR, $2, $1, $4, $3 }'
+}
+
+# Issue goals, each with the committed figure that answers it ("not
+# measured" where the file that would is absent).
+goals_table() {
+  local late reference main cores
+  late=$(sed -n 's/^late generation: \([0-9.]*x\).*/\1/p' "$out/baseline.txt" 2> /dev/null || true)
+  reference=$(awk -F', ' '$1 == "run20s/reference" { print $4 }' "$out/baseline.txt" 2> /dev/null || true)
+  main=$(sed -n 's/^complete-runs-stop true: wall \([0-9]*\) s.*/\1 s/p' "$out/main-job.txt" 2> /dev/null || true)
+  cores=$(sed -n 's/^complete-runs-stop true: .*, \([0-9.]*\) cores$/\1/p' "$out/main-job.txt" 2> /dev/null || true)
+  echo "| what | goal | measured |"
+  echo "|---|---|---|"
+  echo "| the pinned late generation against the baseline (\`scripts/bench-baseline.sh\`) | 6x or more, results identical | ${late:-not measured} |"
+  echo "| a 20 s run of the pinned reference against the baseline (the same script) | 3x or more | ${reference:-not measured} |"
+  local over="" p side r
+  for p in MAX MIN MEAN MEDIAN STDV CONV; do
+    for side in 3 5 7; do
+      r=$(ratio "$(us "$p/korevo/$side")" "$(us "$p/opencv/$side")")
+      awk -v r="$r" 'BEGIN { exit !(r > 2) }' && over="$over${over:+, }$p ${side}x$side ${r}x"
+    done
+  done
+  for p in ADD.MM SUB.MM MUL.MM DIV.MM THRESH MMEAN EXTRACT; do
+    r=$(ratio "$(us "$p/korevo")" "$(us "$p/opencv")")
+    awk -v r="$r" 'BEGIN { exit !(r > 2) }' && over="$over${over:+, }$p ${r}x"
+  done
+  echo "| every primitive against OpenCV (the table below) | within 2x of OpenCV's time | ${over:-all within 2x}${over:+ the time of OpenCV; the others within 2x} |"
+  local off
+  off=$(sed -n 's/^complete-runs-stop false: wall \([0-9]*\) s.*/\1 s/p' "$out/main-job.txt" 2> /dev/null || true)
+  echo "| the README's main job, 10 generations on 2 cores (\`scripts/bench-main-job.sh\`) | 60% of its time before the speed work | ${main:-not measured}${off:+ (without the complete-runs lever: $off)} |"
+  echo "| CPU use of the main job on 2 threads (the same script) | 1.9 cores or more | ${cores:-not measured} |"
+  echo "| the test command on a fresh clone, 2 cores (below) | 10 minutes or less | $(sed -n 's/^=== all presets built and tested in \([0-9]*\) s$/\1 s/p' "$out/test-command.txt") |"
+}
+
 page() {
   cat <<'EOF'
 # Benchmarks
@@ -113,6 +154,10 @@ side in one run, not across runs: shared machines drift. Measure again with
 `scripts/benchmarks-page.sh --run` (about five minutes, nothing else running).
 
 EOF
+  echo "## Against the goals"
+  echo
+  goals_table
+  echo
   echo "Measured on:"
   echo
   sed 's/^/    /' "$out/machine.txt"
@@ -135,6 +180,25 @@ EOF
   echo
   camera_table
   echo
+  if [ -f "$out/profile-late-generation.txt" ] && [ -f "$out/profile-main-job.txt" ]; then
+    echo "## Where the time goes"
+    echo
+    echo "The ten functions with the largest shares of the samples (\`perf record\`, \`scripts/profile.sh\`) in the pinned"
+    echo "late generation (\`run20s/late-programs/1\`, one thread) and in the README's main job as a user runs it (10"
+    echo "generations of configs/improved.toml on every core): the order to attack them in."
+    echo
+    profile_table
+    echo
+  fi
+  if [ -f "$out/main-job.txt" ]; then
+    echo "## The main job"
+    echo
+    echo "The README's main job twice (\`scripts/bench-main-job.sh\`), one run after the other: with every exact lever"
+    echo "on, as a user runs it, and with the complete-runs lever off; the populations are the same."
+    echo
+    sed 's/^/    /' "$out/main-job.txt"
+    echo
+  fi
   echo "## The robot's kernels on the XScale"
   echo
   echo "ARM instructions and modelled XScale cycles a pixel at 160x120 under \`qemu-arm -cpu pxa255\`, beside what the"
