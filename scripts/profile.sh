@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Where the evaluation's time goes: `perf record` on the pinned late
 # generation (korevo-bench run20s/late-programs/1, one thread) and on the
-# README's main job as a user runs it (korevo evolve with configs/improved.toml
-# for its 10 generations on every core, no final assessment), and the ten
-# functions with the largest shares of each, written to
-# docs/benchmarks/profile-late-generation.txt and profile-main-job.txt for
-# docs/benchmarks.md (scripts/benchmarks-page.sh). Shares, not times: they
-# hold on a busy machine too, but the main job takes its 5-10 minutes.
+# README's main job's late generations as a user runs them (its committed
+# seed-1 run, docs/results/main-seed1, resumed for three more generations
+# on every core), and the ten functions with the largest shares of each,
+# written to docs/benchmarks/profile-late-generation.txt and
+# profile-main-job.txt for docs/benchmarks.md (scripts/benchmarks-page.sh).
+# Shares, not times: they hold on a busy machine too. About 3 minutes.
 #
 # usage: scripts/profile.sh    (installs linux-perf when perf is missing)
 set -euo pipefail
@@ -30,7 +30,11 @@ perf record -q -o "$scratch/late.data" build/host/bench/korevo-bench \
   --benchmark_filter='^run20s/late-programs/1$' --benchmark_min_time=5 > /dev/null 2>&1
 top_ten "$scratch/late.data" > "$out/profile-late-generation.txt"
 
-perf record -q -F 499 -o "$scratch/main.data" build/host/tools/korevo evolve --config configs/improved.toml \
-  --generations 10 --no-assess --out "$scratch/main-job" > /dev/null 2>&1
+# The main job's late generations: its committed seed-1 run (10 generations)
+# carried on for three more, as a user's --resume would.
+cp -r docs/results/main-seed1 "$scratch/main-job"
+rm -f "$scratch/main-job/.lock"
+perf record -q -F 499 -o "$scratch/main.data" build/host/tools/korevo evolve --resume "$scratch/main-job" \
+  --generations 13 --no-assess > /dev/null 2>&1
 top_ten "$scratch/main.data" > "$out/profile-main-job.txt"
 echo "wrote $out/profile-late-generation.txt and $out/profile-main-job.txt"
