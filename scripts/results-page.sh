@@ -19,10 +19,15 @@ tables() {
     "The examples, assessed the same way: the reference controller (a centre of gravity of the lower image, with a search from the state primitives: a frame counter and the last omega), steering towards the dark side, and going straight (figure 7 of the paper). The oracle's raw fitness is the fraction of the line a 20 s run can visit at all." \
     "build/host/tools/korevo assess examples/NAME.kvp --no-transfer --out docs/results/hand-NAME/assessment.txt" \
     hand-reference-line-follower hand-steer-to-dark hand-go-straight
+  # shellcheck disable=SC2046
   table "The main job over seeds" \
-    "The README's main job: 10 generations of \`configs/improved.toml\` in the paper scenario, where the line begins at the robot, trained on the short lines and its best picked on the paper world's, and more (up to 20) while the best holds under 80% of the oracle on the validation lines or ignores the line (the adaptive budget)." \
+    "The README's main job: 10 generations of \`configs/improved.toml\` in the paper scenario, trained on lines through the robot's start (\`configs/worlds/through-lines.toml\`) and its best picked on the paper world's, and more (up to 20) while the best holds under 80% of the oracle on the validation lines or ignores the line (the adaptive budget). Their wall times include other runs that shared the machine." \
     "scripts/evolve.sh --seed N --out runs/main-seedN" \
-    main-seed1 main-seed2 main-seed3 main-seed4 main-seed5
+    $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5)
+  table "The main job on lines that begin at the robot" \
+    "The same main job trained on \`configs/worlds/short-lines.toml\` (lines that begin at the robot, which a follower covers in 20 s), as it was before the lines through the start; each folder holds its configuration." \
+    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
+    main-short-seed1 main-short-seed2 main-short-seed3 main-short-seed4 main-short-seed5
   table "The main job with a fixed budget" \
     "The same ten generations without the adaptive budget (\`configs/improved.toml\` before it; each folder holds its configuration); seeds 1 to 3 on a slower machine than 4 and 5." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
@@ -273,7 +278,7 @@ or on other held-out lines with `--seed S --lines L`.
 
 EOF
   echo "Every assessment is in the calibrated worlds of \`configs/worlds/\` (world $world: the paper world, and the"
-  echo "search world for runs picked there). The runs other than main-seedN, paper-seedN and search-* were evolved"
+  echo "search world for runs picked there). The runs other than main-*, paper-seedN and search-* were evolved"
   echo "before the calibration, in the paper world whose lines a follower covers in 20 s (\`[line.paper]\` with 7"
   echo "control points 0.7 to 1.0 m apart, today's \`configs/worlds/short-lines.toml\`); their \`config.toml\`"
   echo "names \`configs/worlds/paper.toml\` as it was then: they are assessed, not resumed, in today's."
