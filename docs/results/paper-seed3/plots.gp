@@ -9,7 +9,7 @@ set grid
 set xlabel 'generation'
 set ylabel 'fitness'
 set yrange [0:1]
-plot 'stats.csv' every ::1 using 1:3 with lines lw 2 title 'best', '' every ::1 using 1:4 with lines lw 2 title 'mean', '' every ::1 using 1:($4-$5):($4+$5) with filledcurves fs transparent solid 0.2 noborder title 'mean +- sd'
+plot 'stats.csv' every ::1 using 1:3 with lines lw 2 title 'best', '' every ::1 using 1:4 with lines lw 2 title 'mean', '' every ::1 using 1:14 with lines lw 1 dt 2 title 'children mean (before survival)', '' every ::1 using 1:($4-$5):($4+$5) with filledcurves fs transparent solid 0.2 noborder title 'mean +- sd'
 set autoscale y
 set ylabel 'tree depth'
 plot 'stats.csv' every ::1 using 1:7 with lines lw 2 title 'mean', '' every ::1 using 1:8 with lines lw 2 title 'max'
