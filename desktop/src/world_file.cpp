@@ -79,7 +79,7 @@ struct WorldKey {
   const char* key;
   double WorldConfig::*real;
   int WorldConfig::*whole;
-  bool written_unless_zero = false;  // a later key: left out of the text at 0 (off)
+  bool omitted_at_zero = false;  // a later key: left out of the text at 0 (off)
 };
 constexpr WorldKey kWorldKeys[] = {
     {"floor", "size_m", &WorldConfig::floor_size_m, nullptr},
@@ -123,7 +123,7 @@ std::string format_world(const WorldConfig& c) {
   o << "scenario = \"" << scenario_name(c.scenario) << "\"\n";
   std::string section;
   for (const WorldKey& k : kWorldKeys) {
-    if (k.written_unless_zero && (k.real ? c.*k.real == 0 : c.*k.whole == 0)) continue;
+    if (k.omitted_at_zero && (k.real ? c.*k.real == 0 : c.*k.whole == 0)) continue;
     if (section != k.section) section = k.section, o << "\n[" << section << "]\n";
     o << k.key << " = ";
     if (k.real)
