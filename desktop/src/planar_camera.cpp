@@ -162,19 +162,25 @@ PlanarCamera::PlanarCamera(const World& world, const CameraGeometry& g, double t
 #endif
   if (g.width < 1 || g.height < 1) throw std::invalid_argument("PlanarCamera: empty image");
   const GrayImage floor = render_floor(world, texels_per_m);
-  std::vector<float> level(floor.pixels.begin(), floor.pixels.end());
+  // Level 0 is the floor's bytes as they are; each level above holds the
+  // box-filtered mean of four texels of the one below, in float, rounded
+  // to bytes for sampling.
+  std::vector<float> level;
   int size = floor.width;
   for (;;) {
     Level l;
     l.size = size;
     const int stride = size + 2;
     l.texels.resize(static_cast<std::size_t>(stride) * stride);
-    for (int r = -1; r <= size; ++r)
-      for (int c = -1; c <= size; ++c) {
-        const int rr = std::clamp(r, 0, size - 1), cc = std::clamp(c, 0, size - 1);
-        l.texels[static_cast<std::size_t>(r + 1) * stride + c + 1] =
-            static_cast<std::uint8_t>(std::lround(level[static_cast<std::size_t>(rr) * size + cc]));
-      }
+    for (int r = -1; r <= size; ++r) {
+      const std::size_t from = static_cast<std::size_t>(std::clamp(r, 0, size - 1)) * size;
+      std::uint8_t* to = &l.texels[static_cast<std::size_t>(r + 1) * stride];
+      if (level.empty())
+        std::memcpy(to + 1, &floor.pixels[from], static_cast<std::size_t>(size));
+      else
+        for (int c = 0; c < size; ++c) to[c + 1] = static_cast<std::uint8_t>(std::lround(level[from + c]));
+      to[0] = to[1], to[size + 1] = to[size];  // the border repeats the edge
+    }
     if (avx2_) {
       // A sample's top-left tap lies at most at bordered index size, so the
       // last row and column start no quad: there they stay 0, and count as
@@ -195,13 +201,12 @@ PlanarCamera::PlanarCamera(const World& world, const CameraGeometry& g, double t
     if (size == 1) break;
     const int half = size / 2;  // box-filtered halvings (odd sizes drop the last texel)
     std::vector<float> next(static_cast<std::size_t>(half) * half);
+    auto at = [&](std::size_t i) { return level.empty() ? static_cast<float>(floor.pixels[i]) : level[i]; };
     for (int r = 0; r < half; ++r)
-      for (int c = 0; c < half; ++c)
-        next[static_cast<std::size_t>(r) * half + c] =
-            0.25f * (level[(2 * r) * static_cast<std::size_t>(size) + 2 * c] +
-                     level[(2 * r) * static_cast<std::size_t>(size) + 2 * c + 1] +
-                     level[(2 * r + 1) * static_cast<std::size_t>(size) + 2 * c] +
-                     level[(2 * r + 1) * static_cast<std::size_t>(size) + 2 * c + 1]);
+      for (int c = 0; c < half; ++c) {
+        const std::size_t top = (2 * r) * static_cast<std::size_t>(size) + 2 * c, below = top + size;
+        next[static_cast<std::size_t>(r) * half + c] = 0.25f * (at(top) + at(top + 1) + at(below) + at(below + 1));
+      }
     level = std::move(next);
     size = half;
   }

@@ -119,44 +119,69 @@ GrayImage render_floor(const World& w, double ppm) {
   const int n = std::max(1, static_cast<int>(std::lround(c.floor_size_m * ppm)));
   const double half = c.floor_size_m / 2, px = c.floor_size_m / n;
   GrayImage img{n, n, std::vector<std::uint8_t>(static_cast<std::size_t>(n) * n)};
-  std::vector<double> gray(static_cast<std::size_t>(n) * n, c.floor_gray);
   auto centre_of = [&](int col, int row) { return Vec2(-half + (col + 0.5) * px, half - (row + 0.5) * px); };
-  for (const Spot& s : w.spots) {  // spots overlap: the darker wins
-    const int c0 = std::max(0, static_cast<int>((s.centre.x() - s.radius + half) / px));
-    const int c1 = std::min(n - 1, static_cast<int>((s.centre.x() + s.radius + half) / px));
-    const int r0 = std::max(0, static_cast<int>((half - s.centre.y() - s.radius) / px));
-    const int r1 = std::min(n - 1, static_cast<int>((half - s.centre.y() + s.radius) / px));
-    for (int row = r0; row <= r1; ++row)
-      for (int col = c0; col <= c1; ++col) {
-        const double d = (centre_of(col, row) - s.centre).norm();
-        const double cover = std::clamp(0.5 + (s.radius - d) / px, 0.0, 1.0);
-        double& g = gray[static_cast<std::size_t>(row) * n + col];
-        g = std::min(g, c.floor_gray + cover * (s.gray - c.floor_gray));
-      }
-  }
+  // Each spot's and line piece's pixel box (columns c0..c1, rows r0..r1).
+  struct Box {
+    int c0, c1, r0, r1;
+  };
+  std::vector<Box> spot_boxes, piece_boxes;
+  for (const Spot& s : w.spots)
+    spot_boxes.push_back({std::max(0, static_cast<int>((s.centre.x() - s.radius + half) / px)),
+                          std::min(n - 1, static_cast<int>((s.centre.x() + s.radius + half) / px)),
+                          std::max(0, static_cast<int>((half - s.centre.y() - s.radius) / px)),
+                          std::min(n - 1, static_cast<int>((half - s.centre.y() + s.radius) / px))});
   // The line: the distance from each nearby pixel centre to the polyline.
-  std::vector<double> dist(static_cast<std::size_t>(n) * n, 1e9);
   const double reach = c.line_width_m / 2 + 2 * px;
   for (std::size_t i = 0; i + 1 < w.polyline.size(); ++i) {
     const Vec2 a = w.polyline[i], b = w.polyline[i + 1];
-    const int c0 = std::max(0, static_cast<int>((std::min(a.x(), b.x()) - reach + half) / px));
-    const int c1 = std::min(n - 1, static_cast<int>((std::max(a.x(), b.x()) + reach + half) / px));
-    const int r0 = std::max(0, static_cast<int>((half - std::max(a.y(), b.y()) - reach) / px));
-    const int r1 = std::min(n - 1, static_cast<int>((half - std::min(a.y(), b.y()) + reach) / px));
-    const Vec2 ab = b - a;
-    const double len2 = std::max(ab.squaredNorm(), 1e-18);
-    for (int row = r0; row <= r1; ++row)
-      for (int col = c0; col <= c1; ++col) {
-        const Vec2 p = centre_of(col, row);
-        const double t = std::clamp((p - a).dot(ab) / len2, 0.0, 1.0);
-        double& d = dist[static_cast<std::size_t>(row) * n + col];
-        d = std::min(d, (p - (a + t * ab)).norm());
-      }
+    piece_boxes.push_back({std::max(0, static_cast<int>((std::min(a.x(), b.x()) - reach + half) / px)),
+                           std::min(n - 1, static_cast<int>((std::max(a.x(), b.x()) + reach + half) / px)),
+                           std::max(0, static_cast<int>((half - std::max(a.y(), b.y()) - reach) / px)),
+                           std::min(n - 1, static_cast<int>((half - std::min(a.y(), b.y()) + reach) / px))});
   }
-  for (std::size_t i = 0; i < gray.size(); ++i) {
-    const double cover = std::clamp(0.5 + (c.line_width_m / 2 - dist[i]) / px, 0.0, 1.0);
-    const double g = gray[i] + cover * (c.line_gray - gray[i]);
-    img.pixels[i] = static_cast<std::uint8_t>(std::clamp(std::lround(g), 0L, 255L));
+  // A band of rows at a time: the per-pixel gray and distance of a large
+  // floor (a 20 m one holds 16 million pixels) never held at once. Every
+  // pixel gets the same arithmetic as over the whole floor (min is
+  // exact in any order), so the image does not depend on the band height.
+  constexpr int kBand = 64;
+  const std::size_t band_pixels = static_cast<std::size_t>(std::min(n, kBand)) * n;
+  std::vector<double> gray(band_pixels), dist(band_pixels);
+  for (int top = 0; top < n; top += kBand) {
+    const int bottom = std::min(n, top + kBand) - 1;
+    std::fill(gray.begin(), gray.end(), static_cast<double>(c.floor_gray));
+    std::fill(dist.begin(), dist.end(), 1e9);
+    for (std::size_t k = 0; k < w.spots.size(); ++k) {  // spots overlap: the darker wins
+      const Spot& s = w.spots[k];
+      const Box& box = spot_boxes[k];
+      for (int row = std::max(box.r0, top); row <= std::min(box.r1, bottom); ++row)
+        for (int col = box.c0; col <= box.c1; ++col) {
+          const double d = (centre_of(col, row) - s.centre).norm();
+          const double cover = std::clamp(0.5 + (s.radius - d) / px, 0.0, 1.0);
+          double& g = gray[static_cast<std::size_t>(row - top) * n + col];
+          g = std::min(g, c.floor_gray + cover * (s.gray - c.floor_gray));
+        }
+    }
+    for (std::size_t i = 0; i < piece_boxes.size(); ++i) {
+      const Box& box = piece_boxes[i];
+      if (box.r1 < top || box.r0 > bottom) continue;
+      const Vec2 a = w.polyline[i], b = w.polyline[i + 1];
+      const Vec2 ab = b - a;
+      const double len2 = std::max(ab.squaredNorm(), 1e-18);
+      for (int row = std::max(box.r0, top); row <= std::min(box.r1, bottom); ++row)
+        for (int col = box.c0; col <= box.c1; ++col) {
+          const Vec2 p = centre_of(col, row);
+          const double t = std::clamp((p - a).dot(ab) / len2, 0.0, 1.0);
+          double& d = dist[static_cast<std::size_t>(row - top) * n + col];
+          d = std::min(d, (p - (a + t * ab)).norm());
+        }
+    }
+    const std::size_t rows = static_cast<std::size_t>(bottom - top + 1) * n;
+    std::uint8_t* out = img.pixels.data() + static_cast<std::size_t>(top) * n;
+    for (std::size_t i = 0; i < rows; ++i) {
+      const double cover = std::clamp(0.5 + (c.line_width_m / 2 - dist[i]) / px, 0.0, 1.0);
+      const double g = gray[i] + cover * (c.line_gray - gray[i]);
+      out[i] = static_cast<std::uint8_t>(std::clamp(std::lround(g), 0L, 255L));
+    }
   }
   return img;
 }
