@@ -170,8 +170,8 @@ if(CMAKE_BINARY_DIR STREQUAL "${PROJECT_SOURCE_DIR}/build/host")
 endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Debug")
   # Under the sanitizers, what is checked is memory and arithmetic: the
-  # repeats that show results do not depend on the thread count are the
-  # optimised build's (they triple the run's time here).
+  # repeats that show results do not depend on the thread count or the
+  # speed levers are the optimised build's (they triple the run's time here).
   set_tests_properties(evolve_command PROPERTIES ENVIRONMENT KOREVO_SKIP_REPEATS=1)
   set_tests_properties(world_ranges PROPERTIES ENVIRONMENT KOREVO_SANITIZED=1)
 endif()

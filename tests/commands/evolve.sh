@@ -40,21 +40,21 @@ grep -q "is not the robot description this program was evolved with" "$work/warn
 grep -q "^paper    black+fog" "$work/one/assessment.txt" && grep -q "^search   gray" "$work/one/assessment.txt" \
   && grep -q "omega response to the line" "$work/one/assessment.txt" || { echo "no assessment"; exit 1; }
 
-# KOREVO_SKIP_REPEATS (the sanitizer build): the thread-count repeats are
-# the optimised build's check.
+# KOREVO_SKIP_REPEATS (the sanitizer build): the repeats that show the
+# results do not depend on the thread count or the speed levers are the
+# optimised build's check.
 skip_repeats=${KOREVO_SKIP_REPEATS:-}
 if [ -z "$skip_repeats" ]; then
   "$korevo" evolve --config $config --out "$work/two" --workers 2 --no-assess > /dev/null
   same "$work/one" "$work/two"
   echo "1 thread = 2 threads"
+  # The exact speed levers change the speed, never the result.
+  "$korevo" evolve --config $config --out "$work/levers-off" --workers 1 --shared-subtrees false --unread-frames false \
+    --complete-runs-stop false \
+    --no-assess > /dev/null
+  same "$work/one" "$work/levers-off"
+  echo "the levers on = off"
 fi
-
-# The exact speed levers change the speed, never the result.
-"$korevo" evolve --config $config --out "$work/levers-off" --workers 1 --shared-subtrees false --unread-frames false \
-  --complete-runs-stop false \
-  --no-assess > /dev/null
-same "$work/one" "$work/levers-off"
-echo "the levers on = off"
 
 if [ -n "$mpirun" ]; then
   "$mpirun" --allow-run-as-root --oversubscribe -np 3 "$korevo" evolve --mpi --no-assess --config $config --out "$work/mpi" \

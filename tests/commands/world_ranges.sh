@@ -105,7 +105,7 @@ for w in "${worlds[@]}"; do
   file="$work/world-$n.toml"
   write_world "$file" "$section" "$body"
   echo "--- world $n: [$section] $(echo "$body" | tr '\n' ' ')"
-  "$korevo" assess "$program" --world "$file" --lines 1 --seconds 0.5 --no-transfer --threads 1 \
+  "$korevo" assess "$program" --world "$file" --lines 1 --probe-lines 1 --seconds 0.5 --no-transfer --threads 1 \
     > "$work/assess-$n.txt" 2>&1 || { cat "$work/assess-$n.txt"; echo "assess failed on world $n"; exit 1; }
   grep -q "fog" "$work/assess-$n.txt" || { cat "$work/assess-$n.txt"; exit 1; }
   [ -n "${KOREVO_SANITIZED:-}" ] && continue
@@ -118,7 +118,7 @@ for w in "${worlds[@]}"; do
 done
 
 # Evolution in the harshest worlds: the most segments, the largest floor,
-# the most spots.
+# the most spots (without the final assessment: assess ran there above).
 evolve_worlds=(2 6 20)
 [ -n "${KOREVO_SANITIZED:-}" ] && evolve_worlds=(15)
 for n in "${evolve_worlds[@]}"; do
@@ -139,7 +139,7 @@ file = "world-$n.toml"
 [robot]
 description = "$src/configs/korebot.toml"
 EOF
-  "$korevo" evolve --config "$work/evolve-$n.toml" --out "$work/run-$n" --workers 1 --assess-lines 1 \
+  "$korevo" evolve --config "$work/evolve-$n.toml" --out "$work/run-$n" --workers 1 --no-assess \
     > "$work/evolve-$n.txt" 2>&1 || { cat "$work/evolve-$n.txt"; echo "evolve failed in world $n"; exit 1; }
   [ -s "$work/run-$n/best.kvp" ] || { echo "no best.kvp in world $n"; exit 1; }
 done
@@ -174,4 +174,7 @@ for p in "${past[@]}"; do
   [ ! -e "$work/past-run" ] || { echo "evolve made its folder for a refused world"; exit 1; }
   [ ! -e "$work/past-out" ] || { echo "a refused world left output"; exit 1; }
 done
+# The probe takes at least one line.
+if "$korevo" assess "$program" --probe-lines 0 > "$work/probe.txt" 2>&1; then echo "--probe-lines 0 accepted"; exit 1; fi
+grep -q -- "--probe-lines" "$work/probe.txt" || { cat "$work/probe.txt"; exit 1; }
 echo "world ranges: $ran of the ${#worlds[@]} worlds at the ends of the ranges ran; just past them, refused: ok"

@@ -29,6 +29,11 @@ void add_assess_command(CLI::App& app) {
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
   cmd->add_option("--seed", a.seed, "seed of the assessment lines")->capture_default_str();
+  cmd->add_option("--probe-lines", a.probe_lines,
+                  "lines of the behavioural probe (whether omega responds to the line); fewer: a quicker, "
+                  "rougher answer")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   cmd->add_option("--seconds", a.seconds, "test time of a run")->check(CLI::Range(0.1, 3600.0))->capture_default_str();
   cmd->add_option("--world", o->world,
                   "world file (configs/worlds/*.toml; default: the built-in paper world); its "
