@@ -24,6 +24,8 @@ tables() {
     "The README's main job: 10 generations of \`configs/improved.toml\` in the paper scenario, trained on lines through the robot's start (\`configs/worlds/through-lines.toml\`) and its best picked on the paper world's, and more (up to 20) while the best holds under 80% of the oracle on the validation lines or ignores the line (the adaptive budget). Their wall times include other runs that shared the machine." \
     "scripts/evolve.sh --seed N --out runs/main-seedN" \
     $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5)
+  # shellcheck disable=SC2046
+  candidates_table $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5)
   table "The main job on lines that begin at the robot" \
     "The same main job trained on \`configs/worlds/short-lines.toml\` (lines that begin at the robot, which a follower covers in 20 s), as it was before the lines through the start; each folder holds its configuration." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
@@ -213,6 +215,27 @@ calibration_table() {
   for file in assessment.txt assessment-seed29.txt; do
     seed=$(sed -n 's/^assessment: .* assessment seed \([0-9]*\) .*/\1/p' "$results/hand-go-straight/$file")
     echo "| $seed | $(share "$results/hand-go-straight/$file" paper gray 4) | $(share "$results/hand-go-straight/$file" paper gray 3) | $(share "$results/hand-reference-line-follower/$file" paper gray 3) | $(share "$results/hand-steer-to-dark/$file" paper gray 3) |"
+  done
+  echo
+}
+
+# The candidates a run's best was picked among (validation.csv): the best's
+# share in each stage on the validation lines, and the most any candidate
+# holds there.
+candidates_table() {
+  heading "What the main job's best was picked among" \
+    "Each run's validation.csv: the final generation's 10 best on the 30 validation lines (the paper world's, never trained on; 10 a stage), the run's best the first the behavioural probe accepts. A stage where the best is weak and no candidate is stronger is one the population lost, which no pick mends." \
+    "build/host/tools/korevo evolve --resume DIR   (on a copy of a finished run: its pick again, with validation.csv)"
+  echo "| run | best: gray | black | black+fog | any candidate: gray | black | black+fog |"
+  echo "|---|---|---|---|---|---|---|"
+  local dir v
+  for dir in "$@"; do
+    v=$results/$dir/validation.csv
+    [ -f "$v" ] || continue
+    awk -F, -v run="$dir" 'NR > 1 && !picked && $8 == "follows" { picked = 1; for (k = 4; k <= 6; k++) b[k] = $k }
+      NR > 1 { for (k = 4; k <= 6; k++) if (NR == 2 || $k > m[k]) m[k] = $k }
+      END { printf "| %s | %.1f%% | %.1f%% | %.1f%% | %.1f%% | %.1f%% | %.1f%% |\n", run, 100 * b[4], 100 * b[5],
+            100 * b[6], 100 * m[4], 100 * m[5], 100 * m[6] }' "$v"
   done
   echo
 }

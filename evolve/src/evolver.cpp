@@ -220,35 +220,49 @@ int Evolver::pick_best(const EvolutionState& s, double* score, const std::functi
                        bool* accepted) {
   if (score) *score = -1;
   if (accepted) *accepted = true;
+  last_validation_.clear();
   const int n = config_.validation_lines > 0
                     ? std::min<int>(config_.validation_candidates, static_cast<int>(s.population.size()))
                     : std::min<int>(1, static_cast<int>(s.population.size()));
   if (n <= 0) return 0;
-  std::vector<double> fitness(static_cast<std::size_t>(n), 0.0);
+  std::vector<ValidationCandidate> rows(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) rows[static_cast<std::size_t>(i)].individual = i;
   if (config_.validation_lines > 0) {
     std::vector<const Program*> batch;
     for (int i = 0; i < n; ++i) batch.push_back(&s.population[static_cast<std::size_t>(i)]);
     std::vector<Evaluation> evals;
     evaluator_.evaluate(batch, validation_generation(s.generation), evals);
-    for (int i = 0; i < n; ++i) fitness[static_cast<std::size_t>(i)] = evals[static_cast<std::size_t>(i)].fitness;
+    for (int i = 0; i < n; ++i) {
+      const Evaluation& e = evals[static_cast<std::size_t>(i)];
+      ValidationCandidate& r = rows[static_cast<std::size_t>(i)];
+      r.mean = e.fitness;
+      double sum[3] = {}, count[3] = {};
+      for (std::size_t k = 0; k < e.cases.size(); ++k) {
+        const int stage = static_cast<int>(validation_stage(config_, s.generation, static_cast<int>(k)));
+        sum[stage] += e.cases[k], count[stage] += 1;
+      }
+      for (int t = 0; t < 3; ++t) r.stage[t] = count[t] > 0 ? sum[t] / count[t] : -1;
+    }
   }
   // Best first; a tie keeps the population's order.
-  std::vector<int> order(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return fitness[static_cast<std::size_t>(a)] > fitness[static_cast<std::size_t>(b)];
-  });
-  int best = order.front();
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const ValidationCandidate& a, const ValidationCandidate& b) { return a.mean > b.mean; });
+  std::size_t best = 0;
   if (acceptable) {
-    const auto found = std::find_if(order.begin(), order.end(),
-                                    [&](int i) { return acceptable(s.population[static_cast<std::size_t>(i)]); });
-    if (found != order.end())
-      best = *found;
+    std::size_t k = 0;
+    for (; k < rows.size(); ++k) {
+      const bool ok = acceptable(s.population[static_cast<std::size_t>(rows[k].individual)]);
+      rows[k].probe = ok ? 1 : -1;
+      if (ok) break;
+    }
+    if (k < rows.size())
+      best = k;
     else if (accepted)
       *accepted = false;
   }
-  if (score && config_.validation_lines > 0) *score = fitness[static_cast<std::size_t>(best)];
-  return best;
+  if (score && config_.validation_lines > 0) *score = rows[best].mean;
+  last_validation_ = rows;
+  return rows[best].individual;
 }
 
 double seconds_left(const std::vector<GenerationStats>& stats, int generations) {

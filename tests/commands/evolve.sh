@@ -111,6 +111,9 @@ sed -e 's/^generations = 3$/generations = 1\nextend_below_validation = 0.99\next
 "$korevo" evolve --config "$work/extend.toml" --out "$work/extend" --workers 1 --no-assess > "$work/extend.txt"
 grep -q "one more generation (up to 2)" "$work/extend.txt" || { cat "$work/extend.txt"; exit 1; }
 [ "$(tail -n 1 "$work/extend/stats.csv" | cut -d, -f1)" -eq 2 ] || { echo "the run did not extend to 2"; exit 1; }
+# The candidates its best was picked among: a header and one row each.
+head -n 1 "$work/extend/validation.csv" | grep -q "^rank,individual,validation,gray,black,black+fog," &&
+  [ "$(wc -l < "$work/extend/validation.csv")" -eq 3 ] || { cat "$work/extend/validation.csv"; exit 1; }
 
 # One run a folder: a run started on a folder whose lock another process
 # holds (here flock(1)) is refused at once.

@@ -176,6 +176,68 @@ bool parse_evaluation(const std::string& body, EvolutionConfig& c, Error& err) {
   return parse_evolution_config("format = \"korevo-evolution 1\"\n[evaluation]\n" + body, "v.toml", c, err);
 }
 
+// Validation shares by the candidate's place in the batch, line k in stage
+// k mod 3: the first a specialist (all of gray and fog, none of black), the
+// second a generalist (0.6 in every stage), the rest weak.
+class StageEvaluator final : public Evaluator {
+ public:
+  void evaluate(const std::vector<const Program*>& programs, int, std::vector<Evaluation>& out) override {
+    out.clear();
+    for (std::size_t i = 0; i < programs.size(); ++i) {
+      Evaluation e;
+      for (int k = 0; k < 6; ++k) e.cases.push_back(i == 0 ? (k % 3 == 1 ? 0.0 : 1.0) : i == 1 ? 0.6 : 0.1);
+      for (const double v : e.cases) e.fitness += v / 6;
+      out.push_back(e);
+    }
+  }
+  std::string describe() const override { return "stages"; }
+};
+
+// The candidates' table (validation.csv): best first by the mean, each
+// stage's share beside it, and the probe's answer where it was asked.
+TEST(Evolver, TheValidationTableGivesEachCandidatesStagesAndTheProbesAnswers) {
+  EvolutionConfig c;
+  Error err;
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
+      << err.to_string();
+  c.validation_lines = 6;
+  c.validation_candidates = 4;
+  c.validate_every_stage = true;
+  StageEvaluator ev;
+  Evolver evolver(c, ev);
+  EvolutionState s;
+  TextEvaluator text;
+  Evolver(c, text).initialise(s);
+  const std::string specialist = format_expression(s.population[0]);
+  bool accepted = false;
+  double score = -1;
+  EXPECT_EQ(evolver.pick_best(
+                s, &score, [&](const Program& p) { return format_expression(p) != specialist; }, &accepted),
+            1);
+  EXPECT_TRUE(accepted);
+  EXPECT_NEAR(score, 0.6, 1e-12);
+  const auto& rows = evolver.last_validation();
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0].individual, 0);
+  EXPECT_EQ(rows[1].individual, 1);
+  EXPECT_EQ(rows[2].individual, 2);  // a tie keeps the population's order
+  EXPECT_EQ(rows[3].individual, 3);
+  EXPECT_NEAR(rows[0].mean, 4.0 / 6, 1e-12);
+  EXPECT_NEAR(rows[0].stage[0], 1.0, 1e-12);
+  EXPECT_NEAR(rows[0].stage[1], 0.0, 1e-12);
+  EXPECT_NEAR(rows[0].stage[2], 1.0, 1e-12);
+  for (int t = 0; t < 3; ++t) EXPECT_NEAR(rows[1].stage[t], 0.6, 1e-12);
+  EXPECT_EQ(rows[0].probe, -1);
+  EXPECT_EQ(rows[1].probe, 1);
+  EXPECT_EQ(rows[2].probe, 0);
+  // Validated in the newest stage alone, every line is in it.
+  c.validate_every_stage = false;
+  evolver.pick_best(s);
+  const int newest = static_cast<int>(run_stage(c, s.generation, 0));
+  for (int t = 0; t < 3; ++t)
+    EXPECT_NEAR(evolver.last_validation()[0].stage[t], t == newest ? 4.0 / 6 : -1.0, 1e-12) << "stage " << t;
+}
+
 // A run that has visited every segment ends there (the complete-runs lever):
 // on short lines that the reference controller covers in a few seconds its
 // runs end early, and every run's score is what the full 20 s give.

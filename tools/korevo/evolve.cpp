@@ -314,6 +314,7 @@ void add_evolve_command(CLI::App& app) {
           "the run's best is flagged: no candidate's omega responds to the line (carry the run on with "
           "--resume %s --generations N)\n",
           out.c_str());
+    if (cfg.validation_lines > 0) output.write_validation(state, evolver.last_validation());
     output.write_final(state, best, validation, o->no_assess ? 0 : o->assess_lines);
   });
 }

@@ -82,6 +82,25 @@ void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
   if (!files::write_file(dir_ + "/stats.csv", csv, err)) throw CommandError(err.to_string());
 }
 
+void EvolveOutput::write_validation(const evolve::EvolutionState& s,
+                                    const std::vector<evolve::Evolver::ValidationCandidate>& candidates) {
+  std::string csv = "rank,individual,validation,gray,black,black+fog,training_fitness,probe\n";
+  auto share = [](double v) {
+    char b[32] = "";
+    if (v >= 0) std::snprintf(b, sizeof b, "%.6f", v);
+    return std::string(b);
+  };
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const evolve::Evolver::ValidationCandidate& c = candidates[k];
+    const char* probe = c.probe > 0 ? "follows" : c.probe < 0 ? "ignores" : "";
+    csv += std::to_string(k + 1) + "," + std::to_string(c.individual) + "," + share(c.mean) + "," + share(c.stage[0]) +
+           "," + share(c.stage[1]) + "," + share(c.stage[2]) + "," +
+           share(s.fitness[static_cast<std::size_t>(c.individual)]) + "," + probe + "\n";
+  }
+  Error err;
+  if (!files::write_file(dir_ + "/validation.csv", csv, err)) throw CommandError(err.to_string());
+}
+
 void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double validation, int assess_lines) {
   const bool assess = assess_lines > 0;
   Error err;
@@ -144,8 +163,8 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double
     std::fputs(text.c_str(), stdout);
     if (!files::write_file(dir_ + "/assessment.txt", text, err)) throw CommandError(err.to_string());
   }
-  std::printf("wrote %s: stats.csv, best.kvp, best/gen-NNN.kvp, evolution.png, paths/line-K.png, %scheckpoint.json\n",
-              dir_.c_str(), assess ? "assessment.txt, " : "");
+  std::printf("wrote %s: stats.csv, best.kvp, best/gen-NNN.kvp, evolution.png, paths/line-K.png, %s%scheckpoint.json\n",
+              dir_.c_str(), validation >= 0 ? "validation.csv, " : "", assess ? "assessment.txt, " : "");
 }
 
 }  // namespace korevo::cli

@@ -3,11 +3,13 @@
 // generation (best/gen-NNN.kvp) and of the run (best.kvp), each with its
 // provenance; failures.log; at the end the plots (gnuplot) and the paths of
 // the best individual on unseen lines (paths/line-K.png), like figures 5
-// and 6 of the paper, and its assessment on held-out lines (assessment.txt).
+// and 6 of the paper, its assessment on held-out lines (assessment.txt) and
+// the validation candidates it was picked among (validation.csv).
 #include <string>
 
 #include "korevo/config/config.hpp"
 #include "korevo/evolve/checkpoint.hpp"
+#include "korevo/evolve/evolver.hpp"
 
 namespace korevo::cli {
 
@@ -22,6 +24,10 @@ class EvolveOutput {
   // `validation` its validation fitness (< 0: none); `assess_lines` > 0:
   // assess it on that many held-out lines a scenario.
   void write_final(const evolve::EvolutionState& state, int best, double validation, int assess_lines);
+  // validation.csv: each validation candidate of the final pick, best first,
+  // with its share in each stage: why the run's best is the one it is.
+  void write_validation(const evolve::EvolutionState& state,
+                        const std::vector<evolve::Evolver::ValidationCandidate>& candidates);
 
  private:
   std::string program_file(const evolve::EvolutionState& state, int generation, int index = 0,

@@ -74,6 +74,15 @@ class Evolver {
   int pick_best(const EvolutionState& state, double* score = nullptr,
                 const std::function<bool(const Program&)>& acceptable = nullptr, bool* accepted = nullptr);
 
+  // Each candidate of the last pick_best, best first: what picked the run's best.
+  struct ValidationCandidate {
+    int individual = 0;
+    double mean = 0;       // over every validation line: what ranks them
+    double stage[3] = {};  // over the lines of each stage (desktop::kStages; -1: none in it)
+    int probe = 0;         // 1 accepted, -1 refused, 0 not asked (a better one was accepted)
+  };
+  const std::vector<ValidationCandidate>& last_validation() const { return last_validation_; }
+
   // Called for each individual that could not be evaluated.
   std::function<void(int generation, const std::string& program, const std::string& reason)> on_failure;
 
@@ -90,6 +99,7 @@ class Evolver {
   const EvolutionConfig& config_;
   Evaluator& evaluator_;
   long last_distinct_ = 0;
+  std::vector<ValidationCandidate> last_validation_;
 };
 
 }  // namespace korevo::evolve
