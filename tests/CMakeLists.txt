@@ -26,10 +26,13 @@ target_link_libraries(korevo_test_support PUBLIC korevo_core ${KOREVO_GTEST_MAIN
 target_precompile_headers(korevo_test_support PRIVATE <gtest/gtest.h>)
 
 function(korevo_tests_code_options name)
-  # The code under test is built as it ships (-O3 on the host); the tests'
-  # own code, GoogleTest's macros mostly, at -O1, which halves its build.
+  # The code under test is built as it ships (-O3 on the host, -O1 under
+  # the sanitizers); the tests' own code, GoogleTest's macros mostly, a
+  # step lower (-O1, -O0), which halves its build and keeps its checks.
   if(CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
     target_compile_options(${name} PRIVATE -O1)
+  elseif(CMAKE_BUILD_TYPE STREQUAL "Debug")
+    target_compile_options(${name} PRIVATE -O0)
   endif()
 endfunction()
 korevo_tests_code_options(korevo_test_support)
@@ -95,6 +98,12 @@ korevo_test(test_world desktop/test_world.cpp desktop/test_world_file.cpp deskto
 target_compile_definitions(test_world PRIVATE KOREVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 korevo_test(test_simulation desktop/test_simulation.cpp)
 target_link_libraries(test_simulation PRIVATE korevo_desktop)
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  # Its nearest-point definition runs Eigen over every piece of a line for
+  # thousands of points: at -O0 that is ten times slower (and the -O0
+  # precompiled header cannot serve an -O1 file).
+  set_source_files_properties(desktop/test_simulation.cpp PROPERTIES COMPILE_OPTIONS -O1 SKIP_PRECOMPILE_HEADERS ON)
+endif()
 korevo_test(test_runs desktop/test_runs.cpp support/counting_allocator.cpp)
 target_link_libraries(test_runs PRIVATE korevo_desktop korevo_controller)
 target_compile_definitions(test_runs PRIVATE KOREVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -224,14 +233,18 @@ if(TEST calibration_hil_arm)
 endif()
 
 # The layers stay as documented, and the documentation's links resolve.
-add_test(NAME structure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/structure.sh ${PROJECT_SOURCE_DIR})
+# These four check the repository's files, not a build: the optimised
+# build runs them, the sanitizer build (Debug) would only repeat them.
+if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+  add_test(NAME structure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/structure.sh ${PROJECT_SOURCE_DIR})
+  # docs/results.md is what the run folders give (scripts/results-page.sh).
+  add_test(NAME results_page COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/results-page.sh --check)
+  # docs/benchmarks.md is what docs/benchmarks/ gives (scripts/benchmarks-page.sh).
+  add_test(NAME benchmarks_page COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/benchmarks-page.sh --check)
+  # The sources in the project's style (.clang-format).
+  add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
+endif()
 # README.md's example outputs are what the commands print.
 add_test(NAME readme_examples
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/commands/readme_examples.sh $<TARGET_FILE:korevo> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/readme-examples)
-# docs/results.md is what the run folders give (scripts/results-page.sh).
-add_test(NAME results_page COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/results-page.sh --check)
-# docs/benchmarks.md is what docs/benchmarks/ gives (scripts/benchmarks-page.sh).
-add_test(NAME benchmarks_page COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/benchmarks-page.sh --check)
-# The sources in the project's style (.clang-format).
-add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
