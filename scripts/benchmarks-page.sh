@@ -137,7 +137,7 @@ goals_table() {
   echo "| every primitive against OpenCV (the table below) | within 2x of OpenCV's time | ${over:-all within 2x}${over:+ the time of OpenCV; the others within 2x} |"
   local off
   off=$(sed -n 's/^complete-runs-stop false: wall \([0-9]*\) s.*/\1 s/p' "$out/main-job.txt" 2> /dev/null || true)
-  echo "| the README's main job, 10 generations on 2 cores (\`scripts/bench-main-job.sh\`) | 60% of its time before the speed work | ${main:-not measured}${off:+ (without the complete-runs lever: $off)} |"
+  echo "| the README's main job, 10 generations on 2 cores (\`scripts/bench-main-job.sh\`) | 60% of its time before the speed work | ${main:-not measured}${off:+ (without the complete-runs lever: $off)}; against the tree before the speed work: not measured side by side |"
   echo "| CPU use of the main job on 2 threads (the same script) | 1.9 cores or more | ${cores:-not measured} |"
   echo "| the test command on a fresh clone, 2 cores (below) | 10 minutes or less | $(sed -n 's/^=== all presets built and tested in \([0-9]*\) s$/\1 s/p' "$out/test-command.txt") |"
 }
