@@ -25,7 +25,13 @@ tables() {
     "scripts/evolve.sh --seed N --out runs/main-seedN" \
     $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5)
   # shellcheck disable=SC2046
-  candidates_table $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5)
+  table "The main job on more seeds" \
+    "The same command on seeds 6 to 10, none of which any choice of configuration looked at: how often a seed gives a follower at 90%." \
+    "scripts/evolve.sh --seed N --out runs/main-seedN" \
+    $(present main-seed6 main-seed7 main-seed8 main-seed9 main-seed10)
+  # shellcheck disable=SC2046
+  candidates_table $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5 main-seed6 main-seed7 main-seed8 \
+    main-seed9 main-seed10)
   table "The main job on lines that begin at the robot" \
     "The same main job trained on \`configs/worlds/short-lines.toml\` (lines that begin at the robot, which a follower covers in 20 s), as it was before the lines through the start; each folder holds its configuration." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
