@@ -230,7 +230,7 @@ calibration_table() {
 # holds there.
 candidates_table() {
   heading "What the main job's best was picked among" \
-    "Each run's validation.csv: the final generation's 10 best on the 30 validation lines (the paper world's, never trained on; 10 a stage), the run's best the first the behavioural probe accepts. A stage where the best is weak and no candidate is stronger is one the population lost, which no pick mends." \
+    "Each run's validation.csv: the final generation's 10 best on the 30 validation lines (the paper world's, never trained on; 10 a stage), the run's best the first the behavioural probe accepts (the first, when it accepts none). A stage where the best is weak and no candidate is stronger is one the population lost, which no pick mends." \
     "build/host/tools/korevo evolve --resume DIR   (on a copy of a finished run: its pick again, with validation.csv)"
   echo "| run | best: gray | black | black+fog | any candidate: gray | black | black+fog |"
   echo "|---|---|---|---|---|---|---|"
@@ -239,8 +239,9 @@ candidates_table() {
     v=$results/$dir/validation.csv
     [ -f "$v" ] || continue
     awk -F, -v run="$dir" 'NR > 1 && !picked && $8 == "follows" { picked = 1; for (k = 4; k <= 6; k++) b[k] = $k }
-      NR > 1 { for (k = 4; k <= 6; k++) if (NR == 2 || $k > m[k]) m[k] = $k }
-      END { printf "| %s | %.1f%% | %.1f%% | %.1f%% | %.1f%% | %.1f%% | %.1f%% |\n", run, 100 * b[4], 100 * b[5],
+      NR > 1 { for (k = 4; k <= 6; k++) { if (NR == 2 || $k > m[k]) m[k] = $k; if (NR == 2) first[k] = $k } }
+      END { if (!picked) for (k = 4; k <= 6; k++) b[k] = first[k]  # flagged: the first candidate is the best
+            printf "| %s | %.1f%% | %.1f%% | %.1f%% | %.1f%% | %.1f%% | %.1f%% |\n", run, 100 * b[4], 100 * b[5],
             100 * b[6], 100 * m[4], 100 * m[5], 100 * m[6] }' "$v"
   done
   echo
