@@ -4,47 +4,66 @@
 # both binaries share on the same pinned workload (the search world and the
 # reference controller as the baseline had them, bench/workload/), one
 # binary after the other in one run, and prints the medians and their ratios
-# (also into docs/benchmarks/baseline.txt, for docs/benchmarks.md).
+# (also into docs/benchmarks/baseline.txt, for docs/benchmarks.md). The
+# planar camera's pinned frames are timed against one more tree: the one its
+# goal was set on (`camera_goal`).
 # usage: scripts/bench-baseline.sh [REPETITIONS]   (default 5, at least 2)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
-baseline=fed8a27
+baseline=fed8a27     # the speed baseline
+camera_goal=691b86d  # the tree the planar camera's goal (half its frame time) was set on
 reps=${1:-5}
 [ "$reps" -ge 2 ] || reps=2  # medians need at least two repetitions
 jobs=$(nproc 2>/dev/null || echo 2)
 
-git cat-file -e "$baseline^{commit}" 2>/dev/null || { echo "bench-baseline: commit $baseline is not in this clone"; exit 1; }
-tree=$root/build/baseline-src
-if [ ! -d "$tree" ]; then git worktree add --detach "$tree" "$baseline" > /dev/null; fi
-# The late-programs benchmark, written against the baseline's interfaces,
-# goes into the baseline's benchmark binary (the worktree is a measuring copy).
-cp "$root/bench/baseline/bench_late_programs.cpp" "$tree/bench/"
-grep -q bench_late_programs.cpp "$tree/bench/CMakeLists.txt" ||
-  sed -i 's/bench_simulation.cpp)/bench_simulation.cpp bench_late_programs.cpp)/' "$tree/bench/CMakeLists.txt"
-cmake -S "$tree" -B "$root/build/baseline" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O3 -g -DNDEBUG" > /dev/null
-cmake --build "$root/build/baseline" --target korevo-bench -j "$jobs" > /dev/null
+# build_reference COMMIT NAME FILE...: a measuring copy of COMMIT's tree in
+# build/NAME-src (a worktree) with FILEs added to its korevo-bench (they are
+# written against the interfaces that tree shares with this one), built in
+# build/NAME.
+build_reference() {
+  local commit=$1 name=$2 file
+  shift 2
+  git cat-file -e "$commit^{commit}" 2>/dev/null || { echo "bench-baseline: commit $commit is not in this clone"; exit 1; }
+  local tree=$root/build/$name-src
+  [ -d "$tree" ] || git worktree add --detach "$tree" "$commit" > /dev/null
+  for file in "$@"; do
+    cp "$root/$file" "$tree/bench/"
+    file=$(basename "$file")
+    grep -q "$file" "$tree/bench/CMakeLists.txt" ||
+      sed -i "s/bench_simulation.cpp/bench_simulation.cpp $file/" "$tree/bench/CMakeLists.txt"
+  done
+  cmake -S "$tree" -B "$root/build/$name" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O3 -g -DNDEBUG" > /dev/null
+  cmake --build "$root/build/$name" --target korevo-bench -j "$jobs" > /dev/null
+}
+build_reference "$baseline" baseline bench/baseline/bench_late_programs.cpp bench/bench_camera_pinned.cpp
+build_reference "$camera_goal" camera-goal bench/bench_camera_pinned.cpp
 cmake --preset host > /dev/null
 cmake --build --preset host --target korevo-bench -j "$jobs" > /dev/null
 
 # The benchmarks of the pinned workload that exist in both binaries.
-filter='run20s/reference|run20s/oracle-physics-only|scenario/setup|run20s/late-programs'
+filter='run20s/reference|run20s/oracle-physics-only|scenario/setup|run20s/late-programs|camera/planar-pinned'
 out=$root/build/bench-baseline
 mkdir -p "$out"
-for binary in baseline host; do
-  "$root/build/$binary/bench/korevo-bench" --benchmark_filter="$filter" --benchmark_repetitions="$reps" \
-    --benchmark_report_aggregates_only=true --benchmark_format=csv > "$out/$binary.csv" 2> /dev/null
-done
+run_bench() {  # BINARY FILTER
+  "$root/build/$1/bench/korevo-bench" --benchmark_filter="$2" --benchmark_repetitions="$reps" \
+    --benchmark_report_aggregates_only=true --benchmark_format=csv > "$out/$1.csv" 2> /dev/null
+}
+run_bench baseline "$filter"
+run_bench camera-goal camera/planar-pinned
+run_bench host "$filter"
 {
   echo "benchmark, baseline median, new median, speed-up (median real time; this machine, one run)"
   awk -F, '
     FNR == 1 { next }
     $1 ~ /_median"?$/ { name = $1; gsub(/"/, "", name); sub(/_median$/, "", name)
-                         if (FNR == NR) { b[name] = $3; bf[name] = $11 } else { n[name] = $3; nf[name] = $11 }
+                         if (FNR == NR) { b[name] = $3; bf[name] = $11; bl[name] = $8 }
+                         else { n[name] = $3; nf[name] = $11; nl[name] = $8 }
                          unit[name] = $5 }
     END { for (k in b) if (k in n) {
             same = (bf[k] == nf[k]) ? "" : "  (frames a run differ: " bf[k] " against " nf[k] ": not the same workload)"
+            if (bl[k] != nl[k]) same = same "  (labels differ: " bl[k] " against " nl[k] ": not the same frames)"
             printf "%s, %.3f %s, %.3f %s, %.2fx%s\n", k, b[k], unit[k], n[k], unit[k], b[k] / n[k], same } }
   ' "$out/baseline.csv" "$out/host.csv" | sort
   # The late generation: the late programs with this tree's defaults (the
@@ -55,4 +74,12 @@ done
     END { if (b > 0 && n > 0) printf "late generation: %.2fx faster than the baseline\n", b / n
           else print "late generation: not measured (a late-programs benchmark is missing)" }
   ' "$out/baseline.csv" "$out/host.csv"
+  # The camera's frame against the tree its goal was set on (goal: 2x).
+  awk -F, '
+    $1 ~ /planar-pinned_median/ && FNR == NR { b = $3; bl = $8 }
+    $1 ~ /planar-pinned_median/ && FNR != NR { n = $3; nl = $8 }
+    END { if (!(b > 0 && n > 0)) print "planar camera: not measured (the pinned camera benchmark is missing)"
+          else if (bl != nl) print "planar camera: not the same frames (" bl " against " nl ")"
+          else printf "planar camera: %.2fx faster a frame than where its goal was set (%.0f ns against %.0f ns)\n", b / n, b, n }
+  ' "$out/camera-goal.csv" "$out/host.csv"
 } | tee docs/benchmarks/baseline.txt  # for docs/benchmarks.md (scripts/benchmarks-page.sh)

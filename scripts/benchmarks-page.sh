@@ -137,7 +137,11 @@ goals_table() {
   echo "| every primitive against OpenCV (the table below) | within 2x of OpenCV's time | ${over:-all within 2x}${over:+ the time of OpenCV; the others within 2x} |"
   local off
   off=$(sed -n 's/^complete-runs-stop false: wall \([0-9]*\) s.*/\1 s/p' "$out/main-job.txt" 2> /dev/null || true)
-  echo "| the README's main job, 10 generations on 2 cores (\`scripts/bench-main-job.sh\`) | 60% of its time before the speed work | ${main:-not measured}${off:+ (without the complete-runs lever: $off)}; against the tree before the speed work: not measured side by side |"
+  echo "| the README's main job, 10 generations on 2 cores (\`scripts/bench-main-job.sh\`) | 60% of its time before the speed work | ${main:-not measured}${off:+ (without the complete-runs lever: $off)}; against the tree before the speed work: not measurable side by side (that tree reads neither the main job's configuration nor world files) |"
+  local camera
+  camera=$(sed -n 's/^planar camera: \([0-9.]*x\) faster a frame than where its goal was set (\(.*\))$/\1 (\2)/p' \
+    "$out/baseline.txt" 2> /dev/null || true)
+  echo "| the planar camera's frame, pinned frames, against the tree its goal was set on (\`scripts/bench-baseline.sh\`) | 2x or more | ${camera:-not measured} |"
   echo "| CPU use of the main job on 2 threads (the same script) | 1.9 cores or more | ${cores:-not measured} |"
   echo "| the test command on a fresh clone, 2 cores (below) | 10 minutes or less | $(sed -n 's/^=== all presets built and tested in \([0-9]*\) s$/\1 s/p' "$out/test-command.txt") |"
 }
@@ -209,7 +213,7 @@ EOF
   echo "## The test command's time"
   echo
   echo "\`scripts/test-all.sh\` on a fresh clone (its packages installed already), 2 cores, as it prints each"
-  echo "preset's times (the budget: 15 minutes):"
+  echo "preset's times (a preset's tests run beside the next preset's build; the budget: 15 minutes):"
   echo
   sed 's/^/    /' "$out/test-command.txt"
 }
@@ -217,7 +221,7 @@ EOF
 case "${1:-}" in
   --run) measure ;;
   --test-command)
-    grep -E '^=== .*(built in|all presets)' "${2:?a test-all.sh log}" > "$out/test-command.txt"
+    grep -E '^=== .*(built in|tested in|all presets)' "${2:?a test-all.sh log}" > "$out/test-command.txt"
     ;;
   --check)
     if ! diff -u docs/benchmarks.md <(page) > /tmp/benchmarks-page.diff; then

@@ -27,3 +27,8 @@ add_library(korevo_xscale_model STATIC profile/xscale_model.cpp)
 target_include_directories(korevo_xscale_model PUBLIC profile)
 add_executable(korevo-estimate-profile profile/estimate_profile.cpp)
 target_link_libraries(korevo-estimate-profile PRIVATE korevo_xscale_model korevo_core korevo_config korevo_calibration CLI11::CLI11)
+# Its one test needs the ARM build's harness, which only the optimised
+# build's tests have: the sanitizer build leaves it out of `all`.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set_target_properties(korevo-estimate-profile PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()
