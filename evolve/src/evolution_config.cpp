@@ -22,7 +22,8 @@ int EvolutionConfig::children() const {
 }
 
 std::uint64_t estimated_memory_bytes(const EvolutionConfig& c, int workers) {
-  const std::uint64_t programs = std::uint64_t(c.population) + std::uint64_t(c.children());
+  const std::uint64_t programs = std::max(std::uint64_t(c.population) + std::uint64_t(c.children()),
+                                          std::uint64_t(c.population) * std::uint64_t(c.initial_ratio));
   const std::uint64_t per_program = 3 * sizeof(Program)                 // kept, bred, copies
                                     + 256 + 16 * std::uint64_t(c.runs)  // the evaluation and its cases
                                     + 12 * std::uint64_t(kMaxNodes);    // its checkpoint text, at most
@@ -143,6 +144,9 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("gain_max", c.generator.gain_max);
     s.get("state_registers", c.generator.state_registers);
     s.get("last_outputs", c.generator.last_outputs);
+    s.get("initial_ratio", c.initial_ratio);
+    range(s, c.initial_ratio >= 1 && c.initial_ratio <= 100,
+          "initialisation.initial_ratio: must be in [1, 100] (it is " + std::to_string(c.initial_ratio) + ")");
     range(s, c.generator.state_registers >= 0 && c.generator.state_registers <= kStateRegisters,
           "initialisation.state_registers: must be in [0, 4] (it is " + number(c.generator.state_registers) + ")");
     range(s, c.generator.gain_share >= 0 && c.generator.gain_share <= 1,

@@ -153,8 +153,11 @@ void Evolver::evaluate_distinct(const std::vector<const Program*>& batch, int ge
 
 void Evolver::initialise(EvolutionState& s) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<Program> programs(static_cast<std::size_t>(config_.population));
-  for (int i = 0; i < config_.population; ++i) {
+  // Program i comes from stream i whatever the ratio: the first population
+  // are the programs a ratio of 1 draws.
+  const int drawn = config_.population * config_.initial_ratio;
+  std::vector<Program> programs(static_cast<std::size_t>(drawn));
+  for (int i = 0; i < drawn; ++i) {
     Rng rng = Rng::derive(config_.seed, kInitStream, static_cast<std::uint64_t>(i));
     if (!ramped_program(rng, config_.generator, programs[static_cast<std::size_t>(i)]))
       programs[static_cast<std::size_t>(i)] = Program{};  // cannot happen with sane depths; evaluated as a failure

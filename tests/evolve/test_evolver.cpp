@@ -114,6 +114,39 @@ TEST(Evolver, TheChildrenMeanIsTakenBeforeSurvival) {
   EXPECT_TRUE(below) << "decimation kept no better population than its children";
 }
 
+// initialisation.initial_ratio: generation 0 evaluates ratio x N programs,
+// the first N of them those a ratio of 1 draws, and keeps the N best
+// (decimation): never worse than ratio 1's population, one for one.
+TEST(Evolver, AnInitialRatioDrawsMoreAndKeepsThePopulationsBest) {
+  EvolutionConfig c;
+  Error err;
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
+      << err.to_string();
+  ASSERT_EQ(c.survival, Survival::Decimate);
+  TextEvaluator plain_ev, more_ev;
+  Evolver plain(c, plain_ev);
+  EvolutionState p;
+  plain.initialise(p);
+  EvolutionConfig m = c;
+  m.initial_ratio = 3;
+  Evolver more(m, more_ev);
+  EvolutionState s;
+  more.initialise(s);
+  ASSERT_EQ(s.population.size(), p.population.size());
+  EXPECT_EQ(s.stats[0].evaluations, 3L * c.population);
+  // Distinct programs are asked in the order drawn: ratio 1's come first.
+  ASSERT_GT(more_ev.asked.size(), plain_ev.asked.size());
+  for (std::size_t i = 0; i < plain_ev.asked.size(); ++i) EXPECT_EQ(more_ev.asked[i], plain_ev.asked[i]) << i;
+  for (std::size_t i = 0; i < s.population.size(); ++i) EXPECT_GE(s.fitness[i], p.fitness[i]) << i;
+  EXPECT_GT(s.stats[0].mean, p.stats[0].mean);
+  EXPECT_LT(s.stats[0].children_mean, s.stats[0].mean) << "the mean of all drawn, before survival";
+  EvolutionConfig bad;
+  EXPECT_FALSE(parse_evolution_config("format = \"korevo-evolution 1\"\n[initialisation]\ninitial_ratio = 0\n",
+                                      "bad.toml", bad, err));
+  EXPECT_NE(err.to_string().find("initialisation.initial_ratio: must be in [1, 100] (it is 0)"), std::string::npos)
+      << err.to_string();
+}
+
 // The run's best: the best validation candidate, unless the acceptance
 // test (the behavioural probe, in korevo evolve) refuses it, when the next
 // best it accepts wins; if it accepts none, the best, flagged.

@@ -46,6 +46,10 @@ struct EvolutionConfig {
   Survival survival = Survival::Decimate;
   // [initialisation]
   GeneratorConfig generator;  // ramped half-and-half depths 2..5
+  // Generation 0 draws this many times the population and keeps the
+  // population of them by the survival rule: more starting material for
+  // the same population (1: the paper's).
+  int initial_ratio = 1;
   // [operators]
   BreedingConfig breeding;
   // [evaluation]
