@@ -32,6 +32,7 @@ tables() {
   # shellcheck disable=SC2046
   candidates_table $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5 main-seed6 main-seed7 main-seed8 \
     main-seed9 main-seed10)
+  tuning_table base keep init runs9
   table "The main job on lines that begin at the robot" \
     "The same main job trained on \`configs/worlds/short-lines.toml\` (lines that begin at the robot, which a follower covers in 20 s), as it was before the lines through the start; each folder holds its configuration." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
@@ -243,6 +244,36 @@ candidates_table() {
       END { if (!picked) for (k = 4; k <= 6; k++) b[k] = first[k]  # flagged: the first candidate is the best
             printf "| %s | %.1f%% | %.1f%% | %.1f%% | %.1f%% | %.1f%% | %.1f%% |\n", run, 100 * b[4], 100 * b[5],
             100 * b[6], 100 * m[4], 100 * m[5], 100 * m[6] }' "$v"
+  done
+  echo
+}
+
+# Settings tried on tuning seeds: each run's best (validation.csv's, picked
+# as candidates_table picks) on its 30 validation lines, seed by seed.
+tuning_table() {
+  heading "Settings tried on tuning seeds" \
+    "The main job's first 10 generations (\`configs/improved.toml\` with the adaptive budget off), and one setting changed at a time, on seeds 11 to 15, which no headline run uses: each best's share of the oracle on its run's 30 validation lines (the paper world's, 10 a stage), all stages and, in brackets, black + fog; \"at 80%\": the bests the adaptive budget would let stop at 10 generations. Settings: **base**, the main job; **keep**, the earlier stages kept (\`stages.keep_earlier\`: once fog is on, two runs in each stage); **init**, generation 0 drawn five times over (\`initialisation.initial_ratio = 5\`); **runs9**, 9 runs an individual and 200 children (\`evaluation.runs = 9\`, \`evolution.oversize_ratio = 3.0\`: about the runs of a generation of base). Each folder holds its configuration; wall times include other runs that shared the machine." \
+    "cp docs/results/DIR/config.toml configs/tune.toml && build/host/tools/korevo evolve --config configs/tune.toml --generations 10 --seed N --no-assess --out runs/DIR"
+  echo "| setting | seed 11 | seed 12 | seed 13 | seed 14 | seed 15 | mean | at 80% | wall, mean |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  local setting seed v cells n sum fog pass wall
+  for setting in "$@"; do
+    cells="" n=0 sum=0 fog=0 pass=0 wall=0
+    for seed in 11 12 13 14 15; do
+      v=$results/tune-$setting-seed$seed/validation.csv
+      [ -f "$v" ] || { cells="$cells | -"; continue; }
+      read -r mean bf < <(awk -F, 'NR > 1 && !picked && $8 == "follows" { picked = 1; m = $3; f = $6 }
+        NR == 2 { m1 = $3; f1 = $6 } END { if (!picked) { m = m1; f = f1 } print m, f }' "$v")
+      cells="$cells | [$(awk -v m="$mean" -v f="$bf" 'BEGIN { printf "%.1f%% (%.1f%%)", 100 * m, 100 * f }')](results/tune-$setting-seed$seed)"
+      n=$((n + 1))
+      sum=$(awk -v a="$sum" -v b="$mean" 'BEGIN { print a + b }')
+      fog=$(awk -v a="$fog" -v b="$bf" 'BEGIN { print a + b }')
+      awk -v m="$mean" 'BEGIN { exit !(m >= 0.8) }' && pass=$((pass + 1))
+      wall=$(awk -F, -v a="$wall" 'NR > 1 { a += $13 } END { print a }' "$results/tune-$setting-seed$seed/stats.csv")
+    done
+    [ "$n" -gt 0 ] || continue
+    awk -v s="$setting" -v c="$cells" -v n="$n" -v sum="$sum" -v fog="$fog" -v pass="$pass" -v w="$wall" \
+      'BEGIN { printf "| %s%s | %.1f%% (%.1f%%) | %d of %d | %.0f s |\n", s, c, 100 * sum / n, 100 * fog / n, pass, n, w / n }'
   done
   echo
 }
