@@ -43,29 +43,55 @@ cmake --preset host > /dev/null
 cmake --build --preset host --target korevo-bench -j "$jobs" > /dev/null
 
 # The benchmarks of the pinned workload that exist in both binaries.
-filter='run20s/reference|run20s/oracle-physics-only|scenario/setup|run20s/late-programs|camera/planar-pinned'
+# The camera's in a run of its own: Google Benchmark's CSV wants the same
+# counters in every row, and it has none.
+filter='run20s/reference|run20s/oracle-physics-only|scenario/setup|run20s/late-programs'
 out=$root/build/bench-baseline
 mkdir -p "$out"
-run_bench() {  # BINARY FILTER
+run_bench() {  # BINARY FILTER CSV
   "$root/build/$1/bench/korevo-bench" --benchmark_filter="$2" --benchmark_repetitions="$reps" \
-    --benchmark_report_aggregates_only=true --benchmark_format=csv > "$out/$1.csv" 2> /dev/null
+    --benchmark_report_aggregates_only=true --benchmark_format=csv > "$out/$3.csv" 2> /dev/null
 }
-run_bench baseline "$filter"
-run_bench camera-goal camera/planar-pinned
-run_bench host "$filter"
+run_bench baseline "$filter" baseline
+run_bench host "$filter" host
+# A camera process runs at one of two speeds, up to 45% apart, for its whole
+# life (measured on a 2-core VM; the cause is not found): five processes of
+# each binary, taken in turn, and the median of their medians.
+for binary in baseline camera-goal host; do : > "$out/camera-$binary.csv"; done
+for _ in 1 2 3 4 5; do
+  for binary in baseline camera-goal host; do
+    run_bench "$binary" camera/planar-pinned camera-once
+    cat "$out/camera-once.csv" >> "$out/camera-$binary.csv"
+  done
+done
+# The pinned camera's median of medians in two CSV files, as a row of the
+# table below, only for the same frames (the digest in its label).
+same_frames_ratio() {
+  awk -F, '
+    function median(a, k,   i, j, t) {
+      for (i = 2; i <= k; i++) for (j = i; j > 1 && a[j - 1] > a[j]; j--) { t = a[j]; a[j] = a[j - 1]; a[j - 1] = t }
+      return k % 2 ? a[(k + 1) / 2] : (a[k / 2] + a[k / 2 + 1]) / 2
+    }
+    $1 ~ /planar-pinned_median/ && FNR == NR { b[++nb] = $3; bl = $8; unit = $5 }
+    $1 ~ /planar-pinned_median/ && FNR != NR { n[++nn] = $3; nl = $8 }
+    END { if (!(nb > 0 && nn > 0)) { print "camera/planar-pinned, not measured"; exit }
+          if (bl != nl) { print "camera/planar-pinned, not the same frames: " bl " against " nl; exit }
+          mb = median(b, nb); mn = median(n, nn)
+          printf "camera/planar-pinned, %.0f %s, %.0f %s, %.2fx\n", mb, unit, mn, unit, mb / mn }
+  ' "$1" "$2"
+}
 {
   echo "benchmark, baseline median, new median, speed-up (median real time; this machine, one run)"
   awk -F, '
     FNR == 1 { next }
     $1 ~ /_median"?$/ { name = $1; gsub(/"/, "", name); sub(/_median$/, "", name)
-                         if (FNR == NR) { b[name] = $3; bf[name] = $11; bl[name] = $8 }
-                         else { n[name] = $3; nf[name] = $11; nl[name] = $8 }
+                         if (FNR == NR) { b[name] = $3; bf[name] = $11 } else { n[name] = $3; nf[name] = $11 }
                          unit[name] = $5 }
     END { for (k in b) if (k in n) {
             same = (bf[k] == nf[k]) ? "" : "  (frames a run differ: " bf[k] " against " nf[k] ": not the same workload)"
-            if (bl[k] != nl[k]) same = same "  (labels differ: " bl[k] " against " nl[k] ": not the same frames)"
             printf "%s, %.3f %s, %.3f %s, %.2fx%s\n", k, b[k], unit[k], n[k], unit[k], b[k] / n[k], same } }
   ' "$out/baseline.csv" "$out/host.csv" | sort
+  same_frames_ratio "$out/camera-baseline.csv" "$out/camera-host.csv"
   # The late generation: the late programs with this tree's defaults (the
   # levers on, late-programs/1) against the baseline (no levers, late-programs/0).
   awk -F, '
@@ -75,11 +101,6 @@ run_bench host "$filter"
           else print "late generation: not measured (a late-programs benchmark is missing)" }
   ' "$out/baseline.csv" "$out/host.csv"
   # The camera's frame against the tree its goal was set on (goal: 2x).
-  awk -F, '
-    $1 ~ /planar-pinned_median/ && FNR == NR { b = $3; bl = $8 }
-    $1 ~ /planar-pinned_median/ && FNR != NR { n = $3; nl = $8 }
-    END { if (!(b > 0 && n > 0)) print "planar camera: not measured (the pinned camera benchmark is missing)"
-          else if (bl != nl) print "planar camera: not the same frames (" bl " against " nl ")"
-          else printf "planar camera: %.2fx faster a frame than where its goal was set (%.0f ns against %.0f ns)\n", b / n, b, n }
-  ' "$out/camera-goal.csv" "$out/host.csv"
+  same_frames_ratio "$out/camera-camera-goal.csv" "$out/camera-host.csv" |
+    sed 's/^camera\/planar-pinned, \([^,]*\), \([^,]*\), \(.*x\)$/planar camera: \3 faster a frame than where its goal was set (\1 against \2)/'
 } | tee docs/benchmarks/baseline.txt  # for docs/benchmarks.md (scripts/benchmarks-page.sh)
