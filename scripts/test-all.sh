@@ -25,14 +25,19 @@ build_preset() {
   echo "=== $preset: built in $((SECONDS - t0)) s"
 }
 
-# ctest in the background, its output into the build folder.
-test_pid='' test_preset='' test_start=0
+# ctest in the background, its output and its own time into the build folder.
+test_pid='' test_preset=''
 start_tests() {
   local preset=$1
   shift
-  test_preset=$preset test_start=$SECONDS
+  test_preset=$preset
   echo "=== $preset: testing beside what follows"
-  ctest --preset "$preset" "$@" > "build/$preset/test-all.log" 2>&1 &
+  (
+    t0=$SECONDS rc=0
+    ctest --preset "$preset" "$@" > "build/$preset/test-all.log" 2>&1 || rc=$?
+    echo "$((SECONDS - t0))" > "build/$preset/test-all.seconds"
+    exit "$rc"
+  ) &
   test_pid=$!
 }
 finish_tests() {
@@ -41,7 +46,7 @@ finish_tests() {
   wait "$test_pid" || rc=$?
   echo "=== $test_preset: test output"
   cat "build/$test_preset/test-all.log"
-  echo "=== $test_preset: tested in $((SECONDS - test_start)) s"
+  echo "=== $test_preset: tested in $(cat "build/$test_preset/test-all.seconds") s"
   test_pid=''
   [ "$rc" -eq 0 ] || { echo "=== $test_preset: tests failed"; exit "$rc"; }
 }
