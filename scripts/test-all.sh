@@ -34,7 +34,10 @@ start_tests() {
   echo "=== $preset: testing beside what follows"
   (
     t0=$SECONDS rc=0
-    ctest --preset "$preset" "$@" > "build/$preset/test-all.log" 2>&1 || rc=$?
+    ctest --preset "$preset" "$@" > "build/$preset/test-all.log" 2>&1 &
+    ctest_pid=$!
+    trap 'kill "$ctest_pid" 2> /dev/null; exit 143' TERM
+    wait "$ctest_pid" || rc=$?
     echo "$((SECONDS - t0))" > "build/$preset/test-all.seconds"
     exit "$rc"
   ) &
