@@ -54,9 +54,10 @@ run_bench() {  # BINARY FILTER CSV
 }
 run_bench baseline "$filter" baseline
 run_bench host "$filter" host
-# A camera process runs at one of two speeds, up to 45% apart, for its whole
-# life (measured on a 2-core VM; the cause is not found): five processes of
-# each binary, taken in turn, and the median of their medians.
+# A camera process can run at one of two speeds, up to 45% apart, for its
+# whole life (the cause is not found; run the camera benchmark in a few
+# processes to see it): five processes of each binary, taken in turn, and
+# the median of their medians.
 for binary in baseline camera-goal host; do : > "$out/camera-$binary.csv"; done
 for _ in 1 2 3 4 5; do
   for binary in baseline camera-goal host; do
