@@ -123,6 +123,9 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     range(s, survival == "decimate" || survival == "lexicase",
           "evolution.survival: must be \"decimate\" or \"lexicase\"");
     c.survival = survival == "lexicase" ? Survival::Lexicase : Survival::Decimate;
+    s.get("demes", c.demes);
+    s.get("migration_interval", c.migration_interval);
+    s.get("migrants", c.migrants);
     range(s, c.population >= 2 && c.population <= 100000,
           "evolution.population: must be in [2, 100000] (it is " + number(c.population) + ")");
     range(s, c.generations >= 0 && c.generations <= 100000,
@@ -134,6 +137,19 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
               ")");
     range(s, c.oversize_ratio >= 1.01 && c.oversize_ratio <= 100,
           "evolution.oversize_ratio: must be in [1.01, 100] (it is " + number(c.oversize_ratio) + ")");
+    // Equal demes, each with children of its own and room for its migrants.
+    const int deme = c.demes >= 1 ? c.population / c.demes : 0;
+    range(s, c.demes >= 1 && c.demes <= 64 && c.population % c.demes == 0 && deme >= 2,
+          "evolution.demes: must be in [1, 64] and divide the population into demes of 2 or more (it is " +
+              number(c.demes) + ", the population " + number(c.population) + ")");
+    range(s, c.demes <= 1 || c.children() % c.demes == 0,
+          "evolution.demes: must divide the " + number(c.children()) + " children of a generation (it is " +
+              number(c.demes) + ")");
+    range(s, c.migration_interval >= 1 && c.migration_interval <= 100000,
+          "evolution.migration_interval: must be in [1, 100000] (it is " + number(c.migration_interval) + ")");
+    range(s, c.migrants >= 0 && c.migrants < deme,
+          "evolution.migrants: must be in [0, deme size - 1 = " + number(deme - 1) + "] (it is " + number(c.migrants) +
+              ")");
   });
   section("initialisation", [&](Table& s) {
     s.get("min_depth", c.generator.min_depth);

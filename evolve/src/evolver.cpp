@@ -19,6 +19,12 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
+std::vector<int> best_of_population(const EvolutionConfig& c, const EvolutionState& s, int keep) {
+  std::vector<int> sizes(s.population.size());
+  for (std::size_t i = 0; i < sizes.size(); ++i) sizes[i] = s.population[i].count;
+  return decimate(s.fitness, keep, c.breeding.lexicographic_parsimony ? &sizes : nullptr);
+}
+
 Evolver::Evolver(const EvolutionConfig& config, Evaluator& evaluator) : config_(config), evaluator_(evaluator) {}
 
 GenerationStats Evolver::summarise(const EvolutionState& s, int generation, long evaluations, int failures,
@@ -38,8 +44,9 @@ GenerationStats Evolver::summarise(const EvolutionState& s, int generation, long
     g.max_depth = std::max(g.max_depth, shape.depth);
     g.max_size = std::max<int>(g.max_size, s.population[i].count);
   }
-  g.best = s.fitness.front();
-  g.best_visited = s.visited.front();
+  const auto best = static_cast<std::size_t>(best_of_population(config_, s, 1).front());
+  g.best = s.fitness[best];
+  g.best_visited = s.visited[best];
   g.mean = sum / n;
   g.sd = std::sqrt(std::max(0.0, sum2 / n - g.mean * g.mean));
   g.mean_depth = depth / n;
@@ -61,7 +68,7 @@ double mean_fitness(const std::vector<Evaluation>& evals, std::size_t first) {
   return sum / static_cast<double>(evals.size() - first);
 }
 
-// Keeps `keep` of the candidates, best first: the best by fitness
+// Appends `keep` of the candidates to s, best first: the best by fitness
 // (decimation), or the best and then lexicase's choice (rng used only then).
 void keep_best(const EvolutionConfig& config, Rng& rng, std::vector<Program>& programs, std::vector<Evaluation>& evals,
                int keep, EvolutionState& s) {
@@ -89,15 +96,71 @@ void keep_best(const EvolutionConfig& config, Rng& rng, std::vector<Program>& pr
     order.clear();
     for (int k : decimate(fc, keep, parsimony ? &sc : nullptr)) order.push_back(chosen[static_cast<std::size_t>(k)]);
   }
-  s.population.clear();
-  s.fitness.clear();
-  s.visited.clear();
-  s.cases.clear();
   for (int i : order) {
     s.population.push_back(programs[static_cast<std::size_t>(i)]);
     s.fitness.push_back(evals[static_cast<std::size_t>(i)].fitness);
     s.visited.push_back(evals[static_cast<std::size_t>(i)].visited);
     s.cases.push_back(evals[static_cast<std::size_t>(i)].cases);
+  }
+}
+
+void clear_population(EvolutionState& s) {
+  s.population.clear();
+  s.fitness.clear();
+  s.visited.clear();
+  s.cases.clear();
+}
+
+// Survival deme by deme: deme d keeps its deme_size() of the candidates
+// `of(d)` names, in slots [d * size, (d + 1) * size), each deme best first.
+// Deme 0's stream is the one a single population uses.
+template <class CandidatesOf>
+void survive_by_deme(const EvolutionConfig& config, int generation, std::vector<Program>& programs,
+                     std::vector<Evaluation>& evals, CandidatesOf of, EvolutionState& s) {
+  clear_population(s);
+  for (int d = 0; d < config.demes; ++d) {
+    std::vector<Program> p;
+    std::vector<Evaluation> e;
+    for (std::size_t i : of(d)) p.push_back(programs[i]), e.push_back(evals[i]);
+    Rng rng =
+        Rng::derive(config.seed, kSurviveStream, static_cast<std::uint64_t>(generation), static_cast<std::uint64_t>(d));
+    keep_best(config, rng, p, e, config.deme_size(), s);
+  }
+}
+
+// Each deme's best `migrants` replace the worst of the next deme (a ring),
+// all taken before any arrives; the deme is then sorted best first again.
+void migrate(const EvolutionConfig& config, EvolutionState& s) {
+  const int n = config.deme_size(), m = config.migrants;
+  const EvolutionState before = s;
+  std::vector<int> sizes(s.population.size());
+  for (std::size_t i = 0; i < sizes.size(); ++i) sizes[i] = s.population[i].count;
+  for (int d = 0; d < config.demes; ++d) {
+    const int to = (d + 1) % config.demes;
+    for (int k = 0; k < m; ++k) {
+      const auto from = static_cast<std::size_t>(d * n + k), slot = static_cast<std::size_t>(to * n + n - m + k);
+      s.population[slot] = before.population[from];
+      s.fitness[slot] = before.fitness[from];
+      s.visited[slot] = before.visited[from];
+      s.cases[slot] = before.cases[from];
+      sizes[slot] = sizes[from];
+    }
+  }
+  const EvolutionState arrived = s;
+  for (int d = 0; d < config.demes; ++d) {
+    const auto first = static_cast<std::size_t>(d * n);
+    std::vector<double> f(s.fitness.begin() + static_cast<std::ptrdiff_t>(first),
+                          s.fitness.begin() + static_cast<std::ptrdiff_t>(first + static_cast<std::size_t>(n)));
+    std::vector<int> z(sizes.begin() + static_cast<std::ptrdiff_t>(first),
+                       sizes.begin() + static_cast<std::ptrdiff_t>(first + static_cast<std::size_t>(n)));
+    const std::vector<int> order = decimate(f, n, config.breeding.lexicographic_parsimony ? &z : nullptr);
+    for (int k = 0; k < n; ++k) {
+      const std::size_t to = first + static_cast<std::size_t>(k), from = first + static_cast<std::size_t>(order[k]);
+      s.population[to] = arrived.population[from];
+      s.fitness[to] = arrived.fitness[from];
+      s.visited[to] = arrived.visited[from];
+      s.cases[to] = arrived.cases[from];
+    }
   }
 }
 
@@ -168,8 +231,17 @@ void Evolver::initialise(EvolutionState& s) {
   evaluate_distinct(batch, 0, evals);
   const int failures = report_failures(programs, evals, 0, on_failure);
   const double children_mean = mean_fitness(evals, 0);
-  Rng survive = Rng::derive(config_.seed, kSurviveStream, 0);
-  keep_best(config_, survive, programs, evals, config_.population, s);
+  // Deme d draws every demes-th program (one population: all of them).
+  survive_by_deme(
+      config_, 0, programs, evals,
+      [&](int d) {
+        std::vector<std::size_t> of;
+        for (std::size_t i = static_cast<std::size_t>(d); i < programs.size();
+             i += static_cast<std::size_t>(config_.demes))
+          of.push_back(i);
+        return of;
+      },
+      s);
   s.generation = 0;
   s.evaluations = static_cast<long>(batch.size());
   s.stats.clear();
@@ -179,16 +251,23 @@ void Evolver::initialise(EvolutionState& s) {
 void Evolver::next_generation(EvolutionState& s) {
   const auto t0 = std::chrono::steady_clock::now();
   const int g = s.generation + 1;
-  // Oversize: the children, each from its own stream.
-  const int n_children = config_.children();
+  // Oversize: the children, each from its own stream, deme d's from its
+  // own parents, in the children's d-th block.
+  const int n_children = config_.children(), per_deme = n_children / config_.demes, n = config_.deme_size();
   std::vector<Program> programs(s.population);
   programs.resize(s.population.size() + static_cast<std::size_t>(n_children));
-  LexicaseCases cases;
-  if (config_.breeding.parent_selection == ParentSelection::Lexicase) cases = lexicase_cases(s.cases);
-  for (int k = 0; k < n_children; ++k) {
-    Rng rng = Rng::derive(config_.seed, kBreedStream, static_cast<std::uint64_t>(g), static_cast<std::uint64_t>(k));
-    breed(rng, config_.breeding, s.population, s.fitness, programs[s.population.size() + static_cast<std::size_t>(k)],
-          &cases);
+  for (int d = 0; d < config_.demes; ++d) {
+    const auto first = s.population.begin() + static_cast<std::ptrdiff_t>(d * n);
+    const std::vector<Program> parents(first, first + n);
+    const std::vector<double> fitness(s.fitness.begin() + d * n, s.fitness.begin() + (d + 1) * n);
+    LexicaseCases cases;
+    if (config_.breeding.parent_selection == ParentSelection::Lexicase)
+      cases = lexicase_cases(std::vector<std::vector<double>>(s.cases.begin() + d * n, s.cases.begin() + (d + 1) * n));
+    for (int k = d * per_deme; k < (d + 1) * per_deme; ++k) {
+      Rng rng = Rng::derive(config_.seed, kBreedStream, static_cast<std::uint64_t>(g), static_cast<std::uint64_t>(k));
+      breed(rng, config_.breeding, parents, fitness, programs[s.population.size() + static_cast<std::size_t>(k)],
+            &cases);
+    }
   }
   // Evaluate on this generation's lines: the children, and the parents again
   // unless their old scores are kept. Parents that meet the same lines in the
@@ -211,9 +290,18 @@ void Evolver::next_generation(EvolutionState& s) {
   std::vector<Program> evaluated(programs.begin() + static_cast<std::ptrdiff_t>(first), programs.end());
   const int failures = report_failures(evaluated, fresh, g, on_failure);
   const double children_mean = mean_fitness(evals, s.population.size());
-  // Decimation.
-  Rng survive = Rng::derive(config_.seed, kSurviveStream, static_cast<std::uint64_t>(g));
-  keep_best(config_, survive, programs, evals, config_.population, s);
+  // Survival: each deme among its parents and its children.
+  const std::size_t parents = s.population.size();
+  survive_by_deme(
+      config_, g, programs, evals,
+      [&](int d) {
+        std::vector<std::size_t> of;
+        for (int k = d * n; k < (d + 1) * n; ++k) of.push_back(static_cast<std::size_t>(k));
+        for (int k = d * per_deme; k < (d + 1) * per_deme; ++k) of.push_back(parents + static_cast<std::size_t>(k));
+        return of;
+      },
+      s);
+  if (config_.demes > 1 && config_.migrants > 0 && g % config_.migration_interval == 0) migrate(config_, s);
   s.generation = g;
   s.evaluations += static_cast<long>(batch.size());
   s.stats.push_back(summarise(s, g, static_cast<long>(batch.size()), failures, children_mean, seconds_since(t0)));
@@ -228,11 +316,13 @@ int Evolver::pick_best(const EvolutionState& s, double* score, const std::functi
                     ? std::min<int>(config_.validation_candidates, static_cast<int>(s.population.size()))
                     : std::min<int>(1, static_cast<int>(s.population.size()));
   if (n <= 0) return 0;
+  const std::vector<int> candidates = best_of_population(config_, s, n);
   std::vector<ValidationCandidate> rows(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) rows[static_cast<std::size_t>(i)].individual = i;
+  for (int i = 0; i < n; ++i) rows[static_cast<std::size_t>(i)].individual = candidates[static_cast<std::size_t>(i)];
   if (config_.validation_lines > 0) {
     std::vector<const Program*> batch;
-    for (int i = 0; i < n; ++i) batch.push_back(&s.population[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < n; ++i)
+      batch.push_back(&s.population[static_cast<std::size_t>(candidates[static_cast<std::size_t>(i)])]);
     std::vector<Evaluation> evals;
     evaluator_.evaluate(batch, validation_generation(s.generation), evals);
     for (int i = 0; i < n; ++i) {

@@ -147,6 +147,102 @@ TEST(Evolver, AnInitialRatioDrawsMoreAndKeepsThePopulationsBest) {
       << err.to_string();
 }
 
+// Islands: each deme breeds from its own parents and keeps its own
+// survivors, so without migration no CONV mask drawn in one deme's
+// generation 0 (each is a random 3x3 to 7x7 draw: a tag of its deme) ever
+// reaches another; with migration every generation, each deme's best goes
+// to the next and the population's best is in both demes.
+std::set<std::string> deme_masks(const EvolutionState& s, int deme, int size) {
+  std::set<std::string> out;
+  for (int i = deme * size; i < (deme + 1) * size; ++i) {
+    const Program& p = s.population[static_cast<std::size_t>(i)];
+    for (int m = 0; m < p.mask_count; ++m)
+      out.insert(std::string(reinterpret_cast<const char*>(p.masks[m].coef),
+                             static_cast<std::size_t>(p.masks[m].side) * p.masks[m].side));
+  }
+  return out;
+}
+
+TEST(Evolver, DemesEvolveApartAndMigrantsCarryTheirBestAround) {
+  EvolutionConfig c;
+  Error err;
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
+      << err.to_string();
+  c.population = 40;
+  c.demes = 2;
+  c.migrants = 0;
+  const int n = c.deme_size();
+  TextEvaluator ev;
+  Evolver apart(c, ev);
+  EvolutionState s;
+  apart.initialise(s);
+  ASSERT_EQ(s.population.size(), 40u);
+  const std::set<std::string> first[2] = {deme_masks(s, 0, n), deme_masks(s, 1, n)};
+  ASSERT_FALSE(first[0].empty());
+  ASSERT_FALSE(first[1].empty());
+  // Where the population's best is: in both demes every generation with
+  // migration, in one alone at some generation without.
+  const auto best_in_both = [&](const EvolutionState& e) {
+    const std::string top = format_expression(e.population[static_cast<std::size_t>(best_of_population(c, e, 1)[0])]);
+    int in[2] = {};
+    for (int i = 0; i < 2 * n; ++i) in[i / n] += format_expression(e.population[static_cast<std::size_t>(i)]) == top;
+    return in[0] > 0 && in[1] > 0;
+  };
+  bool apart_once = false;
+  for (int g = 1; g <= 4; ++g) {
+    apart.next_generation(s);
+    apart_once = apart_once || !best_in_both(s);
+  }
+  EXPECT_TRUE(apart_once);
+  for (int d = 0; d < 2; ++d) {
+    for (int i = d * n + 1; i < (d + 1) * n; ++i)
+      EXPECT_GE(s.fitness[static_cast<std::size_t>(i - 1)], s.fitness[static_cast<std::size_t>(i)]) << "deme sorted";
+    for (const std::string& m : deme_masks(s, d, n)) EXPECT_EQ(first[1 - d].count(m), 0u) << "deme " << d;
+  }
+  const int best = best_of_population(c, s, 1).front();
+  EXPECT_DOUBLE_EQ(s.stats.back().best, s.fitness[static_cast<std::size_t>(best)]);
+  for (double f : s.fitness) EXPECT_LE(f, s.stats.back().best);
+
+  c.migrants = 1;
+  c.migration_interval = 1;
+  Evolver ring(c, ev);
+  EvolutionState r;
+  ring.initialise(r);
+  EvolutionState resumed;
+  for (int g = 1; g <= 4; ++g) {
+    ring.next_generation(r);
+    EXPECT_TRUE(best_in_both(r)) << "generation " << g;
+    if (g == 2) {  // a checkpoint holds the demes in their slots: a resumed run goes on the same
+      const std::string dir = ::testing::TempDir() + "/korevo-demes-test";
+      std::filesystem::remove_all(dir);
+      std::filesystem::create_directories(dir);
+      CheckpointMeta meta, back_meta;
+      meta.config_text = "format = \"korevo-evolution 1\"\n";
+      meta.config_name = "c.toml";
+      ASSERT_TRUE(save_checkpoint(dir, r, meta, err)) << err.to_string();
+      ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, resumed, back_meta, err)) << err.to_string();
+    }
+  }
+  Evolver again(c, ev);
+  for (int g = 3; g <= 4; ++g) again.next_generation(resumed);
+  ASSERT_EQ(resumed.population.size(), r.population.size());
+  for (std::size_t i = 0; i < r.population.size(); ++i)
+    EXPECT_EQ(format_expression(resumed.population[i]), format_expression(r.population[i])) << i;
+  EXPECT_EQ(resumed.fitness, r.fitness);
+
+  const char* head = "format = \"korevo-evolution 1\"\n[evolution]\npopulation = 10\n";
+  EvolutionConfig bad;
+  EXPECT_FALSE(parse_evolution_config(std::string(head) + "demes = 3\n", "bad.toml", bad, err));
+  EXPECT_NE(err.to_string().find("evolution.demes: must be in [1, 64] and divide the population"), std::string::npos)
+      << err.to_string();
+  EXPECT_FALSE(parse_evolution_config(std::string(head) + "demes = 2\nmigrants = 5\n", "bad.toml", bad, err));
+  EXPECT_NE(err.to_string().find("evolution.migrants: must be in [0, deme size - 1 = 4] (it is 5)"), std::string::npos)
+      << err.to_string();
+  EXPECT_FALSE(parse_evolution_config(std::string(head) + "demes = 4\n", "bad.toml", bad, err));
+  EXPECT_TRUE(parse_evolution_config(std::string(head) + "demes = 5\nmigrants = 1\n", "good.toml", bad, err))
+      << err.to_string();
+}
+
 // The run's best: the best validation candidate, unless the acceptance
 // test (the behavioural probe, in korevo evolve) refuses it, when the next
 // best it accepts wins; if it accepts none, the best, flagged.

@@ -61,7 +61,9 @@ void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
   Error err;
   char name[64];
   std::snprintf(name, sizeof name, "/best/gen-%03d.kvp", s.generation);
-  if (!files::write_file(dir_ + name, program_file(s, s.generation), err)) throw CommandError(err.to_string());
+  if (!files::write_file(dir_ + name, program_file(s, s.generation, evolve::best_of_population(config_, s, 1).front()),
+                         err))
+    throw CommandError(err.to_string());
   std::string csv =
       "generation,stage,best,mean,sd,best_visited,mean_depth,max_depth,mean_size,max_size,evaluations,failures,"
       "wall_s,children_mean\n";

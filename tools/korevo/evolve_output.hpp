@@ -30,7 +30,7 @@ class EvolveOutput {
                         const std::vector<evolve::Evolver::ValidationCandidate>& candidates);
 
  private:
-  std::string program_file(const evolve::EvolutionState& state, int generation, int index = 0,
+  std::string program_file(const evolve::EvolutionState& state, int generation, int index,
                            double validation = -1) const;
 
   std::string dir_;

@@ -44,6 +44,15 @@ struct EvolutionConfig {
   // children by epsilon-lexicase without replacement, so that no single
   // strategy fills the population.
   Survival survival = Survival::Decimate;
+  // Islands (Whitley, Rana and Heckendorn 1999): the population split into
+  // this many demes of equal size, each breeding and surviving on its own,
+  // so that one strategy cannot take every slot; every migration_interval
+  // generations each deme's best `migrants` replace the worst of the next
+  // deme (a ring). 1: one population (the paper's).
+  int demes = 1;
+  int migration_interval = 5;
+  int migrants = 1;
+  int deme_size() const { return population / demes; }
   // [initialisation]
   GeneratorConfig generator;  // ramped half-and-half depths 2..5
   // Generation 0 draws this many times the population and keeps the

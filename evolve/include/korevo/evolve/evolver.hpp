@@ -48,12 +48,17 @@ double final_seconds(const GenerationStats& last, const EvolutionConfig& c, int 
 
 struct EvolutionState {
   int generation = -1;              // the last generation completed
-  std::vector<Program> population;  // sorted best first
+  std::vector<Program> population;  // sorted best first; with demes, deme d in slots [d n, (d + 1) n), each sorted
   std::vector<double> fitness, visited;
   std::vector<std::vector<double>> cases;  // each individual's run scores (lexicase selection)
   std::vector<GenerationStats> stats;      // one per completed generation
   long evaluations = 0;                    // in all
 };
+
+// The `keep` best of the population by fitness (ties: the smaller with
+// lexicographic parsimony, then the lower slot), best first: a single
+// population's first `keep`, and across the demes when there are several.
+std::vector<int> best_of_population(const EvolutionConfig& c, const EvolutionState& s, int keep);
 
 class Evolver {
  public:
@@ -66,7 +71,7 @@ class Evolver {
 
   // The run's best: with validation_lines, the best of the population's
   // validation_candidates on the validation lines (never trained on) in the
-  // last generation's stage; else the population's first. `score` is its
+  // last generation's stage; else the population's best. `score` is its
   // mean validation fitness (-1 without validation). With `acceptable`, the
   // candidates are tried best first and the first it accepts wins (a
   // follower over a program whose omega ignores the line); when it accepts
