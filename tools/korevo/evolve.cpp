@@ -259,10 +259,11 @@ void add_evolve_command(CLI::App& app) {
     evolver.on_failure = [&output](int g, const std::string& program, const std::string& reason) {
       output.log_failure(g, program, reason);
     };
+    const std::string demes = cfg.demes > 1 ? " in " + std::to_string(cfg.demes) + " demes" : "";
     std::printf(
-        "korevo evolve: population %d, %d children a generation, %d runs of %.0f s, %s, %s, seed %llu, "
+        "korevo evolve: population %d%s, %d children a generation, %d runs of %.0f s, %s, %s, seed %llu, "
         "output %s%s\n",
-        cfg.population, cfg.children(), cfg.runs, cfg.simulation.seconds, cfg.camera.c_str(),
+        cfg.population, demes.c_str(), cfg.children(), cfg.runs, cfg.simulation.seconds, cfg.camera.c_str(),
         evaluator->describe().c_str(), static_cast<unsigned long long>(cfg.seed), out.c_str(),
         resuming ? (", resuming after generation " + std::to_string(state.generation)).c_str() : "");
     std::fflush(stdout);
