@@ -112,11 +112,12 @@ TEST(KernelsReference, DivisionOfAScalarByEveryElement) {
   }
 }
 
-// Both centres of gravity against their definition: weights max(v, 0), the
-// weighted mean index mapped to -1 .. +1, rounded half away from zero; on
+// Both centres of gravity and MMEAN against their definitions: weights
+// max(v, 0), the weighted mean index mapped to -1 .. +1, rounded half away
+// from zero; the plain mean, rounded the same way; on
 // sizes with and without a tail of the host's 16-element steps, on the
 // extremes of an element and on random and sparse matrices.
-TEST(KernelsReference, CentresOfGravityMatchTheirDefinition) {
+TEST(KernelsReference, CentresOfGravityAndTheMeanMatchTheirDefinitions) {
   const auto definition = [](const std::vector<Elem>& m, int w, int h, bool across) -> Fixed {
     std::int64_t total = 0, weighted = 0;
     for (int y = 0; y < h; ++y)
@@ -129,6 +130,14 @@ TEST(KernelsReference, CentresOfGravityMatchTheirDefinition) {
     if (total == 0 || extent <= 1) return 0;
     const std::int64_t num = (2 * weighted - (extent - 1) * total) * kOne, den = (extent - 1) * total;
     const std::int64_t q = (2 * std::abs(num) + den) / (2 * den);
+    return static_cast<Fixed>(num < 0 ? -q : q);
+  };
+  // MMEAN: the mean in Q16.16, rounded to nearest, ties away from zero.
+  const auto mean_definition = [](const std::vector<Elem>& m) -> Fixed {
+    std::int64_t sum = 0;
+    for (const Elem v : m) sum += v;
+    const std::int64_t num = sum * kOne, n = static_cast<std::int64_t>(m.size());
+    const std::int64_t q = (2 * std::abs(num) + n) / (2 * n);
     return static_cast<Fixed>(num < 0 ? -q : q);
   };
   TestRng rng(31);
@@ -160,7 +169,13 @@ TEST(KernelsReference, CentresOfGravityMatchTheirDefinition) {
           << w << "x" << h << " " << fill;
       EXPECT_EQ(kernels::center_of_gravity_v(m.data(), w, h), definition(m, w, h, false))
           << w << "x" << h << " " << fill;
+      EXPECT_EQ(kernels::matrix_mean(m.data(), w * h), mean_definition(m)) << w << "x" << h << " " << fill;
     }
+  // Longer than any matrix, at both extremes: sums past what 32-bit lanes hold.
+  for (const Elem v : {static_cast<Elem>(kElemMin), static_cast<Elem>(kElemMax)}) {
+    const std::vector<Elem> m(600001, v);
+    EXPECT_EQ(kernels::matrix_mean(m.data(), static_cast<int>(m.size())), mean_definition(m)) << v;
+  }
 }
 
 // DIV matrix by matrix against its definition on every dividend, for the

@@ -48,6 +48,8 @@ __attribute__((target("avx2"))) void multiply_fraction_avx2(const Elem* m, std::
 // CoGH's sums (reductions_avx2.cpp).
 __attribute__((target("avx2"))) void cog_sums_avx2(const Elem* src, int w, int h, std::int64_t& total,
                                                    std::int64_t& by_column);
+// MMEAN's sum of n elements (reductions_avx2.cpp).
+__attribute__((target("avx2"))) std::int64_t sum_avx2(const Elem* src, int n);
 
 }  // namespace korevo::kernels
 #endif

@@ -55,6 +55,9 @@ KOREVO_VECTOR_CLONES Fixed center_of_gravity_v(const Elem* src, int w, int h) {
 }
 
 KOREVO_VECTOR_CLONES Fixed matrix_mean(const Elem* src, int n) {
+#if defined(KOREVO_AVX2_DISPATCH)
+  if (has_avx2()) return sat_fixed(div_round(sum_avx2(src, n) * kOne, n));
+#endif
   // 32-bit partial sums (4096 elements cannot overflow them) vectorise.
   std::int64_t s = 0;
   for (int i = 0; i < n; i += 4096) {

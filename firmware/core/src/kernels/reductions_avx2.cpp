@@ -1,4 +1,4 @@
-// CoGH's sums by AVX2 (x86-64; declared in avx2.hpp).
+// CoGH's and MMEAN's sums by AVX2 (x86-64; declared in avx2.hpp).
 #include "avx2.hpp"
 
 #if defined(KOREVO_AVX2_DISPATCH)
@@ -40,6 +40,28 @@ __attribute__((target("avx2"))) void cog_sums_avx2(const Elem* src, int w, int h
     total += row_total;
     by_column += row_weighted;
   }
+}
+
+// MMEAN's sum, sixteen elements a step by pmaddwd against ones (a lane
+// gains at most 2 * 32768 a step, so its 32 bits take 2^15 steps: they are
+// added into 64 bits every 2^14). GCC's own loop widens to 32 bits first, at
+// about twice this kernel's time.
+__attribute__((target("avx2"))) std::int64_t sum_avx2(const Elem* src, int n) {
+  constexpr int kStepsPerFlush = 1 << 14;
+  const __m256i ones = _mm256_set1_epi16(1);
+  std::int64_t total = 0;
+  int i = 0;
+  while (i + 16 <= n) {
+    __m256i sum = _mm256_setzero_si256();
+    for (int k = 0; k < kStepsPerFlush && i + 16 <= n; ++k, i += 16)
+      sum =
+          _mm256_add_epi32(sum, _mm256_madd_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(src + i)), ones));
+    alignas(32) std::int32_t lanes[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), sum);
+    for (std::int32_t v : lanes) total += v;
+  }
+  for (; i < n; ++i) total += src[i];
+  return total;
 }
 
 }  // namespace korevo::kernels
