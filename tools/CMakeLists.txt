@@ -16,10 +16,10 @@ target_compile_definitions(korevo PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
 # The commands parse options and print; their work is in the libraries, which
 # stay optimised. CLI11 2.1 is header-only and costs 16 s a file to compile
 # at -O3 -g, 8 s without optimisation: the command layer builds unoptimised,
-# and in batches of six files (a unity build), so that CLI11 is compiled three
-# times rather than seventeen.
+# and as one file (a unity build), so that CLI11 is compiled once rather than
+# sixteen times (in batches of six: 17 s of CPU against 8 s as one).
 target_compile_options(korevo PRIVATE -O0)
-set_target_properties(korevo PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+set_target_properties(korevo PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 target_link_libraries(korevo PRIVATE korevo_core korevo_config korevo_eval korevo_desktop korevo_evolve korevo_controller CLI11::CLI11
   OpenCV::core OpenCV::videoio OpenCV::imgproc OpenCV::imgcodecs)
 
