@@ -48,16 +48,20 @@ cmake --build --preset host --target korevo-bench -j "$jobs" > /dev/null
 filter='run20s/reference|run20s/oracle-physics-only|scenario/setup|run20s/late-programs'
 out=$root/build/bench-baseline
 mkdir -p "$out"
+# The CPUs of a virtual machine need not run at one speed (on one 2-core VM
+# the first ran compute-bound kernels a fifth to a third slower than the
+# second, for the process's whole life): every benchmark runs on the last
+# CPU, so that both trees meet the same one.
+cpu=$(($(nproc) - 1))
 run_bench() {  # BINARY FILTER CSV
-  "$root/build/$1/bench/korevo-bench" --benchmark_filter="$2" --benchmark_repetitions="$reps" \
+  taskset -c "$cpu" "$root/build/$1/bench/korevo-bench" --benchmark_filter="$2" --benchmark_repetitions="$reps" \
     --benchmark_report_aggregates_only=true --benchmark_format=csv > "$out/$3.csv" 2> /dev/null
 }
 run_bench baseline "$filter" baseline
 run_bench host "$filter" host
-# A camera process can run at one of two speeds, up to 45% apart, for its
-# whole life (the cause is not found; run the camera benchmark in a few
-# processes to see it): five processes of each binary, taken in turn, and
-# the median of their medians.
+# The camera in five processes of each binary, taken in turn, and the
+# median of their medians: a process's frame time varied most between
+# processes (by up to 45%, before the pinning above).
 for binary in baseline camera-goal host; do : > "$out/camera-$binary.csv"; done
 for _ in 1 2 3 4 5; do
   for binary in baseline camera-goal host; do

@@ -30,9 +30,12 @@ measure() {
   # only the 20 s runs have theirs.
   local flags=(--benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_min_time=0.2
                --benchmark_format=csv)
-  build/host/bench/korevo-bench "${flags[@]}" --benchmark_filter='-^run20s/' 2> /dev/null |
+  # On the last CPU, as scripts/bench-baseline.sh: a virtual machine's CPUs
+  # need not run at one speed.
+  local cpu=$(($(nproc) - 1))
+  taskset -c "$cpu" build/host/bench/korevo-bench "${flags[@]}" --benchmark_filter='-^run20s/' 2> /dev/null |
     grep -E '^name,|_median"' > "$out/korevo-bench.csv"
-  build/host/bench/korevo-bench "${flags[@]}" --benchmark_filter='^run20s/' 2> /dev/null |
+  taskset -c "$cpu" build/host/bench/korevo-bench "${flags[@]}" --benchmark_filter='^run20s/' 2> /dev/null |
     grep -E '^name,|_median"' > "$out/korevo-bench-runs.csv"
   bash scripts/kernel-instructions.sh > "$out/arm-kernels.md"
 }
@@ -153,8 +156,10 @@ page() {
 Figures from one run of each measurement, written into this page by
 `scripts/benchmarks-page.sh` from the files in `docs/benchmarks/` (the test
 command fails when the page differs from them). Times are medians of five
-repetitions on one thread; compare figures within a table, measured side by
-side in one run, not across runs: shared machines drift. Measure again with
+repetitions on one thread, pinned to the machine's last CPU (a virtual
+machine's CPUs can differ in speed by a third); compare figures within a
+table, measured side by side in one run, not across runs: shared machines
+drift. Measure again with
 `scripts/benchmarks-page.sh --run` (about five minutes, nothing else running).
 
 EOF
