@@ -32,7 +32,7 @@ tables() {
   # shellcheck disable=SC2046
   candidates_table $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5 main-seed6 main-seed7 main-seed8 \
     main-seed9 main-seed10)
-  tuning_table base keep init keepinit islands runs9 keepinit-runs9
+  tuning_table base keep init keepinit islands runs9 keep-runs9 keepinit-runs9
   table "The main job on lines that begin at the robot" \
     "The same main job trained on \`configs/worlds/short-lines.toml\` (lines that begin at the robot, which a follower covers in 20 s), as it was before the lines through the start; each folder holds its configuration." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
@@ -252,7 +252,7 @@ candidates_table() {
 # as candidates_table picks) on its 30 validation lines, seed by seed.
 tuning_table() {
   heading "Settings tried on tuning seeds" \
-    "The main job's first 10 generations (\`configs/improved.toml\` with the adaptive budget off), and settings changed from it, on seeds 11 to 15, which no headline run uses: each best's share of the oracle on its run's 30 validation lines (the paper world's, 10 a stage), all stages and, in brackets, black + fog; \"at 80%\": the bests the adaptive budget would let stop at 10 generations. Settings: **base**, the main job; **keep**, the earlier stages kept (\`stages.keep_earlier\`: once fog is on, two runs in each stage); **init**, generation 0 drawn five times over (\`initialisation.initial_ratio = 5\`); **keepinit**, both; **islands**, four demes of 25 that send their best two to the next every third generation (\`evolution.demes = 4\`, \`migration_interval = 3\`, \`migrants = 2\`); **runs9**, nine runs a generation and 200 children (\`evaluation.runs = 9\`, \`evolution.oversize_ratio = 3.0\`: more lexicase cases for about the same runs a generation, 2700 against 2400); **keepinit-runs9**, keepinit and runs9 together. Each folder holds its configuration; wall times include other runs that shared the machine." \
+    "The main job's first 10 generations (\`configs/improved.toml\` with the adaptive budget off), and settings changed from it, on seeds 11 to 15, which no headline run uses: each best's share of the oracle on its run's 30 validation lines (the paper world's, 10 a stage), all stages and, in brackets, black + fog; \"at 80%\": the bests the adaptive budget would let stop at 10 generations. Settings: **base**, the main job; **keep**, the earlier stages kept (\`stages.keep_earlier\`: once fog is on, two runs in each stage); **init**, generation 0 drawn five times over (\`initialisation.initial_ratio = 5\`); **keepinit**, both; **islands**, four demes of 25 that send their best two to the next every third generation (\`evolution.demes = 4\`, \`migration_interval = 3\`, \`migrants = 2\`); **runs9**, nine runs a generation and 200 children (\`evaluation.runs = 9\`, \`evolution.oversize_ratio = 3.0\`: more lexicase cases for about the same runs a generation, 2700 against 2400); **keep-runs9** and **keepinit-runs9**, keep or keepinit with runs9. Each folder holds its configuration; wall times include other runs that shared the machine." \
     "cp docs/results/DIR/config.toml configs/tune.toml && build/host/tools/korevo evolve --config configs/tune.toml --generations 10 --seed N --no-assess --out runs/DIR"
   echo "| setting | seed 11 | seed 12 | seed 13 | seed 14 | seed 15 | mean | at 80% | wall, mean |"
   echo "|---|---|---|---|---|---|---|---|---|"
