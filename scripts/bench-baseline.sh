@@ -48,10 +48,10 @@ cmake --build --preset host --target korevo-bench -j "$jobs" > /dev/null
 filter='run20s/reference|run20s/oracle-physics-only|scenario/setup|run20s/late-programs'
 out=$root/build/bench-baseline
 mkdir -p "$out"
-# The CPUs of a virtual machine need not run at one speed (on one 2-core VM
-# the first ran compute-bound kernels a fifth to a third slower than the
-# second, for the process's whole life): every benchmark runs on the last
-# CPU, so that both trees meet the same one.
+# The CPUs of a virtual machine need not run at one speed (compare
+# `taskset -c 0` and `taskset -c 1` on one benchmark), and a process keeps
+# the speed of the CPU it runs on: every benchmark runs on the last CPU, so
+# that both trees meet the same one.
 cpu=$(($(nproc) - 1))
 run_bench() {  # BINARY FILTER CSV
   taskset -c "$cpu" "$root/build/$1/bench/korevo-bench" --benchmark_filter="$2" --benchmark_repetitions="$reps" \

@@ -35,6 +35,13 @@ class TextEvaluator final : public Evaluator {
   std::vector<std::string> asked;
 };
 
+// tests/evolve/tiny.toml: seconds, not minutes, and every stage.
+void load_tiny(EvolutionConfig& c) {
+  Error err;
+  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
+      << err.to_string();
+}
+
 // A line pool gives each individual its own lines: distinct, in the pool,
 // the same for the same program and generation, others for others.
 TEST(Evolver, ALinePoolGivesEachProgramItsOwnLines) {
@@ -59,9 +66,7 @@ TEST(Evolver, ALinePoolGivesEachProgramItsOwnLines) {
 
 TEST(Evolver, IdenticalProgramsAreEvaluatedOnceAndShareTheirScore) {
   EvolutionConfig c;
-  Error err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
-      << err.to_string();
+  ASSERT_NO_FATAL_FAILURE(load_tiny(c));
   TextEvaluator ev;
   Evolver evolver(c, ev);
   EvolutionState s;
@@ -94,9 +99,7 @@ TEST(Evolver, IdenticalProgramsAreEvaluatedOnceAndShareTheirScore) {
 // every initial program, so there the two agree.
 TEST(Evolver, TheChildrenMeanIsTakenBeforeSurvival) {
   EvolutionConfig c;
-  Error err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
-      << err.to_string();
+  ASSERT_NO_FATAL_FAILURE(load_tiny(c));
   ASSERT_EQ(c.survival, Survival::Decimate);
   TextEvaluator ev;
   Evolver evolver(c, ev);
@@ -120,8 +123,7 @@ TEST(Evolver, TheChildrenMeanIsTakenBeforeSurvival) {
 TEST(Evolver, AnInitialRatioDrawsMoreAndKeepsThePopulationsBest) {
   EvolutionConfig c;
   Error err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
-      << err.to_string();
+  ASSERT_NO_FATAL_FAILURE(load_tiny(c));
   ASSERT_EQ(c.survival, Survival::Decimate);
   TextEvaluator plain_ev, more_ev;
   Evolver plain(c, plain_ev);
@@ -166,8 +168,7 @@ std::set<std::string> deme_masks(const EvolutionState& s, int deme, int size) {
 TEST(Evolver, DemesEvolveApartAndMigrantsCarryTheirBestAround) {
   EvolutionConfig c;
   Error err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
-      << err.to_string();
+  ASSERT_NO_FATAL_FAILURE(load_tiny(c));
   c.population = 40;
   c.demes = 2;
   c.migrants = 0;
@@ -249,8 +250,7 @@ TEST(Evolver, DemesEvolveApartAndMigrantsCarryTheirBestAround) {
 TEST(Evolver, TheBestIsTheBestCandidateTheProbeAccepts) {
   EvolutionConfig c;
   Error err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
-      << err.to_string();
+  ASSERT_NO_FATAL_FAILURE(load_tiny(c));
   c.validation_lines = 2;
   c.validation_candidates = 5;
   TextEvaluator ev;
@@ -292,8 +292,7 @@ TEST(Evolver, TheBestIsTheBestCandidateTheProbeAccepts) {
 // lines and every run in its generation's stage, and its robot.
 void load_tiny(int runs, int validation_lines, EvolutionConfig& c, config::RobotSetup& setup) {
   Error err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
-      << err.to_string();
+  ASSERT_NO_FATAL_FAILURE(load_tiny(c));
   c.runs = runs;
   c.validation_lines = validation_lines;
   c.keep_earlier = false;  // tiny.toml keeps them
@@ -326,9 +325,7 @@ class StageEvaluator final : public Evaluator {
 // stage's share beside it, and the probe's answer where it was asked.
 TEST(Evolver, TheValidationTableGivesEachCandidatesStagesAndTheProbesAnswers) {
   EvolutionConfig c;
-  Error err;
-  ASSERT_TRUE(load_evolution_config(std::string(KOREVO_SOURCE_DIR "/tests/evolve/tiny.toml"), c, err))
-      << err.to_string();
+  ASSERT_NO_FATAL_FAILURE(load_tiny(c));
   c.validation_lines = 6;
   c.validation_candidates = 4;
   c.validate_every_stage = true;
