@@ -1,8 +1,8 @@
 # Finds the OpenCV modules korevo uses from Debian's per-module -dev packages
-# (libopencv-core-dev, -imgproc-dev, -imgcodecs-dev...). Those packages ship no
+# (libopencv-core-dev, libopencv-imgproc-dev). Those packages ship no
 # OpenCVConfig.cmake (only libopencv-dev does, and it pulls in VTK), so this
 # makes one imported target per module: OpenCV::core, OpenCV::imgproc, ...
-#   find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs)
+#   find_package(OpenCVModules REQUIRED COMPONENTS core imgproc)
 find_path(OpenCVModules_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4)
 set(OpenCVModules_FOUND TRUE)
 foreach(module IN LISTS OpenCVModules_FIND_COMPONENTS)

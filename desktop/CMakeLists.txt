@@ -1,6 +1,9 @@
 # The desktop twin: image files, the simulated world (NURBS line, spots), the
 # cameras, the robot dynamics, fitness, and whole runs on the simulated board.
-find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCVModules REQUIRED COMPONENTS core imgproc)
+# Image files (PNG) and the camera view's animation (GIF).
+find_package(PNG REQUIRED)
+find_package(GIF 5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
@@ -12,4 +15,4 @@ add_library(korevo_desktop STATIC
 target_include_directories(korevo_desktop PUBLIC include)
 target_link_libraries(korevo_desktop
   PUBLIC korevo_core korevo_config korevo_hal_sim korevo_controller korevo_calibration korevo_hil Eigen3::Eigen
-  PRIVATE PkgConfig::OSMESA OpenCV::core OpenCV::imgproc OpenCV::imgcodecs)
+  PRIVATE PkgConfig::OSMESA OpenCV::core OpenCV::imgproc PNG::PNG GIF::GIF)

@@ -16,14 +16,14 @@ host_only=false
 packages=(
   build-essential cmake ninja-build pkg-config
   googletest libgtest-dev libgmock-dev libbenchmark-dev
-  # image files and the kernels' independent oracles
-  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  # drawing (top views) and the kernels' independent oracles; image files (PNG) and animations (GIF)
+  libopencv-core-dev libopencv-imgproc-dev libpng-dev libgif-dev
   # the one configuration library (header-only, shared by desktop and robot)
   libtomlplusplus-dev
   # command lines
   libcli11-dev
   # desktop geometry (the simulated world)
-  libeigen3-dev libosmesa6-dev libopencv-videoio-dev nlohmann-json3-dev gnuplot-nox openmpi-bin libopenmpi-dev libv4l-dev
+  libeigen3-dev libosmesa6-dev nlohmann-json3-dev gnuplot-nox openmpi-bin libopenmpi-dev libv4l-dev
   # HIL message authentication (the host's side; the robot's is below)
   libsodium-dev
 )

@@ -8,7 +8,7 @@ if(CMAKE_CROSSCOMPILING)
 endif()
 
 find_package(CLI11 CONFIG REQUIRED)
-find_package(OpenCVModules REQUIRED COMPONENTS videoio imgproc imgcodecs)
+find_package(OpenCVModules REQUIRED COMPONENTS core imgproc)
 add_executable(korevo korevo/main.cpp korevo/eval.cpp korevo/generate.cpp korevo/arena.cpp korevo/render.cpp
   korevo/simulate.cpp korevo/assess.cpp korevo/evolve.cpp korevo/evolve_output.cpp korevo/telemetry.cpp korevo/fit.cpp korevo/hil.cpp
   korevo/replay.cpp korevo/compare_frames.cpp korevo/plot.cpp korevo/command_support.cpp)
@@ -21,7 +21,7 @@ target_compile_definitions(korevo PRIVATE KOREVO_VERSION="${PROJECT_VERSION}")
 target_compile_options(korevo PRIVATE -O0)
 set_target_properties(korevo PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 target_link_libraries(korevo PRIVATE korevo_core korevo_config korevo_eval korevo_desktop korevo_evolve korevo_controller CLI11::CLI11
-  OpenCV::core OpenCV::videoio OpenCV::imgproc OpenCV::imgcodecs)
+  OpenCV::core OpenCV::imgproc)
 
 add_library(korevo_xscale_model STATIC profile/xscale_model.cpp)
 target_include_directories(korevo_xscale_model PUBLIC profile)

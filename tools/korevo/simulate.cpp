@@ -1,13 +1,12 @@
 // korevo simulate: a program drives the simulated robot on seeded lines
 // through the robot's own controller loop; prints each run's fitness beside
 // the oracle's, and leaves the trajectory (CSV), a top view (PNG, like
-// figure 6) and optionally the camera's view (video).
+// figure 6) and optionally the camera's view (an animated GIF).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <opencv2/videoio.hpp>
 
 #include "command_support.hpp"
 #include "commands.hpp"
@@ -15,47 +14,36 @@
 #include "korevo/core/program_text.hpp"
 #include "korevo/files/file_write.hpp"
 #include "korevo/core/yuv420.hpp"
+#include "korevo/desktop/image_file.hpp"
 #include "korevo/desktop/run.hpp"
 #include "korevo/desktop/top_view.hpp"
 
 namespace korevo::cli {
 namespace {
 
-// Passes frames through and writes each one the controller used to a video.
+// Passes frames through and adds each one the controller used (its Y plane)
+// to an animated GIF.
 class RecordingCamera final : public desktop::ViewCamera {
  public:
-  // OpenCV writes a draft (its container follows the name: .avi last),
-  // which finish() puts in place by the one output rule.
-  RecordingCamera(desktop::ViewCamera& inner, const std::string& path, int fps)
-      : inner_(inner), path_(path), draft_(files::temporary_name(path) + ".avi") {
+  RecordingCamera(desktop::ViewCamera& inner, const std::string& path, double fps) : inner_(inner) {
     const desktop::CameraGeometry& g = inner.geometry();
-    writer_.open(draft_, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, cv::Size(g.width, g.height), false);
-    if (!writer_.isOpened()) {
-      std::remove(draft_.c_str());
-      throw CommandError(path + ": cannot open a video writer (MJPG in .avi)");
-    }
-  }
-  ~RecordingCamera() override {
-    if (!finished_) writer_.release(), std::remove(draft_.c_str());
+    Error err;
+    if (!animation_.open(path, g.width, g.height, fps, err)) throw CommandError(err.to_string());
   }
   void finish() {
-    writer_.release();
-    finished_ = true;
     Error err;
-    if (!files::install_file(draft_, path_, err)) throw CommandError(err.to_string());
+    if (!animation_.finish(err)) throw CommandError(err.to_string());
   }
   void render_yuv420(const desktop::Pose& pose, const desktop::ViewSettings& view, std::uint8_t* frame) override {
     inner_.render_yuv420(pose, view, frame);
-    const desktop::CameraGeometry& g = inner_.geometry();
-    writer_.write(cv::Mat(g.height, g.width, CV_8UC1, frame).clone());
+    Error err;
+    if (!animation_.add_frame(frame, err)) throw CommandError(err.to_string());
   }
   const desktop::CameraGeometry& geometry() const override { return inner_.geometry(); }
 
  private:
   desktop::ViewCamera& inner_;
-  std::string path_, draft_;
-  bool finished_ = false;
-  cv::VideoWriter writer_;
+  desktop::GrayAnimation animation_;
 };
 
 void write_csv(const std::string& path, const std::vector<desktop::TrajectoryPoint>& t) {
@@ -101,7 +89,9 @@ void add_simulate_command(CLI::App& app) {
                   "folder for run-K.csv (trajectory), run-K.png (top view) and run-K-oracle.png "
                   "(the oracle's top view)")
       ->capture_default_str();
-  cmd->add_flag("--video", o->video, "also write the camera frames the program saw, run-K-camera.avi (MJPG)");
+  cmd->add_flag(
+      "--video", o->video,
+      "also write the camera frames the program saw, run-K-camera.gif (an animated GIF, every gray level kept)");
   cmd->callback([o] {
     const config::RobotSetup setup = load_setup_or_throw(o->config, o->profile);
     desktop::SimulationConfig sc;
@@ -133,7 +123,7 @@ void add_simulate_command(CLI::App& app) {
       desktop::ViewCamera* cam = camera.get();
       const std::string stem = o->out + "/run-" + std::to_string(k + 1);
       if (o->video)
-        cam = (recorder = std::make_unique<RecordingCamera>(*camera, stem + "-camera.avi", twin.robot().fps)).get();
+        cam = (recorder = std::make_unique<RecordingCamera>(*camera, stem + "-camera.gif", twin.robot().fps)).get();
       desktop::Simulation sim = twin.new_simulation(sn, *cam);
       const desktop::RunResult r = desktop::run_program(sim, program, *interpreter);
       if (recorder) recorder->finish();
@@ -160,7 +150,7 @@ void add_simulate_command(CLI::App& app) {
     std::printf("mean fitness terms: visited %.3f, near %.3f, collinearity %.3f\n", sum / o->runs, sum_near / o->runs,
                 sum_collinear / o->runs);
     std::printf("wrote %s/run-K.csv, run-K.png, run-K-oracle.png%s\n", o->out.c_str(),
-                o->video ? " and run-K-camera.avi" : "");
+                o->video ? " and run-K-camera.gif" : "");
   });
 }
 

@@ -31,8 +31,8 @@ using WriteCheck = std::function<bool(const std::string& draft, Error& why)>;
 bool write_file(const std::string& path, const std::string& text, Error& err, const WriteCheck& check = nullptr);
 
 // A temporary name beside `path` that no other writer uses at the same time
-// (PATH.tmp.PID.N), for a file another program (gnuplot) writes before it is
-// renamed into place.
+// (PATH.tmp.PID.N), for a file another program (gnuplot) or a library (giflib)
+// writes before it is renamed into place.
 std::string temporary_name(const std::string& path);
 
 // Renames `draft` (a temporary of temporary_name) onto `path` by the rule
