@@ -67,6 +67,10 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
   // A non-finite number would be stored as null and make every later resume
   // fail: refused here, with the last checkpoint left as it was.
   auto finite = [](double v) { return std::isfinite(v); };
+  for (const HallOfFameEntry& e : s.hall_of_fame)
+    if (!finite(e.fitness) || !finite(e.visited))
+      return fail(err, "the hall of fame's entry of generation " + std::to_string(e.generation) +
+                           " has a non-finite fitness; the last checkpoint is kept");
   for (std::size_t i = 0; i < s.population.size(); ++i)
     if (!finite(s.fitness[i]) || !finite(s.visited[i]) ||
         (i < s.cases.size() && !std::all_of(s.cases[i].begin(), s.cases[i].end(), finite)))
@@ -99,6 +103,15 @@ bool save_checkpoint(const std::string& dir, const EvolutionState& s, const Chec
     pop.push_back(ind);
   }
   body["population"] = pop;
+  if (!s.hall_of_fame.empty()) {
+    json hall = json::array();
+    for (const HallOfFameEntry& e : s.hall_of_fame)
+      hall.push_back({{"program", format_expression(e.program)},
+                      {"generation", e.generation},
+                      {"fitness", e.fitness},
+                      {"visited", e.visited}});
+    body["hall_of_fame"] = hall;
+  }
   json stats = json::array();
   for (const GenerationStats& g : s.stats) stats.push_back(stats_json(g));
   body["stats"] = stats;
@@ -158,6 +171,23 @@ bool parse_checkpoint(const std::string& text, const std::string& path, Evolutio
       r.visited.push_back(ind.at("visited").get<double>());
       r.cases.push_back(ind.contains("cases") ? ind.at("cases").get<std::vector<double>>() : std::vector<double>{});
       ++k;
+    }
+    if (body.contains("hall_of_fame")) {  // runs with evaluation.hall_of_fame
+      k = 0;
+      for (const json& e : body.at("hall_of_fame")) {
+        HallOfFameEntry h;
+        Error le;
+        if (!parse_expression(e.at("program").get<std::string>(), h.program, le, "program"))
+          return fail(err, path + ": hall_of_fame[" + std::to_string(k) + "]: " + le.to_string());
+        h.generation = e.at("generation").get<int>();
+        h.fitness = e.at("fitness").get<double>();
+        h.visited = e.at("visited").get<double>();
+        if (h.generation < 0 || h.generation > r.generation)
+          return fail(err, path + ": hall_of_fame[" + std::to_string(k) + "]: generation " +
+                               std::to_string(h.generation) + " is not one of the run's");
+        r.hall_of_fame.push_back(h);
+        ++k;
+      }
     }
     for (const json& g : body.at("stats")) r.stats.push_back(stats_from(g));
     if (r.population.empty() || r.generation < 0 || static_cast<int>(r.stats.size()) != r.generation + 1)

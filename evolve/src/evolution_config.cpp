@@ -232,6 +232,7 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("line_pool", c.line_pool);
     s.get("validation_lines", c.validation_lines);
     s.get("validation_candidates", c.validation_candidates);
+    s.get("hall_of_fame", c.hall_of_fame);
     std::string validation_stages = c.validate_every_stage ? "every" : "newest";
     s.get("validation_stages", validation_stages);
     range(s, validation_stages == "newest" || validation_stages == "every",
@@ -248,6 +249,8 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
           "evaluation.validation_lines: must be in [0, 1000] (it is " + number(c.validation_lines) + ")");
     range(s, c.validation_candidates >= 1 && c.validation_candidates <= 100000,
           "evaluation.validation_candidates: must be in [1, 100000] (it is " + number(c.validation_candidates) + ")");
+    range(s, c.hall_of_fame >= 0 && c.hall_of_fame <= 1000,
+          "evaluation.hall_of_fame: must be in [0, 1000] (it is " + number(c.hall_of_fame) + ")");
     s.get("camera", c.camera);
     range(s, c.runs >= 1 && c.runs <= 1000, "evaluation.runs: must be in [1, 1000] (it is " + number(c.runs) + ")");
     range(s, c.line_pool == 0 || (c.line_pool >= c.runs && c.line_pool <= 1000),

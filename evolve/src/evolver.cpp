@@ -246,6 +246,20 @@ void Evolver::initialise(EvolutionState& s) {
   s.evaluations = static_cast<long>(batch.size());
   s.stats.clear();
   s.stats.push_back(summarise(s, 0, static_cast<long>(batch.size()), failures, children_mean, seconds_since(t0)));
+  s.hall_of_fame.clear();
+  enter_hall_of_fame(s);
+}
+
+void Evolver::enter_hall_of_fame(EvolutionState& s) const {
+  if (config_.hall_of_fame <= 0) return;
+  for (const int i : best_of_population(config_, s, config_.hall_of_fame)) {
+    const Program& p = s.population[static_cast<std::size_t>(i)];
+    const bool known = std::any_of(s.hall_of_fame.begin(), s.hall_of_fame.end(),
+                                   [&](const HallOfFameEntry& e) { return same_program(e.program, p); });
+    if (!known)
+      s.hall_of_fame.push_back(HallOfFameEntry{p, s.generation, s.fitness[static_cast<std::size_t>(i)],
+                                               s.visited[static_cast<std::size_t>(i)]});
+  }
 }
 
 void Evolver::next_generation(EvolutionState& s) {
@@ -305,6 +319,20 @@ void Evolver::next_generation(EvolutionState& s) {
   s.generation = g;
   s.evaluations += static_cast<long>(batch.size());
   s.stats.push_back(summarise(s, g, static_cast<long>(batch.size()), failures, children_mean, seconds_since(t0)));
+  enter_hall_of_fame(s);
+}
+
+namespace {
+const Program& program_of(const EvolutionState& s, const Evolver::ValidationCandidate& c) {
+  return c.hall >= 0 ? s.hall_of_fame[static_cast<std::size_t>(c.hall)].program
+                     : s.population[static_cast<std::size_t>(c.individual)];
+}
+}  // namespace
+
+HallOfFameEntry Evolver::candidate(const EvolutionState& s, const ValidationCandidate& c) {
+  if (c.hall >= 0) return s.hall_of_fame[static_cast<std::size_t>(c.hall)];
+  const auto i = static_cast<std::size_t>(c.individual);
+  return HallOfFameEntry{s.population[i], s.generation, s.fitness[i], s.visited[i]};
 }
 
 int Evolver::pick_best(const EvolutionState& s, double* score, const std::function<bool(const Program&)>& acceptable,
@@ -316,18 +344,24 @@ int Evolver::pick_best(const EvolutionState& s, double* score, const std::functi
                     ? std::min<int>(config_.validation_candidates, static_cast<int>(s.population.size()))
                     : std::min<int>(1, static_cast<int>(s.population.size()));
   if (n <= 0) return 0;
-  const std::vector<int> candidates = best_of_population(config_, s, n);
-  std::vector<ValidationCandidate> rows(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) rows[static_cast<std::size_t>(i)].individual = candidates[static_cast<std::size_t>(i)];
+  std::vector<ValidationCandidate> rows;
+  for (const int i : best_of_population(config_, s, n)) rows.push_back(ValidationCandidate{i, -1, 0, {}, 0});
+  // The hall of fame's programs that are not candidates already.
+  if (config_.validation_lines > 0)
+    for (std::size_t h = 0; h < s.hall_of_fame.size(); ++h) {
+      const Program& p = s.hall_of_fame[h].program;
+      const bool known = std::any_of(rows.begin(), rows.end(),
+                                     [&](const ValidationCandidate& r) { return same_program(program_of(s, r), p); });
+      if (!known) rows.push_back(ValidationCandidate{-1, static_cast<int>(h), 0, {}, 0});
+    }
   if (config_.validation_lines > 0) {
     std::vector<const Program*> batch;
-    for (int i = 0; i < n; ++i)
-      batch.push_back(&s.population[static_cast<std::size_t>(candidates[static_cast<std::size_t>(i)])]);
+    for (const ValidationCandidate& r : rows) batch.push_back(&program_of(s, r));
     std::vector<Evaluation> evals;
     evaluator_.evaluate(batch, validation_generation(s.generation), evals);
-    for (int i = 0; i < n; ++i) {
-      const Evaluation& e = evals[static_cast<std::size_t>(i)];
-      ValidationCandidate& r = rows[static_cast<std::size_t>(i)];
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const Evaluation& e = evals[i];
+      ValidationCandidate& r = rows[i];
       r.mean = e.fitness;
       double sum[3] = {}, count[3] = {};
       for (std::size_t k = 0; k < e.cases.size(); ++k) {
@@ -337,14 +371,14 @@ int Evolver::pick_best(const EvolutionState& s, double* score, const std::functi
       for (int t = 0; t < 3; ++t) r.stage[t] = count[t] > 0 ? sum[t] / count[t] : -1;
     }
   }
-  // Best first; a tie keeps the population's order.
+  // Best first; a tie keeps the population's order, then the hall's.
   std::stable_sort(rows.begin(), rows.end(),
                    [](const ValidationCandidate& a, const ValidationCandidate& b) { return a.mean > b.mean; });
   std::size_t best = 0;
   if (acceptable) {
     std::size_t k = 0;
     for (; k < rows.size(); ++k) {
-      const bool ok = acceptable(s.population[static_cast<std::size_t>(rows[k].individual)]);
+      const bool ok = acceptable(program_of(s, rows[k]));
       rows[k].probe = ok ? 1 : -1;
       if (ok) break;
     }
@@ -355,7 +389,7 @@ int Evolver::pick_best(const EvolutionState& s, double* score, const std::functi
   }
   if (score && config_.validation_lines > 0) *score = rows[best].mean;
   last_validation_ = rows;
-  return rows[best].individual;
+  return static_cast<int>(best);
 }
 
 double seconds_left(const std::vector<GenerationStats>& stats, int generations) {
@@ -376,8 +410,10 @@ double seconds_left(const std::vector<GenerationStats>& stats, int generations) 
 double final_seconds(const GenerationStats& last, const EvolutionConfig& c, int assess_lines) {
   if (last.evaluations <= 0) return 0;
   const double per_run = last.wall_s / (static_cast<double>(last.evaluations) * c.runs);
-  // Validation: each candidate on every validation line, and the oracle there.
-  const int validation = c.validation_lines > 0 ? (c.validation_candidates + 1) * c.validation_lines : 0;
+  // Validation: each candidate (the hall of fame's at most one a generation
+  // each) on every validation line, and the oracle there.
+  const int candidates = c.validation_candidates + c.hall_of_fame * (last.generation + 1);
+  const int validation = c.validation_lines > 0 ? (candidates + 1) * c.validation_lines : 0;
   // Each assessment line: the oracle, then the best clean and noisy in each
   // of the three stages, in both scenarios; and three paths drawn.
   const int assessment = assess_lines * 2 * (1 + 2 * 3);

@@ -105,15 +105,20 @@ grep -q "generations" "$work/negative.txt" && [ ! -e "$work/negative" ] || { cat
 
 # The adaptive budget: a best under extend_below_validation on the
 # validation lines earns the run generations up to extend_to_generations.
+# With a hall of fame, earlier generations' bests are candidates too.
 sed -e 's/^generations = 3$/generations = 1\nextend_below_validation = 0.99\nextend_to_generations = 2/' \
-  -e 's/^seconds = 3.0$/seconds = 3.0\nvalidation_lines = 2\nvalidation_candidates = 2/' \
+  -e 's/^seconds = 3.0$/seconds = 3.0\nvalidation_lines = 2\nvalidation_candidates = 2\nhall_of_fame = 1/' \
   -e "s|^description = .*|description = \"$src/configs/korebot.toml\"|" $config > "$work/extend.toml"
 "$korevo" evolve --config "$work/extend.toml" --out "$work/extend" --workers 1 --no-assess > "$work/extend.txt"
 grep -q "one more generation (up to 2)" "$work/extend.txt" || { cat "$work/extend.txt"; exit 1; }
 [ "$(tail -n 1 "$work/extend/stats.csv" | cut -d, -f1)" -eq 2 ] || { echo "the run did not extend to 2"; exit 1; }
-# The candidates its best was picked among: a header and one row each.
-head -n 1 "$work/extend/validation.csv" | grep -q "^rank,individual,validation,gray,black,black+fog," &&
-  [ "$(wc -l < "$work/extend/validation.csv")" -eq 3 ] || { cat "$work/extend/validation.csv"; exit 1; }
+# The candidates its best was picked among: a header and one row each, the
+# last generation's two best (their slots) and the hall's earlier bests
+# (no slot), each with the generation it is from.
+head -n 1 "$work/extend/validation.csv" | grep -q "^rank,individual,validation,gray,black,black+fog,.*,generation$" &&
+  awk -F, 'NR > 1 { if ($2 != "") { slots++; bad += $9 != 2 } else { hall++; bad += $9 >= 2 } }
+    END { exit !(slots == 2 && hall >= 1 && !bad) }' "$work/extend/validation.csv" ||
+  { cat "$work/extend/validation.csv"; exit 1; }
 
 # One run a folder: a run started on a folder whose lock another process
 # holds (here flock(1)) is refused at once.

@@ -225,6 +225,9 @@ TEST(EvolutionConfig, DegenerateRunsAreRefusedWithTheirValues) {
   EXPECT_NE(refusal(kHeader + "[evaluation]\nseconds = 1e-300\n")
                 .find("evaluation.seconds: must be in [0.1, 3600] (it is 1e-300"),
             std::string::npos);
+  EXPECT_NE(refusal(kHeader + "[evaluation]\nhall_of_fame = -1\n")
+                .find("evaluation.hall_of_fame: must be in [0, 1000] (it is -1)"),
+            std::string::npos);
   EXPECT_NE(refusal(kHeader + "[evaluation]\nseconds = 200.0\nmax_seconds = 60.0\n")
                 .find("seconds <= max_seconds <= 3600 are required (food_seconds_per_segment 0, seconds 200, "
                       "max_seconds 60)"),

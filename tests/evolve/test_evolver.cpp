@@ -9,12 +9,16 @@
 #include <set>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "korevo/config/provenance.hpp"
 #include "korevo/core/program_text.hpp"
 #include "korevo/evolve/checkpoint.hpp"
 #include "korevo/evolve/evaluation.hpp"
 #include "korevo/evolve/evolution_config.hpp"
 #include "korevo/evolve/evolver.hpp"
 #include "korevo/files/core_files.hpp"
+#include "korevo/files/file_read.hpp"
 
 namespace korevo::evolve {
 namespace {
@@ -260,8 +264,10 @@ TEST(Evolver, TheBestIsTheBestCandidateTheProbeAccepts) {
   auto score_of = [](const Program& p) {
     return static_cast<double>(std::hash<std::string>{}(format_expression(p)) % 1000) / 1000.0;
   };
+  // pick_best gives the best's row of the candidates' table: its slot in the population.
+  const auto slot = [&](int row) { return evolver.last_validation()[static_cast<std::size_t>(row)].individual; };
   double plain = -1;
-  const int first = evolver.pick_best(s, &plain);
+  const int first = slot(evolver.pick_best(s, &plain));
   for (int i = 0; i < c.validation_candidates; ++i)
     EXPECT_GE(plain, score_of(s.population[static_cast<std::size_t>(i)]));
   EXPECT_DOUBLE_EQ(plain, score_of(s.population[static_cast<std::size_t>(first)]));
@@ -269,8 +275,8 @@ TEST(Evolver, TheBestIsTheBestCandidateTheProbeAccepts) {
   const std::string refused = format_expression(s.population[static_cast<std::size_t>(first)]);
   bool accepted = false;
   double second_score = -1;
-  const int second = evolver.pick_best(
-      s, &second_score, [&](const Program& p) { return format_expression(p) != refused; }, &accepted);
+  const int second = slot(evolver.pick_best(
+      s, &second_score, [&](const Program& p) { return format_expression(p) != refused; }, &accepted));
   EXPECT_TRUE(accepted);
   EXPECT_NE(format_expression(s.population[static_cast<std::size_t>(second)]), refused);
   EXPECT_LE(second_score, plain);
@@ -281,11 +287,118 @@ TEST(Evolver, TheBestIsTheBestCandidateTheProbeAccepts) {
     }
   }
   double none_score = -1;
-  EXPECT_EQ(evolver.pick_best(
-                s, &none_score, [](const Program&) { return false; }, &accepted),
+  EXPECT_EQ(slot(evolver.pick_best(
+                s, &none_score, [](const Program&) { return false; }, &accepted)),
             first);
   EXPECT_FALSE(accepted);
   EXPECT_DOUBLE_EQ(none_score, plain);
+}
+
+// Validation scores by program: `favourite` 0.9, every other 0.2.
+class FavouriteEvaluator final : public Evaluator {
+ public:
+  explicit FavouriteEvaluator(std::string favourite) : favourite_(std::move(favourite)) {}
+  void evaluate(const std::vector<const Program*>& programs, int, std::vector<Evaluation>& out) override {
+    out.clear();
+    for (const Program* p : programs) {
+      const double f = format_expression(*p) == favourite_ ? 0.9 : 0.2;
+      out.push_back({f, f, {f, f}, {}});
+    }
+  }
+  std::string describe() const override { return "favourite"; }
+
+ private:
+  std::string favourite_;
+};
+
+// The hall of fame: each generation's best, each program once, kept through
+// a checkpoint; validated beside the final candidates, an earlier
+// generation's best that the population lost can be the run's best.
+TEST(Evolver, TheHallOfFameKeepsEachGenerationsBestAndCanGiveTheRunsBest) {
+  EvolutionConfig c;
+  ASSERT_NO_FATAL_FAILURE(load_tiny(c));
+  c.hall_of_fame = 1;
+  c.validation_lines = 2;
+  c.validation_candidates = 2;
+  TextEvaluator ev;
+  Evolver evolver(c, ev);
+  EvolutionState s;
+  evolver.initialise(s);
+  ASSERT_EQ(s.hall_of_fame.size(), 1u);
+  for (int g = 1; g <= 4; ++g) {
+    evolver.next_generation(s);
+    const std::string best = format_expression(s.population[static_cast<std::size_t>(best_of_population(c, s, 1)[0])]);
+    std::set<std::string> texts;
+    int last_generation = -1;
+    for (const HallOfFameEntry& e : s.hall_of_fame) {
+      texts.insert(format_expression(e.program));
+      EXPECT_GT(e.generation, last_generation) << "one entry a generation at most, oldest first";
+      last_generation = e.generation;
+      EXPECT_EQ(e.fitness, static_cast<double>(std::hash<std::string>{}(format_expression(e.program)) % 1000) / 1000.0);
+    }
+    EXPECT_EQ(texts.size(), s.hall_of_fame.size()) << "a program entered twice";
+    EXPECT_TRUE(texts.count(best)) << "generation " << g << "'s best is not in the hall";
+  }
+
+  // Through a checkpoint, entry for entry.
+  const std::string dir = ::testing::TempDir() + "/korevo-hall-test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  CheckpointMeta meta, back_meta;
+  meta.config_text = "format = \"korevo-evolution 1\"\n";
+  meta.config_name = "c.toml";
+  Error err;
+  ASSERT_TRUE(save_checkpoint(dir, s, meta, err)) << err.to_string();
+  EvolutionState back;
+  ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, back, back_meta, err)) << err.to_string();
+  ASSERT_EQ(back.hall_of_fame.size(), s.hall_of_fame.size());
+  for (std::size_t k = 0; k < s.hall_of_fame.size(); ++k) {
+    EXPECT_EQ(format_expression(back.hall_of_fame[k].program), format_expression(s.hall_of_fame[k].program));
+    EXPECT_EQ(back.hall_of_fame[k].generation, s.hall_of_fame[k].generation);
+    EXPECT_EQ(back.hall_of_fame[k].fitness, s.hall_of_fame[k].fitness);
+  }
+
+  // A program the population no longer holds, and the validation lines favour, wins.
+  EvolutionState lost = s;
+  Program favourite;
+  ASSERT_TRUE(parse_expression("(ROOT (MUL -5 (CoGH IMAGE)) 0.3)", favourite, err)) << err.to_string();
+  lost.hall_of_fame.insert(lost.hall_of_fame.begin(), HallOfFameEntry{favourite, 0, 0.01, 0.01});
+  FavouriteEvaluator validation(format_expression(favourite));
+  Evolver picker(c, validation);
+  double score = -1;
+  const auto& rows = picker.last_validation();
+  const int row = picker.pick_best(lost, &score);
+  std::set<std::string> candidates;  // the population's two best, then the hall's others
+  for (const int i : best_of_population(c, lost, c.validation_candidates))
+    candidates.insert(format_expression(lost.population[static_cast<std::size_t>(i)]));
+  for (const HallOfFameEntry& e : lost.hall_of_fame) candidates.insert(format_expression(e.program));
+  EXPECT_EQ(rows.size(), candidates.size()) << "a program validated twice";
+  EXPECT_GT(rows.size(), static_cast<std::size_t>(c.validation_candidates) + 1);
+  EXPECT_EQ(rows[static_cast<std::size_t>(row)].individual, -1);
+  EXPECT_EQ(rows[static_cast<std::size_t>(row)].hall, 0);
+  EXPECT_DOUBLE_EQ(score, 0.9);
+  const HallOfFameEntry picked = Evolver::candidate(lost, rows[static_cast<std::size_t>(row)]);
+  EXPECT_EQ(format_expression(picked.program), format_expression(favourite));
+  EXPECT_EQ(picked.generation, 0);
+  // Without the hall of fame the same pick is among the population alone.
+  EvolutionState none = lost;
+  none.hall_of_fame.clear();
+  EXPECT_GE(rows[static_cast<std::size_t>(picker.pick_best(none, &score))].individual, 0);
+  EXPECT_DOUBLE_EQ(score, 0.2);
+
+  // A bad entry in a checkpoint (its checksum made good) is refused with its place named.
+  std::string text;
+  ASSERT_TRUE(files::read_file_bounded(dir + "/" + kCheckpointFile, std::size_t{1} << 30, "a checkpoint", text, err));
+  for (const auto& [key, value] : {std::pair<std::string, nlohmann::json>{"program", "(ROOT (BAD 1) 2)"},
+                                   std::pair<std::string, nlohmann::json>{"generation", 99}}) {
+    nlohmann::json body = nlohmann::json::parse(text);
+    body.erase("checksum");
+    body["hall_of_fame"][1][key] = value;
+    body["checksum"] = config::hash_hex(body.dump());
+    EvolutionState refused;
+    EXPECT_FALSE(parse_checkpoint(body.dump(), "c.json", refused, back_meta, err)) << key;
+    EXPECT_NE(err.to_string().find("c.json: hall_of_fame[1]: "), std::string::npos) << err.to_string();
+  }
 }
 
 // tests/evolve/tiny.toml with `runs` runs, `validation_lines` validation
@@ -337,9 +450,10 @@ TEST(Evolver, TheValidationTableGivesEachCandidatesStagesAndTheProbesAnswers) {
   const std::string specialist = format_expression(s.population[0]);
   bool accepted = false;
   double score = -1;
-  EXPECT_EQ(evolver.pick_best(
-                s, &score, [&](const Program& p) { return format_expression(p) != specialist; }, &accepted),
-            1);
+  const int row = evolver.pick_best(
+      s, &score, [&](const Program& p) { return format_expression(p) != specialist; }, &accepted);
+  EXPECT_EQ(row, 1);
+  EXPECT_EQ(evolver.last_validation()[1].individual, 1);
   EXPECT_TRUE(accepted);
   EXPECT_NEAR(score, 0.6, 1e-12);
   const auto& rows = evolver.last_validation();

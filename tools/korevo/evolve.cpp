@@ -316,7 +316,8 @@ void add_evolve_command(CLI::App& app) {
           "--resume %s --generations N)\n",
           out.c_str());
     if (cfg.validation_lines > 0) output.write_validation(state, evolver.last_validation());
-    output.write_final(state, best, validation, o->no_assess ? 0 : o->assess_lines);
+    output.write_final(state, evolver.last_validation()[static_cast<std::size_t>(best)], validation,
+                       o->no_assess ? 0 : o->assess_lines);
   });
 }
 

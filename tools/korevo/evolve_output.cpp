@@ -34,35 +34,37 @@ void EvolveOutput::log_failure(int generation, const std::string& program, const
   if (!written) std::fprintf(stderr, "korevo evolve: %s: cannot write a failure's line\n", path.c_str());
 }
 
-std::string EvolveOutput::program_file(const evolve::EvolutionState& s, int generation, int index,
-                                       double validation) const {
-  const std::size_t i = static_cast<std::size_t>(index);
+std::string EvolveOutput::program_file(const evolve::HallOfFameEntry& e, double validation) const {
   config::Provenance p;
   p.config = config::hash_hex(meta_.config_text);
   p.robot = meta_.robot_hash;
   p.profile = meta_.profile_hash;
   p.world = meta_.world_hash;
   p.seed = config_.seed;
-  p.generation = generation;
+  p.generation = e.generation;
   char fit[240];
   int at = std::snprintf(fit, sizeof fit, "fitness %.4f (visited %.4f), mean over %d runs of generation %d's lines",
-                         s.fitness[i], s.visited[i], config_.runs, generation);
+                         e.fitness, e.visited, config_.runs, e.generation);
   if (validation >= 0)
     std::snprintf(fit + at, sizeof fit - static_cast<std::size_t>(at),
-                  "; validation fitness %.4f on %d validation lines (picked among the best %d)", validation,
-                  config_.validation_lines, config_.validation_candidates);
+                  "; validation fitness %.4f on %d validation lines (picked among the best %d%s)", validation,
+                  config_.validation_lines, config_.validation_candidates,
+                  config_.hall_of_fame > 0 ? " and the hall of fame" : "");
   const std::string comments = "evolved by korevo " + meta_.korevo_version + " from " + meta_.config_name + ", " +
                                config_.robot + ", " + setup_.profile_path + "\n" + fit + "\n" +
                                config::format_provenance(p);
-  return format_program(s.population[i], comments);
+  return format_program(e.program, comments);
 }
 
 void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
   Error err;
   char name[64];
   std::snprintf(name, sizeof name, "/best/gen-%03d.kvp", s.generation);
-  if (!files::write_file(dir_ + name, program_file(s, s.generation, evolve::best_of_population(config_, s, 1).front()),
-                         err))
+  const auto best = static_cast<std::size_t>(evolve::best_of_population(config_, s, 1).front());
+  if (!files::write_file(
+          dir_ + name,
+          program_file(evolve::HallOfFameEntry{s.population[best], s.generation, s.fitness[best], s.visited[best]}),
+          err))
     throw CommandError(err.to_string());
   std::string csv =
       "generation,stage,best,mean,sd,best_visited,mean_depth,max_depth,mean_size,max_size,evaluations,failures,"
@@ -86,7 +88,7 @@ void EvolveOutput::write_generation(const evolve::EvolutionState& s) {
 
 void EvolveOutput::write_validation(const evolve::EvolutionState& s,
                                     const std::vector<evolve::Evolver::ValidationCandidate>& candidates) {
-  std::string csv = "rank,individual,validation,gray,black,black+fog,training_fitness,probe\n";
+  std::string csv = "rank,individual,validation,gray,black,black+fog,training_fitness,probe,generation\n";
   auto share = [](double v) {
     char b[32] = "";
     if (v >= 0) std::snprintf(b, sizeof b, "%.6f", v);
@@ -95,23 +97,30 @@ void EvolveOutput::write_validation(const evolve::EvolutionState& s,
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const evolve::Evolver::ValidationCandidate& c = candidates[k];
     const char* probe = c.probe > 0 ? "follows" : c.probe < 0 ? "ignores" : "";
-    csv += std::to_string(k + 1) + "," + std::to_string(c.individual) + "," + share(c.mean) + "," + share(c.stage[0]) +
-           "," + share(c.stage[1]) + "," + share(c.stage[2]) + "," +
-           share(s.fitness[static_cast<std::size_t>(c.individual)]) + "," + probe + "\n";
+    const evolve::HallOfFameEntry e = evolve::Evolver::candidate(s, c);
+    // A hall of fame's entry has no slot in the last generation.
+    csv += std::to_string(k + 1) + "," + (c.individual >= 0 ? std::to_string(c.individual) : std::string()) + "," +
+           share(c.mean) + "," + share(c.stage[0]) + "," + share(c.stage[1]) + "," + share(c.stage[2]) + "," +
+           share(e.fitness) + "," + probe + "," + std::to_string(e.generation) + "\n";
   }
   Error err;
   if (!files::write_file(dir_ + "/validation.csv", csv, err)) throw CommandError(err.to_string());
 }
 
-void EvolveOutput::write_final(const evolve::EvolutionState& s, int best, double validation, int assess_lines) {
+void EvolveOutput::write_final(const evolve::EvolutionState& s, const evolve::Evolver::ValidationCandidate& best,
+                               double validation, int assess_lines) {
   const bool assess = assess_lines > 0;
   Error err;
-  const Program& best_program = s.population[static_cast<std::size_t>(best)];
-  if (!files::write_file(dir_ + "/best.kvp", program_file(s, s.generation, best, validation), err))
+  const evolve::HallOfFameEntry chosen = evolve::Evolver::candidate(s, best);
+  const Program& best_program = chosen.program;
+  if (!files::write_file(dir_ + "/best.kvp", program_file(chosen, validation), err))
     throw CommandError(err.to_string());
-  if (validation >= 0)
-    std::printf("the run's best: individual %d of the last generation, validation fitness %.3f on %d lines\n", best,
-                validation, config_.validation_lines);
+  if (validation >= 0 && best.individual >= 0)
+    std::printf("the run's best: individual %d of the last generation, validation fitness %.3f on %d lines\n",
+                best.individual, validation, config_.validation_lines);
+  else if (validation >= 0)
+    std::printf("the run's best: generation %d's best, from the hall of fame, validation fitness %.3f on %d lines\n",
+                chosen.generation, validation, config_.validation_lines);
   // Figure 5: fitness, depth and size against generation, by gnuplot.
   {
     const std::string g =

@@ -20,18 +20,18 @@ class EvolveOutput {
 
   void log_failure(int generation, const std::string& program, const std::string& reason);
   void write_generation(const evolve::EvolutionState& state);
-  // `best` indexes the run's best in the population (Evolver::pick_best),
-  // `validation` its validation fitness (< 0: none); `assess_lines` > 0:
-  // assess it on that many held-out lines a scenario.
-  void write_final(const evolve::EvolutionState& state, int best, double validation, int assess_lines);
+  // `best` is the run's best (Evolver::pick_best's candidate), `validation`
+  // its validation fitness (< 0: none); `assess_lines` > 0: assess it on
+  // that many held-out lines a scenario.
+  void write_final(const evolve::EvolutionState& state, const evolve::Evolver::ValidationCandidate& best,
+                   double validation, int assess_lines);
   // validation.csv: each validation candidate of the final pick, best first,
   // with its share in each stage: why the run's best is the one it is.
   void write_validation(const evolve::EvolutionState& state,
                         const std::vector<evolve::Evolver::ValidationCandidate>& candidates);
 
  private:
-  std::string program_file(const evolve::EvolutionState& state, int generation, int index,
-                           double validation = -1) const;
+  std::string program_file(const evolve::HallOfFameEntry& program, double validation = -1) const;
 
   std::string dir_;
   const evolve::EvolutionConfig& config_;

@@ -76,6 +76,9 @@ struct EvolutionConfig {
   int validation_lines =
       0;  // > 0: the run's best is the one of validation_candidates best on this many validation lines
   int validation_candidates = 10;
+  // > 0 (with validation_lines): each generation's this many best join a
+  // hall of fame, validated with the final candidates.
+  int hall_of_fame = 0;
   // The stages of the validation lines. False ("newest"): the last
   // generation's, as its runs met them. True ("every"): gray, black and
   // black + fog in turn, line k in the k-th (mod 3), so that the run's best

@@ -46,6 +46,14 @@ double seconds_left(const std::vector<GenerationStats>& stats, int generations);
 // assessment of the best on `assess_lines` lines a scenario (0: none).
 double final_seconds(const GenerationStats& last, const EvolutionConfig& c, int assess_lines);
 
+// A generation's best kept beside the population (evaluation.hall_of_fame),
+// with what it scored in its own generation.
+struct HallOfFameEntry {
+  Program program;
+  int generation = 0;
+  double fitness = 0, visited = 0;
+};
+
 struct EvolutionState {
   int generation = -1;              // the last generation completed
   std::vector<Program> population;  // sorted best first; with demes, deme d in slots [d n, (d + 1) n), each sorted
@@ -53,6 +61,10 @@ struct EvolutionState {
   std::vector<std::vector<double>> cases;  // each individual's run scores (lexicase selection)
   std::vector<GenerationStats> stats;      // one per completed generation
   long evaluations = 0;                    // in all
+  // Each generation's hall_of_fame best, distinct programs, oldest first:
+  // validated with the final candidates, so that a program the last
+  // generations lost (a stage they no longer met) can still be the run's best.
+  std::vector<HallOfFameEntry> hall_of_fame;
 };
 
 // The `keep` best of the population by fitness (ties: the smaller with
@@ -70,8 +82,9 @@ class Evolver {
   void next_generation(EvolutionState& state);
 
   // The run's best: with validation_lines, the best of the population's
-  // validation_candidates on the validation lines (never trained on) in the
-  // last generation's stage; else the population's best. `score` is its
+  // validation_candidates and the hall of fame on the validation lines
+  // (never trained on) in the last generation's stage; else the
+  // population's best. Returns its row in last_validation(). `score` is its
   // mean validation fitness (-1 without validation). With `acceptable`, the
   // candidates are tried best first and the first it accepts wins (a
   // follower over a program whose omega ignores the line); when it accepts
@@ -81,12 +94,16 @@ class Evolver {
 
   // Each candidate of the last pick_best, best first: what picked the run's best.
   struct ValidationCandidate {
-    int individual = 0;
+    int individual = -1;   // its slot in the last generation; -1: from the hall of fame
+    int hall = -1;         // its place in the hall of fame; -1: from the population
     double mean = 0;       // over every validation line: what ranks them
     double stage[3] = {};  // over the lines of each stage (desktop::kStages; -1: none in it)
     int probe = 0;         // 1 accepted, -1 refused, 0 not asked (a better one was accepted)
   };
   const std::vector<ValidationCandidate>& last_validation() const { return last_validation_; }
+  // A candidate's program, generation (the last for the population's) and
+  // training fitness and visited share there.
+  static HallOfFameEntry candidate(const EvolutionState& state, const ValidationCandidate& c);
 
   // Called for each individual that could not be evaluated.
   std::function<void(int generation, const std::string& program, const std::string& reason)> on_failure;
@@ -98,6 +115,7 @@ class Evolver {
 
  private:
   void evaluate_distinct(const std::vector<const Program*>& batch, int generation, std::vector<Evaluation>& out);
+  void enter_hall_of_fame(EvolutionState& s) const;
   GenerationStats summarise(const EvolutionState& s, int generation, long evaluations, int failures,
                             double children_mean, double wall_s) const;
 
