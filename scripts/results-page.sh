@@ -33,6 +33,8 @@ tables() {
   candidates_table $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5 main-seed6 main-seed7 main-seed8 \
     main-seed9 main-seed10)
   tuning_table base keep init keepinit islands runs9 keep-runs9 keepinit-runs9
+  hall_table base:hall base:hall90 keep:hall init:hall keepinit:hall islands:hall runs9:hall keep-runs9:hall \
+    keepinit-runs9:hall
   table "The main job on lines that begin at the robot" \
     "The same main job trained on \`configs/worlds/short-lines.toml\` (lines that begin at the robot, which a follower covers in 20 s), as it was before the lines through the start; each folder holds its configuration." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
@@ -252,14 +254,14 @@ candidates_table() {
 # as candidates_table picks) on its 30 validation lines, seed by seed.
 tuning_table() {
   heading "Settings tried on tuning seeds" \
-    "The main job's first 10 generations (\`configs/improved.toml\` with the adaptive budget off), and settings changed from it, on seeds 11 to 15, which no headline run uses: each best's share of the oracle on its run's 30 validation lines (the paper world's, 10 a stage), all stages and, in brackets, black + fog; \"at 80%\": the bests the adaptive budget would let stop at 10 generations. Settings: **base**, the main job; **keep**, the earlier stages kept (\`stages.keep_earlier\`: once fog is on, two runs in each stage); **init**, generation 0 drawn five times over (\`initialisation.initial_ratio = 5\`); **keepinit**, both; **islands**, four demes of 25 that send their best two to the next every third generation (\`evolution.demes = 4\`, \`migration_interval = 3\`, \`migrants = 2\`); **runs9**, nine runs a generation and 200 children (\`evaluation.runs = 9\`, \`evolution.oversize_ratio = 3.0\`: more lexicase cases for about the same runs a generation, 2700 against 2400); **keep-runs9** and **keepinit-runs9**, keep or keepinit with runs9. Each folder holds its configuration; wall times include other runs that shared the machine." \
+    "The main job's first 10 generations (\`configs/improved.toml\` with the adaptive budget off), and settings changed from it, on seeds 11 to 20 (base, runs9 and keep-runs9; the others on 11 to 15), which no headline run uses: each best's share of the oracle on its run's 30 validation lines (the paper world's, 10 a stage), all stages and, in brackets, black + fog; \"at 80%\": the bests the adaptive budget would let stop at 10 generations. Settings: **base**, the main job; **keep**, the earlier stages kept (\`stages.keep_earlier\`: once fog is on, two runs in each stage); **init**, generation 0 drawn five times over (\`initialisation.initial_ratio = 5\`); **keepinit**, both; **islands**, four demes of 25 that send their best two to the next every third generation (\`evolution.demes = 4\`, \`migration_interval = 3\`, \`migrants = 2\`); **runs9**, nine runs a generation and 200 children (\`evaluation.runs = 9\`, \`evolution.oversize_ratio = 3.0\`: more lexicase cases for about the same runs a generation, 2700 against 2400); **keep-runs9** and **keepinit-runs9**, keep or keepinit with runs9. Each folder holds its configuration; wall times include other runs that shared the machine." \
     "cp docs/results/DIR/config.toml configs/tune.toml && build/host/tools/korevo evolve --config configs/tune.toml --generations 10 --seed N --no-assess --out runs/DIR"
-  echo "| setting | seed 11 | seed 12 | seed 13 | seed 14 | seed 15 | mean | at 80% | wall, mean |"
-  echo "|---|---|---|---|---|---|---|---|---|"
-  local setting seed v cells n sum fog pass wall
+  echo "| setting | seed 11 | 12 | 13 | 14 | 15 | 16 | 17 | 18 | 19 | 20 | mean, seeds 11-15 | mean, 11-20 | worst | at 80% | wall, mean |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  local setting seed v cells n sum fog pass wall first worst
   for setting in "$@"; do
-    cells="" n=0 sum=0 fog=0 pass=0 wall=0
-    for seed in 11 12 13 14 15; do
+    cells="" n=0 sum=0 fog=0 pass=0 wall=0 first="" worst=1
+    for seed in 11 12 13 14 15 16 17 18 19 20; do
       v=$results/tune-$setting-seed$seed/validation.csv
       [ -f "$v" ] || { cells="$cells | -"; continue; }
       read -r mean bf < <(awk -F, 'NR > 1 && !picked && $8 == "follows" { picked = 1; m = $3; f = $6 }
@@ -268,12 +270,53 @@ tuning_table() {
       n=$((n + 1))
       sum=$(awk -v a="$sum" -v b="$mean" 'BEGIN { print a + b }')
       fog=$(awk -v a="$fog" -v b="$bf" 'BEGIN { print a + b }')
+      worst=$(awk -v a="$worst" -v b="$mean" 'BEGIN { print (b < a ? b : a) }')
+      [ "$seed" -eq 15 ] && first=$(awk -v s="$sum" -v f="$fog" -v n="$n" 'BEGIN { printf "%.1f%% (%.1f%%)", 100 * s / n, 100 * f / n }')
       awk -v m="$mean" 'BEGIN { exit !(m >= 0.8) }' && pass=$((pass + 1))
       wall=$(awk -F, -v a="$wall" 'NR > 1 { a += $13 } END { print a }' "$results/tune-$setting-seed$seed/stats.csv")
     done
     [ "$n" -gt 0 ] || continue
-    awk -v s="$setting" -v c="$cells" -v n="$n" -v sum="$sum" -v fog="$fog" -v pass="$pass" -v w="$wall" \
-      'BEGIN { printf "| %s%s | %.1f%% (%.1f%%) | %d of %d | %.0f s |\n", s, c, 100 * sum / n, 100 * fog / n, pass, n, w / n }'
+    local all="-"
+    [ "$n" -eq 10 ] && all=$(awk -v s="$sum" -v f="$fog" -v n="$n" 'BEGIN { printf "%.1f%% (%.1f%%)", 100 * s / n, 100 * f / n }')
+    awk -v s="$setting" -v c="$cells" -v n="$n" -v first="$first" -v all="$all" -v worst="$worst" -v pass="$pass" \
+      -v w="$wall" 'BEGIN { printf "| %s%s | %s | %s | %.1f%% | %d of %d | %.0f s |\n", s, c, first, all, 100 * worst, pass, n, w / n }'
+  done
+  echo
+}
+
+# The tuning runs' picks with a hall of fame: each run's best without it
+# (the folder's assessment-seed501.txt) and with it (hall/: 30 validation lines as
+# the run had; hall90/: 90), held out, mean over the paper scenario's stages.
+# Arguments: SETTING:VARIANT ...
+hall_table() {
+  heading "The run's pick with a hall of fame" \
+    "Each tuning run above picked again with \`evaluation.hall_of_fame = 1\` (each generation's best validated beside the final 10): on the run's 30 validation lines (hall), or on 90 (hall90: \`validation_lines = 90\`, 30 a stage). The evolution is the same with a hall or without one, and the hall's programs are the run's best/gen-NNN.kvp. Both picks on 30 held-out lines of assessment seed 501 in each stage of the paper scenario (lines no pick saw; seeds 501 to 503 calibrated the world and are in none of this page's other tables), mean over the stages, without the hall -> with it; each folder holds its best's assessment (assessment-seed501.txt), and its hall/ or hall90/ the pick (best.kvp, validation.csv) and the pick's." \
+    "build/host/tools/korevo evolve --config CONFIG --generations 10 --seed N --no-assess --out runs/DIR   (CONFIG: DIR/config.toml with hall_of_fame = 1, and validation_lines = 90 for hall90, under [evaluation]); korevo assess BEST --no-transfer --seed 501 --scenario paper"
+  echo "| setting | seed 11 | 12 | 13 | 14 | 15 | 16 | 17 | 18 | 19 | 20 | mean: without, with | worst: without, with | from the hall |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  local setting variant seed dir cells n before after lo_before lo_after from a b
+  mean3() { awk '$1 == "paper" { s += $5; n++ } END { printf "%.1f", s / n }' "$1"; }
+  for arg in "$@"; do
+    setting=${arg%%:*} variant=${arg#*:}
+    cells="" n=0 before=0 after=0 lo_before=100 lo_after=100 from=0
+    for seed in 11 12 13 14 15 16 17 18 19 20; do
+      dir=$results/tune-$setting-seed$seed/$variant
+      [ -f "$dir/assessment-seed501.txt" ] && [ -f "$dir/../assessment-seed501.txt" ] || { cells="$cells | -"; continue; }
+      a=$(mean3 "$dir/../assessment-seed501.txt") b=$(mean3 "$dir/assessment-seed501.txt")
+      cells="$cells | $a% -> $b%"
+      n=$((n + 1))
+      before=$(awk -v x="$before" -v y="$a" 'BEGIN { print x + y }')
+      after=$(awk -v x="$after" -v y="$b" 'BEGIN { print x + y }')
+      lo_before=$(awk -v x="$lo_before" -v y="$a" 'BEGIN { print (y < x ? y : x) }')
+      lo_after=$(awk -v x="$lo_after" -v y="$b" 'BEGIN { print (y < x ? y : x) }')
+      # The pick came from the hall when its row has no slot in the last generation.
+      awk -F, 'NR == 2 { first = $2 } NR > 1 && !picked && $8 == "follows" { picked = 1; slot = $2 }
+        END { if (!picked) slot = first; exit !(slot == "") }' "$dir/validation.csv" && from=$((from + 1))
+    done
+    [ "$n" -gt 0 ] || continue
+    awk -v s="$setting, $variant" -v c="$cells" -v n="$n" -v b="$before" -v a="$after" -v lb="$lo_before" \
+      -v la="$lo_after" -v f="$from" \
+      'BEGIN { printf "| %s%s | %.1f%%, %.1f%% | %.1f%%, %.1f%% | %d of %d |\n", s, c, b / n, a / n, lb, la, f, n }'
   done
   echo
 }
