@@ -35,6 +35,9 @@ tables() {
   tuning_table base keep init keepinit islands runs9 keep-runs9 keepinit-runs9
   hall_table base:hall base:hall90 keep:hall init:hall keepinit:hall islands:hall runs9:hall keep-runs9:hall \
     keepinit-runs9:hall
+  # shellcheck disable=SC2046
+  main_hall_table $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5 main-seed6 main-seed7 main-seed8 \
+    main-seed9 main-seed10)
   table "The main job on lines that begin at the robot" \
     "The same main job trained on \`configs/worlds/short-lines.toml\` (lines that begin at the robot, which a follower covers in 20 s), as it was before the lines through the start; each folder holds its configuration." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
@@ -318,6 +321,32 @@ hall_table() {
       -v la="$lo_after" -v f="$from" \
       'BEGIN { printf "| %s%s | %.1f%%, %.1f%% | %.1f%%, %.1f%% | %d of %d |\n", s, c, b / n, a / n, lb, la, f, n }'
   done
+  echo
+}
+
+# The main job's runs picked again with a hall of fame: paper scenario,
+# assessment seed 29, the run's best and the picks in hall/ and hall90/.
+main_hall_table() {
+  heading "The main job's runs picked with a hall of fame" \
+    "The main job's runs above picked again as in the table before (hall: 30 validation lines, hall90: 90), at the generation each run ended; with a hall the adaptive budget could have ended a run at another generation, so these are what the hall picks among the same programs, not the runs the setting would make. Paper scenario, assessment seed 29 (no choice looked at it): gray / black / black + fog, and the mean over the stages (what the validation lines rank by)." \
+    "build/host/tools/korevo assess docs/results/DIR/VARIANT/best.kvp --no-transfer --seed 29 --scenario paper"
+  echo "| run | without a hall | mean | hall | mean | hall90 | mean |"
+  echo "|---|---|---|---|---|---|---|"
+  local dir cells a k sums=(0 0 0) runs=0
+  for dir in "$@"; do
+    cells="" k=0
+    for a in "$results/$dir/assessment-seed29.txt" "$results/$dir/hall/assessment-seed29.txt" \
+      "$results/$dir/hall90/assessment-seed29.txt"; do
+      [ -f "$a" ] || { echo "results-page: $a is missing" >&2; exit 1; }
+      cells="$cells | $(awk '$1 == "paper" { v[++n] = $5; s += $5 } END { printf "%s / %s / %s | %.1f%%", v[1], v[2], v[3], s / n }' "$a")"
+      sums[k]=$(awk -v x="${sums[k]}" '$1 == "paper" { s += $5; n++ } END { print x + s / n }' "$a")
+      k=$((k + 1))
+    done
+    runs=$((runs + 1))
+    echo "| $dir$cells |"
+  done
+  awk -v n="$runs" -v a="${sums[0]}" -v b="${sums[1]}" -v c="${sums[2]}" \
+    'BEGIN { printf "| mean of the %d | | %.1f%% | | %.1f%% | | %.1f%% |\n", n, a / n, b / n, c / n }'
   echo
 }
 
