@@ -33,8 +33,9 @@ tables() {
   candidates_table $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5 main-seed6 main-seed7 main-seed8 \
     main-seed9 main-seed10)
   tuning_table base keep init keepinit islands runs9 keep-runs9 keepinit-runs9
-  hall_table base:hall base:hall90 keep:hall init:hall keepinit:hall islands:hall runs9:hall keep-runs9:hall \
-    keepinit-runs9:hall
+  hall_table base:hall base:hall90 keep:hall keep:hall90 init:hall init:hall90 keepinit:hall keepinit:hall90 \
+    islands:hall islands:hall90 runs9:hall runs9:hall90 keep-runs9:hall keep-runs9:hall90 keepinit-runs9:hall \
+    keepinit-runs9:hall90
   # shellcheck disable=SC2046
   main_hall_table $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5 main-seed6 main-seed7 main-seed8 \
     main-seed9 main-seed10)
