@@ -355,20 +355,36 @@ int Evolver::pick_best(const EvolutionState& s, double* score, const std::functi
       if (!known) rows.push_back(ValidationCandidate{-1, static_cast<int>(h), 0, {}, 0});
     }
   if (config_.validation_lines > 0) {
+    // The validation lines are the same every generation, and so are their
+    // stages with validation_stages "every": a program validated at an
+    // earlier pick keeps its score (the evaluation is a function of the
+    // program and the lines), so only new programs are run.
+    const int key = config_.validate_every_stage ? -1 : s.generation;
+    const auto known = [&](const Program& p) {
+      return std::find_if(validated_.begin(), validated_.end(),
+                          [&](const Validated& v) { return v.key == key && same_program(v.program, p); });
+    };
     std::vector<const Program*> batch;
-    for (const ValidationCandidate& r : rows) batch.push_back(&program_of(s, r));
+    for (const ValidationCandidate& r : rows)
+      if (known(program_of(s, r)) == validated_.end()) batch.push_back(&program_of(s, r));
     std::vector<Evaluation> evals;
-    evaluator_.evaluate(batch, validation_generation(s.generation), evals);
-    for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (!batch.empty()) evaluator_.evaluate(batch, validation_generation(s.generation), evals);
+    for (std::size_t i = 0; i < batch.size(); ++i) {
       const Evaluation& e = evals[i];
-      ValidationCandidate& r = rows[i];
-      r.mean = e.fitness;
+      Validated v{*batch[i], key, e.fitness, {}};
       double sum[3] = {}, count[3] = {};
       for (std::size_t k = 0; k < e.cases.size(); ++k) {
         const int stage = static_cast<int>(validation_stage(config_, s.generation, static_cast<int>(k)));
         sum[stage] += e.cases[k], count[stage] += 1;
       }
-      for (int t = 0; t < 3; ++t) r.stage[t] = count[t] > 0 ? sum[t] / count[t] : -1;
+      for (int t = 0; t < 3; ++t) v.stage[t] = count[t] > 0 ? sum[t] / count[t] : -1;
+      validated_.push_back(v);
+    }
+    last_validated_ = static_cast<long>(batch.size());
+    for (ValidationCandidate& r : rows) {
+      const Validated& v = *known(program_of(s, r));
+      r.mean = v.mean;
+      std::copy(std::begin(v.stage), std::end(v.stage), std::begin(r.stage));
     }
   }
   // Best first; a tie keeps the population's order, then the hall's.

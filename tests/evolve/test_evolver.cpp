@@ -401,6 +401,62 @@ TEST(Evolver, TheHallOfFameKeepsEachGenerationsBestAndCanGiveTheRunsBest) {
   }
 }
 
+// A pick runs only programs no earlier pick validated (the adaptive budget
+// picks after every generation it adds, the hall of fame's programs each
+// time): the same table as a fresh Evolver's, for less work.
+TEST(Evolver, APickValidatesOnlyTheProgramsNoEarlierPickHad) {
+  EvolutionConfig c;
+  ASSERT_NO_FATAL_FAILURE(load_tiny(c));
+  c.validation_lines = 3;
+  c.validation_candidates = 4;
+  c.validate_every_stage = true;
+  c.hall_of_fame = 1;
+  TextEvaluator ev;
+  Evolver evolver(c, ev);
+  EvolutionState s;
+  evolver.initialise(s);
+  std::set<std::string> validated;
+  const auto pick = [&] {
+    const std::size_t before = ev.asked.size();
+    evolver.pick_best(s);
+    std::set<std::string> now;
+    for (const auto& r : evolver.last_validation()) now.insert(format_expression(Evolver::candidate(s, r).program));
+    std::set<std::string> fresh;
+    for (const std::string& t : now)
+      if (!validated.count(t)) fresh.insert(t);
+    EXPECT_EQ(ev.asked.size() - before, fresh.size()) << "generation " << s.generation;
+    EXPECT_EQ(evolver.last_validated(), static_cast<long>(fresh.size()));
+    for (std::size_t k = before; k < ev.asked.size(); ++k) EXPECT_TRUE(fresh.count(ev.asked[k])) << ev.asked[k];
+    validated.insert(now.begin(), now.end());
+  };
+  pick();
+  EXPECT_EQ(evolver.last_validated(), c.validation_candidates);
+  pick();  // the same state again: nothing new
+  EXPECT_EQ(evolver.last_validated(), 0);
+  for (int g = 1; g <= 4; ++g) {
+    evolver.next_generation(s);
+    pick();
+  }
+  // A fresh Evolver, validating everything, gives the same table.
+  TextEvaluator fresh_ev;
+  Evolver fresh(c, fresh_ev);
+  const int row = fresh.pick_best(s);
+  EXPECT_EQ(fresh.last_validated(), static_cast<long>(fresh.last_validation().size()));
+  ASSERT_EQ(fresh.last_validation().size(), evolver.last_validation().size());
+  EXPECT_EQ(row, evolver.pick_best(s));
+  for (std::size_t k = 0; k < fresh.last_validation().size(); ++k) {
+    const auto &a = fresh.last_validation()[k], &b = evolver.last_validation()[k];
+    EXPECT_EQ(a.individual, b.individual) << k;
+    EXPECT_EQ(a.hall, b.hall) << k;
+    EXPECT_EQ(a.mean, b.mean) << k;
+  }
+  // Where the validation lines' stages follow the generation, a pick in
+  // another generation runs its candidates again.
+  c.validate_every_stage = false;
+  evolver.pick_best(s);
+  EXPECT_EQ(evolver.last_validated(), static_cast<long>(evolver.last_validation().size()));
+}
+
 // tests/evolve/tiny.toml with `runs` runs, `validation_lines` validation
 // lines and every run in its generation's stage, and its robot.
 void load_tiny(int runs, int validation_lines, EvolutionConfig& c, config::RobotSetup& setup) {

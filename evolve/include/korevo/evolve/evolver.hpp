@@ -112,6 +112,9 @@ class Evolver {
   // one evaluation: it depends on nothing but the program and the
   // generation's lines and starts).
   long last_distinct() const { return last_distinct_; }
+  // Programs the last pick_best ran on the validation lines: the candidates
+  // no earlier pick of this Evolver had validated.
+  long last_validated() const { return last_validated_; }
 
  private:
   void evaluate_distinct(const std::vector<const Program*>& batch, int generation, std::vector<Evaluation>& out);
@@ -123,6 +126,16 @@ class Evolver {
   Evaluator& evaluator_;
   long last_distinct_ = 0;
   std::vector<ValidationCandidate> last_validation_;
+  // Every program a pick validated, with its scores: `key` -1 when the
+  // validation lines' stages do not depend on the generation, else the
+  // generation they were drawn for.
+  struct Validated {
+    Program program;
+    int key = -1;
+    double mean = 0, stage[3] = {};
+  };
+  std::vector<Validated> validated_;
+  long last_validated_ = 0;
 };
 
 }  // namespace korevo::evolve
