@@ -36,6 +36,10 @@ tables() {
   hall_table base:hall base:hall90 keep:hall keep:hall90 init:hall init:hall90 keepinit:hall keepinit:hall90 \
     islands:hall islands:hall90 runs9:hall runs9:hall90 keep-runs9:hall keep-runs9:hall90 keepinit-runs9:hall \
     keepinit-runs9:hall90
+  main_setting_table "The main job with nine runs and a hall of fame" \
+    "The main job with the two settings the tuning seeds favoured together: nine runs an individual and 200 children (\`evaluation.runs = 9\`, \`oversize_ratio = 3.0\`), and a hall of fame on 90 validation lines (\`hall_of_fame = 1\`, \`validation_lines = 90\`); each folder holds its configuration. Paper scenario, gray / black / black + fog and the mean over the stages, beside the main job's run of the same seed. Stopped after three seeds: every one lower than the main job's, and every one ran to 20 generations." \
+    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
+    main-runs9-hall90 main 1 2 3
   # shellcheck disable=SC2046
   main_hall_table $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5 main-seed6 main-seed7 main-seed8 \
     main-seed9 main-seed10)
@@ -348,6 +352,37 @@ main_hall_table() {
   done
   awk -v n="$runs" -v a="${sums[0]}" -v b="${sums[1]}" -v c="${sums[2]}" \
     'BEGIN { printf "| mean of the %d | | %.1f%% | | %.1f%% | | %.1f%% |\n", n, a / n, b / n, c / n }'
+  echo
+}
+
+# A setting of the main job against another, seed for seed: folders
+# PREFIX-seedN beside BASE-seedN, paper scenario, on assessment seed 1
+# (assessment.txt) and seed 29 (assessment-seed29.txt), gray / black /
+# black + fog and the mean over the stages; then the means over the seeds.
+main_setting_table() {
+  local title=$1 text=$2 command=$3 prefix=$4 base=$5
+  shift 5
+  heading "$title" "$text" "$command"
+  echo "| run | gen. | wall | seed 1 | mean | seed 29 | mean | $base-seedN, seed 29 | mean |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  local n dir a k cells sums=(0 0 0) runs=0
+  for n in "$@"; do
+    dir=$prefix-seed$n
+    cells="| [$dir](results/$dir) | $(tail -n 1 "$results/$dir/stats.csv" | cut -d, -f1)"
+    cells="$cells | $(awk -F, 'NR > 1 { s += $13 } END { printf "%.0f min", s / 60 }' "$results/$dir/stats.csv")"
+    k=0
+    for a in "$results/$dir/assessment.txt" "$results/$dir/assessment-seed29.txt" \
+      "$results/$base-seed$n/assessment-seed29.txt"; do
+      [ -f "$a" ] || { echo "results-page: $a is missing" >&2; exit 1; }
+      cells="$cells | $(awk '$1 == "paper" { v[++n] = $5; s += $5 } END { printf "%s / %s / %s | %.1f%%", v[1], v[2], v[3], s / n }' "$a")"
+      sums[k]=$(awk -v x="${sums[k]}" '$1 == "paper" { s += $5; n++ } END { print x + s / n }' "$a")
+      k=$((k + 1))
+    done
+    runs=$((runs + 1))
+    echo "$cells |"
+  done
+  awk -v n="$runs" -v a="${sums[0]}" -v b="${sums[1]}" -v c="${sums[2]}" \
+    'BEGIN { printf "| mean of the %d | | | | %.1f%% | | %.1f%% | | %.1f%% |\n", n, a / n, b / n, c / n }'
   echo
 }
 
