@@ -337,22 +337,36 @@ main_hall_table() {
     "build/host/tools/korevo assess docs/results/DIR/VARIANT/best.kvp --no-transfer --seed 29 --scenario paper"
   echo "| run | without a hall | mean | hall | mean | hall90 | mean |"
   echo "|---|---|---|---|---|---|---|"
-  local dir cells a k sums=(0 0 0) runs=0
+  local dir row cells means all=""
   for dir in "$@"; do
-    cells="" k=0
-    for a in "$results/$dir/assessment-seed29.txt" "$results/$dir/hall/assessment-seed29.txt" \
-      "$results/$dir/hall90/assessment-seed29.txt"; do
-      [ -f "$a" ] || { echo "results-page: $a is missing" >&2; exit 1; }
-      cells="$cells | $(awk '$1 == "paper" { v[++n] = $5; s += $5 } END { printf "%s / %s / %s | %.1f%%", v[1], v[2], v[3], s / n }' "$a")"
-      sums[k]=$(awk -v x="${sums[k]}" '$1 == "paper" { s += $5; n++ } END { print x + s / n }' "$a")
-      k=$((k + 1))
-    done
-    runs=$((runs + 1))
+    row=$(paper_cells "$results/$dir/assessment-seed29.txt" "$results/$dir/hall/assessment-seed29.txt" \
+      "$results/$dir/hall90/assessment-seed29.txt") || exit 1
+    IFS=$'\t' read -r cells means <<< "$row"
+    all="$all$means"$'\n'
     echo "| $dir$cells |"
   done
-  awk -v n="$runs" -v a="${sums[0]}" -v b="${sums[1]}" -v c="${sums[2]}" \
-    'BEGIN { printf "| mean of the %d | | %.1f%% | | %.1f%% | | %.1f%% |\n", n, a / n, b / n, c / n }'
+  means_row 1 "$all"
   echo
+}
+
+# Each assessment file's paper scenario: " | gray / black / black+fog |
+# mean" cells, then a tab and the means over the stages.
+paper_cells() {
+  local a cells="" means=""
+  for a in "$@"; do
+    [ -f "$a" ] || { echo "results-page: $a is missing" >&2; exit 1; }
+    cells="$cells | $(awk '$1 == "paper" { v[++n] = $5; s += $5 } END { printf "%s / %s / %s | %.1f%%", v[1], v[2], v[3], s / n }' "$a")"
+    means="$means $(awk '$1 == "paper" { s += $5; n++ } END { print s / n }' "$a")"
+  done
+  printf '%s\t%s\n' "$cells" "$means"
+}
+
+# The row of the means of paper_cells' means (a line a run), after SKIP
+# empty cells; each mean after its empty stages cell.
+means_row() {
+  awk -v skip="$1" 'NF { for (k = 1; k <= NF; k++) s[k] += $k; n++; m = NF }
+    END { printf "| mean of the %d |", n; for (k = 0; k < skip; k++) printf " |";
+          for (k = 1; k <= m; k++) printf " %.1f%% |%s", s[k] / n, (k < m ? " |" : ""); printf "\n" }' <<< "$2"
 }
 
 # A setting of the main job against another, seed for seed: folders
@@ -365,24 +379,16 @@ main_setting_table() {
   heading "$title" "$text" "$command"
   echo "| run | gen. | wall | seed 1 | mean | seed 29 | mean | $base-seedN, seed 29 | mean |"
   echo "|---|---|---|---|---|---|---|---|---|"
-  local n dir a k cells sums=(0 0 0) runs=0
+  local n dir s row cells means all=""
   for n in "$@"; do
-    dir=$prefix-seed$n
-    cells="| [$dir](results/$dir) | $(tail -n 1 "$results/$dir/stats.csv" | cut -d, -f1)"
-    cells="$cells | $(awk -F, 'NR > 1 { s += $13 } END { printf "%.0f min", s / 60 }' "$results/$dir/stats.csv")"
-    k=0
-    for a in "$results/$dir/assessment.txt" "$results/$dir/assessment-seed29.txt" \
-      "$results/$base-seed$n/assessment-seed29.txt"; do
-      [ -f "$a" ] || { echo "results-page: $a is missing" >&2; exit 1; }
-      cells="$cells | $(awk '$1 == "paper" { v[++n] = $5; s += $5 } END { printf "%s / %s / %s | %.1f%%", v[1], v[2], v[3], s / n }' "$a")"
-      sums[k]=$(awk -v x="${sums[k]}" '$1 == "paper" { s += $5; n++ } END { print x + s / n }' "$a")
-      k=$((k + 1))
-    done
-    runs=$((runs + 1))
-    echo "$cells |"
+    dir=$prefix-seed$n s=$results/$prefix-seed$n/stats.csv
+    row=$(paper_cells "$results/$dir/assessment.txt" "$results/$dir/assessment-seed29.txt" \
+      "$results/$base-seed$n/assessment-seed29.txt") || exit 1
+    IFS=$'\t' read -r cells means <<< "$row"
+    all="$all$means"$'\n'
+    echo "| [$dir](results/$dir) | $(tail -n 1 "$s" | cut -d, -f1) | $(awk -F, 'NR > 1 { s += $13 } END { printf "%.0f min", s / 60 }' "$s")$cells |"
   done
-  awk -v n="$runs" -v a="${sums[0]}" -v b="${sums[1]}" -v c="${sums[2]}" \
-    'BEGIN { printf "| mean of the %d | | | | %.1f%% | | %.1f%% | | %.1f%% |\n", n, a / n, b / n, c / n }'
+  means_row 3 "$all"
   echo
 }
 
