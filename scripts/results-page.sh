@@ -21,7 +21,7 @@ tables() {
     hand-reference-line-follower hand-steer-to-dark hand-go-straight
   # shellcheck disable=SC2046
   table "The main job over seeds" \
-    "The README's main job: 10 generations of \`configs/improved.toml\` in the paper scenario, trained on lines through the robot's start (\`configs/worlds/through-lines.toml\`) and its best picked on the paper world's, and more (up to 20) while the best holds under 80% of the oracle on the validation lines or ignores the line (the adaptive budget). Their wall times include other runs that shared the machine." \
+    "The README's main job: 10 generations of \`configs/improved.toml\` in the paper scenario, trained on lines through the robot's start (\`configs/worlds/through-lines.toml\`) and its best picked on 90 of the paper world's lines among the final 10 and each generation's best (the hall of fame), and more generations (up to 20) while the best holds under 80% of the oracle on the validation lines or ignores the line (the adaptive budget). Their wall times include other runs that shared the machine." \
     "scripts/evolve.sh --seed N --out runs/main-seedN" \
     $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5)
   # shellcheck disable=SC2046
@@ -30,19 +30,28 @@ tables() {
     "scripts/evolve.sh --seed N --out runs/main-seedN" \
     $(present main-seed6 main-seed7 main-seed8 main-seed9 main-seed10)
   # shellcheck disable=SC2046
+  main_setting_table "The main job with a hall of fame against the main job without one" \
+    "Each seed's run of the main job beside the run of the main job as it was before the hall of fame (main30: its best picked among the final 10 alone, on 30 validation lines; each folder holds its configuration). The hall never changes the evolution: both runs of a seed hold the same generations (stats.csv) up to where the adaptive budget, which tests the pick's share, ends the shorter. Paper scenario, gray / black / black + fog and the mean over the stages." \
+    "scripts/evolve.sh --seed N --out runs/main-seedN" \
+    main main30 $(for n in 1 2 3 4 5 6 7 8 9 10; do [ -d "$results/main-seed$n" ] && echo "$n"; done)
+  # shellcheck disable=SC2046
   candidates_table $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5 main-seed6 main-seed7 main-seed8 \
     main-seed9 main-seed10)
+  table "The main job before the hall of fame" \
+    "The main job as it was before the hall of fame, seeds 1 to 10 (\`validation_lines = 30\`, \`hall_of_fame = 0\`; each folder holds its configuration): seeds 6 to 10 were looked at by no choice of configuration." \
+    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
+    main30-seed1 main30-seed2 main30-seed3 main30-seed4 main30-seed5 main30-seed6 main30-seed7 main30-seed8 \
+    main30-seed9 main30-seed10
   tuning_table base keep init keepinit islands runs9 keep-runs9 keepinit-runs9
   hall_table base:hall base:hall90 keep:hall keep:hall90 init:hall init:hall90 keepinit:hall keepinit:hall90 \
     islands:hall islands:hall90 runs9:hall runs9:hall90 keep-runs9:hall keep-runs9:hall90 keepinit-runs9:hall \
     keepinit-runs9:hall90
+  main_hall_table main30-seed1 main30-seed2 main30-seed3 main30-seed4 main30-seed5 main30-seed6 main30-seed7 \
+    main30-seed8 main30-seed9 main30-seed10
   main_setting_table "The main job with nine runs and a hall of fame" \
-    "The main job with the two settings the tuning seeds favoured together: nine runs an individual and 200 children (\`evaluation.runs = 9\`, \`oversize_ratio = 3.0\`), and a hall of fame on 90 validation lines (\`hall_of_fame = 1\`, \`validation_lines = 90\`); each folder holds its configuration. Paper scenario, gray / black / black + fog and the mean over the stages, beside the main job's run of the same seed. Stopped after three seeds: every one lower than the main job's, and every one ran to 20 generations." \
+    "The main job before the hall with the two settings the tuning seeds favoured together: nine runs an individual and 200 children (\`evaluation.runs = 9\`, \`oversize_ratio = 3.0\`), and a hall of fame on 90 validation lines (\`hall_of_fame = 1\`, \`validation_lines = 90\`); each folder holds its configuration. Paper scenario, gray / black / black + fog and the mean over the stages, beside that main job's run of the same seed. Stopped after three seeds: every one lower, and every one ran to 20 generations." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
-    main-runs9-hall90 main 1 2 3
-  # shellcheck disable=SC2046
-  main_hall_table $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5 main-seed6 main-seed7 main-seed8 \
-    main-seed9 main-seed10)
+    main-runs9-hall90 main30 1 2 3
   table "The main job on lines that begin at the robot" \
     "The same main job trained on \`configs/worlds/short-lines.toml\` (lines that begin at the robot, which a follower covers in 20 s), as it was before the lines through the start; each folder holds its configuration." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
@@ -241,7 +250,7 @@ calibration_table() {
 # holds there.
 candidates_table() {
   heading "What the main job's best was picked among" \
-    "Each run's validation.csv: the final generation's 10 best on the 30 validation lines (the paper world's, never trained on; 10 a stage), the run's best the first the behavioural probe accepts (the first, when it accepts none). A stage where the best is weak and no candidate is stronger is one the population lost, which no pick mends." \
+    "Each run's validation.csv: the final generation's 10 best and the hall of fame (each generation's best) on the 90 validation lines (the paper world's, never trained on; 30 a stage), the run's best the first the behavioural probe accepts (the first, when it accepts none). A stage where the best is weak and no candidate is stronger is one the run lost, which no pick mends." \
     "build/host/tools/korevo evolve --resume DIR   (on a copy of a finished run: its pick again, with validation.csv)"
   echo "| run | best: gray | black | black+fog | any candidate: gray | black | black+fog |"
   echo "|---|---|---|---|---|---|---|"
@@ -262,7 +271,7 @@ candidates_table() {
 # as candidates_table picks) on its 30 validation lines, seed by seed.
 tuning_table() {
   heading "Settings tried on tuning seeds" \
-    "The main job's first 10 generations (\`configs/improved.toml\` with the adaptive budget off), and settings changed from it, on seeds 11 to 20 (base and runs9; the others on 11 to 15), which no headline run uses: each best's share of the oracle on its run's 30 validation lines (the paper world's, 10 a stage), all stages and, in brackets, black + fog; \"at 80%\": the bests the adaptive budget would let stop at 10 generations. Settings: **base**, the main job; **keep**, the earlier stages kept (\`stages.keep_earlier\`: once fog is on, two runs in each stage); **init**, generation 0 drawn five times over (\`initialisation.initial_ratio = 5\`); **keepinit**, both; **islands**, four demes of 25 that send their best two to the next every third generation (\`evolution.demes = 4\`, \`migration_interval = 3\`, \`migrants = 2\`); **runs9**, nine runs a generation and 200 children (\`evaluation.runs = 9\`, \`evolution.oversize_ratio = 3.0\`: more lexicase cases for about the same runs a generation, 2700 against 2400); **keep-runs9** and **keepinit-runs9**, keep or keepinit with runs9. Each folder holds its configuration; wall times include other runs that shared the machine." \
+    "The main job's first 10 generations before the hall of fame (\`configs/improved.toml\` then, with 30 validation lines and the adaptive budget off), and settings changed from it, on seeds 11 to 20 (base and runs9; the others on 11 to 15), which no headline run uses: each best's share of the oracle on its run's 30 validation lines (the paper world's, 10 a stage), all stages and, in brackets, black + fog; \"at 80%\": the bests the adaptive budget would let stop at 10 generations. Settings: **base**, the main job; **keep**, the earlier stages kept (\`stages.keep_earlier\`: once fog is on, two runs in each stage); **init**, generation 0 drawn five times over (\`initialisation.initial_ratio = 5\`); **keepinit**, both; **islands**, four demes of 25 that send their best two to the next every third generation (\`evolution.demes = 4\`, \`migration_interval = 3\`, \`migrants = 2\`); **runs9**, nine runs a generation and 200 children (\`evaluation.runs = 9\`, \`evolution.oversize_ratio = 3.0\`: more lexicase cases for about the same runs a generation, 2700 against 2400); **keep-runs9** and **keepinit-runs9**, keep or keepinit with runs9. Each folder holds its configuration; wall times include other runs that shared the machine." \
     "cp docs/results/DIR/config.toml configs/tune.toml && build/host/tools/korevo evolve --config configs/tune.toml --generations 10 --seed N --no-assess --out runs/DIR"
   echo "| setting | seed 11 | 12 | 13 | 14 | 15 | 16 | 17 | 18 | 19 | 20 | mean, seeds 11-15 | mean, 11-20 | worst | at 80% | wall, mean |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -333,7 +342,7 @@ hall_table() {
 # assessment seed 29, the run's best and the picks in hall/ and hall90/.
 main_hall_table() {
   heading "The main job's runs picked with a hall of fame" \
-    "The main job's runs above picked again as in the table before (hall: 30 validation lines, hall90: 90), at the generation each run ended; with a hall the adaptive budget could have ended a run at another generation, so these are what the hall picks among the same programs, not the runs the setting would make. Paper scenario, assessment seed 29 (no choice looked at it): gray / black / black + fog, and the mean over the stages (what the validation lines rank by)." \
+    "The main job's runs before the hall of fame (main30) picked again as in the table before (hall: 30 validation lines, hall90: 90, as the main job now picks), at the generation each run ended; with a hall the adaptive budget could have ended a run at another generation, so these are what the hall picks among the same programs (the main job's own runs with the hall are in the table of the main job against main30). Paper scenario, assessment seed 29 (no choice looked at it): gray / black / black + fog, and the mean over the stages (what the validation lines rank by)." \
     "build/host/tools/korevo assess docs/results/DIR/VARIANT/best.kvp --no-transfer --seed 29 --scenario paper"
   echo "| run | without a hall | mean | hall | mean | hall90 | mean |"
   echo "|---|---|---|---|---|---|---|"
