@@ -45,6 +45,9 @@ if(CMAKE_CROSSCOMPILING)
   set(KOREVO_TOMLPP_INCLUDE ${_tomlpp_dir})
 endif()
 add_library(korevo_config STATIC config/src/config.cpp config/src/provenance.cpp config/src/toml_implementation.cpp)
+# toml++'s implementation stays a file of its own: in a unity batch a file
+# before it would include toml++ without TOML_IMPLEMENTATION and leave it out.
+set_source_files_properties(config/src/toml_implementation.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(korevo_config PUBLIC config/include)
 target_include_directories(korevo_config SYSTEM PUBLIC ${KOREVO_TOMLPP_INCLUDE})
 target_link_libraries(korevo_config PUBLIC korevo_core korevo_files)

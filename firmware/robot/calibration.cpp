@@ -12,6 +12,7 @@
 #include "korevo/controller/controller.hpp"
 #include "korevo/core/interpreter.hpp"
 #include "korevo/core/program_text.hpp"
+#include "monotonic_clock.hpp"
 #include "robot_run.hpp"
 
 namespace korevo::robot {
@@ -20,12 +21,6 @@ namespace {
 using calibration::SampleKind;
 using calibration::TimingSample;
 
-std::int64_t now_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return std::int64_t{t.tv_sec} * 1'000'000'000 + t.tv_nsec;
-}
-
 // Times `work` (one repetition) often enough for `least_ns`: the count
 // doubles until a timing lasts that long, which holds on a coarse clock
 // too. Returns the repetitions and their total time.
@@ -33,9 +28,9 @@ template <class Work>
 void time_repeated(std::int64_t least_ns, Work&& work, std::int64_t& reps, std::int64_t& total_ns) {
   work();  // warm the caches and the branch predictor
   for (reps = 1;; reps *= 2) {
-    const std::int64_t t0 = now_ns();
+    const std::int64_t t0 = monotonic_ns();
     for (std::int64_t k = 0; k < reps; ++k) work();
-    total_ns = now_ns() - t0;
+    total_ns = monotonic_ns() - t0;
     if (total_ns >= least_ns || reps >= (std::int64_t{1} << 24) || stop_requested()) return;
   }
 }
@@ -63,7 +58,7 @@ class IdleMotors final : public hal::Motors {
 };
 class WallClock final : public hal::Clock {
  public:
-  std::int64_t now_us() override { return now_ns() / 1000; }
+  std::int64_t now_us() override { return monotonic_ns() / 1000; }
   void elapse(std::int64_t, std::int32_t) override {}
 };
 

@@ -15,16 +15,11 @@
 #include <vector>
 
 #include "korevo/core/program_text.hpp"
+#include "monotonic_clock.hpp"
 #include "stop_signals.hpp"
 
 namespace korevo::robot {
 namespace {
-
-std::uint64_t now_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::uint64_t>(t.tv_sec) * 1'000'000'000u + static_cast<std::uint64_t>(t.tv_nsec);
-}
 
 void send_error(hil::Connection& c, const std::string& why) {
   std::vector<std::uint8_t> out;
@@ -50,7 +45,7 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
   HilSessionReport r;
   hil::Message m;
   Error err;
-  const std::uint64_t session_end = now_ns() + std::uint64_t(o.session_limit_ms) * 1'000'000u;
+  const std::int64_t session_end = monotonic_ns() + std::int64_t{o.session_limit_ms} * 1'000'000;
   // Waits in slices of 500 ms, so that a stop signal ends the wait.
   auto receive = [&](int timeout_ms) {
     for (int waited = 0;; waited += 500) {
@@ -89,12 +84,12 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
   bool first = true;
   std::uint32_t last = 0;
   while (!stop_requested()) {
-    const std::uint64_t now = now_ns();
+    const std::int64_t now = monotonic_ns();
     if (now >= session_end)
       return refuse(c, r,
                     "the session's time limit (" + seconds_text(o.session_limit_ms) + ") is reached; start another");
-    const int left_ms = static_cast<int>(
-        std::min<std::uint64_t>((session_end - now) / 1'000'000u + 1, std::uint64_t(o.idle_timeout_ms)));
+    const int left_ms =
+        static_cast<int>(std::min<std::int64_t>((session_end - now) / 1'000'000 + 1, o.idle_timeout_ms));
     got = receive(left_ms);
     if (stop_requested()) break;
     if (got == hil::Received::Timeout && left_ms < o.idle_timeout_ms) continue;  // the session's end: above
@@ -136,13 +131,13 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
     const ProgramState before = interp.state();
     for (; done < hello.repeats && !*interrupt_flag(); ++done) {
       interp.set_state(before);
-      const std::uint64_t t0 = now_ns();
+      const std::int64_t t0 = monotonic_ns();
       interp.set_image(f.gray, f.width, f.height, f.width);
-      const std::uint64_t t1 = now_ns();
+      const std::int64_t t1 = monotonic_ns();
       e = interp.run(*program);
-      const std::uint64_t t2 = now_ns();
-      readout += t1 - t0;
-      evaluation += t2 - t1;
+      const std::int64_t t2 = monotonic_ns();
+      readout += static_cast<std::uint64_t>(t1 - t0);
+      evaluation += static_cast<std::uint64_t>(t2 - t1);
     }
     const bool over = end_frame_budget();
     if (stop_requested()) break;
@@ -174,7 +169,7 @@ HilSessionReport serve_hil_session(hil::Connection& c, Interpreter& interp, cons
 
 namespace {
 
-std::int64_t now_ms() { return static_cast<std::int64_t>(now_ns() / 1'000'000u); }
+std::int64_t now_ms() { return monotonic_ns() / 1'000'000; }
 
 // A connection on its way to the session loop, with its Hello when the
 // doorman read it (keyed servers).

@@ -17,16 +17,11 @@
 
 #include "korevo/controller/controller.hpp"
 #include "korevo/controller/telemetry.hpp"
+#include "monotonic_clock.hpp"
 #include "telemetry_file.hpp"
 
 namespace korevo::robot {
 namespace {
-
-std::int64_t real_monotonic_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
-}
 
 // On the robot time passes by itself: elapse() has nothing to do.
 class RobotClock final : public hal::Clock {
@@ -90,7 +85,7 @@ class Watchdog {
     thread_.join();
   }
   // Milliseconds in 32 bits: 64-bit atomics would need libatomic on ARMv5.
-  void beat() { last_beat_ms_.store(static_cast<std::uint32_t>(real_monotonic_us() / 1000)); }
+  void beat() { last_beat_ms_.store(static_cast<std::uint32_t>(monotonic_ns() / 1'000'000)); }
   std::uint32_t trips() const { return trips_.load(); }
 
  private:
@@ -100,7 +95,7 @@ class Watchdog {
       // The beat first, then the clock: a beat between the two cannot make
       // the difference negative (and wrap).
       const std::uint32_t beat = last_beat_ms_.load();
-      const auto since = static_cast<std::int32_t>(static_cast<std::uint32_t>(real_monotonic_us() / 1000) - beat);
+      const auto since = static_cast<std::int32_t>(static_cast<std::uint32_t>(monotonic_ns() / 1'000'000) - beat);
       const std::int64_t late = std::int64_t{since > 0 ? since : 0} * 1000;
       if ((late > deadline_us_ || stop_requested()) && !tripped) {
         motors_.stop();
