@@ -114,6 +114,36 @@ heading() {
   printf '## %s\n\n%s\n\n    %s\n\n' "$1" "$2" "$3"
 }
 
+# A run's row of table(), in one pass over its files: seed (run-identity),
+# generations and wall (stats.csv, the sum of its wall_s column), the
+# assessment's shares (share()'s, "-" for a column the file leaves empty),
+# omega, and last10()'s best and mean.
+run_row() {
+  local d=$results/$1
+  awk -v dir="$1" '
+    FNR == 1 { file++ }
+    file == 1 && /^seed / { seed = $2 }
+    file == 2 && FNR > 1 { split($0, f, ","); g = f[1]; wall += f[13] }
+    file == 3 && FNR > 1 {
+      split($0, f, ",")
+      if (f[1] + 0 > g - 10) { b += f[3]; m += f[4]; n++; if (f[14] != "") { c += f[14]; k++ } }
+    }
+    file == 4 {
+      if (index($0, "FLAG: omega does not respond")) flagged = 1
+      for (col = 4; col <= 7; col++) cell[$1, $2, col] = ($col == "" ? "-" : $col)
+    }
+    function share(sc, st, col) { return ((sc, st, col) in cell) ? cell[sc, st, col] : "" }
+    END {
+      mean = sprintf("%.3f", m / n)
+      if (k == n) mean = mean ", children " sprintf("%.3f", c / k)
+      printf "| [%s](results/%s) | %s | %s | %.0f min | %s | %s | %s | %s | %s | %s | %s | %s | %s | %.3f, %s |\n",
+        dir, dir, seed, g, wall / 60, share("paper", "gray", 5), share("paper", "black", 5),
+        share("paper", "black+fog", 5), share("paper", "black+fog", 6), share("search", "gray", 5),
+        share("search", "black", 5), share("search", "black+fog", 5), share("search", "black+fog", 7),
+        flagged ? "**flagged**" : "follows", b / n, mean
+    }' "$d/run-identity" "$d/stats.csv" "$d/stats.csv" "$d/assessment.txt"
+}
+
 table() {
   heading "$1" "$2" "$3"
   shift 3
@@ -125,18 +155,7 @@ table() {
     for f in "$a" "$s" "$d/run-identity" "$d/config.toml"; do
       [ -f "$f" ] || { echo "results-page: $f is missing" >&2; exit 1; }
     done
-    local seed generations wall omega best mean
-    seed=$(sed -n 's/^seed //p' "$d/run-identity")
-    generations=$(tail -n 1 "$s" | cut -d, -f1)
-    wall=$(awk -F, 'NR > 1 { s += $13 } END { printf "%.0f min", s / 60 }' "$s")
-    omega=$(grep -q "FLAG: omega does not respond" "$a" && echo "**flagged**" || echo "follows")
-    read -r best mean children <<< "$(last10 "$d")"
-    [ "$children" = - ] || mean="$mean, children $children"
-    printf '| [%s](results/%s) | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$dir" "$dir" \
-      "$seed" "$generations" "$wall" "$(share "$a" paper gray 5)" "$(share "$a" paper black 5)" \
-      "$(share "$a" paper black+fog 5)" "$(share "$a" paper black+fog 6)" "$(share "$a" search gray 5)" \
-      "$(share "$a" search black 5)" "$(share "$a" search black+fog 5)" "$(share "$a" search black+fog 7)" "$omega" \
-      "$best, $mean"
+    run_row "$dir"
   done
   echo
 }
@@ -275,28 +294,35 @@ tuning_table() {
     "cp docs/results/DIR/config.toml configs/tune.toml && build/host/tools/korevo evolve --config configs/tune.toml --generations 10 --seed N --no-assess --out runs/DIR"
   echo "| setting | seed 11 | 12 | 13 | 14 | 15 | 16 | 17 | 18 | 19 | 20 | mean, seeds 11-15 | mean, 11-20 | worst | at 80% | wall, mean |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-  local setting seed v cells n sum fog pass wall first worst
+  local setting seed dir args
   for setting in "$@"; do
-    cells="" n=0 sum=0 fog=0 pass=0 wall=0 first="" worst=1
+    args=()
     for seed in 11 12 13 14 15 16 17 18 19 20; do
-      v=$results/tune-$setting-seed$seed/validation.csv
-      [ -f "$v" ] || { cells="$cells | -"; continue; }
-      read -r mean bf < <(awk -F, 'NR > 1 && !picked && $8 == "follows" { picked = 1; m = $3; f = $6 }
-        NR == 2 { m1 = $3; f1 = $6 } END { if (!picked) { m = m1; f = f1 } print m, f }' "$v")
-      cells="$cells | [$(awk -v m="$mean" -v f="$bf" 'BEGIN { printf "%.1f%% (%.1f%%)", 100 * m, 100 * f }')](results/tune-$setting-seed$seed)"
-      n=$((n + 1))
-      sum=$(awk -v a="$sum" -v b="$mean" 'BEGIN { print a + b }')
-      fog=$(awk -v a="$fog" -v b="$bf" 'BEGIN { print a + b }')
-      worst=$(awk -v a="$worst" -v b="$mean" 'BEGIN { print (b < a ? b : a) }')
-      [ "$seed" -eq 15 ] && first=$(awk -v s="$sum" -v f="$fog" -v n="$n" 'BEGIN { printf "%.1f%% (%.1f%%)", 100 * s / n, 100 * f / n }')
-      awk -v m="$mean" 'BEGIN { exit !(m >= 0.8) }' && pass=$((pass + 1))
-      wall=$(awk -F, -v a="$wall" 'NR > 1 { a += $13 } END { print a }' "$results/tune-$setting-seed$seed/stats.csv")
+      dir=tune-$setting-seed$seed
+      [ -f "$results/$dir/validation.csv" ] && args+=("dir=$dir" "$results/$dir/validation.csv" "$results/$dir/stats.csv")
     done
-    [ "$n" -gt 0 ] || continue
-    local all="-"
-    [ "$n" -eq 10 ] && all=$(awk -v s="$sum" -v f="$fog" -v n="$n" 'BEGIN { printf "%.1f%% (%.1f%%)", 100 * s / n, 100 * f / n }')
-    awk -v s="$setting" -v c="$cells" -v n="$n" -v first="$first" -v all="$all" -v worst="$worst" -v pass="$pass" \
-      -v w="$wall" 'BEGIN { printf "| %s%s | %s | %s | %.1f%% | %d of %d | %.0f s |\n", s, c, first, all, 100 * worst, pass, n, w / n }'
+    [ ${#args[@]} -gt 0 ] || continue
+    # Per seed: its pick's mean and black + fog (the first candidate the
+    # probe accepts, else the first), then its wall (stats.csv).
+    awk -F, -v setting="$setting" '
+      FNR == 1 { validation = FILENAME ~ /validation\.csv$/; picked = 0 }
+      validation && FNR == 2 { m1 = $3; f1 = $6 }
+      validation && FNR > 1 && !picked && $8 == "follows" { picked = 1; pm = $3; pf = $6 }
+      validation && FNR > 1 { seed = dir; sub(/.*-seed/, "", seed); mean[seed] = picked ? pm : m1; fog[seed] = picked ? pf : f1 }
+      !validation && FNR > 1 { wall += $13 }
+      END {
+        worst = 1
+        for (seed = 11; seed <= 20; seed++) {
+          if (!(seed in mean)) { cells = cells " | -"; continue }
+          cells = cells sprintf(" | [%.1f%% (%.1f%%)](results/tune-%s-seed%d)", 100 * mean[seed], 100 * fog[seed], setting, seed)
+          n++; sum += mean[seed]; fsum += fog[seed]
+          if (mean[seed] + 0 < worst) worst = mean[seed]
+          if (seed == 15) first = sprintf("%.1f%% (%.1f%%)", 100 * sum / n, 100 * fsum / n)
+          if (mean[seed] >= 0.8) pass++
+        }
+        all = n == 10 ? sprintf("%.1f%% (%.1f%%)", 100 * sum / n, 100 * fsum / n) : "-"
+        printf "| %s%s | %s | %s | %.1f%% | %d of %d | %.0f s |\n", setting, cells, first, all, 100 * worst, pass, n, wall / n
+      }' "${args[@]}"
   done
   echo
 }
@@ -311,29 +337,37 @@ hall_table() {
     "build/host/tools/korevo evolve --config CONFIG --generations 10 --seed N --no-assess --out runs/DIR   (CONFIG: DIR/config.toml with hall_of_fame = 1, and validation_lines = 90 for hall90, under [evaluation]); korevo assess BEST --no-transfer --seed 501 --scenario paper"
   echo "| setting | seed 11 | 12 | 13 | 14 | 15 | 16 | 17 | 18 | 19 | 20 | mean: without, with | worst: without, with | from the hall |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-  local setting variant seed dir cells n before after lo_before lo_after from a b
-  mean3() { awk '$1 == "paper" { s += $5; n++ } END { printf "%.1f", s / n }' "$1"; }
+  local setting variant seed dir args
   for arg in "$@"; do
     setting=${arg%%:*} variant=${arg#*:}
-    cells="" n=0 before=0 after=0 lo_before=100 lo_after=100 from=0
+    args=()
     for seed in 11 12 13 14 15 16 17 18 19 20; do
       dir=$results/tune-$setting-seed$seed/$variant
-      [ -f "$dir/assessment-seed501.txt" ] && [ -f "$dir/../assessment-seed501.txt" ] || { cells="$cells | -"; continue; }
-      a=$(mean3 "$dir/../assessment-seed501.txt") b=$(mean3 "$dir/assessment-seed501.txt")
-      cells="$cells | $a% -> $b%"
-      n=$((n + 1))
-      before=$(awk -v x="$before" -v y="$a" 'BEGIN { print x + y }')
-      after=$(awk -v x="$after" -v y="$b" 'BEGIN { print x + y }')
-      lo_before=$(awk -v x="$lo_before" -v y="$a" 'BEGIN { print (y < x ? y : x) }')
-      lo_after=$(awk -v x="$lo_after" -v y="$b" 'BEGIN { print (y < x ? y : x) }')
-      # The pick came from the hall when its row has no slot in the last generation.
-      awk -F, 'NR == 2 { first = $2 } NR > 1 && !picked && $8 == "follows" { picked = 1; slot = $2 }
-        END { if (!picked) slot = first; exit !(slot == "") }' "$dir/validation.csv" && from=$((from + 1))
+      [ -f "$dir/assessment-seed501.txt" ] && [ -f "$dir/../assessment-seed501.txt" ] &&
+        args+=("seed=$seed" "$dir/../assessment-seed501.txt" "$dir/assessment-seed501.txt" "$dir/validation.csv")
     done
-    [ "$n" -gt 0 ] || continue
-    awk -v s="$setting, $variant" -v c="$cells" -v n="$n" -v b="$before" -v a="$after" -v lb="$lo_before" \
-      -v la="$lo_after" -v f="$from" \
-      'BEGIN { printf "| %s%s | %.1f%%, %.1f%% | %.1f%%, %.1f%% | %d of %d |\n", s, c, b / n, a / n, lb, la, f, n }'
+    [ ${#args[@]} -gt 0 ] || continue
+    # Per seed: the paper scenario's mean over the stages without the hall
+    # and with it, and whether the pick came from the hall (its row has no
+    # slot in the last generation).
+    awk -v label="$setting, $variant" '
+      FNR == 1 { part = (part % 3) + 1; s = 0; k = 0; picked = 0; FS = part == 3 ? "," : " "; $0 = $0 }
+      part < 3 && $1 == "paper" { s += $5; k++ }
+      part < 3 { mean[seed, part] = sprintf("%.1f", s / k) }
+      part == 3 && FNR == 2 { first = $2 }
+      part == 3 && FNR > 1 && !picked && $8 == "follows" { picked = 1; slot = $2 }
+      part == 3 { hall[seed] = (picked ? slot : first) == "" }
+      END {
+        lb = 100; la = 100
+        for (seed = 11; seed <= 20; seed++) {
+          if (!((seed, 1) in mean)) { cells = cells " | -"; continue }
+          a = mean[seed, 1]; b = mean[seed, 2]
+          cells = cells " | " a "% -> " b "%"
+          n++; before += a; after += b; from += hall[seed]
+          if (a + 0 < lb) lb = a; if (b + 0 < la) la = b
+        }
+        printf "| %s%s | %.1f%%, %.1f%% | %.1f%%, %.1f%% | %d of %d |\n", label, cells, before / n, after / n, lb, la, from, n
+      }' "${args[@]}"
   done
   echo
 }
