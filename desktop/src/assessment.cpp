@@ -34,40 +34,6 @@ bool reads_state(const Program& p) {
   return false;
 }
 
-// Omega with the line on the left minus omega with it on the right, over
-// poses beside the line, heading along it, at each of the probe's offsets
-// (one camera for the line).
-std::vector<double> probe_responses(const Program& program, Interpreter& interp, const Twin& twin, const Scenario& sn,
-                                    const AssessmentConfig& c) {
-  std::unique_ptr<ViewCamera> camera = twin.camera(sn.world);
-  const CameraGeometry& g = twin.robot().camera;
-  const ViewSettings& view = twin.view();
-  std::vector<std::uint8_t> frame(yuv420_bytes(g.width, g.height, g.width));
-  const std::vector<Vec2>& line = sn.world.polyline;
-  std::vector<double> responses;
-  for (const double offset_m : c.probe_offsets_m) {
-    double left = 0, right = 0;
-    int n = 0;
-    for (int k = 0; k < c.probe_points; ++k) {
-      const std::size_t i = static_cast<std::size_t>((k + 0.5) / c.probe_points * static_cast<double>(line.size() - 2));
-      const Vec2 t = (line[i + 1] - line[i]).normalized(), normal(-t.y(), t.x());  // normal: the line's left
-      for (const int side : {1, -1}) {
-        // side +1: the robot on the line's left, so the line is on its right.
-        const Vec2 at = line[i] + side * offset_m * normal;
-        const Pose pose{at.x(), at.y(), std::atan2(t.y(), t.x())};
-        camera->render_yuv420(pose, view, frame.data());
-        interp.set_image(frame.data(), g.width, g.height, g.width);
-        interp.reset_state();  // the response of a fresh run to this view
-        const double omega = interp.run(program).omega / 65536.0;
-        (side > 0 ? right : left) += omega;
-      }
-      ++n;
-    }
-    responses.push_back(n > 0 ? (left - right) / n : 0);
-  }
-  return responses;
-}
-
 }  // namespace
 
 Assessment assess(const Program& program, const CostProfile& profile, const Twin& twin, const AssessmentConfig& c) {
@@ -155,27 +121,66 @@ Assessment assess(const Program& program, const CostProfile& profile, const Twin
       a.stages.push_back(sr);
     }
 
-  const OmegaResponse r = omega_response(program, profile, twin, seed, c);
+  const OmegaResponse r = OmegaProbe(twin, seed, c).response(program, profile);
   a.omega_response = r.response;
   a.omega_response_offset_m = r.offset_m;
   a.omega_responds = r.responds;
   return a;
 }
 
-OmegaResponse omega_response(const Program& program, const CostProfile& profile, const Twin& twin,
-                             std::uint64_t lines_seed, const AssessmentConfig& c) {
+OmegaProbe::OmegaProbe(const Twin& twin, std::uint64_t lines_seed, const AssessmentConfig& c) : config_(c) {
   // The paper scenario's lines (the line in view), final stage, clean.
   SimulationConfig clean;
   clean.seconds = c.seconds;
   clean.max_seconds = std::max(clean.max_seconds, c.seconds);
   const Twin probe =
       twin.with_simulation(clean).with_camera(kPlanarCamera).in_scenario(ScenarioKind::Paper).at_stage(Stage::BlackFog);
-  DesktopInterpreter interp(profile);
-  std::vector<double> sums(c.probe_offsets_m.size(), 0.0);
+  const CameraGeometry& g = probe.robot().camera;
+  width_ = g.width, height_ = g.height;
+  const std::size_t luma = static_cast<std::size_t>(width_) * height_;
+  std::vector<std::uint8_t> frame(yuv420_bytes(g.width, g.height, g.width));
+  frames_.reserve(static_cast<std::size_t>(std::max(0, c.probe_lines)) * c.probe_offsets_m.size() *
+                  static_cast<std::size_t>(std::max(0, c.probe_points)) * 2 * luma);
   for (int k = 0; k < c.probe_lines; ++k) {
-    const std::vector<double> r = probe_responses(program, *interp, probe, probe.scenario(lines_seed, k), c);
-    for (std::size_t j = 0; j < sums.size(); ++j) sums[j] += r[j];
+    const Scenario sn = probe.scenario(lines_seed, k);
+    const std::unique_ptr<ViewCamera> camera = probe.camera(sn.world);
+    const std::vector<Vec2>& line = sn.world.polyline;
+    for (const double offset_m : c.probe_offsets_m)
+      for (int p = 0; p < c.probe_points; ++p) {
+        const std::size_t i =
+            static_cast<std::size_t>((p + 0.5) / c.probe_points * static_cast<double>(line.size() - 2));
+        const Vec2 t = (line[i + 1] - line[i]).normalized(), normal(-t.y(), t.x());  // normal: the line's left
+        for (const int side : {1, -1}) {
+          // side +1: the robot on the line's left, so the line is on its right.
+          const Vec2 at = line[i] + side * offset_m * normal;
+          camera->render_yuv420(Pose{at.x(), at.y(), std::atan2(t.y(), t.x())}, probe.view(), frame.data());
+          frames_.insert(frames_.end(), frame.begin(), frame.begin() + static_cast<std::ptrdiff_t>(luma));
+        }
+      }
   }
+}
+
+OmegaResponse OmegaProbe::response(const Program& program, const CostProfile& profile) const {
+  const AssessmentConfig& c = config_;
+  DesktopInterpreter interp(profile);
+  const std::size_t luma = static_cast<std::size_t>(width_) * height_;
+  const std::uint8_t* view = frames_.data();
+  // Per line and offset: omega with the line on the left minus omega with
+  // it on the right, over the points (each view a fresh run's response).
+  std::vector<double> sums(c.probe_offsets_m.size(), 0.0);
+  for (int k = 0; k < c.probe_lines; ++k)
+    for (std::size_t j = 0; j < sums.size(); ++j) {
+      double left = 0, right = 0;
+      for (int p = 0; p < c.probe_points; ++p)
+        for (const int side : {1, -1}) {
+          interp->set_image(view, width_, height_, width_);
+          view += luma;
+          interp->reset_state();
+          const double omega = interp->run(program).omega / 65536.0;
+          (side > 0 ? right : left) += omega;
+        }
+      sums[j] += c.probe_points > 0 ? (left - right) / c.probe_points : 0;
+    }
   OmegaResponse out;
   for (std::size_t j = 0; j < sums.size(); ++j) {
     const double response = c.probe_lines > 0 ? sums[j] / c.probe_lines : 0;

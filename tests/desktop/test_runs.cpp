@@ -218,6 +218,33 @@ TEST(Runs, TheProbeFindsAFollowerThatSteersOnlyWhenTheLineIsFarOffCentre) {
   EXPECT_LT(near.omega_response, a.omega_response);
 }
 
+// The probe renders its views once; each program's answer is then what a
+// probe of its own gives, whatever was probed before it (a pick probes
+// candidates one after another).
+TEST(Runs, OneProbeAnswersEveryProgramAsAProbeOfItsOwn) {
+  const Fixture& s = fixture();
+  Program straight, stateful;
+  Error err;
+  ASSERT_TRUE(parse_expression("(ROOT 0 0.3)", straight, err));
+  ASSERT_TRUE(parse_expression("(ROOT (ADD (READ 0) (MUL 0.01 (CoGH IMAGE))) (WRITE 0 (CoGH IMAGE)))", stateful, err))
+      << err.message;
+  const AssessmentConfig cfg = paper_assessment(4, 1, 2);
+  const Twin twin(s.robot.robot, WorldConfig{});
+  const std::uint64_t lines = domain_seed(LineDomain::Validation, 11);
+  const OmegaProbe shared(twin, lines, cfg);
+  const Program* programs[] = {&s.reference, &straight, &stateful, &s.reference};
+  for (const Program* p : programs) {
+    const OmegaResponse once = shared.response(*p, s.robot.profile);
+    const OmegaResponse own = OmegaProbe(twin, lines, cfg).response(*p, s.robot.profile);
+    EXPECT_EQ(once.response, own.response);
+    EXPECT_EQ(once.offset_m, own.offset_m);
+    EXPECT_EQ(once.responds, own.responds);
+  }
+  EXPECT_TRUE(shared.response(s.reference, s.robot.profile).responds);
+  EXPECT_FALSE(shared.response(straight, s.robot.profile).responds);
+  EXPECT_EQ(shared.response(straight, s.robot.profile).response, 0.0);
+}
+
 TEST(Runs, ASimulatedStepAllocatesNothing) {
   const Fixture& s = fixture();
   SimulationConfig c;

@@ -287,10 +287,8 @@ void add_evolve_command(CLI::App& app) {
         evolve::held_out_twin(cfg, setup.robot, evolve::run_stage(cfg, state.generation, 0));
     const std::uint64_t probe_lines =
         desktop::domain_seed(desktop::LineDomain::Validation, Rng::derive(cfg.seed, kProbeStream).next());
-    const desktop::AssessmentConfig probe_config;
-    const auto follows = [&](const Program& p) {
-      return desktop::omega_response(p, setup.profile, probe_twin, probe_lines, probe_config).responds;
-    };
+    const desktop::OmegaProbe probe(probe_twin, probe_lines, desktop::AssessmentConfig{});
+    const auto follows = [&](const Program& p) { return probe.response(p, setup.profile).responds; };
     double validation = -1;
     bool follower = true;
     int best = evolver.pick_best(state, &validation, follows, &follower);

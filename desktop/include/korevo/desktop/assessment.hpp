@@ -81,8 +81,19 @@ struct OmegaResponse {
   double offset_m = 0;
   bool responds = false;  // response >= probe_min_response
 };
-OmegaResponse omega_response(const Program& program, const CostProfile& profile, const Twin& twin,
-                             std::uint64_t lines_seed, const AssessmentConfig& config);
+// The probe's views depend on the lines and the poses, not on the program:
+// they are rendered once (luma planes, in the order they are run), so that
+// a pick probing many candidates builds each line's world and camera once.
+class OmegaProbe {
+ public:
+  OmegaProbe(const Twin& twin, std::uint64_t lines_seed, const AssessmentConfig& config);
+  OmegaResponse response(const Program& program, const CostProfile& profile) const;
+
+ private:
+  AssessmentConfig config_;
+  int width_ = 0, height_ = 0;
+  std::vector<std::uint8_t> frames_;
+};
 
 // The twin gives the robot and the world (its scenario, stage, simulation
 // settings and camera are the assessment's own).
