@@ -48,6 +48,11 @@ tables() {
     keepinit-runs9:hall90
   main_hall_table main30-seed1 main30-seed2 main30-seed3 main30-seed4 main30-seed5 main30-seed6 main30-seed7 \
     main30-seed8 main30-seed9 main30-seed10
+  # shellcheck disable=SC2046
+  main_setting_table "The main job with the earlier stages kept" \
+    "The main job with \`stages.keep_earlier = true\` (an individual's six runs: three on gray and three on black from generation 3, two in each stage once fog is on at 6; nothing else changed; each folder holds its configuration), first on the two seeds whose bests lose a stage: seed 1 (its best distracted on gray) and seed 4 (its pick a program of generation 3, black lost later). Paper scenario, gray / black / black + fog and the mean over the stages, beside the main job's run of the same seed." \
+    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
+    main-keep main $(for n in 1 2 3 4 5; do [ -d "$results/main-keep-seed$n" ] && echo "$n"; done)
   main_setting_table "The main job with nine runs and a hall of fame" \
     "The main job before the hall with the two settings the tuning seeds favoured together: nine runs an individual and 200 children (\`evaluation.runs = 9\`, \`oversize_ratio = 3.0\`), and a hall of fame on 90 validation lines (\`hall_of_fame = 1\`, \`validation_lines = 90\`); each folder holds its configuration. Paper scenario, gray / black / black + fog and the mean over the stages, beside that main job's run of the same seed. Stopped after three seeds: every one lower, and every one ran to 20 generations." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
