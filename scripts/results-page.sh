@@ -50,7 +50,7 @@ tables() {
     main30-seed8 main30-seed9 main30-seed10
   # shellcheck disable=SC2046
   main_setting_table "The main job with the earlier stages kept" \
-    "The main job with \`stages.keep_earlier = true\` (an individual's six runs: three on gray and three on black from generation 3, two in each stage once fog is on at 6; nothing else changed; each folder holds its configuration), first on the two seeds whose bests lose a stage: seed 1 (its best distracted on gray) and seed 4 (its pick a program of generation 3, black lost later). Paper scenario, gray / black / black + fog and the mean over the stages, beside the main job's run of the same seed." \
+    "The main job with \`stages.keep_earlier = true\` (an individual's six runs: three on gray and three on black from generation 3, two in each stage once fog is on at 6; nothing else changed; each folder holds its configuration), on seeds 1 to 5 (run first on the two whose bests lose a stage: seed 1, its best distracted on gray, and seed 4, its pick a program of generation 3). Not adopted: it mends seed 1's gray, but black + fog, the goal's stage, moves by a point or two either way on the other seeds, seed 5 loses black, and seed 4's population, settled by generation 2, does not move. Paper scenario, gray / black / black + fog and the mean over the stages, beside the main job's run of the same seed." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
     main-keep main $(for n in 1 2 3 4 5; do [ -d "$results/main-keep-seed$n" ] && echo "$n"; done)
   main_setting_table "The main job with nine runs and a hall of fame" \
