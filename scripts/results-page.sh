@@ -119,34 +119,30 @@ heading() {
   printf '## %s\n\n%s\n\n    %s\n\n' "$1" "$2" "$3"
 }
 
-# A run's row of table(), in one pass over its files: seed (run-identity),
-# generations and wall (stats.csv, the sum of its wall_s column), the
-# assessment's shares (share()'s, "-" for a column the file leaves empty),
-# omega, and last10()'s best and mean.
+# A run's row of table(): seed (run-identity), generations and wall
+# (stats.csv, the sum of its wall_s column), the assessment's shares
+# (share()'s, "-" for a column the file leaves empty), omega, and last10()'s
+# best and mean, the assessment read once.
 run_row() {
-  local d=$results/$1
-  awk -v dir="$1" '
+  local d=$results/$1 best mean children
+  read -r best mean children <<< "$(last10 "$d")"
+  [ "$children" = - ] || mean="$mean, children $children"
+  awk -v dir="$1" -v best="$best" -v mean="$mean" '
     FNR == 1 { file++ }
     file == 1 && /^seed / { seed = $2 }
     file == 2 && FNR > 1 { split($0, f, ","); g = f[1]; wall += f[13] }
-    file == 3 && FNR > 1 {
-      split($0, f, ",")
-      if (f[1] + 0 > g - 10) { b += f[3]; m += f[4]; n++; if (f[14] != "") { c += f[14]; k++ } }
-    }
-    file == 4 {
+    file == 3 {
       if (index($0, "FLAG: omega does not respond")) flagged = 1
       for (col = 4; col <= 7; col++) cell[$1, $2, col] = ($col == "" ? "-" : $col)
     }
     function share(sc, st, col) { return ((sc, st, col) in cell) ? cell[sc, st, col] : "" }
     END {
-      mean = sprintf("%.3f", m / n)
-      if (k == n) mean = mean ", children " sprintf("%.3f", c / k)
-      printf "| [%s](results/%s) | %s | %s | %.0f min | %s | %s | %s | %s | %s | %s | %s | %s | %s | %.3f, %s |\n",
+      printf "| [%s](results/%s) | %s | %s | %.0f min | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s, %s |\n",
         dir, dir, seed, g, wall / 60, share("paper", "gray", 5), share("paper", "black", 5),
         share("paper", "black+fog", 5), share("paper", "black+fog", 6), share("search", "gray", 5),
         share("search", "black", 5), share("search", "black+fog", 5), share("search", "black+fog", 7),
-        flagged ? "**flagged**" : "follows", b / n, mean
-    }' "$d/run-identity" "$d/stats.csv" "$d/stats.csv" "$d/assessment.txt"
+        flagged ? "**flagged**" : "follows", best, mean
+    }' "$d/run-identity" "$d/stats.csv" "$d/assessment.txt"
 }
 
 table() {
