@@ -37,7 +37,12 @@ std::uint64_t physical_memory_bytes() {
   return pages > 0 && size > 0 ? std::uint64_t(pages) * std::uint64_t(size) : 0;
 }
 
-desktop::Stage stage_of(const EvolutionConfig& c, int g) {
+int attempt_of(const EvolutionConfig& c, int g) { return c.restart_after > 0 ? g / (c.restart_after + 1) : 0; }
+
+int attempt_generation(const EvolutionConfig& c, int g) { return c.restart_after > 0 ? g % (c.restart_after + 1) : g; }
+
+desktop::Stage stage_of(const EvolutionConfig& c, int generation) {
+  const int g = attempt_generation(c, generation);
   if (g < c.black_background_from) return desktop::Stage::Gray;
   return g >= c.fog_from ? desktop::Stage::BlackFog : desktop::Stage::Black;
 }
@@ -71,7 +76,7 @@ desktop::Twin held_out_twin(const EvolutionConfig& c, const config::RobotDescrip
 }
 
 desktop::ScenarioKind run_scenario(const EvolutionConfig& c, int g, int run) {
-  if (c.search_from < 0 || g < c.search_from) return c.world.scenario;
+  if (c.search_from < 0 || attempt_generation(c, g) < c.search_from) return c.world.scenario;
   const int searching = std::max(1, static_cast<int>(std::lround(c.search_share * c.runs)));
   return run >= c.runs - searching ? desktop::ScenarioKind::Search : c.world.scenario;
 }
@@ -116,6 +121,7 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     s.get("generations", c.generations);
     s.get("extend_below_validation", c.extend_below_validation);
     s.get("extend_to_generations", c.extend_to_generations);
+    s.get("restart_after", c.restart_after);
     s.get("oversize_ratio", c.oversize_ratio);
     s.get("ratio_counts_parents", c.ratio_counts_parents);
     std::string survival = c.survival == Survival::Lexicase ? "lexicase" : "decimate";
@@ -135,6 +141,8 @@ bool parse_evolution_config(const std::string& text, const std::string& name, Ev
     range(s, c.extend_to_generations >= 0 && c.extend_to_generations <= 100000,
           "evolution.extend_to_generations: must be in [0, 100000] (it is " + std::to_string(c.extend_to_generations) +
               ")");
+    range(s, c.restart_after >= 0 && c.restart_after <= 100000,
+          "evolution.restart_after: must be in [0, 100000] (it is " + number(c.restart_after) + ")");
     range(s, c.oversize_ratio >= 1.01 && c.oversize_ratio <= 100,
           "evolution.oversize_ratio: must be in [1.01, 100] (it is " + number(c.oversize_ratio) + ")");
     // Equal demes, each with children of its own and room for its migrants.

@@ -215,25 +215,37 @@ void Evolver::evaluate_distinct(const std::vector<const Program*>& batch, int ge
 }
 
 void Evolver::initialise(EvolutionState& s) {
+  s.evaluations = 0;
+  s.stats.clear();
+  s.hall_of_fame.clear();
+  start_population(s, 0);
+}
+
+void Evolver::start_population(EvolutionState& s, int g) {
   const auto t0 = std::chrono::steady_clock::now();
+  // A restart: the settled population's validation candidates stay
+  // candidates (in the hall of fame, as its last generation's).
+  if (g > 0 && config_.validation_lines > 0) enter_hall_of_fame(s, config_.validation_candidates);
   // Program i comes from stream i whatever the ratio: the first population
-  // are the programs a ratio of 1 draws.
+  // are the programs a ratio of 1 draws. A restart's attempt k draws from
+  // streams of its own (the first attempt's are k = 0's).
   const int drawn = config_.population * config_.initial_ratio;
+  const auto attempt = static_cast<std::uint64_t>(attempt_of(config_, g));
   std::vector<Program> programs(static_cast<std::size_t>(drawn));
   for (int i = 0; i < drawn; ++i) {
-    Rng rng = Rng::derive(config_.seed, kInitStream, static_cast<std::uint64_t>(i));
+    Rng rng = Rng::derive(config_.seed, kInitStream, static_cast<std::uint64_t>(i), attempt);
     if (!ramped_program(rng, config_.generator, programs[static_cast<std::size_t>(i)]))
       programs[static_cast<std::size_t>(i)] = Program{};  // cannot happen with sane depths; evaluated as a failure
   }
   std::vector<const Program*> batch;
   for (const Program& p : programs) batch.push_back(&p);
   std::vector<Evaluation> evals;
-  evaluate_distinct(batch, 0, evals);
-  const int failures = report_failures(programs, evals, 0, on_failure);
+  evaluate_distinct(batch, g, evals);
+  const int failures = report_failures(programs, evals, g, on_failure);
   const double children_mean = mean_fitness(evals, 0);
   // Deme d draws every demes-th program (one population: all of them).
   survive_by_deme(
-      config_, 0, programs, evals,
+      config_, g, programs, evals,
       [&](int d) {
         std::vector<std::size_t> of;
         for (std::size_t i = static_cast<std::size_t>(d); i < programs.size();
@@ -242,17 +254,15 @@ void Evolver::initialise(EvolutionState& s) {
         return of;
       },
       s);
-  s.generation = 0;
-  s.evaluations = static_cast<long>(batch.size());
-  s.stats.clear();
-  s.stats.push_back(summarise(s, 0, static_cast<long>(batch.size()), failures, children_mean, seconds_since(t0)));
-  s.hall_of_fame.clear();
-  enter_hall_of_fame(s);
+  s.generation = g;
+  s.evaluations += static_cast<long>(batch.size());
+  s.stats.push_back(summarise(s, g, static_cast<long>(batch.size()), failures, children_mean, seconds_since(t0)));
+  enter_hall_of_fame(s, config_.hall_of_fame);
 }
 
-void Evolver::enter_hall_of_fame(EvolutionState& s) const {
-  if (config_.hall_of_fame <= 0) return;
-  for (const int i : best_of_population(config_, s, config_.hall_of_fame)) {
+void Evolver::enter_hall_of_fame(EvolutionState& s, int best) const {
+  if (best <= 0) return;
+  for (const int i : best_of_population(config_, s, std::min<int>(best, static_cast<int>(s.population.size())))) {
     const Program& p = s.population[static_cast<std::size_t>(i)];
     const bool known = std::any_of(s.hall_of_fame.begin(), s.hall_of_fame.end(),
                                    [&](const HallOfFameEntry& e) { return same_program(e.program, p); });
@@ -263,8 +273,9 @@ void Evolver::enter_hall_of_fame(EvolutionState& s) const {
 }
 
 void Evolver::next_generation(EvolutionState& s) {
-  const auto t0 = std::chrono::steady_clock::now();
   const int g = s.generation + 1;
+  if (attempt_generation(config_, g) == 0) return start_population(s, g);  // a restart
+  const auto t0 = std::chrono::steady_clock::now();
   // Oversize: the children, each from its own stream, deme d's from its
   // own parents, in the children's d-th block.
   const int n_children = config_.children(), per_deme = n_children / config_.demes, n = config_.deme_size();
@@ -319,7 +330,7 @@ void Evolver::next_generation(EvolutionState& s) {
   s.generation = g;
   s.evaluations += static_cast<long>(batch.size());
   s.stats.push_back(summarise(s, g, static_cast<long>(batch.size()), failures, children_mean, seconds_since(t0)));
-  enter_hall_of_fame(s);
+  enter_hall_of_fame(s, config_.hall_of_fame);
 }
 
 namespace {

@@ -248,6 +248,87 @@ TEST(Evolver, DemesEvolveApartAndMigrantsCarryTheirBestAround) {
       << err.to_string();
 }
 
+// Restarts: the first attempt is the run without them; generation
+// restart_after + 1 is a new generation 0 (drawn, not bred: no program of
+// the settled population goes on), the stages and the search curriculum
+// begin again, the hall of fame keeps every attempt's bests and the settled
+// population's validation candidates, and a run resumed at the restart goes
+// on the same.
+TEST(Evolver, ARestartDrawsANewPopulationAndTheHallKeepsEveryAttempts) {
+  EvolutionConfig plain;
+  ASSERT_NO_FATAL_FAILURE(load_tiny(plain));
+  plain.hall_of_fame = 1;
+  plain.validation_lines = 2;
+  plain.validation_candidates = 3;
+  plain.search_from = 1;
+  EvolutionConfig c = plain;
+  c.restart_after = 2;
+  TextEvaluator plain_ev, ev;
+  Evolver one(plain, plain_ev), restarting(c, ev);
+  EvolutionState p, s, resumed;
+  one.initialise(p);
+  restarting.initialise(s);
+  const std::string dir = ::testing::TempDir() + "/korevo-restart-test";
+  for (int g = 1; g <= 5; ++g) {
+    const EvolutionState settled = s;
+    one.next_generation(p);
+    restarting.next_generation(s);
+    if (g <= 2) {
+      ASSERT_EQ(s.population.size(), p.population.size());
+      for (std::size_t i = 0; i < s.population.size(); ++i)
+        EXPECT_EQ(format_expression(s.population[i]), format_expression(p.population[i])) << g << " " << i;
+    }
+    if (g == 3) {
+      EXPECT_EQ(attempt_of(c, g), 1);
+      EXPECT_EQ(attempt_generation(c, g), 0);
+      EXPECT_EQ(s.stats.back().evaluations, static_cast<long>(c.population)) << "drawn, no children bred";
+      EXPECT_GT(p.stats.back().evaluations, static_cast<long>(c.population));
+      std::set<std::string> before;
+      for (const Program& q : settled.population) before.insert(format_expression(q));
+      for (const Program& q : s.population) EXPECT_EQ(before.count(format_expression(q)), 0u) << format_expression(q);
+      // The settled population's validation candidates are candidates still.
+      std::set<std::string> hall;
+      for (const HallOfFameEntry& e : s.hall_of_fame) hall.insert(format_expression(e.program));
+      for (const int i : best_of_population(c, settled, c.validation_candidates))
+        EXPECT_EQ(hall.count(format_expression(settled.population[static_cast<std::size_t>(i)])), 1u) << i;
+      std::filesystem::remove_all(dir);
+      std::filesystem::create_directories(dir);
+      CheckpointMeta meta, back_meta;
+      meta.config_text = "format = \"korevo-evolution 1\"\n";
+      meta.config_name = "c.toml";
+      Error err;
+      ASSERT_TRUE(save_checkpoint(dir, s, meta, err)) << err.to_string();
+      ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, resumed, back_meta, err)) << err.to_string();
+    }
+  }
+  const std::vector<std::string> stages{"gray", "black", "black+fog", "gray", "black", "black+fog"};
+  for (int g = 0; g <= 5; ++g) {
+    EXPECT_EQ(s.stats[static_cast<std::size_t>(g)].stage, stages[static_cast<std::size_t>(g)]) << g;
+    EXPECT_EQ(run_scenario(c, g, c.runs - 1), g % 3 == 0 ? c.world.scenario : desktop::ScenarioKind::Search) << g;
+  }
+  EXPECT_EQ(p.stats[3].stage, "black+fog");
+  long evaluations = 0;
+  for (const GenerationStats& g : s.stats) evaluations += g.evaluations;
+  EXPECT_EQ(s.evaluations, evaluations) << "a restart's draws are counted with the rest";
+  bool first = false, second = false;
+  for (const HallOfFameEntry& e : s.hall_of_fame) (e.generation <= 2 ? first : second) = true;
+  EXPECT_TRUE(first && second) << "the hall keeps both attempts' bests";
+
+  Evolver again(c, ev);
+  for (int g = 4; g <= 5; ++g) again.next_generation(resumed);
+  ASSERT_EQ(resumed.population.size(), s.population.size());
+  for (std::size_t i = 0; i < s.population.size(); ++i)
+    EXPECT_EQ(format_expression(resumed.population[i]), format_expression(s.population[i])) << i;
+  EXPECT_EQ(resumed.fitness, s.fitness);
+
+  EvolutionConfig bad;
+  Error err;
+  EXPECT_FALSE(parse_evolution_config("format = \"korevo-evolution 1\"\n[evolution]\nrestart_after = -1\n", "bad.toml",
+                                      bad, err));
+  EXPECT_NE(err.to_string().find("evolution.restart_after: must be in [0, 100000] (it is -1)"), std::string::npos)
+      << err.to_string();
+}
+
 // The run's best: the best validation candidate, unless the acceptance
 // test (the behavioural probe, in korevo evolve) refuses it, when the next
 // best it accepts wins; if it accepts none, the best, flagged.

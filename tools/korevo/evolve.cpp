@@ -282,9 +282,13 @@ void add_evolve_command(CLI::App& app) {
     }
     // A best whose omega ignores the line cannot win while a candidate
     // follows it: the behavioural probe on validation-domain lines (never
-    // the assessment's), in the held-out world at the last generation's stage.
+    // the assessment's), in the held-out world at the last generation's stage
+    // (with restarts, the last an attempt reaches: a resumed run's probe is an
+    // uninterrupted one's).
+    const int probe_generation =
+        cfg.restart_after > 0 ? std::min(state.generation, cfg.restart_after) : state.generation;
     const desktop::Twin probe_twin =
-        evolve::held_out_twin(cfg, setup.robot, evolve::run_stage(cfg, state.generation, 0));
+        evolve::held_out_twin(cfg, setup.robot, evolve::run_stage(cfg, probe_generation, 0));
     const std::uint64_t probe_lines =
         desktop::domain_seed(desktop::LineDomain::Validation, Rng::derive(cfg.seed, kProbeStream).next());
     const desktop::OmegaProbe probe(probe_twin, probe_lines, desktop::AssessmentConfig{});
@@ -299,10 +303,12 @@ void add_evolve_command(CLI::App& app) {
              (!follower || (validation >= 0 && validation < cfg.extend_below_validation));
     };
     while (wanting()) {
+      const bool restart = evolve::attempt_generation(cfg, state.generation + 1) == 0;
       std::printf(
           "the run's best holds %.3f of the oracle on the validation lines%s, under %.2f: one more "
-          "generation (up to %d)\n",
-          validation, follower ? "" : " and ignores the line", cfg.extend_below_validation, cfg.extend_to_generations);
+          "generation (up to %d)%s\n",
+          validation, follower ? "" : " and ignores the line", cfg.extend_below_validation, cfg.extend_to_generations,
+          restart ? ", from a new population (evolution.restart_after)" : "");
       cfg.generations = meta.generations = state.generation + 1;  // a resume goes on from here
       evolver.next_generation(state);
       after_generation();

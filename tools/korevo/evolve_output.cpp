@@ -119,8 +119,9 @@ void EvolveOutput::write_final(const evolve::EvolutionState& s, const evolve::Ev
     std::printf("the run's best: individual %d of the last generation, validation fitness %.3f on %d lines\n",
                 best.individual, validation, config_.validation_lines);
   else if (validation >= 0)
-    std::printf("the run's best: generation %d's best, from the hall of fame, validation fitness %.3f on %d lines\n",
-                chosen.generation, validation, config_.validation_lines);
+    std::printf(
+        "the run's best: a program of generation %d, from the hall of fame, validation fitness %.3f on %d lines\n",
+        chosen.generation, validation, config_.validation_lines);
   // Figure 5: fitness, depth and size against generation, by gnuplot.
   {
     const std::string g =

@@ -36,6 +36,16 @@ struct EvolutionConfig {
   // extend_to_generations (0: off, the paper's fixed budget).
   double extend_below_validation = 0.0;
   int extend_to_generations = 0;
+  // Independent restarts: > 0, the population starts over after every this
+  // many generations: generation restart_after + 1 is a new generation 0
+  // (draws of its own, the stages and the search curriculum from their
+  // first generation again), and so on, while the hall of fame and the
+  // validated programs carry over, so that the run's best is picked among
+  // every attempt's. With the adaptive budget a run still wanting at the end
+  // of an attempt gets a new population, not more generations of one that
+  // has settled (seeds whose population settles early stay where they are).
+  // 0: one population for the whole run (the paper's).
+  int restart_after = 0;
   double oversize_ratio = 7.0;       // the oversize operator's ratio
   bool ratio_counts_parents = true;  // true: ratio x N individuals in all, (ratio - 1) N children (Open BEAGLE
                                      // >= 3.0.2); false: ratio x N children
@@ -132,6 +142,12 @@ struct EvolutionConfig {
 // out-of-range key is refused with file:line:column and its key path.
 bool load_evolution_config(const std::string& path, EvolutionConfig& out, Error& err);
 bool parse_evolution_config(const std::string& text, const std::string& source_name, EvolutionConfig& out, Error& err);
+
+// A generation's attempt (0 until the first restart) and its generation
+// within the attempt (restart_after), which the stages and the search
+// curriculum follow: the generation itself without restarts.
+int attempt_of(const EvolutionConfig& c, int generation);
+int attempt_generation(const EvolutionConfig& c, int generation);
 
 // The visual stage of a generation, and what the camera sees in it.
 desktop::Stage stage_of(const EvolutionConfig& c, int generation);

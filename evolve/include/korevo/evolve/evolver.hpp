@@ -64,6 +64,7 @@ struct EvolutionState {
   // Each generation's hall_of_fame best, distinct programs, oldest first:
   // validated with the final candidates, so that a program the last
   // generations lost (a stage they no longer met) can still be the run's best.
+  // A restart adds the settled population's validation candidates.
   std::vector<HallOfFameEntry> hall_of_fame;
 };
 
@@ -78,7 +79,8 @@ class Evolver {
 
   // Makes and evaluates generation 0.
   void initialise(EvolutionState& state);
-  // Breeds, evaluates and decimates the next generation.
+  // Breeds, evaluates and decimates the next generation; at a restart
+  // (evolution.restart_after) draws a new population instead.
   void next_generation(EvolutionState& state);
 
   // The run's best: with validation_lines, the best of the population's
@@ -117,8 +119,11 @@ class Evolver {
   long last_validated() const { return last_validated_; }
 
  private:
+  // Draws, evaluates and keeps a population as generation g (0, or a restart's).
+  void start_population(EvolutionState& s, int g);
   void evaluate_distinct(const std::vector<const Program*>& batch, int generation, std::vector<Evaluation>& out);
-  void enter_hall_of_fame(EvolutionState& s) const;
+  // The population's `best` best join the hall of fame (those not in it).
+  void enter_hall_of_fame(EvolutionState& s, int best) const;
   GenerationStats summarise(const EvolutionState& s, int generation, long evaluations, int failures,
                             double children_mean, double wall_s) const;
 
