@@ -295,39 +295,24 @@ void add_evolve_command(CLI::App& app) {
     const auto follows = [&](const Program& p) { return probe.response(p, setup.profile).responds; };
     double validation = -1;
     bool follower = true;
-    int best = -1;
-    const auto pick = [&] { best = evolver.pick_best(state, &validation, follows, &follower); };
+    int best = evolver.pick_best(state, &validation, follows, &follower);
     // The adaptive budget: a best below the validation share, or one that
     // ignores the line, earns the run another generation (up to the limit).
-    // With restarts a new attempt is picked among only once it meets its
-    // last stage: before that none of its programs has met that stage, and a
-    // pick runs every new candidate on every validation line.
-    const bool extending = cfg.extend_below_validation > 0;
-    const auto at_limit = [&] { return state.generation >= cfg.extend_to_generations; };
-    const auto in_last_stage = [&] {
-      return cfg.restart_after <= 0 ||
-             evolve::stage_of(cfg, state.generation) == evolve::stage_of(cfg, cfg.restart_after);
-    };
     const auto wanting = [&] {
-      return extending && !at_limit() &&
-             (!in_last_stage() || !follower || (validation >= 0 && validation < cfg.extend_below_validation));
+      return cfg.extend_below_validation > 0 && state.generation < cfg.extend_to_generations &&
+             (!follower || (validation >= 0 && validation < cfg.extend_below_validation));
     };
-    if (!extending || at_limit() || in_last_stage()) pick();
     while (wanting()) {
       const bool restart = evolve::attempt_generation(cfg, state.generation + 1) == 0;
-      if (in_last_stage())
-        std::printf(
-            "the run's best holds %.3f of the oracle on the validation lines%s, under %.2f: one more "
-            "generation (up to %d)%s\n",
-            validation, follower ? "" : " and ignores the line", cfg.extend_below_validation, cfg.extend_to_generations,
-            restart ? ", from a new population (evolution.restart_after)" : "");
-      else
-        std::printf("the new population has not met its last stage: one more generation (up to %d)\n",
-                    cfg.extend_to_generations);
+      std::printf(
+          "the run's best holds %.3f of the oracle on the validation lines%s, under %.2f: one more "
+          "generation (up to %d)%s\n",
+          validation, follower ? "" : " and ignores the line", cfg.extend_below_validation, cfg.extend_to_generations,
+          restart ? ", from a new population (evolution.restart_after)" : "");
       cfg.generations = meta.generations = state.generation + 1;  // a resume goes on from here
       evolver.next_generation(state);
       after_generation();
-      if (at_limit() || in_last_stage()) pick();
+      best = evolver.pick_best(state, &validation, follows, &follower);
     }
     if (!follower)
       std::printf(
