@@ -120,6 +120,19 @@ head -n 1 "$work/extend/validation.csv" | grep -q "^rank,individual,validation,g
     END { exit !(slots == 2 && hall >= 1 && !bad) }' "$work/extend/validation.csv" ||
   { cat "$work/extend/validation.csv"; exit 1; }
 
+# Restarts under the adaptive budget: attempts of two generations (gray,
+# black), a new population at generations 2 and 4, earlier attempts'
+# programs still candidates at the last pick.
+sed -e 's/^generations = 3$/generations = 1\nextend_below_validation = 0.99\nextend_to_generations = 4\nrestart_after = 1/' \
+  -e 's/^seconds = 3.0$/seconds = 3.0\nvalidation_lines = 2\nvalidation_candidates = 2\nhall_of_fame = 1/' \
+  -e "s|^description = .*|description = \"$src/configs/korebot.toml\"|" $config > "$work/restart.toml"
+"$korevo" evolve --config "$work/restart.toml" --out "$work/restart" --workers 1 --no-assess > "$work/restart.txt"
+[ "$(grep -c "from a new population" "$work/restart.txt")" -eq 2 ] || { cat "$work/restart.txt"; exit 1; }
+[ "$(cut -d, -f2 "$work/restart/stats.csv" | tail -n +2 | tr '\n' ' ')" = "gray black gray black gray " ] ||
+  { cat "$work/restart/stats.csv"; exit 1; }
+awk -F, 'NR > 1 && $2 == "" { from[$9] = 1 } END { exit !(from[1] && from[3]) }' "$work/restart/validation.csv" ||
+  { cat "$work/restart/validation.csv"; exit 1; }
+
 # One run a folder: a run started on a folder whose lock another process
 # holds (here flock(1)) is refused at once.
 mkdir -p "$work/held"
