@@ -8,7 +8,7 @@
 #
 # usage: scripts/evolve.sh [korevo evolve options]
 #   the main job: --config configs/improved.toml --generations 10 --out runs/quick,
-#   each unless given (--resume runs/quick --generations 20 carries it to the
+#   each unless given (--resume runs/quick --generations 21 carries it to the
 #   configuration's full budget)
 #   e.g. scripts/evolve.sh --seed 2 --out runs/seed2   (the main job on seed 2)
 #        scripts/evolve.sh --config configs/paper.toml --generations 50 --out runs/paper

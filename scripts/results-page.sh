@@ -21,7 +21,7 @@ tables() {
     hand-reference-line-follower hand-steer-to-dark hand-go-straight
   # shellcheck disable=SC2046
   table "The main job over seeds" \
-    "The README's main job: 10 generations of \`configs/improved.toml\` in the paper scenario, trained on lines through the robot's start (\`configs/worlds/through-lines.toml\`) and its best picked on 90 of the paper world's lines among the final 10 and each generation's best (the hall of fame), and more generations (up to 20) while the best holds under 80% of the oracle on the validation lines or ignores the line (the adaptive budget). Their wall times include other runs that shared the machine." \
+    "The README's main job: 10 generations of \`configs/improved.toml\` in the paper scenario, trained on lines through the robot's start (\`configs/worlds/through-lines.toml\`) and its best picked on 90 of the paper world's lines among the final 10 and each generation's best (the hall of fame), and more generations while the best holds under 80% of the oracle on the validation lines or ignores the line (the adaptive budget), from a new population after generation 10 (\`evolution.restart_after\`), up to 21. Their wall times include other runs that shared the machine." \
     "scripts/evolve.sh --seed N --out runs/main-seedN" \
     $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5)
   # shellcheck disable=SC2046
@@ -30,10 +30,15 @@ tables() {
     "scripts/evolve.sh --seed N --out runs/main-seedN" \
     $(present main-seed6 main-seed7 main-seed8 main-seed9 main-seed10)
   # shellcheck disable=SC2046
-  main_setting_table "The main job with a hall of fame against the main job without one" \
-    "Each seed's run of the main job beside the run of the main job as it was before the hall of fame (main30: its best picked among the final 10 alone, on 30 validation lines; each folder holds its configuration). The hall never changes the evolution: both runs of a seed hold the same generations (stats.csv) up to where the adaptive budget, which tests the pick's share, ends the shorter. Paper scenario, gray / black / black + fog and the mean over the stages." \
+  main_setting_table "The main job with restarts against the main job before them" \
+    "Each seed's run of the main job beside its run before restarts (main-hall: the same configuration without \`restart_after\`, going on with the same population up to 20 generations; each folder holds its configuration). The first attempt is the run without restarts: a seed whose best passes at generation 10 gives the same run either way; the others' second attempts start from a new generation 0, and the run's best is picked among both attempts. Paper scenario, gray / black / black + fog and the mean over the stages." \
     "scripts/evolve.sh --seed N --out runs/main-seedN" \
-    main main30 $(for n in 1 2 3 4 5 6 7 8 9 10; do [ -d "$results/main-seed$n" ] && echo "$n"; done)
+    main main-hall $(for n in 1 2 3 4 5 6 7 8 9 10; do [ -d "$results/main-seed$n" ] && echo "$n"; done)
+  # shellcheck disable=SC2046
+  main_setting_table "The main job with a hall of fame against the main job without one" \
+    "Each seed's run of the main job before restarts (main-hall) beside the run of the main job as it was before the hall of fame (main30: its best picked among the final 10 alone, on 30 validation lines; each folder holds its configuration). The hall never changes the evolution: both runs of a seed hold the same generations (stats.csv) up to where the adaptive budget, which tests the pick's share, ends the shorter. Paper scenario, gray / black / black + fog and the mean over the stages." \
+    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
+    main-hall main30 $(for n in 1 2 3 4 5 6 7 8 9 10; do [ -d "$results/main-hall-seed$n" ] && echo "$n"; done)
   # shellcheck disable=SC2046
   candidates_table $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5 main-seed6 main-seed7 main-seed8 \
     main-seed9 main-seed10)
@@ -50,9 +55,9 @@ tables() {
     main30-seed8 main30-seed9 main30-seed10
   # shellcheck disable=SC2046
   main_setting_table "The main job with the earlier stages kept" \
-    "The main job with \`stages.keep_earlier = true\` (an individual's six runs: three on gray and three on black from generation 3, two in each stage once fog is on at 6; nothing else changed; each folder holds its configuration), on seeds 1 to 5 (run first on the two whose bests lose a stage: seed 1, its best distracted on gray, and seed 4, its pick a program of generation 3). Not adopted: it mends seed 1's gray, but black + fog, the goal's stage, moves by a point or two either way on the other seeds, seed 5 loses black, and seed 4's population, settled by generation 2, does not move. Paper scenario, gray / black / black + fog and the mean over the stages, beside the main job's run of the same seed." \
+    "The main job with \`stages.keep_earlier = true\` (an individual's six runs: three on gray and three on black from generation 3, two in each stage once fog is on at 6; nothing else changed; each folder holds its configuration), on seeds 1 to 5 (run first on the two whose bests lose a stage: seed 1, its best distracted on gray, and seed 4, its pick a program of generation 3). Not adopted: it mends seed 1's gray, but black + fog, the goal's stage, moves by a point or two either way on the other seeds, seed 5 loses black, and seed 4's population, settled by generation 2, does not move. Paper scenario, gray / black / black + fog and the mean over the stages, beside the same seed's run of the main job before restarts." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
-    main-keep main $(for n in 1 2 3 4 5; do [ -d "$results/main-keep-seed$n" ] && echo "$n"; done)
+    main-keep main-hall $(for n in 1 2 3 4 5; do [ -d "$results/main-keep-seed$n" ] && echo "$n"; done)
   main_setting_table "The main job with nine runs and a hall of fame" \
     "The main job before the hall with the two settings the tuning seeds favoured together: nine runs an individual and 200 children (\`evaluation.runs = 9\`, \`oversize_ratio = 3.0\`), and a hall of fame on 90 validation lines (\`hall_of_fame = 1\`, \`validation_lines = 90\`); each folder holds its configuration. Paper scenario, gray / black / black + fog and the mean over the stages, beside that main job's run of the same seed. Stopped after three seeds: every one lower, and every one ran to 20 generations." \
     "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
@@ -270,7 +275,7 @@ calibration_table() {
 # holds there.
 candidates_table() {
   heading "What the main job's best was picked among" \
-    "Each run's validation.csv: the final generation's 10 best and the hall of fame (each generation's best) on the 90 validation lines (the paper world's, never trained on; 30 a stage), the run's best the first the behavioural probe accepts (the first, when it accepts none). A stage where the best is weak and no candidate is stronger is one the run lost, which no pick mends." \
+    "Each run's validation.csv: the final generation's 10 best and the hall of fame (each generation's best, and at a restart the settled population's 10 best) on the 90 validation lines (the paper world's, never trained on; 30 a stage), the run's best the first the behavioural probe accepts (the first, when it accepts none). A stage where the best is weak and no candidate is stronger is one the run lost, which no pick mends." \
     "build/host/tools/korevo evolve --resume DIR   (on a copy of a finished run: its pick again, with validation.csv)"
   echo "| run | best: gray | black | black+fog | any candidate: gray | black | black+fog |"
   echo "|---|---|---|---|---|---|---|"
