@@ -194,7 +194,7 @@ EOF
     echo
     echo "The ten functions with the largest shares of the samples (\`perf record\`, \`scripts/profile.sh\`) in the pinned"
     echo "late generation (\`run20s/late-programs/1\`, one thread) and in the README's main job's late generations as a"
-    echo "user runs them (its seed-1 run resumed for three more generations on every core): the order to attack them in."
+    echo "user runs them (its seed-5 run from before restarts resumed for three more generations on every core): the order to attack them in."
     echo
     profile_table
     echo
