@@ -43,8 +43,8 @@ struct EvolutionConfig {
   // validated programs carry over, so that the run's best is picked among
   // every attempt's. With the adaptive budget a run still wanting at the end
   // of an attempt gets a new population, not more generations of one that
-  // has settled (seeds whose population settles early stay where they are).
-  // 0: one population for the whole run (the paper's).
+  // has settled (and, settled, rarely moves). 0: one population for the
+  // whole run (the paper's).
   int restart_after = 0;
   double oversize_ratio = 7.0;       // the oversize operator's ratio
   bool ratio_counts_parents = true;  // true: ratio x N individuals in all, (ratio - 1) N children (Open BEAGLE
