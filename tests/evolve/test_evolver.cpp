@@ -46,6 +46,18 @@ void load_tiny(EvolutionConfig& c) {
       << err.to_string();
 }
 
+// Writes s as a run's checkpoint in a fresh `dir` and reads it back into `back`.
+void through_checkpoint(const EvolutionState& s, const std::string& dir, EvolutionState& back) {
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  CheckpointMeta meta, back_meta;
+  meta.config_text = "format = \"korevo-evolution 1\"\n";
+  meta.config_name = "c.toml";
+  Error err;
+  ASSERT_TRUE(save_checkpoint(dir, s, meta, err)) << err.to_string();
+  ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, back, back_meta, err)) << err.to_string();
+}
+
 // A line pool gives each individual its own lines: distinct, in the pool,
 // the same for the same program and generation, others for others.
 TEST(Evolver, ALinePoolGivesEachProgramItsOwnLines) {
@@ -218,14 +230,7 @@ TEST(Evolver, DemesEvolveApartAndMigrantsCarryTheirBestAround) {
     ring.next_generation(r);
     EXPECT_TRUE(best_in_both(r)) << "generation " << g;
     if (g == 2) {  // a checkpoint holds the demes in their slots: a resumed run goes on the same
-      const std::string dir = ::testing::TempDir() + "/korevo-demes-test";
-      std::filesystem::remove_all(dir);
-      std::filesystem::create_directories(dir);
-      CheckpointMeta meta, back_meta;
-      meta.config_text = "format = \"korevo-evolution 1\"\n";
-      meta.config_name = "c.toml";
-      ASSERT_TRUE(save_checkpoint(dir, r, meta, err)) << err.to_string();
-      ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, resumed, back_meta, err)) << err.to_string();
+      ASSERT_NO_FATAL_FAILURE(through_checkpoint(r, ::testing::TempDir() + "/korevo-demes-test", resumed));
     }
   }
   Evolver again(c, ev);
@@ -268,7 +273,6 @@ TEST(Evolver, ARestartDrawsANewPopulationAndTheHallKeepsEveryAttempts) {
   EvolutionState p, s, resumed;
   one.initialise(p);
   restarting.initialise(s);
-  const std::string dir = ::testing::TempDir() + "/korevo-restart-test";
   for (int g = 1; g <= 5; ++g) {
     const EvolutionState settled = s;
     one.next_generation(p);
@@ -291,14 +295,7 @@ TEST(Evolver, ARestartDrawsANewPopulationAndTheHallKeepsEveryAttempts) {
       for (const HallOfFameEntry& e : s.hall_of_fame) hall.insert(format_expression(e.program));
       for (const int i : best_of_population(c, settled, c.validation_candidates))
         EXPECT_EQ(hall.count(format_expression(settled.population[static_cast<std::size_t>(i)])), 1u) << i;
-      std::filesystem::remove_all(dir);
-      std::filesystem::create_directories(dir);
-      CheckpointMeta meta, back_meta;
-      meta.config_text = "format = \"korevo-evolution 1\"\n";
-      meta.config_name = "c.toml";
-      Error err;
-      ASSERT_TRUE(save_checkpoint(dir, s, meta, err)) << err.to_string();
-      ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, resumed, back_meta, err)) << err.to_string();
+      ASSERT_NO_FATAL_FAILURE(through_checkpoint(s, ::testing::TempDir() + "/korevo-restart-test", resumed));
     }
   }
   const std::vector<std::string> stages{"gray", "black", "black+fog", "gray", "black", "black+fog"};
@@ -423,15 +420,10 @@ TEST(Evolver, TheHallOfFameKeepsEachGenerationsBestAndCanGiveTheRunsBest) {
 
   // Through a checkpoint, entry for entry.
   const std::string dir = ::testing::TempDir() + "/korevo-hall-test";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  CheckpointMeta meta, back_meta;
-  meta.config_text = "format = \"korevo-evolution 1\"\n";
-  meta.config_name = "c.toml";
-  Error err;
-  ASSERT_TRUE(save_checkpoint(dir, s, meta, err)) << err.to_string();
   EvolutionState back;
-  ASSERT_TRUE(load_checkpoint(dir + "/" + kCheckpointFile, back, back_meta, err)) << err.to_string();
+  ASSERT_NO_FATAL_FAILURE(through_checkpoint(s, dir, back));
+  CheckpointMeta back_meta;
+  Error err;
   ASSERT_EQ(back.hall_of_fame.size(), s.hall_of_fame.size());
   for (std::size_t k = 0; k < s.hall_of_fame.size(); ++k) {
     EXPECT_EQ(format_expression(back.hall_of_fame[k].program), format_expression(s.hall_of_fame[k].program));
