@@ -21,7 +21,7 @@ tables() {
     hand-reference-line-follower hand-steer-to-dark hand-go-straight
   # shellcheck disable=SC2046
   table "The main job over seeds" \
-    "The README's main job: 10 generations of \`configs/improved.toml\` in the paper scenario, trained on lines through the robot's start (\`configs/worlds/through-lines.toml\`) and its best picked on 90 of the paper world's lines among the final 10 and each generation's best (the hall of fame), and more generations while the best holds under 80% of the oracle on the validation lines or ignores the line (the adaptive budget), from a new population after generation 10 (\`evolution.restart_after\`), up to 21. Their wall times include other runs that shared the machine." \
+    "The README's main job: 10 generations of \`configs/improved.toml\` in the paper scenario, trained on the paper world's lines through the robot's start (\`configs/worlds/long-through-lines.toml\`: the paper world's walk of 10 control points and one of 3 back from the start, the robot facing either) and its best picked on 90 other lines of the paper world among the final 10 and each generation's best (the hall of fame), and more generations while the best holds under 80% of the oracle on the validation lines or ignores the line (the adaptive budget), from a new population after generation 10 (\`evolution.restart_after\`), up to 21. Their wall times include other runs that shared the machine." \
     "scripts/evolve.sh --seed N --out runs/main-seedN" \
     $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5)
   # shellcheck disable=SC2046
@@ -30,10 +30,15 @@ tables() {
     "scripts/evolve.sh --seed N --out runs/main-seedN" \
     $(present main-seed6 main-seed7 main-seed8 main-seed9 main-seed10)
   # shellcheck disable=SC2046
-  main_setting_table "The main job with restarts against the main job before them" \
-    "Each seed's run of the main job beside its run before restarts (main-hall: the same configuration without \`restart_after\`, going on with the same population up to 20 generations; each folder holds its configuration). The first attempt is the run without restarts: a seed whose best passes at generation 10 gives the same run either way; the others' second attempts start from a new generation 0, and the run's best is picked among both attempts. Paper scenario, gray / black / black + fog and the mean over the stages." \
+  main_setting_table "The main job on the paper world's lines against the shorter lines before them" \
+    "Each seed's run of the main job beside its run on the shorter training lines it had before (main-through: \`configs/worlds/through-lines.toml\`, walks of 6 and 3 control points 0.7 to 1.0 m apart through the start; each folder holds its configuration; nothing else differs). The shorter walks rarely reach the paper world's sharpest corners, where the line turns back towards the centre, and the bests trained on them drove straight on there ([evolution.md](evolution.md#training-lines)). Paper scenario, gray / black / black + fog and the mean over the stages." \
     "scripts/evolve.sh --seed N --out runs/main-seedN" \
-    main main-hall $(for n in 1 2 3 4 5 6 7 8 9 10; do [ -d "$results/main-seed$n" ] && echo "$n"; done)
+    main main-through $(for n in 1 2 3 4 5 6 7 8 9 10; do [ -d "$results/main-seed$n" ] && [ -d "$results/main-through-seed$n" ] && echo "$n"; done)
+  # shellcheck disable=SC2046
+  main_setting_table "The main job with restarts against the main job before them" \
+    "Each seed's run of the main job on the shorter lines (main-through) beside its run before restarts (main-hall: the same configuration without \`restart_after\`, going on with the same population up to 20 generations; each folder holds its configuration). The first attempt is the run without restarts: a seed whose best passes at generation 10 gives the same run either way; the others' second attempts start from a new generation 0, and the run's best is picked among both attempts. Paper scenario, gray / black / black + fog and the mean over the stages." \
+    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
+    main-through main-hall $(for n in 1 2 3 4 5 6 7 8 9 10; do [ -d "$results/main-through-seed$n" ] && echo "$n"; done)
   # shellcheck disable=SC2046
   main_setting_table "The main job with a hall of fame against the main job without one" \
     "Each seed's run of the main job before restarts (main-hall) beside the run of the main job as it was before the hall of fame (main30: its best picked among the final 10 alone, on 30 validation lines; each folder holds its configuration). The hall never changes the evolution: both runs of a seed hold the same generations (stats.csv) up to where the adaptive budget, which tests the pick's share, ends the shorter. Paper scenario, gray / black / black + fog and the mean over the stages." \
