@@ -37,19 +37,19 @@ tables() {
   # shellcheck disable=SC2046
   main_setting_table "The main job with restarts against the main job before them" \
     "Each seed's run of the main job on the shorter lines (main-through) beside its run before restarts (main-hall: the same configuration without \`restart_after\`, going on with the same population up to 20 generations; each folder holds its configuration). The first attempt is the run without restarts: a seed whose best passes at generation 10 gives the same run either way; the others' second attempts start from a new generation 0, and the run's best is picked among both attempts. Paper scenario, gray / black / black + fog and the mean over the stages." \
-    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
+    "cp docs/results/DIR/config.toml configs/rerun.toml && build/host/tools/korevo evolve --config configs/rerun.toml --generations 10 --seed N --out runs/DIR" \
     main-through main-hall $(for n in 1 2 3 4 5 6 7 8 9 10; do [ -d "$results/main-through-seed$n" ] && echo "$n"; done)
   # shellcheck disable=SC2046
   main_setting_table "The main job with a hall of fame against the main job without one" \
     "Each seed's run of the main job before restarts (main-hall) beside the run of the main job as it was before the hall of fame (main30: its best picked among the final 10 alone, on 30 validation lines; each folder holds its configuration). The hall never changes the evolution: both runs of a seed hold the same generations (stats.csv) up to where the adaptive budget, which tests the pick's share, ends the shorter. Paper scenario, gray / black / black + fog and the mean over the stages." \
-    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
+    "cp docs/results/DIR/config.toml configs/rerun.toml && build/host/tools/korevo evolve --config configs/rerun.toml --generations 10 --seed N --out runs/DIR" \
     main-hall main30 $(for n in 1 2 3 4 5 6 7 8 9 10; do [ -d "$results/main-hall-seed$n" ] && echo "$n"; done)
   # shellcheck disable=SC2046
   candidates_table $(present main-seed1 main-seed2 main-seed3 main-seed4 main-seed5 main-seed6 main-seed7 main-seed8 \
     main-seed9 main-seed10)
   table "The main job before the hall of fame" \
     "The main job as it was before the hall of fame, seeds 1 to 10 (\`validation_lines = 30\`, \`hall_of_fame = 0\`; each folder holds its configuration): seeds 6 to 10 were looked at by no choice of configuration." \
-    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
+    "cp docs/results/DIR/config.toml configs/rerun.toml && build/host/tools/korevo evolve --config configs/rerun.toml --generations 10 --seed N --out runs/DIR" \
     main30-seed1 main30-seed2 main30-seed3 main30-seed4 main30-seed5 main30-seed6 main30-seed7 main30-seed8 \
     main30-seed9 main30-seed10
   tuning_table base keep init keepinit islands runs9 keep-runs9 keepinit-runs9
@@ -61,23 +61,23 @@ tables() {
   # shellcheck disable=SC2046
   main_setting_table "The main job with the earlier stages kept" \
     "The main job with \`stages.keep_earlier = true\` (an individual's six runs: three on gray and three on black from generation 3, two in each stage once fog is on at 6; nothing else changed; each folder holds its configuration), on seeds 1 to 5 (run first on the two whose bests lose a stage: seed 1, its best distracted on gray, and seed 4, its pick a program of generation 3). Not adopted: it mends seed 1's gray, but black + fog, the goal's stage, moves by a point or two either way on the other seeds, seed 5 loses black, and seed 4's population, settled by generation 2, does not move. Paper scenario, gray / black / black + fog and the mean over the stages, beside the same seed's run of the main job before restarts." \
-    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
+    "cp docs/results/DIR/config.toml configs/rerun.toml && build/host/tools/korevo evolve --config configs/rerun.toml --generations 10 --seed N --out runs/DIR" \
     main-keep main-hall $(for n in 1 2 3 4 5; do [ -d "$results/main-keep-seed$n" ] && echo "$n"; done)
   main_setting_table "The main job with nine runs and a hall of fame" \
     "The main job before the hall with the two settings the tuning seeds favoured together: nine runs an individual and 200 children (\`evaluation.runs = 9\`, \`oversize_ratio = 3.0\`), and a hall of fame on 90 validation lines (\`hall_of_fame = 1\`, \`validation_lines = 90\`); each folder holds its configuration. Paper scenario, gray / black / black + fog and the mean over the stages, beside that main job's run of the same seed. Stopped after three seeds: every one lower, and every one ran to 20 generations." \
-    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
+    "cp docs/results/DIR/config.toml configs/rerun.toml && build/host/tools/korevo evolve --config configs/rerun.toml --generations 10 --seed N --out runs/DIR" \
     main-runs9-hall90 main30 1 2 3
   table "The main job on lines that begin at the robot" \
     "The same main job trained on \`configs/worlds/short-lines.toml\` (lines that begin at the robot, which a follower covers in 20 s), as it was before the lines through the start; each folder holds its configuration." \
-    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
+    "cp docs/results/DIR/config.toml configs/rerun.toml && build/host/tools/korevo evolve --config configs/rerun.toml --generations 10 --seed N --out runs/DIR" \
     main-short-seed1 main-short-seed2 main-short-seed3 main-short-seed4 main-short-seed5
   table "The main job with a fixed budget" \
     "The same ten generations without the adaptive budget (\`configs/improved.toml\` before it; each folder holds its configuration); seeds 1 to 3 on a slower machine than 4 and 5." \
-    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --generations 10 --seed N --out runs/DIR" \
+    "cp docs/results/DIR/config.toml configs/rerun.toml && build/host/tools/korevo evolve --config configs/rerun.toml --generations 10 --seed N --out runs/DIR" \
     improved10-seed1 improved10-seed2 improved10-seed3 improved10-seed4 improved10-seed5
   table "The improved configuration's full budget" \
     "20 generations (25 where a run was carried on with \`--resume DIR --generations 25\`) of the settings that became \`configs/improved.toml\`, over five seeds; each folder holds its configuration." \
-    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --seed N --out runs/DIR" \
+    "cp docs/results/DIR/config.toml configs/rerun.toml && build/host/tools/korevo evolve --config configs/rerun.toml --seed N --out runs/DIR" \
     improved20-keep-spread-seed1 improved20-keep-spread-seed2 improved20-keep-spread-seed3 \
     improved20-keep-spread-seed4 improved20-keep-spread-seed5 \
     improved20-spread-seed1 improved20-spread-seed3 improved20-spread-seed4 improved20-spread-seed5 \
@@ -90,12 +90,12 @@ tables() {
   # shellcheck disable=SC2046
   table "Attempts at the search configuration" \
     "One setting away from it, each folder with its configuration: half the runs in search from generation 8 (search-half); seed 1 carried on to 40 generations (search40, \`korevo evolve --resume\` with \`--generations 40\`); the state terminals LASTOMEGA and LASTV on (search-last, \`initialisation.last_outputs\`); training lines through the robot's start until the search begins (search-through: \`configs/worlds/through-lines.toml\`, where a follower that takes the short way must turn round at the line's end). Their wall times include other runs that shared the machine." \
-    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --seed N --out runs/DIR" \
+    "cp docs/results/DIR/config.toml configs/rerun.toml && build/host/tools/korevo evolve --config configs/rerun.toml --seed N --out runs/DIR" \
     $(present search-half-seed1 search40-seed1 search-last-seed1 search-through-seed1 search-through-seed2 \
       search-through-seed3 search-through-seed4 search-through-seed5)
   table "Searching for the line from the first generation" \
     "Earlier attempts at the search scenario, where the robot starts away from the line: evolution there from the first generation, with the state primitives (improved-search), without state (nostate) or with the last outputs (last), 10 or 20 generations; each folder holds its configuration." \
-    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --seed N --out runs/DIR" \
+    "cp docs/results/DIR/config.toml configs/rerun.toml && build/host/tools/korevo evolve --config configs/rerun.toml --seed N --out runs/DIR" \
     improved-search-seed1 improved-search-seed2 improved-search-nostate-seed1 improved-search-nostate-seed2 \
     improved-search-last-seed1 improved20-search-seed1
   table "The paper's evolution" \
@@ -108,13 +108,13 @@ tables() {
     paper-paperscenario-seed1 paper-paperscenario-seed2 paper-paperscenario-seed3
   table "The improved settings one at a time" \
     "10 generations of a smaller population (50), each variant one setting away from the full set: without branch-first crossover (nobranch), without lexicase selection (nolexicase), without the noise envelope (nonoise), with the paper's 3 runs an individual (paperruns)." \
-    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --seed N --out runs/DIR" \
+    "cp docs/results/DIR/config.toml configs/rerun.toml && build/host/tools/korevo evolve --config configs/rerun.toml --seed N --out runs/DIR" \
     abl-full-seed1 abl-full-seed2 abl-full-seed3 abl-nobranch-seed1 abl-nobranch-seed2 abl-nobranch-seed3 \
     abl-nolexicase-seed1 abl-nolexicase-seed2 abl-nolexicase-seed3 abl-nonoise-seed1 abl-nonoise-seed2 \
     abl-nonoise-seed3 abl-paperruns-seed1 abl-paperruns-seed2 abl-paperruns-seed3
   table "Other variants of 20 generations" \
     "Pilots of one setting each, 20 generations: no branch-first crossover (nobranch), a size limit of 14 (size14), sharper corners in training (sharp; sharp-both: with clean validation lines), the state primitives (state), the last outputs (last)." \
-    "build/host/tools/korevo evolve --config docs/results/DIR/config.toml --seed N --out runs/DIR" \
+    "cp docs/results/DIR/config.toml configs/rerun.toml && build/host/tools/korevo evolve --config configs/rerun.toml --seed N --out runs/DIR" \
     improved20-nobranch-seed1 improved20-nobranch-seed2 improved20-nobranch-seed3 improved20-nobranch-seed4 \
     improved20-nobranch-seed5 improved20-size14-seed1 improved20-size14-seed2 improved20-size14-seed3 \
     improved20-size14-seed4 improved20-size14-seed5 improved20-sharp-seed1 improved20-sharp-both-seed1 \
