@@ -3,7 +3,7 @@ if (!exists("outfile")) outfile = 'evolution.png'
 set datafile separator ','
 set terminal pngcairo size 900,1000 font ',10'
 set output outfile
-set multiplot layout 3,1 title 'korevo evolve: configs/keep.toml, seed 1'
+set multiplot layout 3,1 title 'korevo evolve: configs/exp-keep.toml, seed 1'
 set key left top
 set grid
 set xlabel 'generation'
